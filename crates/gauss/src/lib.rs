@@ -1,0 +1,46 @@
+//! # fdcert-gauss
+//!
+//! Gaussian probabilities for certification, accurate in relative terms far
+//! into the tails, where per-hour requirements such as 1e-9 live.
+//!
+//! | quantity | functions | seed |
+//! |---|---|---|
+//! | error function (Cody 1969) | [`erf`], [`erfc`] | 000 |
+//! | standard normal | [`norm_pdf`], [`norm_cdf`], [`norm_sf`], [`ln_norm_sf`] | 000, 002 |
+//! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`] | 000 eq. (10), 002 eqs. (30)-(31) |
+//! | bivariate normal | [`bvn_upper`], [`box_escape`], [`box_stay`] | 001 eq. (20) |
+//! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`] | 001 eqs. (19)-(20) |
+//!
+//! Every function documents its domain and accuracy; `tests/reference.rs`
+//! measures the accuracy against mpmath reference values (testdata/gauss/),
+//! and docs/accuracy.md lists the measured errors and speeds.
+//!
+//! The scalar functions follow libm: NaN in, NaN out, no panics.  The bounds,
+//! which take user parameters, return [`Result`] with a [`GaussError`] that
+//! names the parameter.
+//!
+//! ```
+//! use fdcert_gauss::{extended_sidak_bound, sidak_bound, prob_outside};
+//! // One hour at 100 Hz of a unit-variance residual with lag-one correlation 0.99,
+//! // threshold 7.7: per-frame false alarm, and the two N-frame bounds.
+//! let p1 = prob_outside(7.7, 0.0, 1.0);
+//! let sidak = sidak_bound(p1, 360_000).unwrap();
+//! let extended = extended_sidak_bound(1.0, 0.99, 7.7, 360_000).unwrap();
+//! assert!(extended < sidak);
+//! ```
+
+mod bivariate;
+mod dd;
+mod erf;
+mod error;
+mod interval;
+mod normal;
+mod quad;
+mod sidak;
+
+pub use bivariate::{box_escape, box_stay, bvn_upper};
+pub use erf::{erf, erfc};
+pub use error::GaussError;
+pub use interval::{prob_inside, prob_inside_batch, prob_outside, prob_outside_batch};
+pub use normal::{ln_norm_sf, norm_cdf, norm_pdf, norm_sf};
+pub use sidak::{extended_sidak_bound, sidak_bound};

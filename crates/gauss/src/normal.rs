@@ -1,0 +1,146 @@
+//! The standard normal distribution: density, distribution function, upper
+//! tail and the log of the upper tail, accurate in relative terms far into
+//! the tails (seed 000 eq. (10), seed 002 eqs. (4)-(5)).
+//!
+//! All of them rest on [`sf_dd`], the upper tail at an argument carried as an
+//! unevaluated sum `hi + lo`, so that callers who form a standardised
+//! argument `(eps - mean)/sd` can keep its rounding error out of the result.
+
+use crate::dd::square_dd;
+use crate::erf::{erf_small_ratio, erfcx_rational, exp_neg_dd};
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// 1/sqrt(2 pi).
+const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
+/// Below this |x| the upper tail comes from erf's small-argument rational
+/// (0.46875·√2, Cody's first break point in the normal scale).
+pub(crate) const SMALL: f64 = 0.662_912_607_362_388_3;
+/// Beyond this x the upper tail and the density are below the smallest
+/// subnormal (exp(-x²/2) < 2^-1075).
+const UNDERFLOW: f64 = 38.7;
+
+/// 1 - Phi(hi + lo), for `|lo| <= ulp(hi)`.  Relative error about 4 ulp while
+/// the result is a normal f64 (hi below 37.5).
+#[inline(always)]
+pub(crate) fn sf_dd(hi: f64, lo: f64) -> f64 {
+    let y = hi.abs();
+    if y <= SMALL {
+        let t = hi * FRAC_1_SQRT_2;
+        return 0.5 - 0.5 * t * erf_small_ratio(t);
+    }
+    let tail = if y > UNDERFLOW {
+        0.0
+    } else {
+        let (s, t) = square_dd(y, if hi < 0.0 { -lo } else { lo });
+        0.5 * exp_neg_dd(0.5 * s, 0.5 * t) * erfcx_rational(y * FRAC_1_SQRT_2)
+    };
+    if hi < 0.0 { 1.0 - tail } else { tail }
+}
+
+/// The standard normal density φ(x) = exp(-x²/2)/sqrt(2π).
+///
+/// # Accuracy
+/// Relative error below 1e-15 wherever the result is a normal f64 (|x| up to
+/// 37.6), the square being formed exactly.  NaN in, NaN out.
+pub fn norm_pdf(x: f64) -> f64 {
+    let y = x.abs();
+    if y > UNDERFLOW {
+        return if y.is_nan() { y } else { 0.0 };
+    }
+    let (s, t) = square_dd(y, 0.0);
+    FRAC_1_SQRT_2PI * exp_neg_dd(0.5 * s, 0.5 * t)
+}
+
+/// The standard normal distribution function Φ(x) = P(Z <= x).
+///
+/// # Accuracy
+/// Relative error below 1e-14 for every x whose result is a normal f64
+/// (x above -37.5); see [`norm_sf`], of which it is the mirror image.
+pub fn norm_cdf(x: f64) -> f64 {
+    sf_dd(-x, 0.0)
+}
+
+/// The standard normal upper tail 1 - Φ(x) = P(Z > x), computed directly.
+///
+/// # Accuracy
+/// Relative error below 1e-14 (measured: a few ulp) for every x whose result is
+/// a normal f64, i.e. x up to 37.5 (norm_sf(37.5) ≈ 4.6e-308); beyond that the
+/// result is subnormal, exact to a few units of 2^-1074, and 0 past x ≈ 38.5.
+/// Use [`ln_norm_sf`] there.  NaN in, NaN out.
+///
+/// # Examples
+/// ```
+/// let p = fdcert_gauss::norm_sf(8.0); // 6.22096057427178e-16
+/// assert!((p / 6.220_960_574_271_785e-16 - 1.0).abs() < 1e-14);
+/// ```
+pub fn norm_sf(x: f64) -> f64 {
+    sf_dd(x, 0.0)
+}
+
+/// ln(1 - Φ(x)), finite for every finite x, accurate where the tail itself
+/// underflows.
+///
+/// # Formula
+/// For x > 0.66: -x²/2 + ln(erfcx(x/√2)/2) with x² formed exactly; for x < -0.66:
+/// ln1p(-Φ(x)).
+///
+/// # Accuracy
+/// Relative error below 1e-14 for all finite x (tested up to 1e5 and down to -40);
+/// ln_norm_sf(+inf) = -inf, ln_norm_sf(-inf) = 0, NaN in, NaN out.
+///
+/// # Examples
+/// ```
+/// // P(Z > 100) = exp(-5005.5242…): far below the smallest double.
+/// let l = fdcert_gauss::ln_norm_sf(100.0);
+/// assert!((l / -5_005.524_208_694_205 - 1.0).abs() < 1e-14);
+/// ```
+pub fn ln_norm_sf(x: f64) -> f64 {
+    if x.is_nan() {
+        return x;
+    }
+    if x < -SMALL {
+        return (-sf_dd(-x, 0.0)).ln_1p();
+    }
+    if x <= SMALL {
+        return sf_dd(x, 0.0).ln();
+    }
+    if x == f64::INFINITY {
+        return f64::NEG_INFINITY;
+    }
+    let log_rational = (0.5 * erfcx_rational(x * FRAC_1_SQRT_2)).ln();
+    if x > 1e100 {
+        return -0.5 * x * x + log_rational;
+    }
+    let (s, t) = square_dd(x, 0.0);
+    -0.5 * s + (log_rational - 0.5 * t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn special_values() {
+        assert_eq!(norm_cdf(0.0), 0.5);
+        assert_eq!(norm_sf(0.0), 0.5);
+        assert_eq!(norm_sf(f64::INFINITY), 0.0);
+        assert_eq!(norm_sf(f64::NEG_INFINITY), 1.0);
+        assert_eq!(norm_cdf(f64::INFINITY), 1.0);
+        assert_eq!(norm_pdf(f64::INFINITY), 0.0);
+        assert!(norm_sf(f64::NAN).is_nan());
+        assert!(norm_pdf(f64::NAN).is_nan());
+        assert!(ln_norm_sf(f64::NAN).is_nan());
+        assert_eq!(ln_norm_sf(f64::INFINITY), f64::NEG_INFINITY);
+        assert_eq!(ln_norm_sf(f64::NEG_INFINITY), 0.0);
+        assert_eq!(ln_norm_sf(1e300), f64::NEG_INFINITY);
+    }
+
+    #[test]
+    fn ln_sf_is_continuous_at_the_break_points() {
+        for &b in &[SMALL, -SMALL] {
+            let below = ln_norm_sf(b - 1e-12);
+            let above = ln_norm_sf(b + 1e-12);
+            assert!((below - above).abs() < 1e-11, "{b}: {below} {above}");
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! N-frame false-alarm bounds for a threshold test on a stationary Gaussian
+//! residual (seed 001, Section III-B).  Both are evaluated in log space, so
+//! they keep their relative accuracy whether the bound is 1e-300 or within
+//! 1e-12 of 1; the per-frame pieces come from the tail-accurate kernels.
+
+use crate::bivariate::{box_escape, box_stay};
+use crate::error::GaussError;
+use crate::interval::{prob_inside, prob_outside};
+
+/// The Sidak bound `1 - (1 - p1)^n` on the probability of at least one false
+/// alarm in n frames, each with false-alarm probability p1 (seed 001 eq. (19)).
+///
+/// # Formula
+/// `-expm1(n · ln1p(-p1))`.
+///
+/// # Errors
+/// [`GaussError::InvalidParameter`] for `p1` outside [0, 1] (or NaN) and for `n = 0`.
+///
+/// # Accuracy
+/// Relative error below 1e-13 (measured: 2 ulp) for every valid input, tiny or near 1.
+///
+/// # Examples
+/// ```
+/// // p1 = 1e-12 per frame over one hour at 100 Hz: 3.6e-7 per hour.
+/// let b = fdcert_gauss::sidak_bound(1e-12, 360_000).unwrap();
+/// assert!((b / 3.599_999_352e-7 - 1.0).abs() < 1e-9);
+/// ```
+pub fn sidak_bound(p1: f64, n: u64) -> Result<f64, GaussError> {
+    if !(0.0..=1.0).contains(&p1) {
+        return Err(GaussError::InvalidParameter { name: "p1", value: p1, expected: "a probability in [0, 1]" });
+    }
+    if n == 0 {
+        return Err(GaussError::InvalidParameter { name: "n", value: 0.0, expected: "at least 1" });
+    }
+    Ok(-(n as f64 * (-p1).ln_1p()).exp_m1())
+}
+
+/// The extended Sidak bound `1 - (Q2/Q1)^(n-2) Q2` of seed 001 eq. (20) on the
+/// n-frame false-alarm probability of the test `|r_k| > threshold`, for a
+/// zero-mean stationary Gaussian residual with variance `beta0` and lag-one
+/// covariance `beta1`.
+///
+/// `Q1 = P(|r_k| <= T)` and `Q2 = P(|r_k| <= T, |r_{k+1}| <= T)`.  Note that
+/// `beta0` is a variance (seed 001 writes eqs. (7)-(10) as if it were a
+/// standard deviation; see shared/seeds/NOTES-001.md item 1).
+///
+/// # Formula
+/// With `t = T/√β0`, `ρ = β1/β0`, `e = 1 - Q2/Q1 = box_escape(t, ρ)/Q1` and
+/// `1 - Q2 = P(|X| > t) + box_escape(t, ρ)`, both computed directly:
+/// `bound = -expm1((n-2)·ln1p(-e) + ln1p(-(1 - Q2)))`.  This never forms
+/// `Q2/Q1` in double precision, whose rounding alone (about 1e-16) would be
+/// the whole answer after raising it to the power 3.6e5.
+///
+/// # Errors
+/// [`GaussError::InvalidParameter`] for `beta0` not positive and finite,
+/// `|beta1| >= beta0`, `threshold` not positive (NaN included; +inf is
+/// allowed and gives 0), and `n < 2`.
+///
+/// # Accuracy
+/// Relative error below 1e-10 (measured: below 1e-13) for results from
+/// 1e-300 to 1 - 1e-12, for `t <= 38` and `|ρ| <= 0.999999`
+/// (tests/reference.rs).
+///
+/// # Examples
+/// ```
+/// // Positive correlation makes the extended bound tighter than Sidak's.
+/// let p1 = fdcert_gauss::prob_outside(3.0, 0.0, 1.0);
+/// let plain = fdcert_gauss::sidak_bound(p1, 100).unwrap();
+/// let ext = fdcert_gauss::extended_sidak_bound(1.0, 0.9, 3.0, 100).unwrap();
+/// assert!(ext < plain);
+/// ```
+pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
+    if !(beta0 > 0.0 && beta0.is_finite()) {
+        return Err(GaussError::InvalidParameter {
+            name: "beta0",
+            value: beta0,
+            expected: "a positive, finite variance",
+        });
+    }
+    if beta1.is_nan() || beta1.abs() >= beta0 {
+        return Err(GaussError::InvalidParameter {
+            name: "beta1",
+            value: beta1,
+            expected: "a lag-one covariance with |beta1| < beta0",
+        });
+    }
+    if threshold.is_nan() || threshold <= 0.0 {
+        return Err(GaussError::InvalidParameter { name: "threshold", value: threshold, expected: "positive" });
+    }
+    if n < 2 {
+        return Err(GaussError::InvalidParameter { name: "n", value: n as f64, expected: "at least 2" });
+    }
+    let t = threshold / beta0.sqrt();
+    let rho = beta1 / beta0;
+    let q1 = prob_inside(t, 0.0, 1.0);
+    let escape = box_escape(t, rho);
+    let e = escape / q1;
+    let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { (box_stay(t, rho) / q1).ln() };
+    let not_q2 = prob_outside(t, 0.0, 1.0) + escape;
+    let ln_q2 = if not_q2 < 0.5 { (-not_q2).ln_1p() } else { box_stay(t, rho).ln() };
+    Ok(-((n - 2) as f64 * ln_ratio + ln_q2).exp_m1())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn invalid_arguments_name_the_parameter() {
+        let bad = |r: Result<f64, GaussError>, name: &str| match r {
+            Err(GaussError::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("expected an error for {name}, got {other:?}"),
+        };
+        bad(sidak_bound(-0.1, 3), "p1");
+        bad(sidak_bound(f64::NAN, 3), "p1");
+        bad(sidak_bound(0.1, 0), "n");
+        bad(extended_sidak_bound(0.0, 0.0, 1.0, 10), "beta0");
+        bad(extended_sidak_bound(f64::INFINITY, 0.0, 1.0, 10), "beta0");
+        bad(extended_sidak_bound(1.0, 1.0, 1.0, 10), "beta1");
+        bad(extended_sidak_bound(1.0, f64::NAN, 1.0, 10), "beta1");
+        bad(extended_sidak_bound(1.0, 0.5, 0.0, 10), "threshold");
+        bad(extended_sidak_bound(1.0, 0.5, 1.0, 1), "n");
+        let msg = extended_sidak_bound(1.0, 0.5, -2.0, 10).unwrap_err().to_string();
+        assert!(msg.contains("threshold = -2"), "{msg}");
+    }
+
+    #[test]
+    fn limits() {
+        assert_eq!(sidak_bound(0.0, 10).unwrap(), 0.0);
+        assert_eq!(sidak_bound(1.0, 10).unwrap(), 1.0);
+        assert_eq!(extended_sidak_bound(1.0, 0.5, f64::INFINITY, 10).unwrap(), 0.0);
+        // With no correlation and n = 2 the bound is 1 - Q1².
+        let q1 = prob_inside(1.5, 0.0, 1.0);
+        let b = extended_sidak_bound(1.0, 0.0, 1.5, 2).unwrap();
+        assert!((b / (1.0 - q1 * q1) - 1.0).abs() < 1e-13);
+    }
+}

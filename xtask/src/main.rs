@@ -1,0 +1,73 @@
+//! `cargo xtask reproduce [--check] [ITEM…]`: regenerate every table and
+//! figure of the seeds into target/reproduce/ and compare each number with
+//! the published one.  Items are named after the paper's numbering
+//! (`seed002-fig3`, …); with none named, all run.
+
+mod report;
+
+use report::{Report, Verdict};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// A reproduction item: its name and the function that computes it.
+type Item = (&'static str, fn(&mut Report));
+
+/// Every reproduction, in report order.  Each seed's issue adds its items.
+const ITEMS: &[Item] = &[];
+
+fn usage() -> ExitCode {
+    eprintln!("usage: cargo xtask reproduce [--check] [ITEM...]");
+    eprintln!("items: {}", ITEMS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "));
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    match args.next().as_deref() {
+        Some("reproduce") => {}
+        _ => return usage(),
+    }
+    let mut check = false;
+    let mut wanted = Vec::new();
+    for a in args {
+        match a.as_str() {
+            "--check" => check = true,
+            s if s.starts_with('-') => return usage(),
+            s if ITEMS.iter().any(|(n, _)| *n == s) => wanted.push(a),
+            _ => {
+                eprintln!("unknown item {a:?}");
+                return usage();
+            }
+        }
+    }
+    let out = workspace_root().join("target").join("reproduce");
+    let mut report = Report::new(out.clone());
+    for (name, run) in ITEMS {
+        if wanted.is_empty() || wanted.iter().any(|w| w == name) {
+            report.section(name);
+            run(&mut report);
+        }
+    }
+    let path = match report.write() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("cannot write the report under {}: {e}", out.display());
+            return ExitCode::from(1);
+        }
+    };
+    let fails = report.count(Verdict::Fail);
+    println!(
+        "reproduce: {} checks, {} pass, {} fail, {} paper discrepancies; report at {}",
+        report.len(),
+        report.count(Verdict::Pass),
+        fails,
+        report.count(Verdict::PaperDiscrepancy),
+        path.display()
+    );
+    if check && fails > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
+}
+
+fn workspace_root() -> PathBuf {
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest.parent().map(PathBuf::from).unwrap_or(manifest)
+}
