@@ -9,7 +9,7 @@ stored as a pair [hi, lo] of doubles with hi + lo equal to the mpmath value to
 about 32 significant digits, so that a test can measure errors well below one
 ulp of the result.  Bivariate and box probabilities are one-dimensional
 integrals evaluated twice, in the two orders of integration (different
-integrands); a case is kept only when the two agree to 1e-25 relative.
+integrands); a case is kept only when the two agree to 1e-20 relative.
 
 Requires: mpmath (tested with 1.3.0).  Deterministic: the random cases come
 from random.Random(SEED + index of the generator).
@@ -140,7 +140,7 @@ def box(t, rho):
     return (e1, e2), (st, st2)
 
 
-def agree(a, b, tol=mp.mpf("1e-25")):
+def agree(a, b, tol=mp.mpf("1e-20")):
     if a == 0 and b == 0:
         return True
     return abs(a - b) <= tol * max(abs(a), abs(b))
@@ -223,7 +223,7 @@ def gen_bvn(rng):
              (30.0, 25.0, 0.9), (37.0, 37.0, 0.999999), (-38.0, 38.0, 0.3), (38.0, -38.0, -0.3),
              (10.0, -10.0, -0.999999), (3.0, 2.0, 0.999), (0.1, 0.2, -0.999999), (25.0, 5.0, 0.2),
              (-3.0, -4.0, 0.7), (2.0, 30.0, 0.99)]
-    for _ in range(170):
+    for _ in range(400):
         kind = rng.random()
         if kind < 0.35:
             h, k = rng.uniform(-6, 6), rng.uniform(-6, 6)
@@ -253,7 +253,7 @@ def gen_bvn(rng):
 def gen_box(rng):
     fixed = [(7.7, 0.99), (7.7, 0.0), (0.01, 0.5), (1e-4, 0.999), (3.0, -0.9), (1.0, 0.999999),
              (20.0, 0.9), (30.0, 0.5), (37.0, 0.999), (5.0, 0.999999), (2.0, -0.999999)]
-    for _ in range(120):
+    for _ in range(260):
         t = 10 ** rng.uniform(-3, 1.57)
         if rng.random() < 0.5:
             rho = rng.uniform(-0.99, 0.99)

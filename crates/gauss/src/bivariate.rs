@@ -20,6 +20,7 @@
 //! ([`crate::quad`]) with breakpoints at multiples of the local scale.
 
 use crate::erf::erfcx_rational;
+use crate::genz::bvnu;
 use crate::interval::prob_inside;
 use crate::normal::{SMALL, norm_pdf, norm_sf};
 use crate::quad::integrate;
@@ -30,9 +31,13 @@ const SQRT_2_OVER_PI: f64 = 0.797_884_560_802_865_4;
 /// Relative tolerance handed to the adaptive rule.  Its |Kronrod - Gauss|
 /// estimate overstates the error of the Kronrod result by orders of
 /// magnitude, so the delivered error is far smaller (tests/reference.rs).
-const REL_TOL: f64 = 1e-13;
+const REL_TOL: f64 = 1e-12;
 /// Beyond this distance from the mode the integrand is below e^-45 of its peak.
 const REACH: f64 = 9.5;
+/// Genz's method has an absolute error of about 1e-16 (measured: at most
+/// 1.2e-16 on the reference cases), so its result is taken where it is at
+/// least this large: a relative error below 1e-12 with a margin of 4.
+const FAST_PATH_FLOOR: f64 = 1e-3;
 
 /// The inverse Mills ratio φ(y)/Q(y).
 #[inline]
@@ -69,16 +74,17 @@ impl Conditional {
         (-x + r * m, 1.0 + r * r * m * (m - g))
     }
 
-    /// The mode on [a, b] and a length scale of the peak there.
-    fn mode(&self, a: f64, b: f64) -> (f64, f64) {
+    /// The mode on [a, b], the scale of the peak there, and how far the
+    /// integrand reaches on each side.
+    fn peak(&self, a: f64, b: f64) -> Peak {
         let (da, ca) = self.log_slope_curvature(a);
         if da <= 0.0 {
-            return (a, (1.0 / ca.sqrt()).min(1.0 / -da));
+            return Peak::at_end(a, ca, -da, false);
         }
         if b.is_finite() {
             let (db, cb) = self.log_slope_curvature(b);
             if db >= 0.0 {
-                return (b, (1.0 / cb.sqrt()).min(1.0 / db));
+                return Peak::at_end(b, cb, db, true);
             }
         }
         // f' < 0 beyond `hi`: for ρ > 0 because the inverse Mills ratio falls
@@ -112,58 +118,80 @@ impl Conditional {
                 break;
             }
         }
-        (x, scale)
+        Peak { at: x, scale, reach_left: REACH, reach_right: REACH }
     }
 
     /// ∫_a^b of the integrand.
     fn integral(&self, a: f64, b: f64) -> f64 {
-        let (xm, scale) = self.mode(a, b);
+        let peak = self.peak(a, b);
         // Q(g(x)) turns from ~1 to a Gaussian decay where g = 0, over a width
         // of a few s/|ρ|: a feature the peak's scale need not see.
         let step = self.k / self.rho;
         let width = self.s / self.rho.abs();
-        let mut extra = [step; 7];
-        for (e, j) in extra[1..].iter_mut().zip([-8.0, -2.0, -0.5, 0.5, 2.0, 8.0]) {
-            *e += j * width;
-        }
-        let breaks = breakpoints(a, b, xm, scale, &extra);
-        integrate(|x| self.value(x), &breaks.0[..breaks.1], REL_TOL)
+        let extra = [step - 2.0 * width, step, step + 2.0 * width];
+        let (pts, n) = peak.breakpoints(a, b, &extra);
+        integrate(|x| self.value(x), &pts[..n], REL_TOL)
     }
 }
 
-/// Sorted break points for a peak at `xm` of width `scale`, inside
-/// `[max(a, xm - REACH), min(b, xm + REACH)]`, plus the `extra` ones.
-fn breakpoints(a: f64, b: f64, xm: f64, scale: f64, extra: &[f64]) -> ([f64; 24], usize) {
-    let lo = a.max(xm - REACH);
-    let hi = b.min(xm + REACH);
-    let mut pts = [0.0; 24];
-    let mut n = 0;
-    let mut push = |p: f64| {
-        if p > lo && p < hi && n < 22 {
-            pts[n] = p;
-            n += 1;
+/// Where a log-concave integrand peaks, how wide the peak is, and how far
+/// from it the integrand stays above e^-45 of the peak.
+struct Peak {
+    at: f64,
+    scale: f64,
+    reach_left: f64,
+    reach_right: f64,
+}
+
+impl Peak {
+    /// A peak at an end of the interval, where the log integrand falls with
+    /// slope `slope` (>= 0) and curvature `curvature` into the interval.
+    /// With curvature >= 1 everywhere, the log integrand at distance u is
+    /// below `-slope·u - u²/2`, which reaches -45 at `sqrt(slope² + 90) - slope`.
+    fn at_end(at: f64, curvature: f64, slope: f64, right_end: bool) -> Peak {
+        let scale = (1.0 / curvature.sqrt()).min(1.0 / slope);
+        let reach = (slope * slope + 2.0 * 45.0).sqrt() - slope;
+        let (reach_left, reach_right) = if right_end { (reach, 0.0) } else { (0.0, reach) };
+        Peak { at, scale, reach_left, reach_right }
+    }
+
+    /// Sorted break points inside `[max(a, at - reach_left), min(b, at +
+    /// reach_right)]`: the ends, the peak, two and eight scales either side
+    /// of it, and the `extra` ones.
+    fn breakpoints(&self, a: f64, b: f64, extra: &[f64]) -> ([f64; 16], usize) {
+        let lo = a.max(self.at - self.reach_left);
+        let hi = b.min(self.at + self.reach_right);
+        let mut pts = [0.0; 16];
+        let mut n = 0;
+        let mut push = |p: f64| {
+            if p > lo && p < hi && n < 14 {
+                pts[n] = p;
+                n += 1;
+            }
+        };
+        push(self.at);
+        for m in [2.0, 8.0] {
+            push(self.at - m * self.scale);
+            push(self.at + m * self.scale);
         }
-    };
-    push(xm);
-    for m in [1.0, 2.0, 4.0, 8.0, 16.0] {
-        push(xm - m * scale);
-        push(xm + m * scale);
+        for &p in extra {
+            push(p);
+        }
+        pts[n] = lo;
+        pts[n + 1] = hi;
+        n += 2;
+        pts[..n].sort_unstable_by(f64::total_cmp);
+        (pts, n)
     }
-    for &p in extra {
-        push(p);
-    }
-    pts[n] = lo;
-    pts[n + 1] = hi;
-    n += 2;
-    pts[..n].sort_unstable_by(f64::total_cmp);
-    (pts, n)
 }
 
 /// P(X > h, Y > k) for the standard bivariate normal with correlation ρ.
 ///
 /// # Formula
-/// `∫_h^∞ φ(x) Q((k - ρx)/sqrt(1-ρ²)) dx`, integrated over the variable with
-/// the larger threshold (see the module docs).  Exact limits: ρ = 0 gives
+/// Where the answer is at least 1e-3, Genz's (2004) Drezner-Wesolowsky
+/// rule, whose absolute error of ~1e-16 is then small in relative terms;
+/// below, `∫_h^∞ φ(x) Q((k - ρx)/sqrt(1-ρ²)) dx`, integrated over the
+/// variable with the larger threshold (see the module docs).  Exact limits: ρ = 0 gives
 /// `Q(h)Q(k)`; ρ = 1 gives `Q(max(h, k))`; ρ = -1 gives
 /// `P(h < X < -k)` (0 if h >= -k); an infinite h or k the marginal or 0.
 ///
@@ -202,6 +230,10 @@ pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
         // P(h < X < -k): an interval of half-width w about c.
         return if h >= -k { 0.0 } else { prob_inside(0.5 * (-k - h), 0.5 * (h - k), 1.0) };
     }
+    let fast = bvnu(h, k, rho);
+    if fast >= FAST_PATH_FLOOR {
+        return fast;
+    }
     Conditional { k, rho, s: conditional_sd(rho) }.integral(h, f64::INFINITY)
 }
 
@@ -212,6 +244,9 @@ pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
 ///
 /// # Formula
 /// `2 ∫_{-t}^{t} φ(x) Q((t - |ρ|x)/sqrt(1-ρ²)) dx`; the value depends on |ρ| only.
+/// Where it is at least 4e-3, `2 (P(X > -t, Y > t) - P(X > t, Y > t))` from
+/// Genz's rule instead (two absolute errors of ~1e-16, no worse than 1e-13
+/// relative there).
 /// Exact limits: 0 for t <= 0, t = inf, or |ρ| = 1.
 ///
 /// # Accuracy
@@ -232,6 +267,10 @@ pub fn box_escape(t: f64, rho: f64) -> f64 {
     if t <= 0.0 || t == f64::INFINITY || rho == 1.0 {
         return 0.0;
     }
+    let fast = 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
+    if fast >= 4.0 * FAST_PATH_FLOOR {
+        return fast;
+    }
     2.0 * Conditional { k: t, rho, s: conditional_sd(rho) }.integral(-t, t)
 }
 
@@ -240,7 +279,8 @@ pub fn box_escape(t: f64, rho: f64) -> f64 {
 ///
 /// # Formula
 /// `2 ∫_0^t φ(x) P(|N(|ρ|x, 1-ρ²)| <= t) dx` (the integrand is even), with the
-/// inner probability from [`prob_inside`].  Exact limits: 0 for t <= 0;
+/// inner probability from [`prob_inside`]; where the value is at least 4e-3,
+/// `P(|X| <= t) - box_escape(t, ρ)` from Genz's rule instead.  Exact limits: 0 for t <= 0;
 /// `P(|X| <= t)` for |ρ| = 1; 1 for t = inf.
 ///
 /// # Accuracy
@@ -268,15 +308,19 @@ pub fn box_stay(t: f64, rho: f64) -> f64 {
     if rho == 1.0 {
         return prob_inside(t, 0.0, 1.0);
     }
+    let fast = prob_inside(t, 0.0, 1.0) - 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
+    if fast >= 4.0 * FAST_PATH_FLOOR {
+        return fast;
+    }
     let s = conditional_sd(rho);
     // The inner probability falls from ~1 to ~0 where ρx crosses t, over a
     // width of a few s/ρ: break there too.
-    let mut edges = [0.0; 4];
-    for (e, j) in edges.iter_mut().zip([0.0, 0.5, 2.0, 8.0]) {
+    let mut edges = [0.0; 3];
+    for (e, j) in edges.iter_mut().zip([0.0, 2.0, 8.0]) {
         *e = (t - j * s) / rho;
     }
-    let scale = 1.0f64.min(t);
-    let (pts, n) = breakpoints(0.0, t, 0.0, scale, &edges);
+    let peak = Peak { at: 0.0, scale: 1.0f64.min(t), reach_left: 0.0, reach_right: REACH };
+    let (pts, n) = peak.breakpoints(0.0, t, &edges);
     2.0 * integrate(|x| norm_pdf(x) * prob_inside(t, rho * x, s), &pts[..n], REL_TOL)
 }
 

@@ -33,6 +33,7 @@ mod bivariate;
 mod dd;
 mod erf;
 mod error;
+mod genz;
 mod interval;
 mod normal;
 mod quad;

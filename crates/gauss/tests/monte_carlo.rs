@@ -1,0 +1,35 @@
+//! The extended Sidak bound of seed 001 eq. (20) bounds the N-frame false
+//! alarm probability of a zero-mean stationary AR(1) Gaussian residual from
+//! above: checked against a seeded simulation.
+
+use fdcert_gauss::extended_sidak_bound;
+use rand::SeedableRng;
+use rand_chacha::ChaCha20Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+#[test]
+fn extended_sidak_bounds_a_simulated_ar1_false_alarm_rate() {
+    // r_{k+1} = rho r_k + sqrt(1 - rho²) w_k, stationary with beta0 = 1, beta1 = rho.
+    let (rho, threshold, frames): (f64, f64, usize) = (0.9, 3.6, 100);
+    let runs = 200_000u32;
+    let mut rng = ChaCha20Rng::seed_from_u64(0x5eed_0001);
+    let innovation = (1.0 - rho * rho).sqrt();
+    let mut alarms = 0u32;
+    for _ in 0..runs {
+        let mut r: f64 = StandardNormal.sample(&mut rng);
+        let mut fired = r.abs() > threshold;
+        for _ in 1..frames {
+            let w: f64 = StandardNormal.sample(&mut rng);
+            r = rho * r + innovation * w;
+            fired |= r.abs() > threshold;
+        }
+        alarms += u32::from(fired);
+    }
+    let p = f64::from(alarms) / f64::from(runs);
+    let se = (p * (1.0 - p) / f64::from(runs)).sqrt();
+    let bound = extended_sidak_bound(1.0, rho, threshold, frames as u64).unwrap();
+    eprintln!("simulated P_N = {p:.5} ± {se:.5} (1 s.e., {runs} runs); extended Sidak bound = {bound:.5}");
+    assert!(p > 3e-3 && p < 3e-2, "the case should have P_N near 1e-2, got {p}");
+    // One-sided test at z = 3.09: a correct bound fails it with probability <= 0.1 %.
+    assert!(bound >= p - 3.09 * se, "bound {bound} below simulated {p} - 3.09 × {se}");
+}

@@ -1,0 +1,78 @@
+//! Invariants of the bivariate and bound functions, as proptest properties.
+//! Failing inputs are kept in proptest-regressions/ beside this file.
+
+use fdcert_gauss::{
+    box_escape, box_stay, bvn_upper, extended_sidak_bound, norm_sf, prob_inside, prob_outside, sidak_bound,
+};
+use proptest::prelude::*;
+
+/// Relative slack for comparisons between independently computed values:
+/// two results each within 1e-12 of the truth.
+const SLACK: f64 = 4e-12;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SLACK * a.abs().max(b.abs())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn bvn_is_symmetric_in_h_and_k(h in -8.0..12.0f64, k in -8.0..12.0f64, rho in -0.999..0.999f64) {
+        prop_assert_eq!(bvn_upper(h, k, rho), bvn_upper(k, h, rho));
+    }
+
+    #[test]
+    fn bvn_lies_within_the_frechet_bounds(h in -8.0..12.0f64, k in -8.0..12.0f64, rho in -0.999..0.999f64) {
+        let p = bvn_upper(h, k, rho);
+        let upper = norm_sf(h).min(norm_sf(k));
+        let lower = (norm_sf(h) - fdcert_gauss::norm_cdf(k)).max(0.0);
+        prop_assert!(p <= upper * (1.0 + SLACK), "{p:e} > {upper:e}");
+        prop_assert!(p >= lower * (1.0 - SLACK), "{p:e} < {lower:e}");
+    }
+
+    #[test]
+    fn bvn_is_nondecreasing_in_rho(h in -6.0..10.0f64, k in -6.0..10.0f64, r1 in -0.999..0.999f64, r2 in -0.999..0.999f64) {
+        let (lo, hi) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+        let (a, b) = (bvn_upper(h, k, lo), bvn_upper(h, k, hi));
+        prop_assert!(a <= b * (1.0 + SLACK), "Slepian: P(rho={lo}) = {a:e} > P(rho={hi}) = {b:e}");
+    }
+
+    #[test]
+    fn bvn_splits_the_marginal(h in -8.0..12.0f64, k in -8.0..12.0f64, rho in -0.999..0.999f64) {
+        // P(X > h) = P(X > h, Y > k) + P(X > h, Y <= k), the second as P(X > h, -Y > -k).
+        let sum = bvn_upper(h, k, rho) + bvn_upper(h, -k, -rho);
+        prop_assert!(close(sum, norm_sf(h)), "{sum:e} vs {:e}", norm_sf(h));
+    }
+
+    #[test]
+    fn box_probabilities_add_up(t in 1e-3..20.0f64, rho in -0.999_999..0.999_999f64) {
+        let sum = box_stay(t, rho) + box_escape(t, rho);
+        prop_assert!(close(sum, prob_inside(t, 0.0, 1.0)), "{sum:e} vs {:e}", prob_inside(t, 0.0, 1.0));
+    }
+
+    #[test]
+    fn interval_probabilities_add_up(eps in 0.0..50.0f64, mean in -50.0..50.0f64, sd in 0.01..20.0f64) {
+        let sum = prob_inside(eps, mean, sd) + prob_outside(eps, mean, sd);
+        prop_assert!((sum - 1.0).abs() <= 4e-16, "{sum}");
+    }
+
+    #[test]
+    fn extended_sidak_is_below_sidak_for_positive_correlation(
+        rho in 0.0..0.999f64, t in 0.5..12.0f64, n in 2u64..10_000_000, b0 in 0.1..10.0f64,
+    ) {
+        let threshold = t * b0.sqrt();
+        let ext = extended_sidak_bound(b0, rho * b0, threshold, n).unwrap();
+        let sid = sidak_bound(prob_outside(threshold, 0.0, b0.sqrt()), n).unwrap();
+        prop_assert!((0.0..=1.0).contains(&ext) && (0.0..=1.0).contains(&sid));
+        prop_assert!(ext <= sid * (1.0 + SLACK), "extended {ext:e} > Sidak {sid:e}");
+    }
+
+    #[test]
+    fn bounds_are_probabilities(rho in -0.999..0.999f64, t in 0.01..40.0f64, n in 2u64..u64::MAX / 2) {
+        let ext = extended_sidak_bound(1.0, rho, t, n).unwrap();
+        prop_assert!((0.0..=1.0).contains(&ext), "{ext}");
+        let sid = sidak_bound(prob_outside(t, 0.0, 1.0), n).unwrap();
+        prop_assert!((0.0..=1.0).contains(&sid), "{sid}");
+    }
+}
