@@ -4,8 +4,9 @@
 //! Inputs are built outside the timed closures; throughput is declared in
 //! elements so criterion reports elements/s.
 
-use criterion::{BenchmarkId, Criterion, Throughput, black_box, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::f64::consts::FRAC_1_SQRT_2;
+use std::hint::black_box;
 
 const N: usize = 1024;
 
