@@ -4,6 +4,7 @@
 //! (`seed002-fig3`, …); with none named, all run.
 
 mod report;
+mod seed002;
 
 use report::{Report, Verdict};
 use std::path::PathBuf;
@@ -13,7 +14,12 @@ use std::process::ExitCode;
 type Item = (&'static str, fn(&mut Report));
 
 /// Every reproduction, in report order.  Each seed's issue adds its items.
-const ITEMS: &[Item] = &[];
+const ITEMS: &[Item] = &[
+    ("seed002-sec5.1", seed002::sec5_1),
+    ("seed002-fig3", seed002::fig3),
+    ("seed002-fig4", seed002::fig4),
+    ("seed002-fig5", seed002::fig5),
+];
 
 fn usage() -> ExitCode {
     eprintln!("usage: cargo xtask reproduce [--check] [ITEM...]");
@@ -55,6 +61,16 @@ fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     };
+    // The full report is also kept in the repository, so that a reader sees
+    // the verdicts without running anything.  It holds no timings, so an
+    // unchanged result leaves the file unchanged.
+    if wanted.is_empty() {
+        let docs = workspace_root().join("docs").join("REPRODUCTION.md");
+        if let Err(e) = std::fs::copy(&path, &docs) {
+            eprintln!("cannot write {}: {e}", docs.display());
+            return ExitCode::from(1);
+        }
+    }
     let fails = report.count(Verdict::Fail);
     println!(
         "reproduce: {} checks, {} pass, {} fail, {} paper discrepancies; report at {}",

@@ -47,7 +47,6 @@ impl Report {
     }
 
     /// Record one comparison.
-    #[allow(dead_code)] // first used by the seed reproductions
     pub fn check(
         &mut self,
         claim: &str,
@@ -66,6 +65,11 @@ impl Report {
             verdict,
             evidence: evidence.into(),
         });
+    }
+
+    /// The output directory (target/reproduce).
+    pub fn dir(&self) -> &std::path::Path {
+        &self.dir
     }
 
     pub fn len(&self) -> usize {

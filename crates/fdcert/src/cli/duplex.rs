@@ -1,0 +1,226 @@
+//! `fdcert duplex`: seed 002's duplex actuator analysis for one fault level.
+
+use super::{CliError, finite, non_negative, positive};
+use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
+use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, write_csv};
+use fdcert_reliability::{
+    FailureTime, FdiPerformance, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
+};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `fdcert duplex` (defaults: the example of seed 002 Sec. 5).
+#[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DuplexArgs {
+    /// MTBF of the primary actuator, hours.
+    #[arg(long, default_value_t = PAPER.mtbf_hours, value_parser = positive)]
+    mtbf_hours: f64,
+    /// MTBF of the backup actuator, hours [default: the primary's].
+    #[arg(long, value_parser = positive)]
+    backup_mtbf_hours: Option<f64>,
+    /// Sample rate, Hz.
+    #[arg(long, default_value_t = PAPER.rate_hz, value_parser = positive)]
+    rate_hz: f64,
+    /// Consecutive bad frames that make a system failure (N0).
+    #[arg(long, default_value_t = PAPER.n0, value_parser = clap::value_parser!(u64).range(1..))]
+    n0: u64,
+    /// Length of the analysis window, hours.
+    #[arg(long, default_value_t = PAPER.hours, value_parser = positive)]
+    hours: f64,
+    /// Fault size over noise standard deviation, f/σ.
+    #[arg(long, default_value_t = 3.5, value_parser = finite)]
+    f_over_sigma: f64,
+    /// Threshold over noise standard deviation, H/σ [default: optimised].
+    #[arg(long, value_parser = non_negative, conflicts_with = "optimize")]
+    threshold: Option<f64>,
+    /// Choose the threshold that minimises P_S,N (the default when --threshold is absent).
+    #[arg(long)]
+    optimize: bool,
+    /// Print a JSON document instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Write CSV tables and SVG/PNG figures into this directory.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+fn input(e: ReliabilityError) -> CliError {
+    CliError::Input(e.to_string())
+}
+
+/// Runs the analysis and prints it.
+pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
+    let example = DuplexExample {
+        mtbf_hours: args.mtbf_hours,
+        backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
+        rate_hz: args.rate_hz,
+        n0: args.n0,
+        hours: args.hours,
+    };
+    let system = example.system().map_err(input)?;
+    let f = args.f_over_sigma;
+    let (at, flat) = match args.threshold {
+        Some(h) => (system.evaluate(h, f).map_err(input)?, None),
+        None => {
+            let opt = system.optimize(f).map_err(input)?;
+            (opt.at, Some(opt.flat_interval))
+        }
+    };
+    let primary = FailureTime::geometric(system.q1, system.n).map_err(input)?;
+    let backup = FailureTime::geometric(system.q2, system.n).map_err(input)?;
+    let fdi = FdiPerformance::iid(at.single, system.n0, system.n).map_err(input)?;
+    let approx = approximate(&primary, &backup, &fdi).map_err(input)?;
+    let single = example.single_benchmark().map_err(input)?;
+    let triplex = example.triplex_benchmark().map_err(input)?;
+
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &system, f, &at, single, triplex)?;
+    }
+    if args.json {
+        let mut doc = json!({
+            "seed": "002",
+            "inputs": example,
+            "f_over_sigma": f,
+            "n": system.n,
+            "n0": system.n0,
+            "q": system.q1,
+            "q_backup": system.q2,
+            "q_hat": primary.fails_within(),
+            "q_hat_backup": backup.fails_within(),
+            "threshold": at.h_over_sigma,
+            "optimized": flat.is_some(),
+            "p_f": at.single.p_f,
+            "p_d": at.single.p_d,
+            "p_f_hat": at.p_f_hat,
+            "p_d_hat": at.p_d_hat,
+            "p_system": at.p_system,
+            "terms": {
+                "missed_detection": at.terms.missed_detection,
+                "false_alarm": at.terms.false_alarm,
+                "detected_or_early": at.terms.detected_or_early,
+                "both_fail": at.regrouped.both_fail,
+                "false_alarm_backup_fails": at.regrouped.false_alarm_backup_fails,
+                "missed_backup_healthy": at.regrouped.missed_backup_healthy,
+            },
+            "approximation": approx,
+            "benchmarks": { "single_actuator": single, "triplex": triplex },
+        });
+        if let Some((lo, hi)) = flat {
+            doc["threshold_flat_interval"] = json!([lo, hi]);
+        }
+        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+    } else {
+        print_table(&example, &system, f, &at, flat, approx.p_system, single, triplex);
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn print_table(
+    ex: &DuplexExample,
+    system: &ThresholdDuplex,
+    f: f64,
+    at: &ThresholdEvaluation,
+    flat: Option<(f64, f64)>,
+    approx: f64,
+    single: f64,
+    triplex: f64,
+) {
+    println!(
+        "duplex actuator system (seed 002): MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames ({} h)",
+        ex.mtbf_hours, ex.backup_mtbf_hours, ex.rate_hz, system.n0, system.n, ex.hours
+    );
+    match flat {
+        Some((lo, hi)) => println!(
+            "fault f/σ = {f}, threshold H/σ = {:.4} (optimised; P_S,N within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
+            at.h_over_sigma
+        ),
+        None => println!("fault f/σ = {f}, threshold H/σ = {}", at.h_over_sigma),
+    }
+    let rows: [(&str, f64); 16] = [
+        ("q, per-frame failure probability", system.q1),
+        ("P_F, single-frame false alarm", at.single.p_f),
+        ("P_D, single-frame detection", at.single.p_d),
+        ("hat P_F, N-step false alarm", at.p_f_hat),
+        ("hat P_D, N0-step detection", at.p_d_hat),
+        ("P[M_N], missed detection (9)", at.terms.missed_detection),
+        ("P[F_N], false alarm, backup fails (10)", at.terms.false_alarm),
+        ("P[D_N]+P[E_N], detected, backup fails (13)", at.terms.detected_or_early),
+        ("both actuators fail, (16) term 1", at.regrouped.both_fail),
+        ("false alarm, backup fails, (16) term 2", at.regrouped.false_alarm_backup_fails),
+        ("missed, backup healthy, (16) term 3", at.regrouped.missed_backup_healthy),
+        ("P_S,N, system failure (14)", at.p_system),
+        ("P_S,N, approximation (21)", approx),
+        ("single actuator benchmark", single),
+        ("triplex benchmark", triplex),
+        ("P_S,N / single actuator", at.p_system / single),
+    ];
+    for (name, v) in rows {
+        println!("  {name:<44} {v:>12.4e}");
+    }
+}
+
+fn write_outputs(
+    dir: &std::path::Path,
+    system: &ThresholdDuplex,
+    f: f64,
+    at: &ThresholdEvaluation,
+    single: f64,
+    triplex: f64,
+) -> Result<(), CliError> {
+    let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
+    let hs = grid(0.0, f.abs() + 12.0, 601);
+    let sweep = threshold_sweep(system, f, &hs).map_err(input)?;
+    let rows: Vec<Vec<f64>> = sweep
+        .iter()
+        .map(|e| {
+            vec![
+                e.h_over_sigma,
+                e.p_system,
+                e.terms.missed_detection,
+                e.terms.false_alarm,
+                e.terms.detected_or_early,
+                e.single.p_f,
+                e.single.p_d,
+                e.p_f_hat,
+                e.p_d_hat,
+            ]
+        })
+        .collect();
+    write_csv(
+        &dir.join("duplex_threshold_sweep.csv"),
+        &[
+            "h_over_sigma",
+            "p_system",
+            "missed_detection",
+            "false_alarm",
+            "detected_or_early",
+            "p_f",
+            "p_d",
+            "p_f_hat",
+            "p_d_hat",
+        ],
+        &rows,
+    )
+    .map_err(out)?;
+    let curve: Vec<(f64, f64)> = sweep.iter().map(|e| (e.h_over_sigma, e.p_system)).collect();
+    let lo = curve.iter().map(|p| p.1).fold(triplex, f64::min) / 3.0;
+    let flat_line = |v: f64| vec![(hs[0], v), (hs[hs.len() - 1], v)];
+    let fig = Figure {
+        panels: vec![Panel {
+            title: format!("Duplex P_S,N vs threshold, f/σ = {f}"),
+            x: Axis { label: "threshold H/σ".into(), range: (hs[0], hs[hs.len() - 1]), scale: Scale::Linear },
+            y: Axis { label: "P_S,N per window".into(), range: (lo, 3e-3f64.max(single * 3.0)), scale: Scale::Log },
+            series: vec![
+                Series { name: "duplex with FDI".into(), points: curve, color: 0, stroke: Stroke::Solid },
+                Series { name: "single actuator".into(), points: flat_line(single), color: 5, stroke: Stroke::Dashed },
+                Series { name: "triplex".into(), points: flat_line(triplex), color: 2, stroke: Stroke::Dashed },
+            ],
+            markers: vec![Marker { name: "chosen threshold".into(), at: (at.h_over_sigma, at.p_system), color: 1 }],
+        }],
+        panel_size: (900, 560),
+    };
+    fig.write(dir, "duplex_p_system").map_err(out)?;
+    Ok(())
+}

@@ -1,0 +1,89 @@
+//! The `fdcert` command line.  Human-readable tables by default, `--json`
+//! for a machine-readable document on stdout, `--out DIR` for CSV, SVG and
+//! PNG.  Exit status 0 on success, 2 on bad input (one line on stderr that
+//! names the flag), 1 on an internal failure.
+
+mod duplex;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// fdcert: certify model-based fault detection and isolation.
+#[derive(Debug, Parser)]
+#[command(name = "fdcert", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Failure probability per window of a duplex actuator system switched by
+    /// a threshold FDI test (seed 002).
+    Duplex(duplex::DuplexArgs),
+}
+
+/// How a command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The input was wrong: exit status 2.
+    #[error("{0}")]
+    Input(String),
+    /// Something failed that the input did not cause: exit status 1.
+    #[error("{0}")]
+    Internal(String),
+}
+
+/// Parses the arguments, runs the command, and maps the outcome to an exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return ExitCode::SUCCESS;
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprint!("{e}");
+                return ExitCode::from(2);
+            }
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("fdcert: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Duplex(args) => duplex::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Input(m)) => {
+            eprintln!("fdcert: {m}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Internal(m)) => {
+            eprintln!("fdcert: internal error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// A clap value parser for a positive, finite number.
+fn positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("must be positive and finite, got {s}")) }
+}
+
+/// A clap value parser for a finite number >= 0.
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v >= 0.0 && v.is_finite() { Ok(v) } else { Err(format!("must be >= 0 and finite, got {s}")) }
+}
+
+/// A clap value parser for a finite number.
+fn finite(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if v.is_finite() { Ok(v) } else { Err(format!("must be finite, got {s}")) }
+}

@@ -1,0 +1,3 @@
+//! The seeds' example systems, shared by the CLI and `cargo xtask reproduce`.
+
+pub mod duplex;

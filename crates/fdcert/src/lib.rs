@@ -1,0 +1,26 @@
+//! # fdcert
+//!
+//! Certify model-based fault detection and isolation: exact or rigorously
+//! bounded probabilities of false alarm, detection and system failure, from
+//! Rust, from spec files and from the `fdcert` command-line tool.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`gauss`] | tail-accurate Gaussian probabilities, Sidak bounds (re-export of fdcert-gauss) |
+//! | [`reliability`] | duplex failure probability per hour, seed 002 (re-export of fdcert-reliability) |
+//! | [`examples`] | the seeds' example systems: [`examples::duplex`] |
+//! | [`figure`] | SVG/PNG figures with a bundled font, CSV tables |
+//! | [`cli`] | the `fdcert` command line |
+//!
+//! ```
+//! let system = fdcert::examples::duplex::PAPER.system().unwrap();
+//! let best = system.optimize(3.5).unwrap();
+//! assert!((best.at.h_over_sigma - 5.0).abs() < 0.1); // seed 002 Sec. 5.4: H* ≈ 5.0
+//! ```
+
+pub mod cli;
+pub mod examples;
+pub mod figure;
+
+pub use fdcert_gauss as gauss;
+pub use fdcert_reliability as reliability;
