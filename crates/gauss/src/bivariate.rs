@@ -19,10 +19,11 @@
 //! mode, which bounds the range.  The rest is adaptive Gauss-Kronrod
 //! ([`crate::quad`]) with breakpoints at multiples of the local scale.
 
-use crate::erf::erfcx_rational;
+use crate::dd::{square_dd, two_sum};
+use crate::erf::{erfcx_rational, exp_neg_dd};
 use crate::genz::bvnu;
 use crate::interval::prob_inside;
-use crate::normal::{SMALL, norm_pdf, norm_sf};
+use crate::normal::{FRAC_1_SQRT_2PI, SMALL, UNDERFLOW, norm_pdf, norm_sf};
 use crate::quad::integrate;
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -60,9 +61,19 @@ struct Conditional {
 }
 
 impl Conditional {
+    /// φ(x)·Q(g), g = (k - ρx)/s.  Where Q(g) = exp(-g²/2)·erfcx(g/√2)/2,
+    /// the two Gaussian factors share one exponential of (x² + g²)/2, formed
+    /// exactly as an unevaluated sum.
     #[inline]
     fn value(&self, x: f64) -> f64 {
-        norm_pdf(x) * norm_sf((self.k - self.rho * x) / self.s)
+        let g = (self.k - self.rho * x) / self.s;
+        if g <= SMALL || x.abs() > UNDERFLOW || g > UNDERFLOW {
+            return norm_pdf(x) * norm_sf(g);
+        }
+        let (sx, tx) = square_dd(x, 0.0);
+        let (sg, tg) = square_dd(g, 0.0);
+        let (s, e) = two_sum(sx, sg);
+        FRAC_1_SQRT_2PI * 0.5 * exp_neg_dd(0.5 * s, 0.5 * (e + tx + tg)) * erfcx_rational(g * FRAC_1_SQRT_2)
     }
 
     /// First derivative of the log integrand and minus its second.

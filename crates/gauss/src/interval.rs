@@ -5,11 +5,8 @@
 use crate::dd::{div_dd, square_dd, two_sum};
 use crate::erf::{erf, exp_neg_dd};
 use crate::error::GaussError;
-use crate::normal::sf_dd;
+use crate::normal::{FRAC_1_SQRT_2PI, sf_dd};
 use std::f64::consts::FRAC_1_SQRT_2;
-
-/// 1/sqrt(2 pi).
-const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
 
 /// `(a + b)/sd` as an unevaluated sum; the low part is kept only where it can
 /// matter (|quotient| < 64, beyond which the tail is 0 or 1 anyway).

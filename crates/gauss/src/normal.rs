@@ -11,13 +11,13 @@ use crate::erf::{erf_small_ratio, erfcx_rational, exp_neg_dd};
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// 1/sqrt(2 pi).
-const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
+pub(crate) const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
 /// Below this |x| the upper tail comes from erf's small-argument rational
 /// (0.46875·√2, Cody's first break point in the normal scale).
 pub(crate) const SMALL: f64 = 0.662_912_607_362_388_3;
 /// Beyond this x the upper tail and the density are below the smallest
 /// subnormal (exp(-x²/2) < 2^-1075).
-const UNDERFLOW: f64 = 38.7;
+pub(crate) const UNDERFLOW: f64 = 38.7;
 
 /// 1 - Phi(hi + lo), for `|lo| <= ulp(hi)`.  Relative error about 4 ulp while
 /// the result is a normal f64 (hi below 37.5).

@@ -1,0 +1,78 @@
+//! The `fdcert` binary as a user runs it.
+
+use std::process::Command;
+
+fn fdcert(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fdcert")).args(args).output().expect("the binary runs")
+}
+
+#[test]
+fn duplex_json_has_every_documented_key() {
+    let out = fdcert(&["duplex", "--optimize", "--f-over-sigma", "3.5", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    for key in
+        ["q", "q_hat", "threshold", "p_f", "p_d", "p_f_hat", "p_d_hat", "p_system", "terms", "threshold_flat_interval"]
+    {
+        assert!(doc.get(key).is_some(), "missing key {key}");
+    }
+    for term in [
+        "missed_detection",
+        "false_alarm",
+        "detected_or_early",
+        "both_fail",
+        "false_alarm_backup_fails",
+        "missed_backup_healthy",
+    ] {
+        assert!(doc["terms"][term].as_f64().is_some(), "missing term {term}");
+    }
+    // Seed 002 Sec. 5.4: H* ≈ 5.0, P* ≈ 4.1e-4; (14) and (16) give the same total.
+    let h = doc["threshold"].as_f64().unwrap();
+    let p = doc["p_system"].as_f64().unwrap();
+    assert!((h - 5.0).abs() < 0.05 && (p - 4.1e-4).abs() < 0.05e-4, "H* = {h}, P* = {p}");
+    let t = &doc["terms"];
+    let regrouped = ["both_fail", "false_alarm_backup_fails", "missed_backup_healthy"]
+        .iter()
+        .map(|k| t[*k].as_f64().unwrap())
+        .sum::<f64>();
+    assert!((regrouped / p - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn fixed_threshold_has_no_flat_interval() {
+    let out = fdcert(&["duplex", "--threshold", "5", "--json"]);
+    assert!(out.status.success());
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["threshold"].as_f64(), Some(5.0));
+    assert!(doc.get("threshold_flat_interval").is_none());
+}
+
+#[test]
+fn bad_flags_exit_2_with_one_line_naming_the_flag() {
+    for (args, flag) in [
+        (vec!["duplex", "--mtbf-hours", "-3"], "--mtbf-hours"),
+        (vec!["duplex", "--rate-hz", "abc"], "--rate-hz"),
+        (vec!["duplex", "--n0", "0"], "--n0"),
+        (vec!["duplex", "--threshold", "5", "--optimize"], "--threshold"),
+        (vec!["duplex", "--bogus"], "--bogus"),
+    ] {
+        let out = fdcert(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(flag), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn out_writes_csv_and_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = fdcert(&["duplex", "--f-over-sigma", "10", "--out", dir.path().to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["duplex_threshold_sweep.csv", "duplex_p_system.svg", "duplex_p_system.png"] {
+        let meta = std::fs::metadata(dir.path().join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert!(meta.len() > 100, "{f} is empty");
+    }
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("P_S,N, system failure (14)"));
+}

@@ -1,0 +1,94 @@
+//! The crate's error type.
+
+/// A bad argument to, or a failure of, a state-space computation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LinsysError {
+    /// A matrix has the wrong shape for its place.
+    #[error("{what}: expected {expected:?} (rows, cols), found {found:?}")]
+    DimensionMismatch {
+        /// Which matrix or argument.
+        what: &'static str,
+        /// The shape it must have.
+        expected: (usize, usize),
+        /// The shape it has.
+        found: (usize, usize),
+    },
+    /// A matrix that must be square is not.
+    #[error("{what} must be square, found {rows}×{cols}")]
+    NotSquare {
+        /// Which matrix.
+        what: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+    },
+    /// A matrix has a NaN or infinite entry.
+    #[error("{what}[{row}, {col}] = {value} is not finite")]
+    NonFinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Row of the entry.
+        row: usize,
+        /// Column of the entry.
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A steady-state solve needs a Schur-stable A.
+    #[error("{what} is not Schur stable: spectral radius {spectral_radius} >= 1")]
+    NotStable {
+        /// Which matrix.
+        what: &'static str,
+        /// Its spectral radius.
+        spectral_radius: f64,
+    },
+    /// A Riccati equation has no stabilizing solution (or the iteration failed to find it).
+    #[error("the {equation} has no stabilizing solution: {reason}")]
+    NoStabilizingSolution {
+        /// Which equation.
+        equation: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
+    /// An interconnection is not well posed: an algebraic loop has a singular matrix.
+    #[error("{what} is ill-posed: I - {loop_gain} is singular (reciprocal condition {rcond:e})")]
+    IllPosed {
+        /// Which interconnection.
+        what: &'static str,
+        /// The loop gain whose identity complement is singular.
+        loop_gain: &'static str,
+        /// Smallest over largest singular value of the loop matrix.
+        rcond: f64,
+    },
+    /// A scalar parameter is outside its domain.
+    #[error("invalid {name} = {value}: must be {expected}")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The condition it must satisfy.
+        expected: &'static str,
+    },
+    /// A named input or output group does not exist, or groups do not tile the signals.
+    #[error("signal groups: {0}")]
+    Signals(String),
+    /// A decomposition inside faer failed.
+    #[error("{what}: the {decomposition} did not converge")]
+    Decomposition {
+        /// The matrix.
+        what: &'static str,
+        /// The decomposition.
+        decomposition: &'static str,
+    },
+    /// A time-varying system was asked for a step beyond its horizon.
+    #[error("step {step} is beyond the horizon of {horizon} steps")]
+    BeyondHorizon {
+        /// The step asked for.
+        step: usize,
+        /// The number of steps the system has.
+        horizon: usize,
+    },
+}

@@ -1,0 +1,42 @@
+//! # fdcert-linsys
+//!
+//! The discrete-time state-space algebra every fdcert analysis stands on.
+//!
+//! | piece | items | seeds |
+//! |---|---|---|
+//! | LTI systems, named signal groups, interconnection | [`StateSpace`] (`series`, `parallel`, `feedback`, `append`, `select_inputs`) | 000 eq. (11) |
+//! | LTV systems, simulation, moments | [`LtvSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
+//! | continuous → discrete | [`expm`], [`c2d_zoh`], [`van_loan`] | 000 Sec. IV |
+//! | Lyapunov | [`dlyap`], [`lyapunov_residual`] | 001 eq. (6), 003 (A-2-45)-(A-2-47) |
+//! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
+//! | parity windows | [`observability`], [`input_toeplitz`], [`noise_toeplitz`], [`augmented_observability`] | 003 (4-4)-(4-7) |
+//! | spectra, autocovariances, H2 | [`frequency_response`], [`output_spectrum`], [`autocovariances`], [`autocovariances_from_spectrum`], [`h2_norm`] | 001 (4)-(6), (13)-(14) |
+//! | uncertain systems | [`upper_lft`] | 001 eq. (3) |
+//!
+//! Matrices are `faer::Mat<f64>` (re-exported as [`faer`], so callers use the
+//! same version); faer runs sequentially here, so results are bit-identical
+//! whatever the thread count.  Bad shapes, NaN entries, unstable matrices for
+//! steady-state solves and ill-posed loops are typed [`LinsysError`]s.
+
+mod discretize;
+mod error;
+mod lft;
+mod lyapunov;
+mod matrix;
+mod riccati;
+mod simulate;
+mod spectrum;
+mod statespace;
+mod window;
+
+pub use discretize::{c2d_zoh, expm, van_loan};
+pub use error::LinsysError;
+pub use faer;
+pub use lft::upper_lft;
+pub use lyapunov::{dlyap, lyapunov_residual};
+pub use matrix::mat_from_rows;
+pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
+pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
+pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};
+pub use statespace::{SignalGroup, StateSpace};
+pub use window::{augmented_observability, input_toeplitz, noise_toeplitz, observability};

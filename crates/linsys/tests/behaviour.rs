@@ -1,0 +1,127 @@
+//! Defining properties of the window matrices, Van Loan's covariance, the
+//! LTV machinery and the LFT, on small hand-checkable systems.
+
+use fdcert_linsys::faer::{Mat, mat};
+use fdcert_linsys::{
+    LtvSystem, StateSpace, augmented_observability, dlyap, input_toeplitz, noise_toeplitz, observability,
+    propagate_moments, simulate, upper_lft, van_loan,
+};
+
+fn plant() -> StateSpace {
+    StateSpace::new(
+        mat![[0.9, 0.2], [-0.1, 0.7]].as_ref(),
+        mat![[1.0, 0.0], [0.5, 1.0]].as_ref(),
+        mat![[1.0, -1.0]].as_ref(),
+        mat![[0.3, 0.0]].as_ref(),
+        0.05,
+    )
+    .unwrap()
+}
+
+#[test]
+fn window_matrices_reproduce_a_simulated_window() {
+    // Seed 003 eq. (4-5) without noise: Y_p(k) = M_p x(k) + N_p U_p(k).
+    let g = plant();
+    let p = 4;
+    let u = Mat::from_fn(2, p + 1, |i, k| ((i + 2 * k) as f64).sin());
+    let x0 = [0.4, -1.2];
+    let y = simulate(&g, &x0, u.as_ref()).unwrap().outputs;
+    let mp = observability(g.a(), g.c(), p).unwrap();
+    let np = input_toeplitz(g.a(), g.b(), g.c(), g.d(), p).unwrap();
+    let up = Mat::from_fn(2 * (p + 1), 1, |r, _| u[(r % 2, r / 2)]);
+    let yp = &mp * mat![[x0[0]], [x0[1]]] + &np * &up;
+    for k in 0..=p {
+        assert!((yp[(k, 0)] - y[(0, k)]).abs() < 1e-13, "k = {k}");
+    }
+    // Π_p with E = B: the same window driven through the noise channel, minus the direct term.
+    let pi = noise_toeplitz(g.a(), g.b(), g.c(), p).unwrap();
+    let diff = &np - &pi;
+    for r in 0..=p {
+        for c in 0..2 * (p + 1) {
+            let expect = if r == c / 2 { g.d()[(0, c % 2)] } else { 0.0 };
+            assert!((diff[(r, c)] - expect).abs() < 1e-15);
+        }
+    }
+    let mbar = augmented_observability(g.a(), g.b(), g.c(), g.d(), p).unwrap();
+    assert_eq!((mbar.nrows(), mbar.ncols()), ((p + 1) + 2 * (p + 1), 2 + 2 * (p + 1)));
+    assert_eq!(mbar[(p + 1, 2)], 1.0);
+}
+
+#[test]
+fn van_loan_matches_the_scalar_closed_form() {
+    // ẋ = a x + w, E[w w] = q δ: Q_d = q (e^{2 a dt} - 1)/(2 a).
+    let (a, q, dt) = (-0.7, 2.5, 0.3);
+    let (ad, qd) = van_loan(mat![[a]].as_ref(), mat![[1.0]].as_ref(), mat![[q]].as_ref(), dt).unwrap();
+    assert!((ad[(0, 0)] - (a * dt).exp()).abs() < 1e-15);
+    let exact = q * (2.0 * a * dt).exp_m1() / (2.0 * a);
+    assert!((qd[(0, 0)] / exact - 1.0).abs() < 1e-14, "{} vs {exact}", qd[(0, 0)]);
+}
+
+#[test]
+fn ltv_with_constant_steps_is_the_lti_system() {
+    let g = plant();
+    let steps = (0..30).map(|_| [g.a().to_owned(), g.b().to_owned(), g.c().to_owned(), g.d().to_owned()]).collect();
+    let ltv = LtvSystem::new(steps).unwrap();
+    let u = Mat::from_fn(2, 30, |i, k| (k as f64 * 0.3 + i as f64).cos());
+    let a = simulate(&g, &[1.0, 0.0], u.as_ref()).unwrap();
+    let b = simulate(&ltv, &[1.0, 0.0], u.as_ref()).unwrap();
+    assert_eq!(a, b);
+    let long = Mat::zeros(2, 31);
+    assert!(matches!(
+        simulate(&ltv, &[1.0, 0.0], long.as_ref()),
+        Err(fdcert_linsys::LinsysError::BeyondHorizon { step: 30, horizon: 30 })
+    ));
+}
+
+#[test]
+fn covariance_propagation_converges_to_the_lyapunov_solution() {
+    let g = plant().select_inputs(&["u"]).unwrap();
+    let t = 400;
+    let m =
+        propagate_moments(&g, &[0.0, 0.0], Mat::<f64>::zeros(2, 2).as_ref(), Mat::zeros(2, t).as_ref(), 0..2).unwrap();
+    let x = dlyap(g.a(), (g.b() * g.b().transpose()).as_ref()).unwrap();
+    let last = &m.state_cov[t];
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!((last[(i, j)] - x[(i, j)]).abs() < 1e-12 * x[(0, 0)].abs());
+        }
+    }
+    // cov(y) = C P Cᵀ + D Dᵀ at the last step.
+    let y = &m.output_cov[t - 1];
+    let expect = g.c() * &m.state_cov[t - 1] * g.c().transpose() + g.d() * g.d().transpose();
+    assert!((y[(0, 0)] - expect[(0, 0)]).abs() < 1e-13);
+}
+
+#[test]
+fn lft_closes_the_uncertainty_loop() {
+    // M: x⁺ = 0.5 x + w + d, z = x + 0.2 w, r = x; w = δ z.
+    let m = StateSpace::new(
+        mat![[0.5]].as_ref(),
+        mat![[1.0, 1.0]].as_ref(),
+        mat![[1.0], [1.0]].as_ref(),
+        mat![[0.2, 0.0], [0.0, 0.0]].as_ref(),
+        1.0,
+    )
+    .unwrap();
+    let delta = 0.5;
+    let g = upper_lft(&m, &[delta]).unwrap();
+    // w = δ x / (1 - 0.2 δ): A = 0.5 + δ/(1 - 0.2 δ).
+    assert!((g.a()[(0, 0)] - (0.5 + delta / (1.0 - 0.2 * delta))).abs() < 1e-15);
+    assert_eq!((g.n_inputs(), g.n_outputs()), (1, 1));
+}
+
+#[test]
+fn named_groups_select_and_append() {
+    let g = plant().with_inputs(&[("u", 1), ("f", 1)]).unwrap();
+    assert_eq!(g.input_range("f").unwrap(), 1..2);
+    let only_f = g.select_inputs(&["f"]).unwrap();
+    assert_eq!(only_f.b()[(1, 0)], 1.0);
+    assert!(g.select_inputs(&["w"]).is_err());
+    let gain = StateSpace::gain(mat![[2.0]].as_ref(), 0.05).unwrap().with_inputs(&[("v", 1)]).unwrap();
+    // Both have an output group "y": appending must not silently merge them.
+    assert!(g.append(&gain).is_err());
+    let two = g.append(&gain.with_outputs(&[("r", 1)]).unwrap()).unwrap();
+    assert_eq!(two.input_range("v").unwrap(), 2..3);
+    assert_eq!(two.output_range("r").unwrap(), 1..2);
+    assert!(g.clone().with_inputs(&[("u", 1)]).is_err());
+}

@@ -1,0 +1,127 @@
+//! Invariants of fdcert-linsys as proptest properties, and the typed errors
+//! for bad input.
+
+use fdcert_linsys::faer::{Mat, mat};
+use fdcert_linsys::{LinsysError, StateSpace, c2d_zoh, dlyap, simulate, upper_lft};
+use proptest::prelude::*;
+
+/// A random n×n matrix scaled to spectral-norm bound `rho` (so ρ(A) <= rho).
+fn stable(n: usize, entries: &[f64], rho: f64) -> Mat<f64> {
+    let a = Mat::from_fn(n, n, |i, j| entries[i * n + j]);
+    let norm = a.singular_values().unwrap().into_iter().fold(0.0, f64::max).max(1e-12);
+    Mat::from_fn(n, n, |i, j| a[(i, j)] * rho / norm)
+}
+
+fn system(n: usize, m: usize, p: usize, e: &[f64], rho: f64) -> StateSpace {
+    let a = stable(n, e, rho);
+    let b = Mat::from_fn(n, m, |i, j| e[(i * m + j + 7) % e.len()]);
+    let c = Mat::from_fn(p, n, |i, j| e[(i * n + j + 13) % e.len()]);
+    let d = Mat::from_fn(p, m, |i, j| 0.5 * e[(i * m + j + 29) % e.len()]);
+    StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), 0.1).unwrap()
+}
+
+fn inputs(m: usize, t: usize, e: &[f64]) -> Mat<f64> {
+    Mat::from_fn(m, t, |i, k| e[(i * 31 + k * 7) % e.len()])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    #[test]
+    fn lyapunov_solution_is_symmetric_psd(n in 1usize..8, e in prop::collection::vec(-1.0..1.0f64, 64), rho in 0.0..0.99f64) {
+        let a = stable(n, &e, rho);
+        let b = Mat::from_fn(n, 2, |i, j| e[(i * 2 + j + 5) % 64]);
+        let x = dlyap(a.as_ref(), (&b * b.transpose()).as_ref()).unwrap();
+        for i in 0..n { for j in 0..n { prop_assert_eq!(x[(i, j)], x[(j, i)]); } }
+        let eig = x.self_adjoint_eigenvalues(fdcert_linsys::faer::Side::Lower).unwrap();
+        let top = eig.iter().copied().fold(0.0, f64::max);
+        prop_assert!(eig.iter().all(|&l| l >= -1e-12 * top.max(1.0)), "{eig:?}");
+    }
+
+    #[test]
+    fn series_equals_step_by_step(n1 in 1usize..4, n2 in 1usize..4, e in prop::collection::vec(-1.0..1.0f64, 64)) {
+        let g1 = system(n1, 2, 2, &e, 0.9);
+        let g2 = system(n2, 2, 1, &e[3..], 0.8);
+        let u = inputs(2, 20, &e);
+        let y1 = simulate(&g1, &vec![0.0; n1], u.as_ref()).unwrap().outputs;
+        let y2 = simulate(&g2, &vec![0.0; n2], y1.as_ref()).unwrap().outputs;
+        let ys = simulate(&g1.series(&g2).unwrap(), &vec![0.0; n1 + n2], u.as_ref()).unwrap().outputs;
+        for k in 0..20 { prop_assert!((ys[(0, k)] - y2[(0, k)]).abs() <= 1e-12 * (1.0 + y2[(0, k)].abs())); }
+    }
+
+    #[test]
+    fn feedback_equals_step_by_step(n1 in 1usize..4, n2 in 1usize..4, e in prop::collection::vec(-1.0..1.0f64, 64)) {
+        // Forward g (2 in, 1 out), feedback k (1 in, 2 out), small feedthrough: well posed.
+        let g = system(n1, 2, 1, &e, 0.5);
+        let k = system(n2, 1, 2, &e[11..], 0.5);
+        let cl = g.feedback(&k).unwrap();
+        let r = inputs(2, 15, &e);
+        let y_cl = simulate(&cl, &vec![0.0; n1 + n2], r.as_ref()).unwrap().outputs;
+        // Solve the algebraic loop at each step directly.
+        let (mut x1, mut x2) = (Mat::<f64>::zeros(n1, 1), Mat::<f64>::zeros(n2, 1));
+        for t in 0..15 {
+            let rt = r.as_ref().subcols(t, 1);
+            // y = C1 x1 + D1 (r - C2 x2 - D2 y)  →  (1 + D1 D2) y = C1 x1 + D1 (r - C2 x2).
+            let lhs = 1.0 + (g.d() * k.d())[(0, 0)];
+            let rhs = (g.c() * &x1 + g.d() * (rt - k.c() * &x2))[(0, 0)];
+            let y = rhs / lhs;
+            let ym = mat![[y]];
+            let u = rt - k.c() * &x2 - k.d() * &ym;
+            prop_assert!((y - y_cl[(0, t)]).abs() <= 1e-10 * (1.0 + y.abs()), "step {t}: {y} vs {}", y_cl[(0, t)]);
+            x1 = g.a() * &x1 + g.b() * &u;
+            x2 = k.a() * &x2 + k.b() * &ym;
+        }
+    }
+
+    #[test]
+    fn zoh_of_a_diagonal_system_is_elementwise(d in prop::collection::vec(-5.0..5.0f64, 1..6), dt in 0.001..2.0f64) {
+        let n = d.len();
+        let a = Mat::from_fn(n, n, |i, j| if i == j { d[i] } else { 0.0 });
+        let b = Mat::from_fn(n, 1, |_, _| 1.0);
+        let (ad, bd) = c2d_zoh(a.as_ref(), b.as_ref(), dt).unwrap();
+        // Normwise: a few ulp of the largest entry times (1 + the augmented matrix's 1-norm).
+        let norm = dt * (1.0 + d.iter().map(|x| x.abs()).fold(0.0, f64::max));
+        let top = d.iter().map(|x| (x * dt).exp()).fold(0.0, f64::max);
+        for i in 0..n {
+            let e = (d[i] * dt).exp();
+            prop_assert!((ad[(i, i)] - e).abs() <= 4e-16 * (1.0 + norm) * top, "{} vs {e}", ad[(i, i)]);
+            let integral = if d[i] == 0.0 { dt } else { (d[i] * dt).exp_m1() / d[i] };
+            let top_b = d.iter().map(|x| if *x == 0.0 { dt } else { (x * dt).exp_m1() / x }).fold(0.0, f64::max);
+            prop_assert!((bd[(i, 0)] - integral).abs() <= 4e-16 * (1.0 + norm) * top_b.max(top), "{} vs {integral}", bd[(i, 0)]);
+            for j in 0..n { if i != j { prop_assert_eq!(ad[(i, j)], 0.0); } }
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_a_typed_error() {
+    let one = mat![[1.0]];
+    let two = mat![[1.0, 2.0]];
+    let e = StateSpace::new(two.as_ref(), one.as_ref(), one.as_ref(), one.as_ref(), 1.0).unwrap_err();
+    assert_eq!(e, LinsysError::NotSquare { what: "A", rows: 1, cols: 2 });
+    let e = StateSpace::new(one.as_ref(), mat![[1.0], [2.0]].as_ref(), one.as_ref(), one.as_ref(), 1.0).unwrap_err();
+    assert_eq!(e, LinsysError::DimensionMismatch { what: "B", expected: (1, 1), found: (2, 1) });
+    let e = StateSpace::new(one.as_ref(), one.as_ref(), one.as_ref(), two.as_ref(), 1.0).unwrap_err();
+    assert_eq!(e, LinsysError::DimensionMismatch { what: "D", expected: (1, 1), found: (1, 2) });
+    let e = StateSpace::new(mat![[f64::NAN]].as_ref(), one.as_ref(), one.as_ref(), one.as_ref(), 1.0).unwrap_err();
+    assert!(matches!(e, LinsysError::NonFinite { what: "A", row: 0, col: 0, .. }));
+    let e = dlyap(mat![[1.01]].as_ref(), one.as_ref()).unwrap_err();
+    assert!(matches!(e, LinsysError::NotStable { spectral_radius, .. } if (spectral_radius - 1.01).abs() < 1e-12));
+    assert!(e.to_string().contains("1.01"));
+    // z = 2 w with δ = 0.5: I - Δ D11 = 0.
+    let m = StateSpace::new(
+        one.as_ref(),
+        mat![[1.0, 0.0]].as_ref(),
+        mat![[0.0], [1.0]].as_ref(),
+        mat![[2.0, 0.0], [0.0, 0.0]].as_ref(),
+        1.0,
+    )
+    .unwrap();
+    assert!(matches!(upper_lft(&m, &[0.5]).unwrap_err(), LinsysError::IllPosed { .. }));
+    assert!(upper_lft(&m, &[0.3]).is_ok());
+    let e = StateSpace::new(one.as_ref(), one.as_ref(), one.as_ref(), one.as_ref(), 0.0).unwrap_err();
+    assert!(matches!(e, LinsysError::InvalidParameter { name: "dt", .. }));
+    let unobservable =
+        fdcert_linsys::kalman_steady_state(mat![[1.5]].as_ref(), mat![[0.0]].as_ref(), one.as_ref(), one.as_ref());
+    assert!(matches!(unobservable, Err(LinsysError::NoStabilizingSolution { .. })), "{unobservable:?}");
+}
