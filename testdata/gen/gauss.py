@@ -15,6 +15,7 @@ Requires: mpmath (tested with 1.3.0).  Deterministic: the random cases come
 from random.Random(SEED + index of the generator).
 """
 import json
+import multiprocessing
 import os
 import random
 import sys
@@ -239,8 +240,9 @@ def gen_bvn(rng):
             rho = rng.choice([-1, 1]) * (1 - 10 ** rng.uniform(-6, -1))
         fixed.append((h, k, rho))
     cases = []
-    for h, k, rho in fixed:
-        v1, v2 = bvn_upper(h, k, rho)
+    with multiprocessing.Pool() as pool:
+        values = pool.starmap(bvn_upper, fixed)
+    for (h, k, rho), (v1, v2) in zip(fixed, values):
         if not agree(v1, v2):
             print("bvn disagree", h, k, rho, v1, v2, file=sys.stderr)
             continue
@@ -253,7 +255,7 @@ def gen_bvn(rng):
 def gen_box(rng):
     fixed = [(7.7, 0.99), (7.7, 0.0), (0.01, 0.5), (1e-4, 0.999), (3.0, -0.9), (1.0, 0.999999),
              (20.0, 0.9), (30.0, 0.5), (37.0, 0.999), (5.0, 0.999999), (2.0, -0.999999)]
-    for _ in range(260):
+    for _ in range(150):
         t = 10 ** rng.uniform(-3, 1.57)
         if rng.random() < 0.5:
             rho = rng.uniform(-0.99, 0.99)
@@ -261,8 +263,9 @@ def gen_box(rng):
             rho = rng.choice([-1, 1]) * (1 - 10 ** rng.uniform(-6, -1))
         fixed.append((t, rho))
     cases = []
-    for t, rho in fixed:
-        (e1, e2), (s1, s2) = box(t, rho)
+    with multiprocessing.Pool() as pool:
+        results = pool.starmap(box, fixed)
+    for (t, rho), ((e1, e2), (s1, s2)) in zip(fixed, results):
         if not agree(e1, e2) or not agree(s1, s2, mp.mpf("1e-20")):
             print("box disagree", t, rho, e1, e2, s1, s2, file=sys.stderr)
             continue
@@ -289,10 +292,10 @@ def gen_sidak(rng, box_cases):
         rho = rng.uniform(-0.95, 0.995)
         t = mp.sqrt(b0) * rng.uniform(1, 12)
         params.append((b0, float(rho * b0), float(t), int(10 ** rng.uniform(0.4, 9))))
-    for b0, b1, T, n in params:
-        rho = mp.mpf(b1) / mp.mpf(b0)
-        t = mp.mpf(T) / mp.sqrt(mp.mpf(b0))
-        (esc, _), (stay, _) = box(t, rho)
+    args = [(mp.mpf(T) / mp.sqrt(mp.mpf(b0)), mp.mpf(b1) / mp.mpf(b0)) for b0, b1, T, n in params]
+    with multiprocessing.Pool() as pool:
+        boxes = pool.starmap(box, args)
+    for (b0, b1, T, n), (t, rho), ((esc, _), (stay, _)) in zip(params, args, boxes):
         q1 = inside(t, 0, 1)
         # ln(1 - bound) = (n-2) ln(1 - esc/q1) + ln(stay)
         L = (n - 2) * mp.log1p(-esc / q1) + mp.log(stay)

@@ -7,6 +7,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`gauss`] | tail-accurate Gaussian probabilities, Sidak bounds (re-export of fdcert-gauss) |
+//! | [`linsys`] | discrete state-space algebra: Lyapunov, Kalman, spectra, LFT (re-export of fdcert-linsys) |
 //! | [`reliability`] | duplex failure probability per hour, seed 002 (re-export of fdcert-reliability) |
 //! | [`examples`] | the seeds' example systems: [`examples::duplex`] |
 //! | [`figure`] | SVG/PNG figures with a bundled font, CSV tables |
@@ -23,4 +24,5 @@ pub mod examples;
 pub mod figure;
 
 pub use fdcert_gauss as gauss;
+pub use fdcert_linsys as linsys;
 pub use fdcert_reliability as reliability;

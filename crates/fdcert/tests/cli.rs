@@ -76,3 +76,37 @@ fn out_writes_csv_and_figures() {
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("P_S,N, system failure (14)"));
 }
+
+#[test]
+fn false_alarm_bounds_json_and_errors() {
+    let out = fdcert(&[
+        "false-alarm",
+        "bounds",
+        "--beta0",
+        "1",
+        "--beta1",
+        "0.99",
+        "--threshold",
+        "7.7",
+        "--frames",
+        "360000",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["beta0", "beta1", "threshold", "frames", "p1", "sidak", "extended_sidak"] {
+        assert!(doc.get(key).is_some(), "missing key {key}");
+    }
+    let (p1, sidak, ext) =
+        (doc["p1"].as_f64().unwrap(), doc["sidak"].as_f64().unwrap(), doc["extended_sidak"].as_f64().unwrap());
+    assert_eq!(p1, fdcert::gauss::prob_outside(7.7, 0.0, 1.0));
+    assert!(ext < sidak && sidak < 360_000.0 * p1 * (1.0 + 1e-9));
+    let bad =
+        fdcert(&["false-alarm", "bounds", "--beta0", "1", "--beta1", "1.5", "--threshold", "7.7", "--frames", "10"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--beta1") && err.trim_end().lines().count() == 1, "{err}");
+    let bad = fdcert(&["false-alarm", "bounds", "--beta0", "-1", "--beta1", "0", "--threshold", "1", "--frames", "10"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta0"));
+}

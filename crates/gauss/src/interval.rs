@@ -61,8 +61,14 @@ pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
     if let Some(p) = degenerate_outside(eps, mean, sd) {
         return p;
     }
-    let (b, bl) = standardize(eps, -mean, sd);
-    let (c, cl) = standardize(eps, mean, sd);
+    let m = mean.abs();
+    let (b, bl) = standardize(eps, -m, sd);
+    // The far tail Q((eps + m)/sd) is below exp(-2 eps m/sd²) times the near
+    // one; past e^-38 < 2^-54 adding it cannot change the rounded sum.
+    if 2.0 * eps * m / (sd * sd) > 38.0 {
+        return sf_dd(b, bl);
+    }
+    let (c, cl) = standardize(eps, m, sd);
     sf_dd(b, bl) + sf_dd(c, cl)
 }
 

@@ -4,6 +4,7 @@
 //! names the flag), 1 on an internal failure.
 
 mod duplex;
+mod false_alarm;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -21,6 +22,10 @@ enum Command {
     /// Failure probability per window of a duplex actuator system switched by
     /// a threshold FDI test (seed 002).
     Duplex(duplex::DuplexArgs),
+    /// N-frame false alarm bounds of a threshold test on a stationary Gaussian
+    /// residual (seed 001).
+    #[command(subcommand)]
+    FalseAlarm(false_alarm::FalseAlarmCommand),
 }
 
 /// How a command failed.
@@ -56,6 +61,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Duplex(args) => duplex::run(&args),
+        Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
