@@ -129,16 +129,57 @@ def bvn_upper(h, k, rho):
     return v1, v2
 
 
+def peaked_integral(logf, lo, hi, peak):
+    """int_lo^hi exp(logf(x)) dx for an integrand unimodal about `peak`:
+    pieces across which logf changes by at most 1/2, down to 130 below the
+    peak, each by Gauss-Legendre, with the integrand scaled to a peak of 1."""
+    fmax = logf(peak)
+
+    def walk(x0, limit, direction):
+        pts = [x0]
+        x, fx = x0, fmax
+        while (limit - x) * direction > 0 and fx > fmax - 130:
+            dx = (hi - lo) / 8
+            while True:
+                xn = x + direction * dx
+                if (limit - xn) * direction < 0:
+                    xn = limit
+                fn = logf(xn)
+                if abs(fn - fx) <= 0.5 or dx < mp.mpf("1e-40"):
+                    break
+                dx /= 2
+            x, fx = xn, fn
+            pts.append(x)
+        return pts
+
+    pts = sorted(set(walk(peak, lo, -1)) | set(walk(peak, hi, 1)))
+    scale = mp.exp(fmax)
+    return scale * mp.quad(lambda x: mp.exp(logf(x)) / scale, pts, method="gauss-legendre")
+
+
 def box(t, rho):
-    """(escape, stay) = P(|X|<=t,|Y|>t), P(|X|<=t,|Y|<=t)."""
-    t, rho = mp.mpf(t), mp.mpf(rho)
+    """(escape, stay) = P(|X|<=t,|Y|>t), P(|X|<=t,|Y|<=t), |rho| < 1.
+
+    escape = 2 P(|X| <= t, Y > t) two ways: (1) conditioning on X,
+    int_{-t}^{t} phi(x) Q((t - rho x)/s) dx; (2) Plackett's identity
+    d/drho P(X > h, Y > k) = phi2(h, k, rho), which gives
+    P(|X| <= t, Y > t) = (1 - 2Q(t)) Q(t) - int_0^|rho| [e^{-t²/(1+r)} - e^{-t²/(1-r)}] / (2 pi sqrt(1-r²)) dr.
+    stay = P(|X| <= t) - escape.
+    """
+    t, rho = mp.mpf(t), abs(mp.mpf(rho))
     s = mp.sqrt((1 - rho) * (1 + rho))
-    # escape = 2 P(|X| <= t, Y > t), integrated over X or over Y.
     e1 = 2 * cond_integral(-t, t, t, rho, lambda x: sf((t - rho * x) / s))
-    e2 = 2 * cond_integral(t, mp.inf, t, rho, lambda y: inside(t, rho * y, s))
-    st = cond_integral(-t, t, t, rho, lambda x: inside(t, rho * x, s))
-    st2 = inside(t, 0, 1) - e1
-    return (e1, e2), (st, st2)
+
+    def log_dens(r):
+        d = mp.exp(-t * t / (1 + r)) - mp.exp(-t * t / (1 - r))
+        return mp.log(d / (2 * mp.pi * mp.sqrt((1 - r) * (1 + r)))) if d > 0 else mp.mpf(-10 ** 6)
+
+    q = sf(t)
+    base = (1 - 2 * q) * q
+    drop = peaked_integral(log_dens, mp.mpf(0), rho, rho) if rho > 0 else mp.mpf(0)
+    e2 = 2 * (base - drop)
+    inside_t = 1 - 2 * q
+    return (e1, e2), (inside_t - e1, inside_t - e2)
 
 
 def agree(a, b, tol=mp.mpf("1e-20")):
@@ -295,10 +336,11 @@ def gen_sidak(rng, box_cases):
     args = [(mp.mpf(T) / mp.sqrt(mp.mpf(b0)), mp.mpf(b1) / mp.mpf(b0)) for b0, b1, T, n in params]
     with multiprocessing.Pool() as pool:
         boxes = pool.starmap(box, args)
-    for (b0, b1, T, n), (t, rho), ((esc, _), (stay, _)) in zip(params, args, boxes):
+    for (b0, b1, T, n), (t, rho), ((esc, _), _) in zip(params, args, boxes):
         q1 = inside(t, 0, 1)
-        # ln(1 - bound) = (n-2) ln(1 - esc/q1) + ln(stay)
-        L = (n - 2) * mp.log1p(-esc / q1) + mp.log(stay)
+        # ln(1 - bound) = (n-2) ln(1 - esc/q1) + ln(Q2), with 1 - Q2 = P(|X| > t) + esc
+        # formed directly: Q2 itself rounds to 1 at 45 digits when t >= 15.
+        L = (n - 2) * mp.log1p(-esc / q1) + mp.log1p(-(2 * sf(t) + esc))
         ext.append({"beta0": b0, "beta1": b1, "threshold": float(T), "n": n,
                     "bound": pair(-mp.expm1(L))})
     dump("extended_sidak", {}, ext)

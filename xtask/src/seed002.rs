@@ -233,11 +233,19 @@ pub fn fig5(r: &mut Report) {
     let fig = Figure {
         panels: vec![Panel {
             title: "Seed 002 Fig. 5: ROC curves at f/σ = 3.5".into(),
-            x: Axis { label: "false alarm probability (P_F or P̂_F)".into(), range: (1e-12, 1.0), scale: Scale::Log },
-            y: Axis { label: "detection probability (P_D or P̂_D)".into(), range: (0.0, 1.0), scale: Scale::Linear },
+            x: Axis {
+                label: "false alarm probability (single frame, or over N frames)".into(),
+                range: (1e-12, 1.0),
+                scale: Scale::Log,
+            },
+            y: Axis {
+                label: "detection probability (single frame, or within N0 frames)".into(),
+                range: (0.0, 1.0),
+                scale: Scale::Linear,
+            },
             series: vec![
                 Series { name: "single frame: P_D vs P_F".into(), points: single, color: 0, stroke: Stroke::Solid },
-                Series { name: "N-step: P̂_D vs P̂_F".into(), points: multi, color: 1, stroke: Stroke::Dashed },
+                Series { name: "N-step: hat P_D vs hat P_F".into(), points: multi, color: 1, stroke: Stroke::Dashed },
             ],
             markers: vec![
                 Marker {
