@@ -26,7 +26,9 @@ proptest! {
     fn bvn_lies_within_the_frechet_bounds(h in -8.0..12.0f64, k in -8.0..12.0f64, rho in -0.999..0.999f64) {
         let p = bvn_upper(h, k, rho);
         let upper = norm_sf(h).min(norm_sf(k));
-        let lower = (norm_sf(h) - fdcert_gauss::norm_cdf(k)).max(0.0);
+        // Q(h) + Q(k) - 1, formed from its small side (Q(h) - Φ(k) cancels when both are near 1).
+        let lower = if h < 0.0 { norm_sf(k) - fdcert_gauss::norm_cdf(h) } else { norm_sf(h) - fdcert_gauss::norm_cdf(k) };
+        let lower = lower.max(0.0);
         prop_assert!(p <= upper * (1.0 + SLACK), "{p:e} > {upper:e}");
         prop_assert!(p >= lower * (1.0 - SLACK), "{p:e} < {lower:e}");
     }

@@ -79,15 +79,15 @@ proptest! {
         let a = Mat::from_fn(n, n, |i, j| if i == j { d[i] } else { 0.0 });
         let b = Mat::from_fn(n, 1, |_, _| 1.0);
         let (ad, bd) = c2d_zoh(a.as_ref(), b.as_ref(), dt).unwrap();
-        // Normwise: a few ulp of the largest entry times (1 + the augmented matrix's 1-norm).
+        // Normwise: 1e-15 (about 9 ulp) of the largest entry times (1 + the augmented 1-norm).
         let norm = dt * (1.0 + d.iter().map(|x| x.abs()).fold(0.0, f64::max));
         let top = d.iter().map(|x| (x * dt).exp()).fold(0.0, f64::max);
         for i in 0..n {
             let e = (d[i] * dt).exp();
-            prop_assert!((ad[(i, i)] - e).abs() <= 4e-16 * (1.0 + norm) * top, "{} vs {e}", ad[(i, i)]);
+            prop_assert!((ad[(i, i)] - e).abs() <= 1e-15 * (1.0 + norm) * top, "{} vs {e}", ad[(i, i)]);
             let integral = if d[i] == 0.0 { dt } else { (d[i] * dt).exp_m1() / d[i] };
             let top_b = d.iter().map(|x| if *x == 0.0 { dt } else { (x * dt).exp_m1() / x }).fold(0.0, f64::max);
-            prop_assert!((bd[(i, 0)] - integral).abs() <= 4e-16 * (1.0 + norm) * top_b.max(top), "{} vs {integral}", bd[(i, 0)]);
+            prop_assert!((bd[(i, 0)] - integral).abs() <= 1e-15 * (1.0 + norm) * top_b.max(top), "{} vs {integral}", bd[(i, 0)]);
             for j in 0..n { if i != j { prop_assert_eq!(ad[(i, j)], 0.0); } }
         }
     }

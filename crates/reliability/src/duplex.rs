@@ -20,9 +20,11 @@ pub struct ExactTerms {
 }
 
 impl ExactTerms {
-    /// P_S,N, the sum of the three terms (eq. (8)).
+    /// P_S,N, the sum of the three terms (eq. (8)).  The sum of three rounded
+    /// probabilities can exceed 1 by an ulp when P_S,N is 1 to working
+    /// precision; it is returned as 1 then, the nearer value to the truth.
     pub fn p_system(&self) -> f64 {
-        self.missed_detection + self.false_alarm + self.detected_or_early
+        (self.missed_detection + self.false_alarm + self.detected_or_early).min(1.0)
     }
 }
 
@@ -38,9 +40,9 @@ pub struct RegroupedTerms {
 }
 
 impl RegroupedTerms {
-    /// P_S,N, the sum of the three terms.
+    /// P_S,N, the sum of the three terms, at most 1 (see [`ExactTerms::p_system`]).
     pub fn p_system(&self) -> f64 {
-        self.both_fail + self.false_alarm_backup_fails + self.missed_backup_healthy
+        (self.both_fail + self.false_alarm_backup_fails + self.missed_backup_healthy).min(1.0)
     }
 }
 
