@@ -76,14 +76,8 @@ def phi(x):
 
 
 def cond_integral(lo, hi, k, rho, cond):
-    """int_lo^hi phi(x) cond(x) dx for a log-concave integrand.
-
-    mpmath's quadrature tolerance is absolute, so the integrand is divided by
-    its peak value.  The mode is located by ternary search on the log integrand, then the
-    interval is cut into pieces across each of which the log integrand changes
-    by at most 1/2 (until it is 130 below its maximum: e^-130 ~ 1e-57), and
-    each piece is integrated by mpmath's Gauss-Legendre rule.
-    """
+    """int_lo^hi phi(x) cond(x) dx for a log-concave integrand: the mode by
+    ternary search on the log integrand, then `peaked_integral`."""
     f = lambda x: mp.log(phi(x)) + mp.log(cond(x))
     right = hi if hi != mp.inf else max(lo, abs(rho * k)) + 80
     a, b = mp.mpf(lo), mp.mpf(right)
@@ -93,32 +87,7 @@ def cond_integral(lo, hi, k, rho, cond):
             a = m1
         else:
             b = m2
-    mode = (a + b) / 2
-    fmax = f(mode)
-
-    def walk(x0, limit, direction):
-        pts = [x0]
-        x, fx = x0, f(x0)
-        while (limit - x) * direction > 0 and fx > fmax - 130:
-            dx = mp.mpf("0.5")
-            while True:
-                xn = x + direction * dx
-                if (limit - xn) * direction < 0:
-                    xn = limit
-                fn = f(xn)
-                if abs(fn - fx) <= 0.5 or dx < mp.mpf("1e-30"):
-                    break
-                dx /= 2
-            x, fx = xn, fn
-            pts.append(x)
-        return pts
-
-    left = walk(mode, mp.mpf(lo), -1)
-    rightp = walk(mode, right, 1)
-    pts = sorted(set(left) | set(rightp))
-    # mpmath's quadrature tolerance is absolute: scale the integrand to a peak of 1.
-    scale = mp.exp(fmax)
-    return scale * mp.quad(lambda x: phi(x) * cond(x) / scale, pts, method="gauss-legendre")
+    return peaked_integral(f, mp.mpf(lo), right, (a + b) / 2, mp.mpf("0.5"))
 
 
 def bvn_upper(h, k, rho):
@@ -129,17 +98,21 @@ def bvn_upper(h, k, rho):
     return v1, v2
 
 
-def peaked_integral(logf, lo, hi, peak):
-    """int_lo^hi exp(logf(x)) dx for an integrand unimodal about `peak`:
-    pieces across which logf changes by at most 1/2, down to 130 below the
-    peak, each by Gauss-Legendre, with the integrand scaled to a peak of 1."""
+def peaked_integral(logf, lo, hi, peak, first_step):
+    """int_lo^hi exp(logf(x)) dx for an integrand unimodal about `peak`.
+
+    The interval is cut into pieces across which logf changes by at most 1/2
+    (trying steps from `first_step` down), until logf is 130 below its peak
+    (e^-130 ~ 1e-57), and each piece is integrated by mpmath's Gauss-Legendre
+    rule.  mpmath's quadrature tolerance is absolute, so the integrand is
+    divided by its peak value."""
     fmax = logf(peak)
 
-    def walk(x0, limit, direction):
-        pts = [x0]
-        x, fx = x0, fmax
+    def walk(limit, direction):
+        pts = [peak]
+        x, fx = peak, fmax
         while (limit - x) * direction > 0 and fx > fmax - 130:
-            dx = (hi - lo) / 8
+            dx = first_step
             while True:
                 xn = x + direction * dx
                 if (limit - xn) * direction < 0:
@@ -152,7 +125,7 @@ def peaked_integral(logf, lo, hi, peak):
             pts.append(x)
         return pts
 
-    pts = sorted(set(walk(peak, lo, -1)) | set(walk(peak, hi, 1)))
+    pts = sorted(set(walk(lo, -1)) | set(walk(hi, 1)))
     scale = mp.exp(fmax)
     return scale * mp.quad(lambda x: mp.exp(logf(x)) / scale, pts, method="gauss-legendre")
 
@@ -176,7 +149,7 @@ def box(t, rho):
 
     q = sf(t)
     base = (1 - 2 * q) * q
-    drop = peaked_integral(log_dens, mp.mpf(0), rho, rho) if rho > 0 else mp.mpf(0)
+    drop = peaked_integral(log_dens, mp.mpf(0), rho, rho, rho / 8) if rho > 0 else mp.mpf(0)
     e2 = 2 * (base - drop)
     inside_t = 1 - 2 * q
     return (e1, e2), (inside_t - e1, inside_t - e2)
