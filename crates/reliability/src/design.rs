@@ -5,7 +5,7 @@
 use crate::duplex::{ExactTerms, RegroupedTerms, closed_form};
 use crate::error::ReliabilityError;
 use crate::failure::FailureTime;
-use crate::fdi::{SingleFrame, threshold_test};
+use crate::fdi::{FdiPerformance, SingleFrame, threshold_test};
 use serde::Serialize;
 
 /// Grid step in H/σ of the search for the optimum before refinement.
@@ -94,8 +94,8 @@ impl ThresholdDuplex {
         let terms = closed_form(self.q1, self.q2, single.p_f, single.p_d, self.n0, self.n)?;
         let primary = FailureTime::geometric(self.q1, self.n)?;
         let backup = FailureTime::geometric(self.q2, self.n)?;
-        let p_f_hat = -(self.n as f64 * (-single.p_f).ln_1p()).exp_m1();
-        let p_d_hat = -(self.n0 as f64 * (-single.p_d).ln_1p()).exp_m1();
+        let fdi = FdiPerformance::iid(single, self.n0, self.n)?;
+        let (p_f_hat, p_d_hat) = (fdi.false_alarm(), fdi.detection());
         let regrouped = RegroupedTerms {
             both_fail: primary.fails_within() * backup.fails_within(),
             false_alarm_backup_fails: terms.false_alarm,
