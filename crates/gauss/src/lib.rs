@@ -9,7 +9,9 @@
 //! | standard normal | [`norm_pdf`], [`norm_cdf`], [`norm_sf`], [`ln_norm_sf`] | 000, 002 |
 //! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`] | 000 eq. (10), 002 eqs. (30)-(31) |
 //! | bivariate normal | [`bvn_upper`], [`box_escape`], [`box_stay`] | 001 eq. (20) |
-//! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`] | 001 eqs. (19)-(20) |
+//! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. [9] |
+//! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
+//! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
 //!
 //! Every function documents its domain and accuracy; `tests/reference.rs`
 //! measures the accuracy against mpmath reference values (testdata/gauss/),
@@ -29,6 +31,7 @@
 //! assert!(extended < sidak);
 //! ```
 
+mod ar1;
 mod bivariate;
 mod dd;
 mod erf;
@@ -38,10 +41,13 @@ mod interval;
 mod normal;
 mod quad;
 mod sidak;
+mod trivariate;
 
+pub use ar1::ar1_false_alarm;
 pub use bivariate::{box_escape, box_stay, bvn_upper};
 pub use erf::{erf, erfc};
 pub use error::GaussError;
 pub use interval::{prob_inside, prob_inside_batch, prob_outside, prob_outside_batch};
 pub use normal::{ln_norm_sf, norm_cdf, norm_pdf, norm_sf};
-pub use sidak::{extended_sidak_bound, sidak_bound};
+pub use sidak::{extended_sidak_bound, sidak_bound, third_order_sidak_bound};
+pub use trivariate::box3_escape;

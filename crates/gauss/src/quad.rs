@@ -48,6 +48,19 @@ fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     (k * h, ((k - g) * h).abs())
 }
 
+/// The 15 Kronrod nodes and weights on [a, b] (a rule exact to degree 22),
+/// for callers that need the nodes themselves.
+pub(crate) fn kronrod_nodes(a: f64, b: f64) -> [(f64, f64); 15] {
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let mut out = [(c, WGK[7] * h); 15];
+    for j in 0..7 {
+        out[2 * j] = (c - h * XGK[j], WGK[j] * h);
+        out[2 * j + 1] = (c + h * XGK[j], WGK[j] * h);
+    }
+    out
+}
+
 /// Most panels an integral may use; past it the estimate is returned as is
 /// (never reached on the tested domain, where 40 suffice).
 const MAX_PANELS: usize = 96;

@@ -6,6 +6,7 @@
 use crate::bivariate::{box_escape, box_stay};
 use crate::error::GaussError;
 use crate::interval::{prob_inside, prob_outside};
+use crate::trivariate::box3_escape;
 
 /// The Sidak bound `1 - (1 - p1)^n` on the probability of at least one false
 /// alarm in n frames, each with false-alarm probability p1 (seed 001 eq. (19)).
@@ -99,6 +100,58 @@ pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> R
     let not_q2 = prob_outside(t, 0.0, 1.0) + escape;
     let ln_q2 = if not_q2 < 0.5 { (-not_q2).ln_1p() } else { box_stay(t, rho).ln() };
     Ok(-((n - 2) as f64 * ln_ratio + ln_q2).exp_m1())
+}
+
+/// The third-order bound `1 - (Q3/Q2)^(n-3) Q3` of the improving sequence seed
+/// 001 cites (Sec. IV-B, ref. [9]; eq. (20) is the second-order member), with
+/// `Q3 = P(|r_k| <= T, |r_{k+1}| <= T, |r_{k+2}| <= T)`.  It needs the
+/// lag-two covariance `beta2` as well.
+///
+/// # Formula
+/// With `t = T/√β0`, `ρ1 = β1/β0`, `ρ2 = β2/β0`, `e = 1 - Q3/Q2 =
+/// box3_escape(t, ρ1, ρ2)/Q2` and `1 - Q3 = (1 - Q2) + box3_escape`, all
+/// computed directly: `bound = -expm1((n-3)·ln1p(-e) + ln1p(-(1 - Q3)))`.
+///
+/// # Errors
+/// As [`extended_sidak_bound`], and for `beta2` that makes the 3×3 Toeplitz
+/// covariance indefinite (`(β0 - β2)(β0 + β2 - 2β1²/β0) < 0`), `|beta2| > beta0`, or `n < 3`.
+///
+/// # Accuracy
+/// Relative error below 1e-10 for results from 1e-300 to 1 - 1e-12, for
+/// 1 <= t <= 10 and |ρ1| <= 0.999 (tests/reference.rs).
+///
+/// # Examples
+/// ```
+/// // An AR(1) residual (β2 = β1²/β0): the third-order bound is tighter than eq. (20).
+/// let second = fdcert_gauss::extended_sidak_bound(1.0, 0.9, 4.0, 1000).unwrap();
+/// let third = fdcert_gauss::third_order_sidak_bound(1.0, 0.9, 0.81, 4.0, 1000).unwrap();
+/// assert!(third <= second);
+/// ```
+pub fn third_order_sidak_bound(beta0: f64, beta1: f64, beta2: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
+    // The checks of the second-order bound, then the lag-two covariance.
+    extended_sidak_bound(beta0, beta1, threshold, 2)?;
+    let (rho1, rho2) = (beta1 / beta0, beta2 / beta0);
+    if beta2.is_nan() || rho2.abs() > 1.0 || (1.0 - rho2) * (1.0 + rho2 - 2.0 * rho1 * rho1) < 0.0 {
+        return Err(GaussError::InvalidParameter {
+            name: "beta2",
+            value: beta2,
+            expected: "a lag-two covariance that keeps the 3x3 Toeplitz covariance positive semidefinite",
+        });
+    }
+    if n < 3 {
+        return Err(GaussError::InvalidParameter { name: "n", value: n as f64, expected: "at least 3" });
+    }
+    let t = threshold / beta0.sqrt();
+    if t == f64::INFINITY {
+        return Ok(0.0);
+    }
+    let q2 = box_stay(t, rho1);
+    let escape3 = box3_escape(t, rho1, rho2);
+    let e = escape3 / q2;
+    let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { ((q2 - escape3) / q2).ln() };
+    let not_q3 = prob_outside(t, 0.0, 1.0) + box_escape(t, rho1) + escape3;
+    let ln_q3 = if not_q3 < 0.5 { (-not_q3).ln_1p() } else { (q2 - escape3).ln() };
+    Ok(-((n - 3) as f64 * ln_ratio + ln_q3).exp_m1())
 }
 
 #[cfg(test)]

@@ -1,8 +1,10 @@
-//! The extended Sidak bound of seed 001 eq. (20) bounds the N-frame false
-//! alarm probability of a zero-mean stationary AR(1) Gaussian residual from
-//! above: checked against a seeded simulation.
+//! The N-frame false alarm probability of a zero-mean stationary AR(1)
+//! Gaussian residual, simulated with a fixed seed: the exact value
+//! (`ar1_false_alarm`) lies inside the simulation's confidence interval, and
+//! the Sidak-type bounds of seed 001 (eqs. (19), (20) and the third-order
+//! member) lie above it.
 
-use fdcert_gauss::extended_sidak_bound;
+use fdcert_gauss::{ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound};
 use rand::SeedableRng;
 use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -27,9 +29,21 @@ fn extended_sidak_bounds_a_simulated_ar1_false_alarm_rate() {
     }
     let p = f64::from(alarms) / f64::from(runs);
     let se = (p * (1.0 - p) / f64::from(runs)).sqrt();
-    let bound = extended_sidak_bound(1.0, rho, threshold, frames as u64).unwrap();
-    eprintln!("simulated P_N = {p:.5} ± {se:.5} (1 s.e., {runs} runs); extended Sidak bound = {bound:.5}");
+    let n = frames as u64;
+    let bound = extended_sidak_bound(1.0, rho, threshold, n).unwrap();
+    let third = third_order_sidak_bound(1.0, rho, rho * rho, threshold, n).unwrap();
+    let sidak = sidak_bound(prob_outside(threshold, 0.0, 1.0), n).unwrap();
+    let exact = ar1_false_alarm(1.0, rho, threshold, n).unwrap();
+    eprintln!(
+        "simulated P_N = {p:.5} ± {se:.5} (1 s.e., {runs} runs); exact {exact:.5}; bounds: third order {third:.5}, \
+         extended Sidak {bound:.5}, Sidak {sidak:.5}"
+    );
     assert!(p > 3e-3 && p < 3e-2, "the case should have P_N near 1e-2, got {p}");
-    // One-sided test at z = 3.09: a correct bound fails it with probability <= 0.1 %.
-    assert!(bound >= p - 3.09 * se, "bound {bound} below simulated {p} - 3.09 × {se}");
+    // Two-sided test at z = 3.29: a correct exact value fails it with probability 0.1 %.
+    assert!((exact - p).abs() <= 3.29 * se, "exact {exact} outside simulated {p} ± 3.29 × {se}");
+    // One-sided tests at z = 3.09: a correct bound fails each with probability <= 0.1 %.
+    for (name, b) in [("third-order", third), ("extended Sidak", bound), ("Sidak", sidak)] {
+        assert!(b >= p - 3.09 * se, "{name} bound {b} below simulated {p} - 3.09 × {se}");
+    }
+    assert!(exact <= third && third <= bound && bound <= sidak, "{exact} {third} {bound} {sidak}");
 }
