@@ -62,7 +62,7 @@ pub fn ar1_false_alarm(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result
         });
     }
     let rho = beta1 / beta0;
-    if !(rho.abs() <= 0.999) {
+    if rho.is_nan() || rho.abs() > 0.999 {
         return Err(GaussError::InvalidParameter {
             name: "beta1",
             value: beta1,
