@@ -11,7 +11,7 @@
 //! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
 //! | parity windows | [`observability`], [`input_toeplitz`], [`noise_toeplitz`], [`augmented_observability`] | 003 (4-4)-(4-7) |
 //! | spectra, autocovariances, H2 | [`frequency_response`], [`output_spectrum`], [`autocovariances`], [`autocovariances_from_spectrum`], [`h2_norm`] | 001 (4)-(6), (13)-(14) |
-//! | uncertain systems | [`upper_lft`] | 001 eq. (3) |
+//! | uncertain systems | [`upper_lft`], [`UncertainSystem`] (autocovariances at Δ, exact spectral envelope, boundary operators M⁻/M⁺) | 001 eqs. (3), (28)-(30) |
 //!
 //! Matrices are `faer::Mat<f64>` (re-exported as [`faer`], so callers use the
 //! same version); faer runs sequentially here, so results are bit-identical
@@ -27,6 +27,7 @@ mod riccati;
 mod simulate;
 mod spectrum;
 mod statespace;
+mod uncertain;
 mod window;
 
 pub use discretize::{c2d_zoh, expm, van_loan};
@@ -39,4 +40,5 @@ pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_
 pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};
 pub use statespace::{SignalGroup, StateSpace};
+pub use uncertain::{BoundaryOperator, BoundaryPoint, SpectralEnvelope, SpectrumRange, UncertainSystem};
 pub use window::{augmented_observability, input_toeplitz, noise_toeplitz, observability};

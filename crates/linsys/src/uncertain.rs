@@ -1,0 +1,438 @@
+//! Uncertain systems Δ ⋆ M with real, diagonal, bounded Δ and one residual
+//! output (seed 001 Secs. II and IV-B): the residual's autocovariances at a
+//! given Δ, and, for one uncertain parameter, the exact pointwise envelope of
+//! the residual spectrum over the uncertainty interval and the boundary
+//! operators M⁻ and M⁺ that map it to the edge of the set of attainable
+//! (β0, β1) pairs.
+
+use crate::error::LinsysError;
+use crate::lft::upper_lft;
+use crate::matrix::spectral_radius;
+use crate::spectrum::{autocovariances, frequency_response};
+use crate::statespace::StateSpace;
+use faer::c64;
+use std::f64::consts::PI;
+
+/// Δ ⋆ M with Δ = diag(δ_1, …, δ_k), δ_i ∈ [lower_i, upper_i]: the first k
+/// inputs and outputs of M are the uncertainty channels (as in
+/// [`upper_lft`]); the rest of the inputs are unit-variance white noise, and
+/// exactly one output remains, the residual r.
+#[derive(Debug, Clone)]
+pub struct UncertainSystem {
+    m: StateSpace,
+    ranges: Vec<(f64, f64)>,
+}
+
+/// The smallest and largest residual spectrum over the uncertainty interval
+/// at one frequency, and where they are attained: φ1(ω) and φ2(ω) of seed 001
+/// Sec. IV-B.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectrumRange {
+    /// Frequency, rad/sample.
+    pub omega: f64,
+    /// φ1(ω) = min over δ of Φ_R(ω, δ).
+    pub lower: f64,
+    /// The δ that attains `lower`.
+    pub lower_at: f64,
+    /// φ2(ω) = max over δ of Φ_R(ω, δ).
+    pub upper: f64,
+    /// The δ that attains `upper`.
+    pub upper_at: f64,
+}
+
+/// Which boundary operator produced a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundaryOperator {
+    /// M⁻ of seed 001 eqs. (28)-(29): φ1 on [0, c], φ2 on [c, π]; the lower edge (least β1 for its β0).
+    Lower,
+    /// M⁺ (seed 001, after eq. (29), with cos(ω) dω read for "cos(w) ω dω",
+    /// NOTES-001 item 4): φ2 on [0, c], φ1 on [c, π]; the upper edge.
+    Upper,
+}
+
+/// One point (β0, β1) = M^∓(c) on the boundary of the enlarged set Υ̃1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryPoint {
+    /// The operator.
+    pub operator: BoundaryOperator,
+    /// The switching frequency c ∈ [0, π].
+    pub c: f64,
+    /// β0 = (1/π) ∫ Φ̃ dω.
+    pub beta0: f64,
+    /// β1 = (1/π) ∫ Φ̃ cos ω dω.
+    pub beta1: f64,
+}
+
+/// φ1 and φ2 on a quadrature grid of [0, π], with the cumulative integrals
+/// the boundary operators need.
+#[derive(Debug, Clone)]
+pub struct SpectralEnvelope {
+    /// Panel ends 0 = c_0 < c_1 < … < c_P = π; the grid of c.
+    pub breaks: Vec<f64>,
+    /// φ1 and φ2 at the quadrature nodes (8 Gauss-Legendre nodes per panel).
+    pub nodes: Vec<SpectrumRange>,
+    /// cumulative[j] = (∫_0^{c_j} φ1, ∫ φ1 cos, ∫ φ2, ∫ φ2 cos).
+    cumulative: Vec<[f64; 4]>,
+}
+
+/// Gauss-Legendre nodes on [-1, 1] (positive half) and weights, 8 points.
+const GL8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
+
+impl UncertainSystem {
+    /// Checks the partition: one range per uncertainty channel (finite,
+    /// lower <= upper), at least one noise input, and exactly one residual output.
+    ///
+    /// # Errors
+    /// [`LinsysError::InvalidParameter`] for a bad range, [`LinsysError::Signals`]
+    /// for a partition M does not have.
+    pub fn new(m: StateSpace, ranges: &[(f64, f64)]) -> Result<Self, LinsysError> {
+        let k = ranges.len();
+        if k == 0 {
+            return Err(LinsysError::Signals("an uncertain system needs at least one uncertainty channel".into()));
+        }
+        for &(lo, hi) in ranges {
+            if !(lo.is_finite() && hi.is_finite()) {
+                let value = if lo.is_finite() { hi } else { lo };
+                return Err(LinsysError::InvalidParameter { name: "delta range", value, expected: "finite" });
+            }
+            if lo > hi {
+                return Err(LinsysError::InvalidParameter {
+                    name: "delta range lower end",
+                    value: lo,
+                    expected: "at most the upper end",
+                });
+            }
+        }
+        if m.n_inputs() <= k {
+            return Err(LinsysError::Signals(format!(
+                "M has {} inputs: {k} uncertainty channels leave no noise input",
+                m.n_inputs()
+            )));
+        }
+        if m.n_outputs() != k + 1 {
+            return Err(LinsysError::Signals(format!(
+                "M has {} outputs; {k} uncertainty channels need exactly {} (one residual)",
+                m.n_outputs(),
+                k + 1
+            )));
+        }
+        Ok(UncertainSystem { m, ranges: ranges.to_vec() })
+    }
+
+    /// The interconnection M.
+    pub fn m(&self) -> &StateSpace {
+        &self.m
+    }
+
+    /// The interval of each uncertain parameter.
+    pub fn ranges(&self) -> &[(f64, f64)] {
+        &self.ranges
+    }
+
+    /// Δ ⋆ M at `delta` (seed 001 eq. (3)), from noise to residual.
+    ///
+    /// # Errors
+    /// [`LinsysError::InvalidParameter`] if a δ is outside its range or the
+    /// wrong number is given; those of [`upper_lft`].
+    pub fn at(&self, delta: &[f64]) -> Result<StateSpace, LinsysError> {
+        if delta.len() != self.ranges.len() {
+            return Err(LinsysError::InvalidParameter {
+                name: "number of delta values",
+                value: delta.len() as f64,
+                expected: "one per uncertainty channel",
+            });
+        }
+        for (&d, &(lo, hi)) in delta.iter().zip(&self.ranges) {
+            if !(d >= lo && d <= hi) {
+                return Err(LinsysError::InvalidParameter { name: "delta", value: d, expected: "inside its range" });
+            }
+        }
+        upper_lft(&self.m, delta)
+    }
+
+    /// β_l(Δ) = E[r_k r_{k+l}], l = 0..=max_lag, of the stationary residual
+    /// (seed 001 eq. (6), by the state-space route of [`autocovariances`]).
+    ///
+    /// # Errors
+    /// [`LinsysError::NotStable`] if Δ ⋆ M is not stable at `delta` (the
+    /// paper assumes robust stability); those of [`UncertainSystem::at`].
+    pub fn residual_autocovariances(&self, delta: &[f64], max_lag: usize) -> Result<Vec<f64>, LinsysError> {
+        let sys = self.at(delta)?;
+        Ok(autocovariances(&sys, max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
+    }
+
+    /// The residual spectrum Φ_R(ω, Δ) = |T(e^{jω}, Δ)|² (seed 001 eq. (4)).
+    ///
+    /// # Errors
+    /// Those of [`UncertainSystem::at`] and [`frequency_response`].
+    pub fn residual_spectrum(&self, delta: &[f64], omegas: &[f64]) -> Result<Vec<f64>, LinsysError> {
+        let sys = self.at(delta)?;
+        Ok(frequency_response(&sys, omegas)?
+            .iter()
+            .map(|t| (0..t.ncols()).map(|j| t[(0, j)].norm_sqr()).sum())
+            .collect())
+    }
+
+    fn single_range(&self) -> Result<(f64, f64), LinsysError> {
+        match self.ranges.as_slice() {
+            [r] => Ok(*r),
+            _ => Err(LinsysError::Signals(format!(
+                "the exact spectral envelope needs one uncertain parameter, this system has {}",
+                self.ranges.len()
+            ))),
+        }
+    }
+
+    /// φ1(ω) and φ2(ω), exactly, for one uncertain parameter.
+    ///
+    /// # Formula
+    /// With M's frequency response partitioned by the Δ channel,
+    /// T(δ) = (M22 + (M21 M12 - M22 M11) δ)/(1 - M11 δ), so Φ_R(ω, δ) is a
+    /// ratio of two quadratics in δ, N(δ)/D(δ).  N'D - ND' is a quadratic (the
+    /// cubic terms cancel): the extremes over [lower, upper] are at the ends
+    /// or at its real roots inside, where Φ_R is evaluated directly as
+    /// Σ|α_i + β_i δ|² / |1 - M11 δ|².
+    ///
+    /// # Errors
+    /// [`LinsysError::Signals`] for more than one uncertain parameter;
+    /// [`LinsysError::IllPosed`] if 1 - M11(e^{jω}) δ vanishes in the range.
+    pub fn spectrum_range(&self, omega: f64) -> Result<SpectrumRange, LinsysError> {
+        let (lo, hi) = self.single_range()?;
+        let t = frequency_response(&self.m, &[omega])?.remove(0);
+        let m11 = t[(0, 0)];
+        let m21 = t[(1, 0)];
+        let noise = 1..t.ncols();
+        let alpha: Vec<c64> = noise.clone().map(|j| t[(1, j)]).collect();
+        let beta: Vec<c64> = noise.map(|j| m21 * t[(0, j)] - t[(1, j)] * m11).collect();
+        let value = |d: f64| -> f64 {
+            let num: f64 = alpha.iter().zip(&beta).map(|(&a, &b)| (a + b * d).norm_sqr()).sum();
+            num / (c64::new(1.0, 0.0) - m11 * d).norm_sqr()
+        };
+        let n0: f64 = alpha.iter().map(|a| a.norm_sqr()).sum();
+        let n1: f64 = 2.0 * alpha.iter().zip(&beta).map(|(a, b)| (a.conj() * b).re).sum::<f64>();
+        let n2: f64 = beta.iter().map(|b| b.norm_sqr()).sum();
+        let (d1, d2) = (-2.0 * m11.re, m11.norm_sqr());
+        // The denominator |1 - M11 δ|² must stay away from 0 on the range.
+        let dmin = [lo, hi, if d2 > 0.0 { (-d1 / (2.0 * d2)).clamp(lo, hi) } else { lo }]
+            .iter()
+            .map(|&d| 1.0 + d1 * d + d2 * d * d)
+            .fold(f64::INFINITY, f64::min);
+        if !(dmin > 1e-14) {
+            return Err(LinsysError::IllPosed {
+                what: "Δ ⋆ M on the uncertainty range",
+                loop_gain: "M11 Δ",
+                rcond: dmin,
+            });
+        }
+        let (q0, q1, q2) = (n1 - n0 * d1, 2.0 * (n2 - n0 * d2), n2 * d1 - n1 * d2);
+        let mut candidates = vec![lo, hi];
+        candidates.extend(quadratic_roots(q2, q1, q0).into_iter().filter(|&d| d > lo && d < hi));
+        let mut out =
+            SpectrumRange { omega, lower: f64::INFINITY, lower_at: lo, upper: f64::NEG_INFINITY, upper_at: lo };
+        for d in candidates {
+            let v = value(d);
+            if v < out.lower {
+                (out.lower, out.lower_at) = (v, d);
+            }
+            if v > out.upper {
+                (out.upper, out.upper_at) = (v, d);
+            }
+        }
+        Ok(out)
+    }
+
+    /// φ1 and φ2 on `panels` panels of [0, π] with 8 Gauss-Legendre nodes
+    /// each.  The panel ends equidistribute a density with a Lorentzian of
+    /// width 1 - |p| at the angle of every pole p of Δ ⋆ M at the two ends
+    /// and the middle of the range, so lightly damped modes get the
+    /// resolution their narrow spectral peaks need.
+    ///
+    /// # Errors
+    /// [`LinsysError::InvalidParameter`] for fewer than 2 panels; those of
+    /// [`UncertainSystem::spectrum_range`]; [`LinsysError::NotStable`] if
+    /// Δ ⋆ M is unstable at an end or the middle of the range.
+    pub fn spectral_envelope(&self, panels: usize) -> Result<SpectralEnvelope, LinsysError> {
+        let (lo, hi) = self.single_range()?;
+        if panels < 2 {
+            return Err(LinsysError::InvalidParameter { name: "panels", value: panels as f64, expected: "at least 2" });
+        }
+        let mut peaks = Vec::new();
+        for d in [lo, 0.5 * (lo + hi), hi] {
+            let sys = self.at(&[d])?;
+            let rho = spectral_radius("A of Δ ⋆ M", sys.a())?;
+            if rho >= 1.0 {
+                return Err(LinsysError::NotStable { what: "A of Δ ⋆ M", spectral_radius: rho });
+            }
+            if sys.n_states() > 0 {
+                let eig = sys.a().eigenvalues().map_err(|_| LinsysError::Decomposition {
+                    what: "A of Δ ⋆ M",
+                    decomposition: "eigenvalue iteration",
+                })?;
+                for z in eig {
+                    let r = z.re.hypot(z.im);
+                    peaks.push((z.im.atan2(z.re).abs(), (1.0 - r).max(1e-6)));
+                }
+            }
+        }
+        let breaks = graded_mesh(&peaks, panels);
+        let mut nodes = Vec::with_capacity(8 * panels);
+        let mut cumulative = vec![[0.0; 4]];
+        for w in breaks.windows(2) {
+            let (c, h) = (0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]));
+            let mut acc = *cumulative.last().expect("starts with zeros");
+            for &(x, wt) in &GL8 {
+                for omega in [c - h * x, c + h * x] {
+                    let r = self.spectrum_range(omega)?;
+                    let (wc, cos) = (wt * h, omega.cos());
+                    acc[0] += wc * r.lower;
+                    acc[1] += wc * r.lower * cos;
+                    acc[2] += wc * r.upper;
+                    acc[3] += wc * r.upper * cos;
+                    nodes.push(r);
+                }
+            }
+            cumulative.push(acc);
+        }
+        Ok(SpectralEnvelope { breaks, nodes, cumulative })
+    }
+}
+
+/// Real roots of a x² + b x + c (a may be 0), without cancellation.
+fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
+    let scale = a.abs().max(b.abs()).max(c.abs());
+    if scale == 0.0 {
+        return Vec::new();
+    }
+    if a.abs() <= 1e-14 * scale {
+        return if b != 0.0 { vec![-c / b] } else { Vec::new() };
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return Vec::new();
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q == 0.0 { vec![0.0] } else { vec![q / a, c / q] }
+}
+
+/// Panel ends on [0, π] that equidistribute 1/π + Σ_p Lorentzian(θ_p, d_p).
+fn graded_mesh(peaks: &[(f64, f64)], panels: usize) -> Vec<f64> {
+    let cdf = |w: f64| -> f64 {
+        w / PI + peaks.iter().map(|&(theta, d)| (((w - theta) / d).atan() + (theta / d).atan()) / PI).sum::<f64>()
+    };
+    let total = cdf(PI);
+    let mut out = Vec::with_capacity(panels + 1);
+    out.push(0.0);
+    for j in 1..panels {
+        let target = total * j as f64 / panels as f64;
+        let (mut a, mut b) = (0.0, PI);
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if cdf(m) < target { a = m } else { b = m }
+        }
+        out.push(0.5 * (a + b));
+    }
+    out.push(PI);
+    out
+}
+
+impl SpectralEnvelope {
+    /// [β0_min, β0_max] = [(1/π) ∫ φ1, (1/π) ∫ φ2] (seed 001 eq. (30)).  The
+    /// upper end bounds the worst-case variance β0* of eq. (14) from above
+    /// (every Φ_R(·, δ) lies below φ2), up to the quadrature error.
+    pub fn beta0_range(&self) -> (f64, f64) {
+        let last = self.cumulative.last().expect("at least one panel");
+        (last[0] / PI, last[2] / PI)
+    }
+
+    /// M⁻(c) and M⁺(c) at every panel end c (seed 001 eqs. (28)-(29) and the
+    /// M⁺ analogue); by Lemma 4 they trace the lower and upper edges of Υ̃1.
+    pub fn boundary(&self) -> Vec<BoundaryPoint> {
+        let total = *self.cumulative.last().expect("at least one panel");
+        let mut out = Vec::with_capacity(2 * self.breaks.len());
+        for (&c, cum) in self.breaks.iter().zip(&self.cumulative) {
+            out.push(BoundaryPoint {
+                operator: BoundaryOperator::Lower,
+                c,
+                beta0: (cum[0] + (total[2] - cum[2])) / PI,
+                beta1: (cum[1] + (total[3] - cum[3])) / PI,
+            });
+            out.push(BoundaryPoint {
+                operator: BoundaryOperator::Upper,
+                c,
+                beta0: (cum[2] + (total[0] - cum[0])) / PI,
+                beta1: (cum[3] + (total[1] - cum[1])) / PI,
+            });
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::mat;
+
+    /// M: x⁺ = 0.5 x + w_Δ + n, z = x, r = x + n: closing w_Δ = δ z gives
+    /// x⁺ = (0.5 + δ) x + n, r = x + n.
+    fn first_order() -> UncertainSystem {
+        let m = StateSpace::new(
+            mat![[0.5]].as_ref(),
+            mat![[1.0, 1.0]].as_ref(),
+            mat![[1.0], [1.0]].as_ref(),
+            mat![[0.0, 0.0], [0.0, 1.0]].as_ref(),
+            1.0,
+        )
+        .unwrap();
+        UncertainSystem::new(m, &[(-0.2, 0.3)]).unwrap()
+    }
+
+    #[test]
+    fn spectrum_range_matches_a_dense_search() {
+        let sys = first_order();
+        for omega in [0.0, 0.3, 1.0, 2.5, PI] {
+            let r = sys.spectrum_range(omega).unwrap();
+            let grid: Vec<f64> = (0..=2000).map(|i| -0.2 + 0.5 * f64::from(i) / 2000.0).collect();
+            let vals: Vec<f64> = grid.iter().map(|&d| sys.residual_spectrum(&[d], &[omega]).unwrap()[0]).collect();
+            let (mn, mx) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            assert!(r.lower <= mn * (1.0 + 1e-12) && r.lower >= mn * (1.0 - 1e-5), "ω={omega}: {r:?} vs {mn}");
+            assert!(r.upper >= mx * (1.0 - 1e-12) && r.upper <= mx * (1.0 + 1e-5), "ω={omega}: {r:?} vs {mx}");
+        }
+    }
+
+    #[test]
+    fn boundary_ends_are_the_envelope_integrals() {
+        let sys = first_order();
+        let env = sys.spectral_envelope(64).unwrap();
+        let (b0_lo, b0_hi) = env.beta0_range();
+        let pts = env.boundary();
+        // M⁻(0) integrates φ2 everywhere, M⁻(π) φ1 (NOTES-001 item 3).
+        assert!((pts[0].beta0 - b0_hi).abs() < 1e-14 * b0_hi);
+        assert!((pts[pts.len() - 2].beta0 - b0_lo).abs() < 1e-14 * b0_hi);
+        // Every sampled (β0(δ), β1(δ)) lies between the two edges.
+        for i in 0..=10 {
+            let d = -0.2 + 0.05 * f64::from(i);
+            let beta = sys.residual_autocovariances(&[d], 1).unwrap();
+            assert!(beta[0] <= b0_hi * (1.0 + 1e-10) && beta[0] >= b0_lo * (1.0 - 1e-10), "δ={d}: {beta:?}");
+        }
+    }
+
+    #[test]
+    fn bad_partitions_are_named() {
+        let sys = first_order();
+        assert!(matches!(UncertainSystem::new(sys.m().clone(), &[]), Err(LinsysError::Signals(_))));
+        assert!(matches!(
+            UncertainSystem::new(sys.m().clone(), &[(1.0, 0.0)]),
+            Err(LinsysError::InvalidParameter { name: "delta range lower end", .. })
+        ));
+        assert!(matches!(sys.at(&[0.5]), Err(LinsysError::InvalidParameter { name: "delta", .. })));
+        assert!(matches!(
+            UncertainSystem::new(sys.m().clone(), &[(0.0, 0.1), (0.0, 0.1)]),
+            Err(LinsysError::Signals(_))
+        ));
+    }
+}
