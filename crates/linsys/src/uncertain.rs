@@ -148,7 +148,7 @@ impl UncertainSystem {
             });
         }
         for (&d, &(lo, hi)) in delta.iter().zip(&self.ranges) {
-            if !(d >= lo && d <= hi) {
+            if d.is_nan() || d < lo || d > hi {
                 return Err(LinsysError::InvalidParameter { name: "delta", value: d, expected: "inside its range" });
             }
         }
@@ -222,7 +222,7 @@ impl UncertainSystem {
             .iter()
             .map(|&d| 1.0 + d1 * d + d2 * d * d)
             .fold(f64::INFINITY, f64::min);
-        if !(dmin > 1e-14) {
+        if dmin.is_nan() || dmin <= 1e-14 {
             return Err(LinsysError::IllPosed {
                 what: "Δ ⋆ M on the uncertainty range",
                 loop_gain: "M11 Δ",
