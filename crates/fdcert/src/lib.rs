@@ -22,6 +22,8 @@
 pub mod cli;
 pub mod examples;
 pub mod figure;
+pub mod spec;
+pub mod worst_case;
 
 pub use fdcert_gauss as gauss;
 pub use fdcert_linsys as linsys;

@@ -1,17 +1,46 @@
 //! `fdcert false-alarm bounds`: the per-frame false alarm probability and the
 //! Sidak and extended Sidak bounds on the N-frame false alarm probability of a
 //! threshold test on a zero-mean stationary Gaussian residual (seed 001 eqs.
-//! (7), (19), (20)).
+//! (7), (19), (20)); `fdcert false-alarm worst-case SPEC`: the same over an
+//! uncertain system, gridded, with the spectral-envelope bound α_N^(2).
 
 use super::{CliError, positive};
+use crate::figure::write_csv;
+use crate::spec::{WorstCaseSpec, load};
+use crate::worst_case::{Options, Test, WorstCase, WorstCaseError, worst_case};
 use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound};
+use fdcert_linsys::BoundaryOperator;
 use serde_json::json;
+use std::path::PathBuf;
 
 /// `fdcert false-alarm …`.
 #[derive(Debug, clap::Subcommand)]
 pub enum FalseAlarmCommand {
     /// The three bounds for one residual, given its variance and lag-one covariance.
     Bounds(BoundsArgs),
+    /// The worst case over an uncertain system Δ ⋆ M described by a spec file
+    /// (TOML or JSON; see examples/aileron.toml): per-Δ bounds, the gridded
+    /// worst case and the spectral-envelope bound α_N^(2).
+    WorstCase(WorstCaseArgs),
+}
+
+/// Arguments of `fdcert false-alarm worst-case`.
+#[derive(Debug, clap::Args)]
+pub struct WorstCaseArgs {
+    /// The spec file (TOML, or JSON with a .json extension).
+    spec: PathBuf,
+    /// Grid points per uncertain parameter [default: the spec's, else 101].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+    grid_points: Option<u64>,
+    /// Relative change of α_N^(2) at which the frequency grid is accepted [default: the spec's, else 1e-6].
+    #[arg(long, value_parser = positive)]
+    envelope_tol: Option<f64>,
+    /// Print a JSON document instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Write CSV tables and SVG/PNG figures into this directory.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 /// Arguments of `fdcert false-alarm bounds`.
@@ -43,7 +72,13 @@ fn flag_error(e: GaussError) -> CliError {
 
 /// Runs the command.
 pub fn run(cmd: &FalseAlarmCommand) -> Result<(), CliError> {
-    let FalseAlarmCommand::Bounds(a) = cmd;
+    match cmd {
+        FalseAlarmCommand::Bounds(a) => run_bounds(a),
+        FalseAlarmCommand::WorstCase(a) => run_worst_case(a),
+    }
+}
+
+fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
     let p1 = prob_outside(a.threshold, 0.0, a.beta0.sqrt());
     let sidak = sidak_bound(p1, a.frames).map_err(flag_error)?;
     let extended = extended_sidak_bound(a.beta0, a.beta1, a.threshold, a.frames).map_err(flag_error)?;
@@ -72,6 +107,147 @@ pub fn run(cmd: &FalseAlarmCommand) -> Result<(), CliError> {
         println!("  {:<48} {:>12.4e}", "P1, per-frame false alarm (seed 001 eq. (7))", p1);
         println!("  {:<48} {:>12.4e}", "Sidak bound 1 - (1 - P1)^N (eq. (19))", sidak);
         println!("  {:<48} {:>12.4e}", "extended Sidak bound (eq. (20))", extended);
+    }
+    Ok(())
+}
+
+fn spec_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
+    CliError::Input(format!("{}: {e}", path.display()))
+}
+
+fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
+    let spec: WorstCaseSpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let sys = spec.system().map_err(|e| spec_error(&a.spec, e))?;
+    let test = Test { threshold: spec.threshold, frames: spec.frames };
+    let options = Options {
+        grid_points: a.grid_points.map_or(spec.analysis.grid_points, |g| g as usize),
+        refine: spec.analysis.refine,
+        envelope_tol: a.envelope_tol.unwrap_or(spec.analysis.envelope_tol),
+        ..Options::default()
+    };
+    let wc = worst_case(&sys, test, &options).map_err(|e| match e {
+        WorstCaseError::NotConverged { .. } => CliError::Internal(e.to_string()),
+        other => spec_error(&a.spec, other),
+    })?;
+    if let Some(dir) = &a.out {
+        write_worst_case(dir, &spec, &wc)?;
+    }
+    if a.json {
+        let row = |g: &crate::worst_case::BoundsAtDelta| {
+            json!({
+                "delta": if g.delta.len() == 1 { json!(g.delta[0]) } else { json!(g.delta) },
+                "beta0": g.beta0, "beta1": g.beta1, "beta2": g.beta2,
+                "p1": g.p1, "sidak": g.sidak, "extended_sidak": g.extended_sidak,
+            })
+        };
+        let mut doc = json!({
+            "seed": "001",
+            "title": spec.title,
+            "threshold": spec.threshold,
+            "frames": spec.frames,
+            "grid_points": options.grid_points,
+            "worst_delta": if wc.worst.delta.len() == 1 { json!(wc.worst.delta[0]) } else { json!(wc.worst.delta) },
+            "worst": row(&wc.worst),
+            "grid": wc.grid.iter().map(row).collect::<Vec<_>>(),
+            "alpha_n2": wc.envelope.as_ref().map(|e| e.alpha_n2),
+        });
+        if let Some(env) = &wc.envelope {
+            doc["envelope"] = json!({
+                "alpha_n2": env.alpha_n2,
+                "attained_at": { "operator": operator_name(env.attained_at.operator), "c": env.attained_at.c,
+                                  "beta0": env.attained_at.beta0, "beta1": env.attained_at.beta1 },
+                "beta0_range": [env.beta0_range.0, env.beta0_range.1],
+                "robust_h2_beta0_bound": env.beta0_range.1,
+                "robust_h2_method": "spectral envelope, eq. (30): exact sup over Δ at each frequency, adaptive frequency grid",
+                "robust_sidak": env.robust_sidak,
+                "panels": env.panels,
+                "last_change": env.last_change,
+            });
+        }
+        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+    } else {
+        print_worst_case(&spec, &options, &wc);
+    }
+    Ok(())
+}
+
+fn operator_name(op: BoundaryOperator) -> &'static str {
+    match op {
+        BoundaryOperator::Lower => "M-",
+        BoundaryOperator::Upper => "M+",
+    }
+}
+
+fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
+    if !spec.title.is_empty() {
+        println!("{}", spec.title);
+    }
+    println!(
+        "worst-case false alarm (seed 001): threshold T = {}, N = {} frames, {} grid points per parameter",
+        spec.threshold, spec.frames, options.grid_points
+    );
+    println!("  {:>10} {:>12} {:>12} {:>12} {:>12} {:>12}", "delta", "beta0", "beta1", "P1", "Sidak", "ext. Sidak");
+    let step = wc.grid.len().div_ceil(21).max(1);
+    for g in wc.grid.iter().step_by(step) {
+        println!(
+            "  {:>10} {:>12.6} {:>12.6} {:>12.4e} {:>12.4e} {:>12.4e}",
+            format!("{:.4}", g.delta[0]),
+            g.beta0,
+            g.beta1,
+            g.p1,
+            g.sidak,
+            g.extended_sidak
+        );
+    }
+    if step > 1 {
+        println!("  (every {step}th of {} rows; --json or --out for all)", wc.grid.len());
+    }
+    let w = &wc.worst;
+    println!(
+        "  worst case: delta = {:?}, extended Sidak bound {:.6e} (Sidak {:.6e})",
+        w.delta, w.extended_sidak, w.sidak
+    );
+    if let Some(env) = &wc.envelope {
+        println!(
+            "  spectral-envelope bound alpha_N^(2) = {:.6e} (at {}(c = {:.4}), {} panels, last change {:.1e}); ratio to the gridded worst case {:.5}",
+            env.alpha_n2,
+            operator_name(env.attained_at.operator),
+            env.attained_at.c,
+            env.panels,
+            env.last_change,
+            env.alpha_n2 / w.extended_sidak
+        );
+        println!(
+            "  robust H2: beta0* <= {:.6} (envelope, eq. (30)); worst-case Sidak bound from it {:.6e}",
+            env.beta0_range.1, env.robust_sidak
+        );
+    } else {
+        println!("  (the spectral-envelope bound needs a single uncertain parameter)");
+    }
+}
+
+fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase) -> Result<(), CliError> {
+    let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
+    let k = wc.worst.delta.len();
+    let mut header: Vec<String> =
+        (0..k).map(|i| if k == 1 { "delta".into() } else { format!("delta{}", i + 1) }).collect();
+    header.extend(["beta0", "beta1", "beta2", "p1", "sidak", "extended_sidak"].map(String::from));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    write_csv(&dir.join("worst_case_grid.csv"), &header, &wc.grid_rows()).map_err(out)?;
+    if let Some(env) = &wc.envelope {
+        let rows: Vec<Vec<f64>> = env
+            .boundary
+            .iter()
+            .map(|p| vec![if p.operator == BoundaryOperator::Lower { -1.0 } else { 1.0 }, p.c, p.beta0, p.beta1])
+            .collect();
+        write_csv(&dir.join("envelope_boundary.csv"), &["operator_minus1_or_plus1", "c", "beta0", "beta1"], &rows)
+            .map_err(out)?;
+    }
+    if k == 1 {
+        let title =
+            if spec.title.is_empty() { "Worst-case false alarm bounds".to_string() } else { spec.title.clone() };
+        wc.figure(&title).write(dir, "worst_case_bounds").map_err(out)?;
     }
     Ok(())
 }

@@ -1,3 +1,4 @@
 //! The seeds' example systems, shared by the CLI and `cargo xtask reproduce`.
 
+pub mod aileron;
 pub mod duplex;

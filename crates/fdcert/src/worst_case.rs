@@ -1,0 +1,380 @@
+//! Worst-case N-frame false alarm probability of a threshold test on the
+//! residual of an uncertain system Δ ⋆ M (seed 001, Secs. III-IV): the
+//! bounds at one Δ, the worst case over a grid of Δ (refined locally), and
+//! the spectral-envelope bound α_N^(2) that holds for every Δ at once.
+//!
+//! It stands on both ground-floor crates: the systems from fdcert-linsys
+//! ([`UncertainSystem`]), the probabilities from fdcert-gauss.
+
+use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke};
+use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound};
+use fdcert_linsys::{BoundaryPoint, LinsysError, UncertainSystem};
+
+/// What went wrong in a worst-case analysis.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WorstCaseError {
+    /// The system (or a Δ in its range) is not usable.
+    #[error(transparent)]
+    System(#[from] LinsysError),
+    /// A bound's parameters are outside its domain.
+    #[error(transparent)]
+    Bound(#[from] GaussError),
+    /// An analysis option is out of range.
+    #[error("invalid {name} = {value}: must be {expected}")]
+    InvalidOption {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The condition it must satisfy.
+        expected: &'static str,
+    },
+    /// The envelope bound did not settle to the tolerance within the panel limit.
+    #[error(
+        "the envelope bound changed by {change:e} (relative) between the last two grids of {panels} panels, above the tolerance {tol:e}"
+    )]
+    NotConverged {
+        /// Last relative change.
+        change: f64,
+        /// Panels of the last grid.
+        panels: usize,
+        /// Requested tolerance.
+        tol: f64,
+    },
+}
+
+/// The threshold test and window the bounds are for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Test {
+    /// T of |r_k| > T.
+    pub threshold: f64,
+    /// N, frames in the window (3.6e5: one hour at 100 Hz).
+    pub frames: u64,
+}
+
+/// Residual statistics and the three bounds at one Δ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundsAtDelta {
+    /// The uncertain parameters.
+    pub delta: Vec<f64>,
+    /// β0(Δ), the residual variance (seed 001 eq. (6), l = 0).
+    pub beta0: f64,
+    /// β1(Δ), the lag-one covariance.
+    pub beta1: f64,
+    /// β2(Δ), the lag-two covariance (for the third-order bound).
+    pub beta2: f64,
+    /// P1(Δ) = P(|r| > T), eq. (7) with β0 read as a variance (NOTES-001 item 1).
+    pub p1: f64,
+    /// Sidak's bound 1 - Q1^N, eq. (17).
+    pub sidak: f64,
+    /// The extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2, eq. (20).
+    pub extended_sidak: f64,
+}
+
+impl BoundsAtDelta {
+    /// The third-order bound 1 - (Q3/Q2)^(N-3) Q3 at this Δ (beyond the paper:
+    /// its ref. [9]; a trivariate computation, about 2 ms).
+    ///
+    /// # Errors
+    /// Those of [`third_order_sidak_bound`] (N < 3 among them).
+    pub fn third_order(&self, test: Test) -> Result<f64, WorstCaseError> {
+        Ok(third_order_sidak_bound(self.beta0, self.beta1, self.beta2, test.threshold, test.frames)?)
+    }
+}
+
+/// The bounds at one Δ (seed 001 eqs. (7), (17), (20)).
+///
+/// # Errors
+/// A Δ outside its range, an unstable Δ ⋆ M, a threshold that is not
+/// positive, N < 2.
+pub fn bounds_at(sys: &UncertainSystem, delta: &[f64], test: Test) -> Result<BoundsAtDelta, WorstCaseError> {
+    let beta = sys.residual_autocovariances(delta, 2)?;
+    let (beta0, beta1, beta2) = (beta[0], beta[1], beta[2]);
+    let extended = extended_sidak_bound(beta0, beta1, test.threshold, test.frames)?;
+    let p1 = prob_outside(test.threshold, 0.0, beta0.sqrt());
+    let sidak = sidak_bound(p1, test.frames)?;
+    Ok(BoundsAtDelta { delta: delta.to_vec(), beta0, beta1, beta2, p1, sidak, extended_sidak: extended })
+}
+
+/// How a worst-case analysis grids and refines.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Grid points per uncertain parameter, ends included (>= 2).
+    pub grid_points: usize,
+    /// Golden-section refinement of the largest extended bound between its grid neighbours.
+    pub refine: bool,
+    /// Relative change of α_N^(2) between two successive doublings of the
+    /// frequency grid at which the envelope bound is accepted.
+    pub envelope_tol: f64,
+    /// First frequency grid, panels.
+    pub envelope_panels: usize,
+    /// Largest frequency grid, panels.
+    pub max_envelope_panels: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { grid_points: 101, refine: true, envelope_tol: 1e-6, envelope_panels: 64, max_envelope_panels: 16_384 }
+    }
+}
+
+/// The spectral-envelope bound α_N^(2) of seed 001 Sec. IV-B.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvelopeBound {
+    /// α_N^(2) = 1 - min over the boundary of γ_N^(2) >= P_N*.
+    pub alpha_n2: f64,
+    /// The boundary point that attains it.
+    pub attained_at: BoundaryPoint,
+    /// [β0_min, β0_max] of eq. (30); β0_max bounds the worst-case variance β0*
+    /// of the robust H2 problem, eq. (14) (see [`EnvelopeBound::robust_sidak`]).
+    pub beta0_range: (f64, f64),
+    /// Sidak's bound eq. (19) with β0* replaced by its envelope bound β0_max.
+    pub robust_sidak: f64,
+    /// Panels of the frequency grid that was accepted (the c grid has one more point).
+    pub panels: usize,
+    /// Relative change of α_N^(2) from the grid with half as many panels.
+    pub last_change: f64,
+    /// The accepted grid's boundary points, M⁻ and M⁺ at every c.
+    pub boundary: Vec<BoundaryPoint>,
+}
+
+/// The gridded worst case and the envelope bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorstCase {
+    /// The bounds at every grid point.
+    pub grid: Vec<BoundsAtDelta>,
+    /// The Δ with the largest extended bound (refined when asked).
+    pub worst: BoundsAtDelta,
+    /// The envelope bound (one uncertain parameter only).
+    pub envelope: Option<EnvelopeBound>,
+}
+
+fn check_options(o: &Options) -> Result<(), WorstCaseError> {
+    let bad = |name, value: f64, expected| Err(WorstCaseError::InvalidOption { name, value, expected });
+    if o.grid_points < 2 {
+        return bad("grid_points", o.grid_points as f64, "at least 2");
+    }
+    if o.envelope_tol.is_nan() || o.envelope_tol <= 0.0 {
+        return bad("envelope_tol", o.envelope_tol, "positive");
+    }
+    if o.envelope_panels < 2 {
+        return bad("envelope_panels", o.envelope_panels as f64, "at least 2");
+    }
+    if o.max_envelope_panels < o.envelope_panels {
+        return bad("max_envelope_panels", o.max_envelope_panels as f64, "at least envelope_panels");
+    }
+    Ok(())
+}
+
+/// The grid of Δ: the product of `points` equally spaced values per parameter.
+fn delta_grid(ranges: &[(f64, f64)], points: usize) -> Vec<Vec<f64>> {
+    let axis = |&(lo, hi): &(f64, f64)| -> Vec<f64> {
+        (0..points)
+            .map(|i| if i + 1 == points { hi } else { lo + (hi - lo) * i as f64 / (points - 1) as f64 })
+            .collect()
+    };
+    ranges.iter().map(axis).fold(vec![Vec::new()], |acc, ax| {
+        acc.iter().flat_map(|p| ax.iter().map(move |&v| [p.as_slice(), &[v]].concat())).collect()
+    })
+}
+
+/// Golden-section search for the largest extended bound along parameter
+/// `i` in [lo, hi], the other parameters fixed.
+fn refine_along(
+    sys: &UncertainSystem,
+    start: &BoundsAtDelta,
+    i: usize,
+    (lo, hi): (f64, f64),
+    test: Test,
+) -> Result<BoundsAtDelta, WorstCaseError> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let at = |x: f64| {
+        let mut d = start.delta.clone();
+        d[i] = x;
+        bounds_at(sys, &d, test)
+    };
+    let (mut a, mut b) = (lo, hi);
+    let (mut x1, mut x2) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
+    let (mut f1, mut f2) = (at(x1)?, at(x2)?);
+    for _ in 0..60 {
+        if (b - a) <= 1e-12 * (1.0 + a.abs().max(b.abs())) {
+            break;
+        }
+        if f1.extended_sidak >= f2.extended_sidak {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - INV_PHI * (b - a);
+            f1 = at(x1)?;
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + INV_PHI * (b - a);
+            f2 = at(x2)?;
+        }
+    }
+    let best = if f1.extended_sidak >= f2.extended_sidak { f1 } else { f2 };
+    Ok(if best.extended_sidak > start.extended_sidak { best } else { start.clone() })
+}
+
+/// The worst case over the uncertainty set: the bounds on a grid of Δ, the
+/// grid point with the largest extended bound refined between its
+/// neighbours (one golden-section pass per parameter), and, for one
+/// uncertain parameter, the envelope bound α_N^(2).
+///
+/// The gridded worst case is a lower estimate of max_Δ of the extended bound;
+/// α_N^(2) is an upper bound on P_N* (Lemmas 2-4), up to the frequency
+/// quadrature, which is refined until α changes by less than
+/// `options.envelope_tol`.
+///
+/// # Errors
+/// Bad options, an unstable Δ ⋆ M anywhere on the grid, bound domain errors,
+/// an envelope that does not settle within `max_envelope_panels`.
+pub fn worst_case(sys: &UncertainSystem, test: Test, options: &Options) -> Result<WorstCase, WorstCaseError> {
+    check_options(options)?;
+    let grid = delta_grid(sys.ranges(), options.grid_points)
+        .iter()
+        .map(|d| bounds_at(sys, d, test))
+        .collect::<Result<Vec<_>, _>>()?;
+    let best =
+        grid.iter().enumerate().fold(0, |b, (i, g)| if g.extended_sidak > grid[b].extended_sidak { i } else { b });
+    let mut worst = grid[best].clone();
+    if options.refine {
+        for (i, &(lo, hi)) in sys.ranges().iter().enumerate() {
+            let step = (hi - lo) / (options.grid_points - 1) as f64;
+            let x = worst.delta[i];
+            worst = refine_along(sys, &worst, i, ((x - step).max(lo), (x + step).min(hi)), test)?;
+        }
+    }
+    let envelope = if sys.ranges().len() == 1 { Some(envelope_bound(sys, test, options)?) } else { None };
+    Ok(WorstCase { grid, worst, envelope })
+}
+
+/// α_N^(2) on one frequency grid of `panels` panels: the largest extended
+/// bound over the boundary points (`last_change` is left NaN).
+fn envelope_on(sys: &UncertainSystem, panels: usize, test: Test) -> Result<EnvelopeBound, WorstCaseError> {
+    let env = sys.spectral_envelope(panels)?;
+    let boundary = env.boundary();
+    let mut best: Option<(f64, BoundaryPoint)> = None;
+    for p in &boundary {
+        let b = extended_sidak_bound(p.beta0, p.beta1, test.threshold, test.frames)?;
+        if best.is_none_or(|(v, _)| b > v) {
+            best = Some((b, *p));
+        }
+    }
+    let (alpha_n2, attained_at) = best.expect("a grid has boundary points");
+    let beta0_range = env.beta0_range();
+    let robust_sidak = sidak_bound(prob_outside(test.threshold, 0.0, beta0_range.1.sqrt()), test.frames)?;
+    Ok(EnvelopeBound { alpha_n2, attained_at, beta0_range, robust_sidak, panels, last_change: f64::NAN, boundary })
+}
+
+/// The spectral-envelope bound α_N^(2) (seed 001 Sec. IV-B, Lemmas 2-4):
+/// φ1, φ2 exact at each frequency, the boundary of Υ̃1 traced by M⁻ and M⁺
+/// on the panel ends, the grid doubled until α changes by less than the tolerance.
+///
+/// # Errors
+/// More than one uncertain parameter; those of [`worst_case`].
+pub fn envelope_bound(sys: &UncertainSystem, test: Test, options: &Options) -> Result<EnvelopeBound, WorstCaseError> {
+    check_options(options)?;
+    let mut last = envelope_on(sys, options.envelope_panels, test)?;
+    while last.panels * 2 <= options.max_envelope_panels {
+        let mut next = envelope_on(sys, last.panels * 2, test)?;
+        let diff = (next.alpha_n2 - last.alpha_n2).abs();
+        next.last_change = if next.alpha_n2 > 0.0 { diff / next.alpha_n2 } else { diff };
+        if next.last_change <= options.envelope_tol {
+            return Ok(next);
+        }
+        last = next;
+    }
+    Err(WorstCaseError::NotConverged { change: last.last_change, panels: last.panels, tol: options.envelope_tol })
+}
+
+impl WorstCase {
+    /// Seed 001 Fig. 4 for this system: the sampled Sidak and extended Sidak
+    /// bounds over the first uncertain parameter and the α_N^(2) line.
+    pub fn figure(&self, title: &str) -> Figure {
+        let pts = |f: fn(&BoundsAtDelta) -> f64| -> Vec<(f64, f64)> {
+            self.grid.iter().filter(|g| f(g) > 0.0).map(|g| (g.delta[0], f(g))).collect()
+        };
+        let sidak = pts(|g| g.sidak);
+        let extended = pts(|g| g.extended_sidak);
+        let (x0, x1) = self
+            .grid
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), g| (a.min(g.delta[0]), b.max(g.delta[0])));
+        let mut series = vec![
+            Series {
+                name: "Sidak bound 1 - γ_N^(1)(Δ)".into(),
+                points: sidak.clone(),
+                color: 1,
+                stroke: Stroke::Dashed,
+            },
+            Series {
+                name: "extended Sidak bound 1 - γ_N^(2)(Δ)".into(),
+                points: extended.clone(),
+                color: 0,
+                stroke: Stroke::Solid,
+            },
+        ];
+        let mut values: Vec<f64> = sidak.iter().chain(&extended).map(|p| p.1).collect();
+        if let Some(env) = &self.envelope {
+            series.push(Series {
+                name: "α_N^(2), spectral envelope".into(),
+                points: vec![(x0, env.alpha_n2), (x1, env.alpha_n2)],
+                color: 2,
+                stroke: Stroke::Solid,
+            });
+            values.push(env.alpha_n2);
+        }
+        let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        let lo = if lo.is_finite() { lo / 2.0 } else { 1e-300 };
+        Figure {
+            panels: vec![Panel {
+                title: title.to_string(),
+                x: Axis { label: "Δ".into(), range: (x0, x1), scale: Scale::Linear },
+                y: Axis { label: "bound on P_N(Δ)".into(), range: (lo, (hi * 2.0).max(lo * 10.0)), scale: Scale::Log },
+                series,
+                markers: vec![Marker {
+                    name: "refined worst case".into(),
+                    at: (self.worst.delta[0], self.worst.extended_sidak),
+                    color: 3,
+                }],
+            }],
+            panel_size: (900, 560),
+        }
+    }
+
+    /// The grid as CSV rows: delta (first parameter…), beta0, beta1, beta2, p1, sidak, extended_sidak.
+    pub fn grid_rows(&self) -> Vec<Vec<f64>> {
+        self.grid
+            .iter()
+            .map(|g| {
+                let mut r = g.delta.clone();
+                r.extend([g.beta0, g.beta1, g.beta2, g.p1, g.sidak, g.extended_sidak]);
+                r
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::examples::aileron::{PAPER, PAPER_READING};
+
+    #[test]
+    fn grid_covers_the_corners() {
+        let g = delta_grid(&[(-1.0, 1.0), (0.0, 2.0)], 3);
+        assert_eq!(g.len(), 9);
+        assert_eq!(g[0], vec![-1.0, 0.0]);
+        assert_eq!(g[8], vec![1.0, 2.0]);
+    }
+
+    #[test]
+    fn bad_options_are_named() {
+        let sys = PAPER.system(PAPER_READING).unwrap();
+        let test = Test { threshold: PAPER.threshold, frames: PAPER.frames };
+        let o = Options { grid_points: 1, ..Options::default() };
+        let e = worst_case(&sys, test, &o).unwrap_err();
+        assert!(e.to_string().contains("grid_points = 1"), "{e}");
+        let o = Options { envelope_tol: 0.0, ..Options::default() };
+        assert!(matches!(worst_case(&sys, test, &o), Err(WorstCaseError::InvalidOption { name: "envelope_tol", .. })));
+    }
+}
