@@ -171,3 +171,35 @@ fn sidak_bounds() {
     }
     w.finish();
 }
+
+/// The seed 001 references (testdata/seed001/ar1.json, made by testdata/gen/seed001.py).
+fn load_seed001(key: &str) -> Vec<Value> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../testdata/seed001/ar1.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let doc: Value = serde_json::from_str(&text).expect("reference JSON");
+    doc[key].as_array().expect("cases").clone()
+}
+
+#[test]
+fn trivariate_escape() {
+    let mut w = Worst::new("box3_escape", 1e-10);
+    for c in load_seed001("box3_escape") {
+        let (t, r1, r2) = (num(&c, "t"), num(&c, "rho1"), num(&c, "rho2"));
+        w.see(g::box3_escape(t, r1, r2), reference(&c, "value"), || format!("t = {t}, rho1 = {r1}, rho2 = {r2}"));
+    }
+    w.finish();
+}
+
+#[test]
+fn ar1_exact_false_alarm() {
+    // The reference is a dense 1600-node Gauss-Legendre iteration in double
+    // precision summed over every frame; its own error is near 1e-12.
+    let mut w = Worst::new("ar1_false_alarm", 1e-10);
+    for c in load_seed001("ar1_false_alarm") {
+        let (rho, t, n) = (num(&c, "rho"), num(&c, "t"), c["n"].as_u64().unwrap());
+        w.see(g::ar1_false_alarm(1.0, rho, t, n).unwrap(), reference(&c, "value"), || {
+            format!("rho = {rho}, t = {t}, n = {n}")
+        });
+    }
+    w.finish();
+}
