@@ -170,7 +170,7 @@ fn check_options(o: &Options) -> Result<(), WorstCaseError> {
 fn delta_grid(ranges: &[(f64, f64)], points: usize) -> Vec<Vec<f64>> {
     let axis = |&(lo, hi): &(f64, f64)| -> Vec<f64> {
         (0..points)
-            .map(|i| if i + 1 == points { hi } else { lo + (hi - lo) * i as f64 / (points - 1) as f64 })
+            .map(|i| if i + 1 == points { hi } else { (lo + (hi - lo) * i as f64 / (points - 1) as f64).min(hi) })
             .collect()
     };
     ranges.iter().map(axis).fold(vec![Vec::new()], |acc, ax| {
