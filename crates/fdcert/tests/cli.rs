@@ -110,3 +110,63 @@ fn false_alarm_bounds_json_and_errors() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta0"));
 }
+
+fn example(name: &str) -> String {
+    format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn worst_case_json_has_every_documented_key_and_out_writes_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = example("aileron.toml");
+    let out = fdcert(&[
+        "false-alarm",
+        "worst-case",
+        &spec,
+        "--grid-points",
+        "11",
+        "--json",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let alpha = doc["alpha_n2"].as_f64().expect("alpha_n2");
+    assert_eq!(doc["worst_delta"].as_f64(), Some(1.0));
+    let grid = doc["grid"].as_array().expect("grid");
+    assert_eq!(grid.len(), 11);
+    for row in grid {
+        for key in ["delta", "beta0", "beta1", "p1", "sidak", "extended_sidak"] {
+            assert!(row[key].as_f64().is_some(), "grid row misses {key}: {row}");
+        }
+        assert!(alpha >= row["extended_sidak"].as_f64().unwrap());
+    }
+    for f in ["worst_case_grid.csv", "envelope_boundary.csv", "worst_case_bounds.svg", "worst_case_bounds.png"] {
+        let meta = std::fs::metadata(dir.path().join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert!(meta.len() > 100, "{f} is empty");
+    }
+}
+
+#[test]
+fn worst_case_bad_specs_exit_2_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("aileron.toml")).unwrap();
+    let cases = [
+        ("typo.toml", text.replace("threshold = 45.0", "treshold = 45.0"), "treshold"),
+        ("range.toml", text.replace("ranges = [[-1.0, 1.0]]", "ranges = [[1.0, -1.0]]"), "lower end"),
+        ("shape.toml", text.replace("[0.0, 0.0, 0.995],", "[0.0, 0.995],"), "system.a"),
+        ("threshold.toml", text.replace("threshold = 45.0", "threshold = -45.0"), "threshold"),
+        ("missing.toml", String::new(), "missing"),
+    ];
+    for (name, body, needle) in cases {
+        let path = dir.path().join(name);
+        if !body.is_empty() {
+            std::fs::write(&path, body).unwrap();
+        }
+        let out = fdcert(&["false-alarm", "worst-case", path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(needle) || (needle == "missing" && err.contains("No such file")), "{name}: {err}");
+    }
+}
