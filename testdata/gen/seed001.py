@@ -10,7 +10,8 @@ printed parameters, independently of the Rust code; at several δ the residual
 autocovariances β0, β1, β2 from the Lyapunov equation solved as a linear system
 in mpmath (40 digits), P1 = erfc(t/√2), Sidak 1 - (1 - P1)^N, and the extended
 bound 1 - (Q2/Q1)^(N-2) Q2 with 1 - Q2/Q1 from a tanh-sinh integral of a
-positive integrand (no cancellation); also the third-order bound at two δ.
+positive integrand (no cancellation); also the third-order bound at two δ, and
+the extended bound at δ = 1 for thresholds 40 to 60.
 
 ar1.json: the exact N-frame false alarm probability of a unit-variance AR(1)
 residual, by a dense composite Gauss-Legendre Nyström iteration (numpy, 20
@@ -155,6 +156,16 @@ def bounds(delta):
     return row
 
 
+def threshold_case(T_):
+    """The extended bound at δ = 1 for another threshold."""
+    b0, b1, _ = autocov(1.0)
+    t = mp.mpf(T_) / mp.sqrt(b0)
+    p1 = mp.erfc(t / mp.sqrt(2))
+    e2 = box_escape(t, b1 / b0)
+    ext = -mp.expm1((N - 2) * mp.log1p(-e2 / (1 - p1)) + mp.log1p(-(p1 + e2)))
+    return {"threshold": T_, "extended_sidak": pair(ext)}
+
+
 def box3_case(args):
     t, r1, r2 = args
     mp.mp.dps = 20
@@ -202,13 +213,15 @@ def main():
                   (6.9, 0.976, 0.9526)]
     with Pool(2) as pool:
         ail = pool.map(bounds, deltas)
+        thr = pool.map(threshold_case, [40, 45, 50, 55, 60])
         b3 = pool.map(box3_case, box3_cases)
         ar = pool.map(ar1_exact, ar1_cases)
     prov = ("testdata/gen/seed001.py: mpmath %s at 40 digits (box3 at 20); numpy %s for the AR(1) iteration"
             % (mp.__version__, np.__version__))
     with open(os.path.join(OUT, "aileron.json"), "w") as fh:
         json.dump({"provenance": prov, "reading": "gust at the plant input ahead of the uncertain gain",
-                   "threshold": T, "frames": N, "cases": ail}, fh, indent=1)
+                   "threshold": T, "frames": N, "cases": ail,
+                   "delta_one_thresholds": thr}, fh, indent=1)
     with open(os.path.join(OUT, "ar1.json"), "w") as fh:
         json.dump({"provenance": prov, "box3_escape": b3, "ar1_false_alarm": ar}, fh, indent=1)
 

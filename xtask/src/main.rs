@@ -4,6 +4,7 @@
 //! (`seed002-fig3`, …); with none named, all run.
 
 mod report;
+mod seed001;
 mod seed002;
 
 use report::{Report, Verdict};
@@ -15,6 +16,9 @@ type Item = (&'static str, fn(&mut Report));
 
 /// Every reproduction, in report order.  Each seed's issue adds its items.
 const ITEMS: &[Item] = &[
+    ("seed001-fig4", seed001::fig4),
+    ("seed001-readings", seed001::readings),
+    ("seed001-cancellation", seed001::cancellation),
     ("seed002-sec5.1", seed002::sec5_1),
     ("seed002-fig3", seed002::fig3),
     ("seed002-fig4", seed002::fig4),
@@ -83,7 +87,7 @@ fn main() -> ExitCode {
     if check && fails > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
 }
 
-fn workspace_root() -> PathBuf {
+pub(crate) fn workspace_root() -> PathBuf {
     let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     manifest.parent().map(PathBuf::from).unwrap_or(manifest)
 }

@@ -34,11 +34,12 @@ pub struct Report {
     dir: PathBuf,
     section: String,
     checks: Vec<Check>,
+    notes: Vec<(String, String)>,
 }
 
 impl Report {
     pub fn new(dir: PathBuf) -> Self {
-        Report { dir, section: String::new(), checks: Vec::new() }
+        Report { dir, section: String::new(), checks: Vec::new(), notes: Vec::new() }
     }
 
     /// Start the section of one reproduction item.
@@ -65,6 +66,12 @@ impl Report {
             verdict,
             evidence: evidence.into(),
         });
+    }
+
+    /// Record a paragraph (a table of computed values, a reading that was
+    /// chosen) shown under the current item after the verdict tables.
+    pub fn note(&mut self, text: &str) {
+        self.notes.push((self.section.clone(), text.to_string()));
     }
 
     /// The output directory (target/reproduce).
@@ -111,6 +118,12 @@ impl Report {
                 );
             }
             md.push('\n');
+        }
+        if !self.notes.is_empty() {
+            md.push_str("## Notes\n\n");
+            for (section, text) in &self.notes {
+                let _ = writeln!(md, "### {section}\n\n{text}\n");
+            }
         }
         let path = self.dir.join("report.md");
         std::fs::write(&path, md)?;

@@ -13,8 +13,8 @@
 //! | reading | plant output | worst δ | sampled extended bound at worst δ |
 //! |---|---|---|---|
 //! | [`DisturbanceEntry::BeforeUncertainty`] | G0 (1 + δ W_u)(u + w) | **δ = 1** | 9.2e-7 |
-//! | [`DisturbanceEntry::AfterUncertainty`] | G0 ((1 + δ W_u) u + w) | δ = -1 | 2.9e-5 |
-//! | [`DisturbanceEntry::AtOutput`] | G0 (1 + δ W_u) u + w | δ = -1 | 1.9e-7 |
+//! | [`DisturbanceEntry::AfterUncertainty`] | G0 ((1 + δ W_u) u + w) | δ = -1 | 2.6e-5 |
+//! | [`DisturbanceEntry::AtOutput`] | G0 (1 + δ W_u) u + w | δ = -1 | 2.1e-7 |
 //!
 //! The paper states that the worst case is δ = 1 (and that α_N^(2) is very
 //! tight because the envelope's upper edge is the δ = 1 spectrum).  Only the
