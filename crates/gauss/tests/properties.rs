@@ -2,7 +2,8 @@
 //! Failing inputs are kept in proptest-regressions/ beside this file.
 
 use fdcert_gauss::{
-    box_escape, box_stay, bvn_upper, extended_sidak_bound, norm_sf, prob_inside, prob_outside, sidak_bound,
+    ar1_false_alarm, box_escape, box_stay, box3_escape, bvn_upper, extended_sidak_bound, norm_sf, prob_inside,
+    prob_outside, sidak_bound, third_order_sidak_bound,
 };
 use proptest::prelude::*;
 
@@ -76,5 +77,49 @@ proptest! {
         prop_assert!((0.0..=1.0).contains(&ext), "{ext}");
         let sid = sidak_bound(prob_outside(t, 0.0, 1.0), n).unwrap();
         prop_assert!((0.0..=1.0).contains(&sid), "{sid}");
+    }
+}
+
+proptest! {
+    // Each case runs the trivariate integral and, for the AR(1) truth, a
+    // Nyström recursion: fewer cases.
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// For an AR(1) residual (β2 = β1²/β0) with β1 >= 0, the bounds are
+    /// ordered above the truth: exact <= third order <= extended <= Sidak.
+    #[test]
+    fn ar1_truth_lies_below_the_ordered_bounds(rho in 0.0..0.95f64, t in 1.5..5.5f64, n in 3u64..400) {
+        let exact = ar1_false_alarm(1.0, rho, t, n).unwrap();
+        let third = third_order_sidak_bound(1.0, rho, rho * rho, t, n).unwrap();
+        let ext = extended_sidak_bound(1.0, rho, t, n).unwrap();
+        let sid = sidak_bound(prob_outside(t, 0.0, 1.0), n).unwrap();
+        prop_assert!(exact <= third * (1.0 + SLACK), "exact {exact:e} > third {third:e}");
+        prop_assert!(third <= ext * (1.0 + SLACK), "third {third:e} > extended {ext:e}");
+        prop_assert!(ext <= sid * (1.0 + SLACK), "extended {ext:e} > Sidak {sid:e}");
+    }
+
+    /// More frames can only add alarms; a higher threshold can only remove them.
+    #[test]
+    fn bounds_grow_with_frames_and_shrink_with_threshold(
+        rho in 0.0..0.99f64, t in 1.0..9.0f64, dt in 0.0..1.0f64, n in 3u64..1_000_000, dn in 0u64..1_000_000,
+    ) {
+        let (t2, n2) = (t + dt, n + dn);
+        for (name, f) in [
+            ("extended", &(|t: f64, n: u64| extended_sidak_bound(1.0, rho, t, n).unwrap()) as &dyn Fn(f64, u64) -> f64),
+            ("third", &|t: f64, n: u64| third_order_sidak_bound(1.0, rho, rho * rho, t, n).unwrap()),
+        ] {
+            prop_assert!(f(t, n) <= f(t, n2) * (1.0 + SLACK), "{name} decreases with n");
+            prop_assert!(f(t2, n) <= f(t, n) * (1.0 + SLACK), "{name} increases with T");
+        }
+    }
+
+    /// {|X1| <= t, |X2| <= t, |X3| > t} lies inside {|X2| <= t, |X3| > t}.
+    #[test]
+    fn three_frame_escape_is_below_the_two_frame_one(rho1 in -0.99..0.99f64, c in -0.99..0.99f64, t in 0.5..9.0f64) {
+        // ρ2 from a valid conditional correlation c = (ρ2 - ρ1²)/(1 - ρ1²).
+        let rho2 = rho1 * rho1 + c * (1.0 - rho1 * rho1);
+        let e3 = box3_escape(t, rho1, rho2);
+        let e2 = box_escape(t, rho1);
+        prop_assert!(e3 >= 0.0 && e3 <= e2 * (1.0 + SLACK), "box3 {e3:e} > box {e2:e}");
     }
 }
