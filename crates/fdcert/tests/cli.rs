@@ -109,6 +109,47 @@ fn false_alarm_bounds_json_and_errors() {
     let bad = fdcert(&["false-alarm", "bounds", "--beta0", "-1", "--beta1", "0", "--threshold", "1", "--frames", "10"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta0"));
+    let bad = fdcert(&[
+        "false-alarm",
+        "bounds",
+        "--beta0",
+        "1",
+        "--beta1",
+        "0.9",
+        "--beta2",
+        "0.1",
+        "--threshold",
+        "3",
+        "--frames",
+        "10",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta2"));
+}
+
+#[test]
+fn false_alarm_bounds_third_order_and_ar1_are_ordered() {
+    let out = fdcert(&[
+        "false-alarm",
+        "bounds",
+        "--beta0",
+        "1",
+        "--beta1",
+        "0.9",
+        "--beta2",
+        "0.81",
+        "--ar1",
+        "--threshold",
+        "3.6",
+        "--frames",
+        "100",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let get = |k: &str| doc[k].as_f64().unwrap_or_else(|| panic!("missing {k}"));
+    assert!(get("ar1_exact") <= get("third_order") && get("third_order") <= get("extended_sidak"));
+    assert!(get("extended_sidak") <= get("sidak"));
 }
 
 fn example(name: &str) -> String {

@@ -54,6 +54,20 @@ fn aileron_bounds_match_the_mpmath_reference() {
 }
 
 #[test]
+fn state_space_and_spectrum_routes_agree() {
+    // Seed 001 eq. (6): β_l = (1/π) ∫_0^π Φ_R(ω) cos(lω) dω, against the Lyapunov route.
+    let sys = PAPER.system(PAPER_READING).unwrap();
+    for d in [-1.0, 0.25, 1.0] {
+        let ss = sys.residual_autocovariances(&[d], 2).unwrap();
+        let spec = fdcert::linsys::autocovariances_from_spectrum(&sys.at(&[d]).unwrap(), 2, None).unwrap();
+        for l in 0..=2 {
+            let e = ((spec[l][(0, 0)] - ss[l]) / ss[0]).abs();
+            assert!(e < 1e-12, "δ = {d}, lag {l}: spectrum {} vs state space {}", spec[l][(0, 0)], ss[l]);
+        }
+    }
+}
+
+#[test]
 fn the_paper_reading_is_the_one_with_worst_case_at_delta_one() {
     let test = Test { threshold: PAPER.threshold, frames: PAPER.frames };
     let options = Options { grid_points: 21, ..Options::default() };

@@ -8,7 +8,9 @@ use super::{CliError, positive};
 use crate::figure::write_csv;
 use crate::spec::{WorstCaseSpec, load};
 use crate::worst_case::{Options, Test, WorstCase, WorstCaseError, worst_case};
-use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound};
+use fdcert_gauss::{
+    GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
+};
 use fdcert_linsys::BoundaryOperator;
 use serde_json::json;
 use std::path::PathBuf;
@@ -59,6 +61,12 @@ pub struct BoundsArgs {
     /// N, the number of frames (3.6e5 is one hour at 100 Hz).
     #[arg(long, value_parser = clap::value_parser!(u64).range(2..))]
     frames: u64,
+    /// β2, the lag-two covariance: adds the third-order bound (needs N >= 3).
+    #[arg(long)]
+    beta2: Option<f64>,
+    /// Also the exact N-frame probability if the residual is AR(1) (β_l = β0 (β1/β0)^l; |β1/β0| <= 0.999).
+    #[arg(long)]
+    ar1: bool,
     /// Print a JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -66,8 +74,11 @@ pub struct BoundsArgs {
 
 /// A bound error names a parameter; the flag has the same name.
 fn flag_error(e: GaussError) -> CliError {
-    let text = e.to_string().replace("invalid beta1", "invalid --beta1").replace("invalid beta0", "invalid --beta0");
-    CliError::Input(text)
+    let mut text = e.to_string();
+    for p in ["beta0", "beta1", "beta2", "threshold"] {
+        text = text.replace(&format!("invalid {p} "), &format!("invalid --{p} "));
+    }
+    CliError::Input(text.replace("invalid n ", "invalid --frames "))
 }
 
 /// Runs the command.
@@ -82,8 +93,15 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
     let p1 = prob_outside(a.threshold, 0.0, a.beta0.sqrt());
     let sidak = sidak_bound(p1, a.frames).map_err(flag_error)?;
     let extended = extended_sidak_bound(a.beta0, a.beta1, a.threshold, a.frames).map_err(flag_error)?;
+    let third = a
+        .beta2
+        .map(|b2| third_order_sidak_bound(a.beta0, a.beta1, b2, a.threshold, a.frames))
+        .transpose()
+        .map_err(flag_error)?;
+    let ar1 =
+        if a.ar1 { Some(ar1_false_alarm(a.beta0, a.beta1, a.threshold, a.frames).map_err(flag_error)?) } else { None };
     if a.json {
-        let doc = json!({
+        let mut doc = json!({
             "seed": "001",
             "beta0": a.beta0,
             "beta1": a.beta1,
@@ -93,6 +111,13 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
             "sidak": sidak,
             "extended_sidak": extended,
         });
+        if let (Some(b2), Some(t)) = (a.beta2, third) {
+            doc["beta2"] = json!(b2);
+            doc["third_order"] = json!(t);
+        }
+        if let Some(p) = ar1 {
+            doc["ar1_exact"] = json!(p);
+        }
         println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
     } else {
         println!(
@@ -107,6 +132,12 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
         println!("  {:<48} {:>12.4e}", "P1, per-frame false alarm (seed 001 eq. (7))", p1);
         println!("  {:<48} {:>12.4e}", "Sidak bound 1 - (1 - P1)^N (eq. (19))", sidak);
         println!("  {:<48} {:>12.4e}", "extended Sidak bound (eq. (20))", extended);
+        if let Some(t) = third {
+            println!("  {:<48} {:>12.4e}", "third-order bound (ref. [9])", t);
+        }
+        if let Some(p) = ar1 {
+            println!("  {:<48} {:>12.4e}", "exact, if the residual is AR(1)", p);
+        }
     }
     Ok(())
 }
