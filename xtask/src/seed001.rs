@@ -6,8 +6,7 @@ use crate::report::{Report, Verdict};
 use fdcert::examples::aileron::{DisturbanceEntry, PAPER, PAPER_READING};
 use fdcert::figure::write_csv;
 use fdcert::gauss::{bvn_upper, extended_sidak_bound, prob_inside};
-use fdcert::linsys::BoundaryOperator;
-use fdcert::worst_case::{Options, Test, WorstCase, worst_case};
+use fdcert::worst_case::{EnvelopeBound, Options, Test, WorstCase, worst_case};
 use serde_json::Value;
 use std::fmt::Write as _;
 
@@ -32,18 +31,10 @@ pub fn fig4(r: &mut Report) {
     let wc = analyse(PAPER_READING, 201);
     let env = wc.envelope.as_ref().expect("one uncertain parameter");
     let out = r.dir().join(DIR);
-    write_csv(
-        &out.join("fig4.csv"),
-        &["delta", "beta0", "beta1", "beta2", "p1", "sidak", "extended_sidak"],
-        &wc.grid_rows(),
-    )
-    .expect("writable");
-    let boundary: Vec<Vec<f64>> = env
-        .boundary
-        .iter()
-        .map(|p| vec![if p.operator == BoundaryOperator::Lower { -1.0 } else { 1.0 }, p.c, p.beta0, p.beta1])
-        .collect();
-    write_csv(&out.join("fig4_envelope_boundary.csv"), &["operator_minus1_or_plus1", "c", "beta0", "beta1"], &boundary)
+    let header = wc.grid_header();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    write_csv(&out.join("fig4.csv"), &header, &wc.grid_rows()).expect("writable");
+    write_csv(&out.join("fig4_envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &env.boundary_rows())
         .expect("writable");
     wc.figure("Seed 001 Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)")
         .write(&out, "fig4")

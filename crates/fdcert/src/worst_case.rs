@@ -8,7 +8,7 @@
 
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke};
 use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound};
-use fdcert_linsys::{BoundaryPoint, LinsysError, UncertainSystem};
+use fdcert_linsys::{BoundaryOperator, BoundaryPoint, LinsysError, UncertainSystem};
 
 /// What went wrong in a worst-case analysis.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -136,6 +136,19 @@ pub struct EnvelopeBound {
     pub last_change: f64,
     /// The accepted grid's boundary points, M⁻ and M⁺ at every c.
     pub boundary: Vec<BoundaryPoint>,
+}
+
+impl EnvelopeBound {
+    /// The CSV header of [`EnvelopeBound::boundary_rows`].
+    pub const BOUNDARY_HEADER: [&'static str; 4] = ["operator_minus1_or_plus1", "c", "beta0", "beta1"];
+
+    /// The boundary points as CSV rows: -1 for M⁻ or +1 for M⁺, c, β0, β1.
+    pub fn boundary_rows(&self) -> Vec<Vec<f64>> {
+        self.boundary
+            .iter()
+            .map(|p| vec![if p.operator == BoundaryOperator::Lower { -1.0 } else { 1.0 }, p.c, p.beta0, p.beta1])
+            .collect()
+    }
 }
 
 /// The gridded worst case and the envelope bound.
@@ -341,7 +354,16 @@ impl WorstCase {
         }
     }
 
-    /// The grid as CSV rows: delta (first parameter…), beta0, beta1, beta2, p1, sidak, extended_sidak.
+    /// The CSV header of [`WorstCase::grid_rows`]: `delta` (or `delta1`, `delta2`, …), then the statistics.
+    pub fn grid_header(&self) -> Vec<String> {
+        let k = self.worst.delta.len();
+        let mut header: Vec<String> =
+            (0..k).map(|i| if k == 1 { "delta".into() } else { format!("delta{}", i + 1) }).collect();
+        header.extend(["beta0", "beta1", "beta2", "p1", "sidak", "extended_sidak"].map(String::from));
+        header
+    }
+
+    /// The grid as CSV rows: delta (each parameter), beta0, beta1, beta2, p1, sidak, extended_sidak.
     pub fn grid_rows(&self) -> Vec<Vec<f64>> {
         self.grid
             .iter()

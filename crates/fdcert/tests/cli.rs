@@ -6,6 +6,11 @@ fn fdcert(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_fdcert")).args(args).output().expect("the binary runs")
 }
 
+/// Runs a command line given as one string of space-separated arguments.
+fn fdcert_line(line: &str) -> std::process::Output {
+    fdcert(&line.split_whitespace().collect::<Vec<_>>())
+}
+
 #[test]
 fn duplex_json_has_every_documented_key() {
     let out = fdcert(&["duplex", "--optimize", "--f-over-sigma", "3.5", "--json"]);
@@ -109,42 +114,15 @@ fn false_alarm_bounds_json_and_errors() {
     let bad = fdcert(&["false-alarm", "bounds", "--beta0", "-1", "--beta1", "0", "--threshold", "1", "--frames", "10"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta0"));
-    let bad = fdcert(&[
-        "false-alarm",
-        "bounds",
-        "--beta0",
-        "1",
-        "--beta1",
-        "0.9",
-        "--beta2",
-        "0.1",
-        "--threshold",
-        "3",
-        "--frames",
-        "10",
-    ]);
+    let bad = fdcert_line("false-alarm bounds --beta0 1 --beta1 0.9 --beta2 0.1 --threshold 3 --frames 10");
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--beta2"));
 }
 
 #[test]
 fn false_alarm_bounds_third_order_and_ar1_are_ordered() {
-    let out = fdcert(&[
-        "false-alarm",
-        "bounds",
-        "--beta0",
-        "1",
-        "--beta1",
-        "0.9",
-        "--beta2",
-        "0.81",
-        "--ar1",
-        "--threshold",
-        "3.6",
-        "--frames",
-        "100",
-        "--json",
-    ]);
+    let out =
+        fdcert_line("false-alarm bounds --beta0 1 --beta1 0.9 --beta2 0.81 --ar1 --threshold 3.6 --frames 100 --json");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let get = |k: &str| doc[k].as_f64().unwrap_or_else(|| panic!("missing {k}"));

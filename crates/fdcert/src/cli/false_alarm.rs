@@ -7,7 +7,7 @@
 use super::{CliError, positive};
 use crate::figure::write_csv;
 use crate::spec::{WorstCaseSpec, load};
-use crate::worst_case::{Options, Test, WorstCase, WorstCaseError, worst_case};
+use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case};
 use fdcert_gauss::{
     GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
 };
@@ -260,22 +260,14 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
 fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase) -> Result<(), CliError> {
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
-    let k = wc.worst.delta.len();
-    let mut header: Vec<String> =
-        (0..k).map(|i| if k == 1 { "delta".into() } else { format!("delta{}", i + 1) }).collect();
-    header.extend(["beta0", "beta1", "beta2", "p1", "sidak", "extended_sidak"].map(String::from));
+    let header = wc.grid_header();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     write_csv(&dir.join("worst_case_grid.csv"), &header, &wc.grid_rows()).map_err(out)?;
     if let Some(env) = &wc.envelope {
-        let rows: Vec<Vec<f64>> = env
-            .boundary
-            .iter()
-            .map(|p| vec![if p.operator == BoundaryOperator::Lower { -1.0 } else { 1.0 }, p.c, p.beta0, p.beta1])
-            .collect();
-        write_csv(&dir.join("envelope_boundary.csv"), &["operator_minus1_or_plus1", "c", "beta0", "beta1"], &rows)
+        write_csv(&dir.join("envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &env.boundary_rows())
             .map_err(out)?;
     }
-    if k == 1 {
+    if wc.worst.delta.len() == 1 {
         let title =
             if spec.title.is_empty() { "Worst-case false alarm bounds".to_string() } else { spec.title.clone() };
         wc.figure(&title).write(dir, "worst_case_bounds").map_err(out)?;
