@@ -1,0 +1,32 @@
+//! # fdcert-faultchain
+//!
+//! Exact time-varying performance metrics of a threshold fault detector
+//! whose plant is driven by the faults of ℓ independently failing,
+//! fail-permanent components (Wheeler, Seiler, Packard, Balas; seed 000).
+//!
+//! | piece | items | seed 000 |
+//! |---|---|---|
+//! | failure-time laws (geometric, any pmf) | [`FailureLaw`] | Sec. III-A, IV-B |
+//! | detector, fault components, thresholds | [`Detector`], [`FaultComponent`], [`FaultSignal`], [`Threshold`] | eqs. (1)-(2), (11), (14) |
+//! | metrics P^TN, P^FP, P^FN, P^TP, P^D, P^F | [`analyze`], [`Analysis`], [`StepMetrics`] | eqs. (3)-(8) |
+//! | the algorithms of Table I | [`Algorithm`] | Table I, Sec. III-B, III-C |
+//! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
+//!
+//! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
+//! component's failure time τ is in {1, 2, …} (NOTES-000 item 4).  Memory
+//! grows with ℓ·k, not with the k^ℓ failure-time tuples, which are streamed;
+//! the sums run in parallel (rayon) in fixed chunks combined in a fixed
+//! order, so results are bit-identical whatever the thread count.
+
+mod error;
+mod failure;
+mod metrics;
+mod model;
+mod oracle;
+mod response;
+
+pub use error::FaultChainError;
+pub use failure::FailureLaw;
+pub use metrics::{Algorithm, Analysis, StepMetrics, ThresholdSeries, analyze};
+pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
+pub use oracle::fail_permanent_chain;

@@ -1,0 +1,301 @@
+//! The time-varying metrics of seed 000 eqs. (3)-(8) as exact sums over the
+//! failure-time tuples of ℓ fail-permanent components (Sec. III-A: O(k^ℓ)
+//! sequences at step k), each term a tail-accurate normal interval
+//! probability, so P^FN and P^TP keep their relative accuracy when tiny.
+
+use crate::error::FaultChainError;
+use crate::model::{Detector, FaultComponent, Threshold};
+use crate::oracle;
+use crate::response::{Nominal, Responses, is_time_invariant, nominal};
+use fdcert_gauss::{prob_inside, prob_outside};
+use fdcert_linsys::Dynamics;
+use rayon::prelude::*;
+
+/// Which algorithm of seed 000 Table I computes the sums.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Shift for an LTI system, superposition otherwise.
+    Auto,
+    /// Every mode sequence of the general Markov chain on the 2^ℓ modes,
+    /// zero-probability ones included, each simulated (O(m^{k+1}); a
+    /// brute-force oracle for small horizons; geometric laws only).
+    GeneralChain,
+    /// Every failure-time tuple of the restricted chain, each simulated from
+    /// k = 0 (O(k^ℓ) simulations at step k).
+    Restricted,
+    /// Superposition of per-(component, failure time) responses (LTV; O(ℓk) running states).
+    Superposition,
+    /// Shifted copies of one response per component (LTI only; O(ℓ) simulations).
+    Shift,
+}
+
+/// The metrics at one step k for one threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepMetrics {
+    /// P^TN_k, eq. (3).
+    pub p_tn: f64,
+    /// P^FP_k, eq. (4).
+    pub p_fp: f64,
+    /// P^FN_k, eq. (5).
+    pub p_fn: f64,
+    /// P^TP_k, eq. (6).
+    pub p_tp: f64,
+    /// P^D_k = P^TP/(P^FN + P^TP), eq. (7); `None` while P(H_1,k) = 0 (k = 0).
+    pub p_d: Option<f64>,
+    /// P^F_k = P^FP/(P^TN + P^FP), eq. (8).
+    pub p_f: f64,
+}
+
+/// The metric series of one threshold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThresholdSeries {
+    /// The threshold.
+    pub threshold: Threshold,
+    /// One entry per analysed step.
+    pub steps: Vec<StepMetrics>,
+}
+
+/// The result of an analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// The analysed steps.
+    pub k: Vec<usize>,
+    /// Fault-free residual mean r̂_k.
+    pub mean: Vec<f64>,
+    /// Residual standard deviation sqrt(Q_k).
+    pub std: Vec<f64>,
+    /// P(H_1,k), the probability that some component has failed by k.
+    pub p_h1: Vec<f64>,
+    /// One series per threshold, in the order given.
+    pub thresholds: Vec<ThresholdSeries>,
+    /// The algorithm that ran (never `Auto`).
+    pub algorithm: Algorithm,
+}
+
+/// What the per-step sum needs at step k.
+pub(crate) struct StepData<'a> {
+    pub k: usize,
+    pub base: f64,
+    pub sd: f64,
+    pub eps: &'a [f64],
+    /// resp[i][τ-1] = g_i(k, τ).
+    pub resp: &'a [Vec<f64>],
+    /// pmf[i][τ-1] = P(τ_i = τ).
+    pub pmf: &'a [Vec<f64>],
+    /// P(τ_i > k).
+    pub survival: &'a [f64],
+}
+
+/// Options of component 0 per parallel task.
+const CHUNK: usize = 256;
+
+/// Σ over tuples with at least one failure of p(τ)·[P(|r| > ε), P(|r| <= ε)],
+/// per threshold: (TP, FN).  Deterministic whatever the thread count: the
+/// top-level options are cut into fixed chunks whose partial sums are added
+/// in chunk order.
+pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 2]> {
+    let options = d.k + 1; // component 0: healthy, or failed at τ = 1..=k
+    let chunks: Vec<std::ops::Range<usize>> =
+        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
+    let partial: Vec<Vec<[f64; 2]>> = chunks
+        .par_iter()
+        .map(|r| {
+            let mut acc = vec![[0.0; 2]; d.eps.len()];
+            accumulate(d, 0, r.clone(), 0.0, 1.0, false, &mut acc);
+            acc
+        })
+        .collect();
+    let mut total = vec![[0.0; 2]; d.eps.len()];
+    for p in partial {
+        for (t, v) in total.iter_mut().zip(p) {
+            t[0] += v[0];
+            t[1] += v[1];
+        }
+    }
+    total
+}
+
+/// Adds one Gaussian term of weight w and mean m to every threshold's (TP, FN).
+#[inline]
+fn add_term(acc: &mut [[f64; 2]], eps: &[f64], m: f64, sd: f64, w: f64) {
+    for (a, &e) in acc.iter_mut().zip(eps) {
+        let out = prob_outside(e, m, sd);
+        // The small side directly: 1 - out only where it is at least 1/2.
+        let inside = if out <= 0.5 { 1.0 - out } else { prob_inside(e, m, sd) };
+        a[0] += w * out;
+        a[1] += w * inside;
+    }
+}
+
+/// Option o of component i: 0 = healthy at k, o >= 1 = failed at τ = o.
+fn accumulate(
+    d: &StepData<'_>,
+    i: usize,
+    options: std::ops::Range<usize>,
+    offset: f64,
+    prob: f64,
+    any_failed: bool,
+    acc: &mut [[f64; 2]],
+) {
+    let last = i + 1 == d.resp.len();
+    for o in options {
+        let (p, shift, failed) = if o == 0 {
+            (prob * d.survival[i], 0.0, any_failed)
+        } else {
+            (prob * d.pmf[i][o - 1], d.resp[i][o - 1], true)
+        };
+        if p == 0.0 {
+            continue;
+        }
+        if last {
+            if failed {
+                add_term(acc, d.eps, d.base + offset + shift, d.sd, p);
+            }
+        } else {
+            accumulate(d, i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
+        }
+    }
+}
+
+/// Metrics at one step from the failed-tuple sums and the fault-free term.
+pub(crate) fn step_metrics(d: &StepData<'_>, failed: &[[f64; 2]], p_h1: f64) -> Vec<StepMetrics> {
+    let healthy: f64 = d.survival.iter().product();
+    d.eps
+        .iter()
+        .zip(failed)
+        .map(|(&e, &[tp, fn_])| {
+            let p_f = prob_outside(e, d.base, d.sd);
+            StepMetrics {
+                p_tn: healthy * prob_inside(e, d.base, d.sd),
+                p_fp: healthy * p_f,
+                p_fn: fn_,
+                p_tp: tp,
+                p_d: if p_h1 > 0.0 { Some((tp / p_h1).min(1.0)) } else { None },
+                p_f,
+            }
+        })
+        .collect()
+}
+
+/// P(H_1,k) = 1 - Π P(τ_i > k), formed as -expm1(Σ ln1p(-P(τ_i <= k))).
+pub(crate) fn p_h1(comps: &[FaultComponent], k: usize) -> f64 {
+    -comps.iter().map(|c| (-c.law.failed_by(k)).ln_1p()).sum::<f64>().exp_m1()
+}
+
+/// Seed 000's metrics at the steps `at` (all of 0..=horizon when empty) for
+/// every threshold, by the chosen algorithm of Table I.  `progress` is
+/// called with (steps done, steps total) after each step.
+///
+/// # Errors
+/// Bad shapes or thresholds ([`Detector::check`]), at least one component
+/// needed, a step beyond the horizon, shifting an LTV system, a general-chain
+/// enumeration of a non-geometric law or of more than 4^13 sequences.
+///
+/// # Accuracy
+/// Each term is a normal interval probability with relative error below 1e-13
+/// (fdcert-gauss); sums of positive terms keep that, so every metric has a
+/// relative error below 1e-12 plus the rounding of the conditional means
+/// (tests: the four algorithms agree to 1e-13 on small horizons).
+pub fn analyze<D: Dynamics + Sync>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    thresholds: &[Threshold],
+    at: &[usize],
+    algorithm: Algorithm,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Analysis, FaultChainError> {
+    det.check(comps, thresholds)?;
+    if comps.is_empty() {
+        return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
+    }
+    let horizon = det.horizon();
+    let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
+    if let Some(&bad) = steps.iter().find(|&&k| k > horizon) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "step",
+            value: bad as f64,
+            expected: "within the horizon of the known input",
+        });
+    }
+    if steps.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "steps",
+            value: f64::NAN,
+            expected: "strictly increasing",
+        });
+    }
+    let last = *steps.last().expect("non-empty");
+    let lti = is_time_invariant(det.system, last)?;
+    let algorithm = match algorithm {
+        Algorithm::Auto if lti => Algorithm::Shift,
+        Algorithm::Auto => Algorithm::Superposition,
+        Algorithm::Shift if !lti => {
+            return Err(FaultChainError::Unsupported(
+                "shifting needs an LTI system; this one varies with k (use superposition)".into(),
+            ));
+        }
+        a => a,
+    };
+    let nom = nominal(det)?;
+    let out = match algorithm {
+        Algorithm::GeneralChain => oracle::general_chain(det, comps, thresholds, &steps, &nom)?,
+        Algorithm::Restricted => oracle::restricted(det, comps, thresholds, &steps, &nom)?,
+        _ => fast(det, comps, thresholds, &steps, &nom, algorithm, progress)?,
+    };
+    Ok(Analysis {
+        mean: steps.iter().map(|&k| nom.mean[k]).collect(),
+        std: steps.iter().map(|&k| nom.sd[k]).collect(),
+        p_h1: steps.iter().map(|&k| p_h1(comps, k)).collect(),
+        k: steps,
+        thresholds: thresholds
+            .iter()
+            .enumerate()
+            .map(|(j, t)| ThresholdSeries { threshold: t.clone(), steps: out.iter().map(|s| s[j]).collect() })
+            .collect(),
+        algorithm,
+    })
+}
+
+/// Superposition or shifting: the responses are maintained, the sums streamed.
+fn fast<D: Dynamics>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    thresholds: &[Threshold],
+    steps: &[usize],
+    nom: &Nominal,
+    algorithm: Algorithm,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Vec<Vec<StepMetrics>>, FaultChainError> {
+    let last = *steps.last().expect("non-empty");
+    let mut responses = match algorithm {
+        Algorithm::Shift => Responses::shift(det, comps, last)?,
+        _ => Responses::superposition(comps),
+    };
+    let pmf: Vec<Vec<f64>> = comps.iter().map(|c| (1..=last).map(|j| c.law.at(j)).collect()).collect();
+    let mut resp = vec![Vec::new(); comps.len()];
+    let mut out = Vec::with_capacity(steps.len());
+    let mut wanted = steps.iter().peekable();
+    let shift = algorithm == Algorithm::Shift;
+    for k in 0..=last {
+        let needed = wanted.peek() == Some(&&k);
+        if !needed && shift {
+            continue;
+        }
+        responses.at(det, comps, k, &mut resp)?;
+        if !needed {
+            continue;
+        }
+        wanted.next();
+        let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
+        let survival: Vec<f64> = comps.iter().map(|c| c.law.survival(k)).collect();
+        let pmf_k: Vec<Vec<f64>> = pmf.iter().map(|p| p[..k].to_vec()).collect();
+        let d =
+            StepData { k, base: nom.mean[k], sd: nom.sd[k], eps: &eps, resp: &resp, pmf: &pmf_k, survival: &survival };
+        let failed = failed_sums(&d);
+        out.push(step_metrics(&d, &failed, p_h1(comps, k)));
+        if let Some(cb) = progress {
+            cb(out.len(), steps.len());
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,187 @@
+//! The detector under analysis: the combined plant + residual filter of
+//! seed 000 eq. (11), the fault components that drive its fault input
+//! (eq. (14)), and the threshold decisions δ_k(r) = I(|r| > ε_k).
+
+use crate::error::FaultChainError;
+use crate::failure::FailureLaw;
+use fdcert_linsys::{Dynamics, faer::Mat};
+use std::ops::Range;
+
+/// λ_i(s), the fault signal of one component s steps after it failed
+/// (zero before: it "switches on" at the failure time, seed 000 eq. (14)).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FaultSignal {
+    /// A constant bias b on the fault inputs: λ(s) = b for s >= 0.
+    Bias(Vec<f64>),
+    /// A ramp: λ(s) = slope·(s + 1) for s >= 0 (slope per step).
+    Ramp(Vec<f64>),
+    /// Any signal: λ(s) = values[s] for s < values.len(), then the last value held.
+    Samples(Vec<Vec<f64>>),
+}
+
+impl FaultSignal {
+    /// Number of fault inputs it drives.
+    pub fn dim(&self) -> usize {
+        match self {
+            FaultSignal::Bias(b) | FaultSignal::Ramp(b) => b.len(),
+            FaultSignal::Samples(v) => v.first().map_or(0, Vec::len),
+        }
+    }
+
+    /// λ(s) written into `out` (length [`FaultSignal::dim`]).
+    pub fn value_into(&self, s: usize, out: &mut [f64]) {
+        match self {
+            FaultSignal::Bias(b) => out.copy_from_slice(b),
+            FaultSignal::Ramp(m) => {
+                for (o, &v) in out.iter_mut().zip(m) {
+                    *o = v * (s + 1) as f64;
+                }
+            }
+            FaultSignal::Samples(v) => out.copy_from_slice(&v[s.min(v.len() - 1)]),
+        }
+    }
+
+    /// True when λ(s) does not depend on s (what lets responses share a state).
+    pub fn is_constant(&self) -> bool {
+        match self {
+            FaultSignal::Bias(_) => true,
+            FaultSignal::Ramp(m) => m.iter().all(|&v| v == 0.0),
+            FaultSignal::Samples(v) => v.windows(2).all(|w| w[0] == w[1]),
+        }
+    }
+}
+
+/// One fail-permanent component: its failure-time law and fault signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaultComponent {
+    /// A name for tables.
+    pub name: String,
+    /// When it fails.
+    pub law: FailureLaw,
+    /// What it does to the fault inputs once failed.
+    pub signal: FaultSignal,
+}
+
+/// ε_k of the decision δ_k(r) = I(|r| > ε_k).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Threshold {
+    /// The same ε at every step.
+    Constant(f64),
+    /// ε_k for k = 0, 1, … (the last value is held beyond the end).
+    Sequence(Vec<f64>),
+}
+
+impl Threshold {
+    /// ε_k.
+    pub fn at(&self, k: usize) -> f64 {
+        match self {
+            Threshold::Constant(e) => *e,
+            Threshold::Sequence(v) => v[k.min(v.len() - 1)],
+        }
+    }
+
+    fn check(&self) -> Result<(), FaultChainError> {
+        let bad = |v: f64| v.is_nan() || v <= 0.0;
+        match self {
+            Threshold::Constant(e) if bad(*e) => {
+                Err(FaultChainError::InvalidParameter { name: "threshold", value: *e, expected: "positive" })
+            }
+            Threshold::Sequence(v) if v.is_empty() => {
+                Err(FaultChainError::Dimension { what: "threshold sequence", expected: 1, found: 0 })
+            }
+            Threshold::Sequence(v) => match v.iter().find(|&&e| bad(e)) {
+                Some(&e) => {
+                    Err(FaultChainError::InvalidParameter { name: "threshold", value: e, expected: "positive" })
+                }
+                None => Ok(()),
+            },
+            Threshold::Constant(_) => Ok(()),
+        }
+    }
+}
+
+/// The combined system of seed 000 eq. (11) with its input partition:
+/// known inputs u (columns of `known_input`, k = 0..=horizon), unit-variance
+/// white noise v, and the fault inputs f; one output, the residual r.
+pub struct Detector<'a, D: Dynamics> {
+    /// A_k, [B_u B_v B_f]_k, C_k, [D_u D_v D_f]_k.
+    pub system: &'a D,
+    /// Columns of B and D that are the known input u.
+    pub known: Range<usize>,
+    /// Columns that are the noise v ~ N(0, I).
+    pub noise: Range<usize>,
+    /// Columns that are the fault input f.
+    pub fault: Range<usize>,
+    /// E[η_0] (the state is known exactly at k = 0: P_0 = 0).
+    pub x0: Vec<f64>,
+    /// u_k, one column per step k = 0..=horizon.
+    pub known_input: Mat<f64>,
+}
+
+impl<D: Dynamics> Detector<'_, D> {
+    /// The last step k analysed (known_input has horizon + 1 columns).
+    pub fn horizon(&self) -> usize {
+        self.known_input.ncols().saturating_sub(1)
+    }
+
+    /// Checks shapes and the partition against the components and thresholds.
+    ///
+    /// # Errors
+    /// A partition outside the inputs, overlapping ranges, a residual that is
+    /// not scalar, a fault signal of the wrong size, a bad threshold.
+    pub fn check(&self, components: &[FaultComponent], thresholds: &[Threshold]) -> Result<(), FaultChainError> {
+        let m = self.system.n_inputs();
+        for (what, r) in [("known inputs", &self.known), ("noise inputs", &self.noise), ("fault inputs", &self.fault)] {
+            if r.start > r.end || r.end > m {
+                return Err(FaultChainError::Dimension { what, expected: m, found: r.end });
+            }
+        }
+        let mut cover = vec![0u8; m];
+        for r in [&self.known, &self.noise, &self.fault] {
+            for c in r.clone() {
+                cover[c] += 1;
+            }
+        }
+        if let Some(c) = cover.iter().position(|&n| n > 1) {
+            return Err(FaultChainError::Dimension {
+                what: "input partition (a column used twice)",
+                expected: 1,
+                found: c,
+            });
+        }
+        if self.system.n_outputs() != 1 {
+            return Err(FaultChainError::Dimension {
+                what: "residual outputs",
+                expected: 1,
+                found: self.system.n_outputs(),
+            });
+        }
+        if self.x0.len() != self.system.n_states() {
+            return Err(FaultChainError::Dimension {
+                what: "x0",
+                expected: self.system.n_states(),
+                found: self.x0.len(),
+            });
+        }
+        if self.known_input.nrows() != self.known.len() || self.known_input.ncols() == 0 {
+            return Err(FaultChainError::Dimension {
+                what: "known_input rows",
+                expected: self.known.len(),
+                found: self.known_input.nrows(),
+            });
+        }
+        for c in components {
+            if c.signal.dim() != self.fault.len() {
+                return Err(FaultChainError::Dimension {
+                    what: "fault signal entries",
+                    expected: self.fault.len(),
+                    found: c.signal.dim(),
+                });
+            }
+        }
+        if thresholds.is_empty() {
+            return Err(FaultChainError::Dimension { what: "thresholds", expected: 1, found: 0 });
+        }
+        thresholds.iter().try_for_each(Threshold::check)
+    }
+}

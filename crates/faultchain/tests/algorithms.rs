@@ -1,0 +1,162 @@
+//! The four algorithms of seed 000 Table I give the same metrics (the
+//! brute-force general-chain enumeration over all 4^(k) mode sequences is the
+//! oracle), the metrics are probabilities that sum to one, and the limits
+//! in ε hold.
+
+use fdcert_faultchain::{Algorithm, Analysis, Detector, FailureLaw, FaultComponent, FaultSignal, Threshold, analyze};
+use fdcert_linsys::faer::Mat;
+use fdcert_linsys::{LtvSystem, StateSpace};
+
+const T: usize = 8;
+
+/// A two-state LTV detector: inputs [u, v1, v2, f1, f2], one residual.
+fn ltv() -> LtvSystem {
+    let steps = (0..=T + 4)
+        .map(|k| {
+            let w = 0.1 * (k as f64).sin();
+            [
+                Mat::from_fn(2, 2, |i, j| [[0.9, w], [0.05, 0.8]][i][j]),
+                Mat::from_fn(2, 5, |i, j| [[1.0, 0.4, 0.0, 0.5, 0.0], [0.0, 0.0, 0.3, 0.2, 0.7]][i][j]),
+                Mat::from_fn(1, 2, |_, j| [1.0, -0.5 + w][j]),
+                Mat::from_fn(1, 5, |_, j| [0.0, 0.3, 0.1, 0.0, 1.0][j]),
+            ]
+        })
+        .collect();
+    LtvSystem::new(steps).unwrap()
+}
+
+fn lti() -> StateSpace {
+    let s = ltv();
+    let m = fdcert_linsys::Dynamics::step(&s, 0).unwrap();
+    StateSpace::new(m.a, m.b, m.c, m.d, 0.05).unwrap()
+}
+
+fn components() -> Vec<FaultComponent> {
+    vec![
+        FaultComponent {
+            name: "bias".into(),
+            law: FailureLaw::geometric(0.08).unwrap(),
+            signal: FaultSignal::Bias(vec![2.0, 0.0]),
+        },
+        FaultComponent {
+            name: "ramp".into(),
+            law: FailureLaw::geometric(0.15).unwrap(),
+            signal: FaultSignal::Ramp(vec![0.0, 0.4]),
+        },
+    ]
+}
+
+fn detector<D: fdcert_linsys::Dynamics>(sys: &D) -> Detector<'_, D> {
+    Detector {
+        system: sys,
+        known: 0..1,
+        noise: 1..3,
+        fault: 3..5,
+        x0: vec![0.3, -0.2],
+        known_input: Mat::from_fn(1, T + 1, |_, k| (0.3 * k as f64).cos()),
+    }
+}
+
+fn thresholds() -> Vec<Threshold> {
+    vec![
+        Threshold::Constant(0.6),
+        Threshold::Constant(1.5),
+        Threshold::Sequence((0..=T).map(|k| 0.5 + 0.1 * k as f64).collect()),
+    ]
+}
+
+fn run<D: fdcert_linsys::Dynamics + Sync>(sys: &D, alg: Algorithm) -> Analysis {
+    analyze(&detector(sys), &components(), &thresholds(), &[], alg, None).unwrap()
+}
+
+fn assert_same(a: &Analysis, b: &Analysis, what: &str) {
+    let rel = |x: f64, y: f64| (x - y).abs() / x.abs().max(y.abs()).max(1e-300);
+    for (sa, sb) in a.thresholds.iter().zip(&b.thresholds) {
+        for (k, (x, y)) in sa.steps.iter().zip(&sb.steps).enumerate() {
+            for (name, u, v) in
+                [("TN", x.p_tn, y.p_tn), ("FP", x.p_fp, y.p_fp), ("FN", x.p_fn, y.p_fn), ("TP", x.p_tp, y.p_tp)]
+            {
+                assert!(rel(u, v) < 1e-13 || (u - v).abs() < 1e-300, "{what}: P^{name} at k = {k}: {u:e} vs {v:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn all_algorithms_agree_on_an_ltv_detector() {
+    let sys = ltv();
+    let oracle = run(&sys, Algorithm::GeneralChain);
+    assert_same(&oracle, &run(&sys, Algorithm::Restricted), "restricted vs general chain");
+    assert_same(&oracle, &run(&sys, Algorithm::Superposition), "superposition vs general chain");
+    let auto = run(&sys, Algorithm::Auto);
+    assert_eq!(auto.algorithm, Algorithm::Superposition);
+    let shift = analyze(&detector(&sys), &components(), &thresholds(), &[], Algorithm::Shift, None);
+    assert!(shift.is_err(), "shifting an LTV system must be refused");
+}
+
+#[test]
+fn shift_agrees_on_an_lti_detector() {
+    let sys = lti();
+    let oracle = run(&sys, Algorithm::GeneralChain);
+    let shift = run(&sys, Algorithm::Shift);
+    assert_same(&oracle, &shift, "shift vs general chain");
+    assert_same(&oracle, &run(&sys, Algorithm::Superposition), "superposition vs general chain (LTI)");
+    assert_eq!(run(&sys, Algorithm::Auto).algorithm, Algorithm::Shift);
+}
+
+#[test]
+fn metrics_are_probabilities_that_sum_to_one() {
+    let a = run(&ltv(), Algorithm::Auto);
+    for s in &a.thresholds {
+        for (k, m) in s.steps.iter().enumerate() {
+            let total = m.p_tn + m.p_fp + m.p_fn + m.p_tp;
+            assert!((total - 1.0).abs() < 1e-14, "k = {k}: {total}");
+            assert!((m.p_fn + m.p_tp - a.p_h1[k]).abs() < 1e-14 * a.p_h1[k].max(1e-300) + 1e-300);
+            assert!((0.0..=1.0).contains(&m.p_f));
+            match m.p_d {
+                Some(d) => assert!((0.0..=1.0).contains(&d)),
+                None => assert_eq!(k, 0),
+            }
+        }
+    }
+}
+
+#[test]
+fn threshold_limits() {
+    let sys = ltv();
+    let det = detector(&sys);
+    let tiny = analyze(&det, &components(), &[Threshold::Constant(1e-9)], &[T], Algorithm::Auto, None).unwrap();
+    let d = tiny.thresholds[0].steps[0];
+    assert!(d.p_d.unwrap() > 1.0 - 1e-8 && d.p_f > 1.0 - 1e-8, "{d:?}");
+    let huge = analyze(&det, &components(), &[Threshold::Constant(1e3)], &[T], Algorithm::Auto, None).unwrap();
+    let d = huge.thresholds[0].steps[0];
+    assert!(d.p_f == 0.0 && d.p_fp == 0.0, "{d:?}");
+}
+
+#[test]
+fn restricting_the_steps_changes_nothing() {
+    let sys = ltv();
+    let all = run(&sys, Algorithm::Superposition);
+    let some =
+        analyze(&detector(&sys), &components(), &thresholds(), &[2, 5, T], Algorithm::Superposition, None).unwrap();
+    assert_eq!(some.k, vec![2, 5, T]);
+    for (j, s) in some.thresholds.iter().enumerate() {
+        for (m, &k) in s.steps.iter().zip(&some.k) {
+            assert_eq!(*m, all.thresholds[j].steps[k]);
+        }
+    }
+}
+
+#[test]
+fn bad_inputs_are_named() {
+    let sys = ltv();
+    let det = detector(&sys);
+    let e = analyze(&det, &components(), &[Threshold::Constant(-1.0)], &[], Algorithm::Auto, None).unwrap_err();
+    assert!(e.to_string().contains("threshold = -1"), "{e}");
+    let e = analyze(&det, &components(), &thresholds(), &[T + 1], Algorithm::Auto, None).unwrap_err();
+    assert!(e.to_string().contains("step"), "{e}");
+    let mut comps = components();
+    comps[0].signal = FaultSignal::Bias(vec![1.0]);
+    let e = analyze(&det, &comps, &thresholds(), &[], Algorithm::Auto, None).unwrap_err();
+    assert!(e.to_string().contains("fault signal entries"), "{e}");
+}
