@@ -10,6 +10,7 @@
 //! | detector, fault components, thresholds | [`Detector`], [`FaultComponent`], [`FaultSignal`], [`Threshold`] | eqs. (1)-(2), (11), (14) |
 //! | metrics P^TN, P^FP, P^FN, P^TP, P^D, P^F | [`analyze`], [`Analysis`], [`StepMetrics`] | eqs. (3)-(8) |
 //! | the algorithms of Table I | [`Algorithm`] | Table I, Sec. III-B, III-C |
+//! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
@@ -30,3 +31,4 @@ pub use failure::FailureLaw;
 pub use metrics::{Algorithm, Analysis, StepMetrics, ThresholdSeries, analyze};
 pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
 pub use oracle::fail_permanent_chain;
+pub use response::{fault_response, residual_moments};

@@ -19,6 +19,16 @@ fn mean_inputs<D: Dynamics>(det: &Detector<'_, D>) -> Mat<f64> {
     Mat::from_fn(m, t, |i, j| if det.known.contains(&i) { det.known_input[(i - det.known.start, j)] } else { 0.0 })
 }
 
+/// Eqs. (12)-(13) without faults: the residual mean r̂_k and standard
+/// deviation sqrt(Q_k), k = 0..=horizon.
+///
+/// # Errors
+/// A non-positive variance at some step (the noise must reach the residual).
+pub fn residual_moments<D: Dynamics>(det: &Detector<'_, D>) -> Result<(Vec<f64>, Vec<f64>), FaultChainError> {
+    let n = nominal(det)?;
+    Ok((n.mean, n.sd))
+}
+
 /// Eqs. (12)-(13) without faults.
 pub(crate) fn nominal<D: Dynamics>(det: &Detector<'_, D>) -> Result<Nominal, FaultChainError> {
     let n = det.system.n_states();
@@ -62,8 +72,12 @@ fn step_of(s: StepMatrices<'_>, fault: &std::ops::Range<usize>) -> Step {
 }
 
 /// The response to one fault alone (zero state, zero u, no noise) of a
-/// component that fails at `start`: r at k = 0..=horizon, zero before `start`.
-pub(crate) fn single_response<D: Dynamics>(
+/// component that fails at `start`: the change of the residual mean at
+/// k = 0..=horizon, zero before `start` (seed 000 Sec. III-C, g_i(k, start)).
+///
+/// # Errors
+/// A step beyond the system's horizon.
+pub fn fault_response<D: Dynamics>(
     det: &Detector<'_, D>,
     comp: &FaultComponent,
     start: usize,
@@ -106,7 +120,7 @@ impl Responses {
         comps: &[FaultComponent],
         horizon: usize,
     ) -> Result<Self, FaultChainError> {
-        let h = comps.iter().map(|c| single_response(det, c, 0, horizon)).collect::<Result<_, _>>()?;
+        let h = comps.iter().map(|c| fault_response(det, c, 0, horizon)).collect::<Result<_, _>>()?;
         Ok(Responses::Shift { h })
     }
 

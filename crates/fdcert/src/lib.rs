@@ -25,6 +25,7 @@ pub mod figure;
 pub mod spec;
 pub mod worst_case;
 
+pub use fdcert_faultchain as faultchain;
 pub use fdcert_gauss as gauss;
 pub use fdcert_linsys as linsys;
 pub use fdcert_reliability as reliability;

@@ -2,3 +2,4 @@
 
 pub mod aileron;
 pub mod duplex;
+pub mod pitot;
