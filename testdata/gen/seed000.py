@@ -116,7 +116,7 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     horizon = 24000
     cases = []
-    steps = [1, 20, 200, 1200, 1800, 2400, 3600]
+    steps = [1, 20, 200, 1200, 1800, 2400, 3600, 4800, 6000]
     a = 0.003
     mean, sd = moments(a, horizon, "zoh")
     mean_e, sd_e = moments(a, horizon, "euler")

@@ -28,7 +28,7 @@ mod response;
 
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
-pub use metrics::{Algorithm, Analysis, StepMetrics, ThresholdSeries, analyze};
+pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze};
 pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
 pub use oracle::fail_permanent_chain;
 pub use response::{fault_response, residual_moments};

@@ -7,7 +7,7 @@ use crate::error::FaultChainError;
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
-use fdcert_gauss::{prob_inside, prob_outside};
+use fdcert_gauss::{norm_sf, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -29,6 +29,63 @@ pub enum Algorithm {
     Shift,
 }
 
+/// Exact sums, or sums with a rigorous error bound at a tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Precision {
+    /// Every term evaluated (the default).
+    Exact,
+    /// Terms whose mean lies more than c standard deviations from both ±ε are
+    /// counted as certain (P = 0 or 1) without evaluation, with c chosen at
+    /// each step so that the total error of P^FN and of P^TP is at most
+    /// `tol` (absolute); the bound actually incurred is reported per step.
+    Bounded {
+        /// Absolute bound on the error of every metric.
+        tol: f64,
+    },
+}
+
+/// How [`analyze`] runs.
+#[derive(Clone, Copy)]
+pub struct AnalysisOptions<'p> {
+    /// Which algorithm of Table I.
+    pub algorithm: Algorithm,
+    /// Exact or bounded sums.
+    pub precision: Precision,
+    /// Called with (steps done, steps total) after each step.
+    pub progress: Option<&'p (dyn Fn(usize, usize) + Sync)>,
+}
+
+impl Default for AnalysisOptions<'_> {
+    fn default() -> Self {
+        AnalysisOptions { algorithm: Algorithm::Auto, precision: Precision::Exact, progress: None }
+    }
+}
+
+impl std::fmt::Debug for AnalysisOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AnalysisOptions")
+            .field("algorithm", &self.algorithm)
+            .field("precision", &self.precision)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
+}
+
+/// The c with 2 Q(c) P(H_1) = tol (bisection on the normal tail), so that
+/// skipping every term beyond c standard deviations costs at most tol.
+fn cutoff_for(tol: f64, p_h1: f64) -> Cutoff {
+    let target = if p_h1 > 0.0 { tol / (2.0 * p_h1) } else { 1.0 };
+    if target >= 0.5 {
+        return Cutoff { sigmas: 0.0, per_weight: 1.0 };
+    }
+    let (mut lo, mut hi) = (0.0f64, 40.0f64);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if norm_sf(mid) > target { lo = mid } else { hi = mid }
+    }
+    Cutoff { sigmas: hi, per_weight: 2.0 * norm_sf(hi) }
+}
+
 /// The metrics at one step k for one threshold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepMetrics {
@@ -44,6 +101,10 @@ pub struct StepMetrics {
     pub p_d: Option<f64>,
     /// P^F_k = P^FP/(P^TN + P^FP), eq. (8).
     pub p_f: f64,
+    /// A rigorous bound on |error| of P^FN and of P^TP from the terms the
+    /// bounded mode did not evaluate (0 in exact mode); P^D's bound is this
+    /// over P(H_1,k).
+    pub error_bound: f64,
 }
 
 /// The metric series of one threshold.
@@ -84,6 +145,51 @@ pub(crate) struct StepData<'a> {
     pub pmf: &'a [Vec<f64>],
     /// P(τ_i > k).
     pub survival: &'a [f64],
+    /// Bounded mode: terms whose mean is more than `cutoff` standard deviations
+    /// from both thresholds ±ε are counted as 0 or 1 without evaluation.
+    pub cutoff: Option<Cutoff>,
+}
+
+/// The bounded mode's skipping rule at one step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cutoff {
+    /// c: distance from ±ε, in standard deviations, beyond which a term is not evaluated.
+    pub sigmas: f64,
+    /// 2 Q(c): the largest error one skipped term of unit weight can make.
+    pub per_weight: f64,
+}
+
+/// The last component's responses at step k sorted, with their weights and
+/// prefix sums, so that a bounded-mode leaf finds the far terms by bisection.
+pub(crate) struct SortedLeaf {
+    g: Vec<f64>,
+    w: Vec<f64>,
+    prefix: Vec<f64>,
+}
+
+impl SortedLeaf {
+    pub(crate) fn new(resp: &[f64], pmf: &[f64]) -> Self {
+        let mut idx: Vec<usize> = (0..resp.len()).collect();
+        idx.sort_by(|&a, &b| resp[a].total_cmp(&resp[b]).then(a.cmp(&b)));
+        let g: Vec<f64> = idx.iter().map(|&i| resp[i]).collect();
+        let w: Vec<f64> = idx.iter().map(|&i| pmf[i]).collect();
+        let mut prefix = Vec::with_capacity(w.len() + 1);
+        prefix.push(0.0);
+        let mut acc = 0.0;
+        for &x in &w {
+            acc += x;
+            prefix.push(acc);
+        }
+        SortedLeaf { g, w, prefix }
+    }
+
+    fn index(&self, x: f64) -> usize {
+        self.g.partition_point(|&v| v < x)
+    }
+
+    fn weight(&self, a: usize, b: usize) -> f64 {
+        if b > a { self.prefix[b] - self.prefix[a] } else { 0.0 }
+    }
 }
 
 /// Options of component 0 per parallel task.
@@ -93,31 +199,85 @@ const CHUNK: usize = 256;
 /// per threshold: (TP, FN).  Deterministic whatever the thread count: the
 /// top-level options are cut into fixed chunks whose partial sums are added
 /// in chunk order.
-pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 2]> {
-    let options = d.k + 1; // component 0: healthy, or failed at τ = 1..=k
+pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
+    let leaf = d.cutoff.map(|_| {
+        let last = d.resp.len() - 1;
+        SortedLeaf::new(&d.resp[last], &d.pmf[last])
+    });
+    // With one component the bounded leaf is the whole sum; otherwise
+    // component 0's options (healthy, or failed at τ = 1..=k) are split.
+    let options = if d.resp.len() == 1 && leaf.is_some() { 1 } else { d.k + 1 };
     let chunks: Vec<std::ops::Range<usize>> =
         (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
-    let partial: Vec<Vec<[f64; 2]>> = chunks
+    let partial: Vec<Vec<[f64; 3]>> = chunks
         .par_iter()
         .map(|r| {
-            let mut acc = vec![[0.0; 2]; d.eps.len()];
-            accumulate(d, 0, r.clone(), 0.0, 1.0, false, &mut acc);
+            let mut acc = vec![[0.0; 3]; d.eps.len()];
+            match &leaf {
+                Some(l) if d.resp.len() == 1 => bounded_leaf(d, l, 0.0, 1.0, false, &mut acc),
+                _ => accumulate(d, leaf.as_ref(), 0, r.clone(), 0.0, 1.0, false, &mut acc),
+            }
             acc
         })
         .collect();
-    let mut total = vec![[0.0; 2]; d.eps.len()];
+    let mut total = vec![[0.0; 3]; d.eps.len()];
     for p in partial {
         for (t, v) in total.iter_mut().zip(p) {
-            t[0] += v[0];
-            t[1] += v[1];
+            for (a, b) in t.iter_mut().zip(v) {
+                *a += b;
+            }
         }
     }
     total
 }
 
+/// The last component's options for a fixed outer offset and weight, in
+/// bounded mode: the healthy option exactly, failures at τ = 1..=k through
+/// the sorted leaf — far-inside terms count (0, 1), far-outside (1, 0), the
+/// rest are evaluated; every skipped unit of weight adds 2Q(c) to the bound.
+fn bounded_leaf(d: &StepData<'_>, leaf: &SortedLeaf, offset: f64, prob: f64, any_failed: bool, acc: &mut [[f64; 3]]) {
+    let last = d.resp.len() - 1;
+    let cut = d.cutoff.expect("bounded mode");
+    if any_failed {
+        let p = prob * d.survival[last];
+        if p > 0.0 {
+            add_term(acc, d.eps, d.base + offset, d.sd, p);
+        }
+    }
+    let shift = d.base + offset;
+    let band = cut.sigmas * d.sd;
+    for (a, &e) in acc.iter_mut().zip(d.eps) {
+        // Mean m = shift + g.  Far outside: |m| > e + band; far inside: |m| < e - band.
+        let i_lo_out = leaf.index(-(e + band) - shift);
+        let i_hi_out = leaf.index((e + band) - shift);
+        let (i_in_lo, i_in_hi) = if e > band {
+            (leaf.index(-(e - band) - shift), leaf.index((e - band) - shift))
+        } else {
+            (i_lo_out, i_lo_out)
+        };
+        let (i_in_lo, i_in_hi) = (i_in_lo.max(i_lo_out), i_in_hi.max(i_in_lo).min(i_hi_out));
+        let w_out = leaf.weight(0, i_lo_out) + leaf.weight(i_hi_out, leaf.g.len());
+        let w_in = leaf.weight(i_in_lo, i_in_hi);
+        a[0] += prob * w_out;
+        a[1] += prob * w_in;
+        a[2] += prob * (w_out + w_in) * cut.per_weight;
+        for j in (i_lo_out..i_in_lo).chain(i_in_hi..i_hi_out) {
+            let w = prob * leaf.w[j];
+            if w == 0.0 {
+                continue;
+            }
+            let m = shift + leaf.g[j];
+            let out = prob_outside(e, m, d.sd);
+            let inside = if out <= 0.5 { 1.0 - out } else { prob_inside(e, m, d.sd) };
+            a[0] += w * out;
+            a[1] += w * inside;
+        }
+    }
+}
+
 /// Adds one Gaussian term of weight w and mean m to every threshold's (TP, FN).
 #[inline]
-fn add_term(acc: &mut [[f64; 2]], eps: &[f64], m: f64, sd: f64, w: f64) {
+fn add_term(acc: &mut [[f64; 3]], eps: &[f64], m: f64, sd: f64, w: f64) {
     for (a, &e) in acc.iter_mut().zip(eps) {
         let out = prob_outside(e, m, sd);
         // The small side directly: 1 - out only where it is at least 1/2.
@@ -128,16 +288,22 @@ fn add_term(acc: &mut [[f64; 2]], eps: &[f64], m: f64, sd: f64, w: f64) {
 }
 
 /// Option o of component i: 0 = healthy at k, o >= 1 = failed at τ = o.
+#[allow(clippy::too_many_arguments)]
 fn accumulate(
     d: &StepData<'_>,
+    leaf: Option<&SortedLeaf>,
     i: usize,
     options: std::ops::Range<usize>,
     offset: f64,
     prob: f64,
     any_failed: bool,
-    acc: &mut [[f64; 2]],
+    acc: &mut [[f64; 3]],
 ) {
     let last = i + 1 == d.resp.len();
+    if last && let Some(leaf) = leaf {
+        bounded_leaf(d, leaf, offset, prob, any_failed, acc);
+        return;
+    }
     for o in options {
         let (p, shift, failed) = if o == 0 {
             (prob * d.survival[i], 0.0, any_failed)
@@ -152,18 +318,18 @@ fn accumulate(
                 add_term(acc, d.eps, d.base + offset + shift, d.sd, p);
             }
         } else {
-            accumulate(d, i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
+            accumulate(d, leaf, i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
         }
     }
 }
 
 /// Metrics at one step from the failed-tuple sums and the fault-free term.
-pub(crate) fn step_metrics(d: &StepData<'_>, failed: &[[f64; 2]], p_h1: f64) -> Vec<StepMetrics> {
+pub(crate) fn step_metrics(d: &StepData<'_>, failed: &[[f64; 3]], p_h1: f64) -> Vec<StepMetrics> {
     let healthy: f64 = d.survival.iter().product();
     d.eps
         .iter()
         .zip(failed)
-        .map(|(&e, &[tp, fn_])| {
+        .map(|(&e, &[tp, fn_, error_bound])| {
             let p_f = prob_outside(e, d.base, d.sd);
             StepMetrics {
                 p_tn: healthy * prob_inside(e, d.base, d.sd),
@@ -172,6 +338,7 @@ pub(crate) fn step_metrics(d: &StepData<'_>, failed: &[[f64; 2]], p_h1: f64) -> 
                 p_tp: tp,
                 p_d: if p_h1 > 0.0 { Some((tp / p_h1).min(1.0)) } else { None },
                 p_f,
+                error_bound,
             }
         })
         .collect()
@@ -183,8 +350,7 @@ pub(crate) fn p_h1(comps: &[FaultComponent], k: usize) -> f64 {
 }
 
 /// Seed 000's metrics at the steps `at` (all of 0..=horizon when empty) for
-/// every threshold, by the chosen algorithm of Table I.  `progress` is
-/// called with (steps done, steps total) after each step.
+/// every threshold, by the chosen algorithm of Table I, exact or bounded.
 ///
 /// # Errors
 /// Bad shapes or thresholds ([`Detector::check`]), at least one component
@@ -201,10 +367,14 @@ pub fn analyze<D: Dynamics + Sync>(
     comps: &[FaultComponent],
     thresholds: &[Threshold],
     at: &[usize],
-    algorithm: Algorithm,
-    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+    options: &AnalysisOptions<'_>,
 ) -> Result<Analysis, FaultChainError> {
     det.check(comps, thresholds)?;
+    if let Precision::Bounded { tol } = options.precision
+        && (tol.is_nan() || tol <= 0.0)
+    {
+        return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "positive" });
+    }
     if comps.is_empty() {
         return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
     }
@@ -226,7 +396,7 @@ pub fn analyze<D: Dynamics + Sync>(
     }
     let last = *steps.last().expect("non-empty");
     let lti = is_time_invariant(det.system, last)?;
-    let algorithm = match algorithm {
+    let algorithm = match options.algorithm {
         Algorithm::Auto if lti => Algorithm::Shift,
         Algorithm::Auto => Algorithm::Superposition,
         Algorithm::Shift if !lti => {
@@ -240,7 +410,7 @@ pub fn analyze<D: Dynamics + Sync>(
     let out = match algorithm {
         Algorithm::GeneralChain => oracle::general_chain(det, comps, thresholds, &steps, &nom)?,
         Algorithm::Restricted => oracle::restricted(det, comps, thresholds, &steps, &nom)?,
-        _ => fast(det, comps, thresholds, &steps, &nom, algorithm, progress)?,
+        _ => fast(det, comps, thresholds, &steps, &nom, algorithm, options)?,
     };
     Ok(Analysis {
         mean: steps.iter().map(|&k| nom.mean[k]).collect(),
@@ -264,7 +434,7 @@ fn fast<D: Dynamics>(
     steps: &[usize],
     nom: &Nominal,
     algorithm: Algorithm,
-    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+    options: &AnalysisOptions<'_>,
 ) -> Result<Vec<Vec<StepMetrics>>, FaultChainError> {
     let last = *steps.last().expect("non-empty");
     let mut responses = match algorithm {
@@ -289,11 +459,24 @@ fn fast<D: Dynamics>(
         let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
         let survival: Vec<f64> = comps.iter().map(|c| c.law.survival(k)).collect();
         let pmf_k: Vec<Vec<f64>> = pmf.iter().map(|p| p[..k].to_vec()).collect();
-        let d =
-            StepData { k, base: nom.mean[k], sd: nom.sd[k], eps: &eps, resp: &resp, pmf: &pmf_k, survival: &survival };
+        let ph1 = p_h1(comps, k);
+        let cutoff = match options.precision {
+            Precision::Exact => None,
+            Precision::Bounded { tol } => Some(cutoff_for(tol, ph1)),
+        };
+        let d = StepData {
+            k,
+            base: nom.mean[k],
+            sd: nom.sd[k],
+            eps: &eps,
+            resp: &resp,
+            pmf: &pmf_k,
+            survival: &survival,
+            cutoff,
+        };
         let failed = failed_sums(&d);
-        out.push(step_metrics(&d, &failed, p_h1(comps, k)));
-        if let Some(cb) = progress {
+        out.push(step_metrics(&d, &failed, ph1));
+        if let Some(cb) = options.progress {
             cb(out.len(), steps.len());
         }
     }

@@ -96,7 +96,7 @@ pub(crate) fn restricted<D: Dynamics>(
     let mut out = Vec::new();
     for &k in steps {
         let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
-        let mut failed = vec![[0.0; 2]; eps.len()];
+        let mut failed = vec![[0.0; 3]; eps.len()];
         let mut tuple = vec![0usize; l];
         loop {
             if tuple.iter().any(|&o| o > 0) {
@@ -129,7 +129,16 @@ pub(crate) fn restricted<D: Dynamics>(
             }
         }
         let survival: Vec<f64> = comps.iter().map(|c| c.law.survival(k)).collect();
-        let d = StepData { k, base: nom.mean[k], sd: nom.sd[k], eps: &eps, resp: &[], pmf: &[], survival: &survival };
+        let d = StepData {
+            k,
+            base: nom.mean[k],
+            sd: nom.sd[k],
+            eps: &eps,
+            resp: &[],
+            pmf: &[],
+            survival: &survival,
+            cutoff: None,
+        };
         out.push(step_metrics(&d, &failed, p_h1(comps, k)));
     }
     Ok(out)
@@ -184,6 +193,7 @@ pub(crate) fn general_chain<D: Dynamics>(
                         p_tp: tp,
                         p_d: if p_h1k > 0.0 { Some((tp / p_h1k).min(1.0)) } else { None },
                         p_f: fp / (tn + fp),
+                        error_bound: 0.0,
                     }
                 })
                 .collect()

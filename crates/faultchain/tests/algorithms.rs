@@ -3,7 +3,10 @@
 //! oracle), the metrics are probabilities that sum to one, and the limits
 //! in ε hold.
 
-use fdcert_faultchain::{Algorithm, Analysis, Detector, FailureLaw, FaultComponent, FaultSignal, Threshold, analyze};
+use fdcert_faultchain::{
+    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
+    analyze,
+};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{LtvSystem, StateSpace};
 
@@ -65,8 +68,12 @@ fn thresholds() -> Vec<Threshold> {
     ]
 }
 
+fn opts(algorithm: Algorithm) -> AnalysisOptions<'static> {
+    AnalysisOptions { algorithm, ..AnalysisOptions::default() }
+}
+
 fn run<D: fdcert_linsys::Dynamics + Sync>(sys: &D, alg: Algorithm) -> Analysis {
-    analyze(&detector(sys), &components(), &thresholds(), &[], alg, None).unwrap()
+    analyze(&detector(sys), &components(), &thresholds(), &[], &opts(alg)).unwrap()
 }
 
 fn assert_same(a: &Analysis, b: &Analysis, what: &str) {
@@ -90,7 +97,7 @@ fn all_algorithms_agree_on_an_ltv_detector() {
     assert_same(&oracle, &run(&sys, Algorithm::Superposition), "superposition vs general chain");
     let auto = run(&sys, Algorithm::Auto);
     assert_eq!(auto.algorithm, Algorithm::Superposition);
-    let shift = analyze(&detector(&sys), &components(), &thresholds(), &[], Algorithm::Shift, None);
+    let shift = analyze(&detector(&sys), &components(), &thresholds(), &[], &opts(Algorithm::Shift));
     assert!(shift.is_err(), "shifting an LTV system must be refused");
 }
 
@@ -125,10 +132,10 @@ fn metrics_are_probabilities_that_sum_to_one() {
 fn threshold_limits() {
     let sys = ltv();
     let det = detector(&sys);
-    let tiny = analyze(&det, &components(), &[Threshold::Constant(1e-9)], &[T], Algorithm::Auto, None).unwrap();
+    let tiny = analyze(&det, &components(), &[Threshold::Constant(1e-9)], &[T], &opts(Algorithm::Auto)).unwrap();
     let d = tiny.thresholds[0].steps[0];
     assert!(d.p_d.unwrap() > 1.0 - 1e-8 && d.p_f > 1.0 - 1e-8, "{d:?}");
-    let huge = analyze(&det, &components(), &[Threshold::Constant(1e3)], &[T], Algorithm::Auto, None).unwrap();
+    let huge = analyze(&det, &components(), &[Threshold::Constant(1e3)], &[T], &opts(Algorithm::Auto)).unwrap();
     let d = huge.thresholds[0].steps[0];
     assert!(d.p_f == 0.0 && d.p_fp == 0.0, "{d:?}");
 }
@@ -138,7 +145,7 @@ fn restricting_the_steps_changes_nothing() {
     let sys = ltv();
     let all = run(&sys, Algorithm::Superposition);
     let some =
-        analyze(&detector(&sys), &components(), &thresholds(), &[2, 5, T], Algorithm::Superposition, None).unwrap();
+        analyze(&detector(&sys), &components(), &thresholds(), &[2, 5, T], &opts(Algorithm::Superposition)).unwrap();
     assert_eq!(some.k, vec![2, 5, T]);
     for (j, s) in some.thresholds.iter().enumerate() {
         for (m, &k) in s.steps.iter().zip(&some.k) {
@@ -151,12 +158,38 @@ fn restricting_the_steps_changes_nothing() {
 fn bad_inputs_are_named() {
     let sys = ltv();
     let det = detector(&sys);
-    let e = analyze(&det, &components(), &[Threshold::Constant(-1.0)], &[], Algorithm::Auto, None).unwrap_err();
+    let e = analyze(&det, &components(), &[Threshold::Constant(-1.0)], &[], &opts(Algorithm::Auto)).unwrap_err();
     assert!(e.to_string().contains("threshold = -1"), "{e}");
-    let e = analyze(&det, &components(), &thresholds(), &[T + 1], Algorithm::Auto, None).unwrap_err();
+    let e = analyze(&det, &components(), &thresholds(), &[T + 1], &opts(Algorithm::Auto)).unwrap_err();
     assert!(e.to_string().contains("step"), "{e}");
     let mut comps = components();
     comps[0].signal = FaultSignal::Bias(vec![1.0]);
-    let e = analyze(&det, &comps, &thresholds(), &[], Algorithm::Auto, None).unwrap_err();
+    let e = analyze(&det, &comps, &thresholds(), &[], &opts(Algorithm::Auto)).unwrap_err();
     assert!(e.to_string().contains("fault signal entries"), "{e}");
+}
+
+#[test]
+fn bounded_mode_stays_within_its_bound() {
+    let sys = ltv();
+    let exact = run(&sys, Algorithm::Superposition);
+    for tol in [1e-3, 1e-6, 1e-12] {
+        let o = AnalysisOptions {
+            algorithm: Algorithm::Superposition,
+            precision: Precision::Bounded { tol },
+            progress: None,
+        };
+        let b = analyze(&detector(&sys), &components(), &thresholds(), &[], &o).unwrap();
+        for (se, sb) in exact.thresholds.iter().zip(&b.thresholds) {
+            for (x, y) in se.steps.iter().zip(&sb.steps) {
+                assert!(y.error_bound <= tol * (1.0 + 1e-12), "bound {} above tol {tol}", y.error_bound);
+                for (u, v) in [(x.p_fn, y.p_fn), (x.p_tp, y.p_tp)] {
+                    assert!(
+                        (u - v).abs() <= y.error_bound * (1.0 + 1e-9) + 1e-15 * u.abs(),
+                        "{u} vs {v}, bound {}",
+                        y.error_bound
+                    );
+                }
+            }
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! implementation (testdata/seed000/pitot.json, made by testdata/gen/seed000.py).
 
 use fdcert::examples::pitot::{Discretization, PAPER, PitotExample};
-use fdcert::faultchain::{Algorithm, Threshold, analyze, fault_response, residual_moments};
+use fdcert::faultchain::{Algorithm, AnalysisOptions, Threshold, analyze, fault_response, residual_moments};
 use serde_json::Value;
 
 fn reference() -> Value {
@@ -56,7 +56,8 @@ fn metrics_match_numpy() {
     let ths: Vec<Threshold> = eps.iter().map(|&e| Threshold::Constant(e)).collect();
     let cases = doc["cases"].as_array().unwrap();
     let at: Vec<usize> = cases.iter().map(|c| c["k"].as_u64().unwrap() as usize).collect();
-    let a = analyze(&det, &comps, &ths, &at, Algorithm::Superposition, None).unwrap();
+    let opts = AnalysisOptions { algorithm: Algorithm::Superposition, ..AnalysisOptions::default() };
+    let a = analyze(&det, &comps, &ths, &at, &opts).unwrap();
     let mut worst = 0.0f64;
     for (i, c) in cases.iter().enumerate() {
         for (j, e) in eps.iter().enumerate() {
