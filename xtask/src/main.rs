@@ -4,6 +4,7 @@
 //! (`seed002-fig3`, …); with none named, all run.
 
 mod report;
+mod seed000;
 mod seed001;
 mod seed002;
 
@@ -16,6 +17,9 @@ type Item = (&'static str, fn(&mut Report));
 
 /// Every reproduction, in report order.  Each seed's issue adds its items.
 const ITEMS: &[Item] = &[
+    ("seed000-fig4-5", seed000::fig4_5),
+    ("seed000-fig6-7", seed000::fig6_7),
+    ("seed000-sensitivity", seed000::sensitivity),
     ("seed001-fig4", seed001::fig4),
     ("seed001-readings", seed001::readings),
     ("seed001-cancellation", seed001::cancellation),
