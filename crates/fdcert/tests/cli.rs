@@ -189,3 +189,47 @@ fn worst_case_bad_specs_exit_2_with_one_line() {
         assert!(err.contains(needle) || (needle == "missing" && err.contains("No such file")), "{name}: {err}");
     }
 }
+
+#[test]
+fn analyze_json_has_every_documented_key() {
+    let spec = example("pitot.toml");
+    let out = fdcert(&["analyze", &spec, "--at", "0,1200,2400", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(doc["discretization"].as_str(), Some("zero-order hold"));
+    let ths = doc["thresholds"].as_array().expect("thresholds");
+    assert_eq!(ths.len(), 3);
+    for t in ths {
+        assert!(t["eps"].as_f64().is_some());
+        for key in ["k", "t_s", "p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "mean", "std"] {
+            assert_eq!(t[key].as_array().map(Vec::len), Some(3), "{key}");
+        }
+        // P^D is undefined at k = 0 (no component can have failed): null, never NaN.
+        assert!(t["p_d"][0].is_null());
+        let total: f64 = ["p_tn", "p_fp", "p_fn", "p_tp"].iter().map(|k| t[*k][2].as_f64().unwrap()).sum();
+        assert!((total - 1.0).abs() < 1e-12, "{total}");
+    }
+}
+
+#[test]
+fn analyze_bad_specs_exit_2_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("pitot.toml")).unwrap();
+    for (name, body, needle) in [
+        ("alg.toml", text.replace("\"superposition\"", "\"fastest\""), "algorithm"),
+        ("q.toml", text.replacen("q = 1.389e-7\nbias", "q = 1.5\nbias", 1), "q = 1.5"),
+        ("eps.toml", text.replace("[2.0, 3.5, 5.0]", "[2.0, -1.0]"), "threshold = -1"),
+        ("key.toml", text.replace("horizon = 24000", "horizn = 24000"), "horizn"),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, body).unwrap();
+        let out = fdcert(&["analyze", path.to_str().unwrap(), "--at", "10"]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(needle), "{name}: {err}");
+    }
+    let out = fdcert(&["analyze", &example("pitot.toml"), "--at", "30000"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("step"));
+}

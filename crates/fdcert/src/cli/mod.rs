@@ -3,6 +3,7 @@
 //! PNG.  Exit status 0 on success, 2 on bad input (one line on stderr that
 //! names the flag), 1 on an internal failure.
 
+mod analyze;
 mod duplex;
 mod false_alarm;
 
@@ -19,6 +20,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Time-varying detection metrics of a threshold detector under a Markov
+    /// chain of fail-permanent components (seed 000).
+    Analyze(analyze::AnalyzeArgs),
     /// Failure probability per window of a duplex actuator system switched by
     /// a threshold FDI test (seed 002).
     Duplex(duplex::DuplexArgs),
@@ -60,6 +64,7 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Analyze(args) => analyze::run(&args),
         Command::Duplex(args) => duplex::run(&args),
         Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
     };

@@ -1,0 +1,358 @@
+//! `fdcert analyze SPEC`: seed 000's time-varying detection metrics of a
+//! threshold detector under a Markov chain of fail-permanent components.
+
+use super::CliError;
+use crate::examples::pitot::{Discretization, PitotExample};
+use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
+use crate::spec::{StateSpaceSpec, load};
+use fdcert_faultchain::{
+    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
+    analyze,
+};
+use fdcert_linsys::faer::Mat;
+use serde::Deserialize;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+/// Arguments of `fdcert analyze`.
+#[derive(Debug, clap::Args)]
+pub struct AnalyzeArgs {
+    /// The spec file (TOML, or JSON with a .json extension); see examples/pitot.toml.
+    spec: PathBuf,
+    /// Only these steps k (comma separated), instead of the spec's sampling.
+    #[arg(long, value_delimiter = ',')]
+    at: Option<Vec<usize>>,
+    /// Print a JSON document instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Write the metric series as CSV and SVG/PNG figures into this directory.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+/// The model: an LTI combined system (eq. (11)) or the pitot example (LTV).
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum ModelSpec {
+    /// x⁺ = A x + B [u; v; f], r = C x + D [u; v; f] with the input partition given.
+    Lti {
+        system: StateSpaceSpec,
+        /// [start, end) of the known inputs u.
+        known: [usize; 2],
+        /// [start, end) of the unit-variance noise inputs v.
+        noise: [usize; 2],
+        /// [start, end) of the fault inputs f.
+        fault: [usize; 2],
+        /// E[x_0].
+        x0: Vec<f64>,
+        /// u_k held constant (one value per known input); zero if absent.
+        #[serde(default)]
+        known_input: Vec<f64>,
+    },
+    /// Seed 000 Sec. IV.
+    Pitot {
+        #[serde(default = "pitot_dt")]
+        dt: f64,
+        #[serde(default = "pitot_v")]
+        airspeed: f64,
+        #[serde(default = "pitot_gamma")]
+        gamma_deg: f64,
+        #[serde(default = "pitot_h0")]
+        h0: f64,
+        washout: f64,
+        #[serde(default = "pitot_noise")]
+        noise_variance: f64,
+        #[serde(default = "pitot_zoh")]
+        discretization: String,
+    },
+}
+
+fn pitot_dt() -> f64 {
+    0.05
+}
+fn pitot_v() -> f64 {
+    45.0
+}
+fn pitot_gamma() -> f64 {
+    0.5
+}
+fn pitot_h0() -> f64 {
+    200.0
+}
+fn pitot_noise() -> f64 {
+    0.297
+}
+fn pitot_zoh() -> String {
+    "zero-order-hold".into()
+}
+
+/// One fail-permanent component.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ComponentSpec {
+    name: String,
+    /// Per-step failure probability.
+    q: f64,
+    /// A constant bias on the fault inputs once failed.
+    #[serde(default)]
+    bias: Option<Vec<f64>>,
+    /// A ramp (per step) on the fault inputs once failed.
+    #[serde(default)]
+    ramp: Option<Vec<f64>>,
+}
+
+/// The spec of `fdcert analyze`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AnalyzeSpec {
+    #[serde(default)]
+    title: String,
+    /// Last step k.
+    horizon: usize,
+    /// Report every `every` steps (and the last); default 1.
+    #[serde(default = "one")]
+    every: usize,
+    /// Constant thresholds ε.
+    thresholds: Vec<f64>,
+    /// auto, superposition, shift, restricted, general-chain.
+    #[serde(default = "auto")]
+    algorithm: String,
+    /// A bound on every metric (bounded mode); exact when absent.
+    #[serde(default)]
+    bound: Option<f64>,
+    model: ModelSpec,
+    components: Vec<ComponentSpec>,
+}
+
+fn one() -> usize {
+    1
+}
+fn auto() -> String {
+    "auto".into()
+}
+
+fn input(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
+    CliError::Input(format!("{}: {e}", path.display()))
+}
+
+/// Runs the command.
+pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
+    let spec: AnalyzeSpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let bad = |m: String| input(&a.spec, m);
+    let algorithm = match spec.algorithm.as_str() {
+        "auto" => Algorithm::Auto,
+        "superposition" => Algorithm::Superposition,
+        "shift" => Algorithm::Shift,
+        "restricted" => Algorithm::Restricted,
+        "general-chain" => Algorithm::GeneralChain,
+        other => {
+            return Err(bad(format!(
+                "algorithm = {other:?}: must be auto, superposition, shift, restricted or general-chain"
+            )));
+        }
+    };
+    if spec.every == 0 {
+        return Err(bad("every = 0: must be at least 1".into()));
+    }
+    let precision = match spec.bound {
+        Some(tol) => Precision::Bounded { tol },
+        None => Precision::Exact,
+    };
+    let components = spec
+        .components
+        .iter()
+        .map(|c| {
+            let signal = match (&c.bias, &c.ramp) {
+                (Some(b), None) => FaultSignal::Bias(b.clone()),
+                (None, Some(r)) => FaultSignal::Ramp(r.clone()),
+                _ => return Err(bad(format!("component {:?}: give exactly one of bias or ramp", c.name))),
+            };
+            let law = FailureLaw::geometric(c.q).map_err(|e| bad(format!("component {:?}: {e}", c.name)))?;
+            Ok(FaultComponent { name: c.name.clone(), law, signal })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let steps: Vec<usize> = match &a.at {
+        Some(at) => at.clone(),
+        None => {
+            let mut s: Vec<usize> = (0..=spec.horizon).step_by(spec.every).collect();
+            if s.last() != Some(&spec.horizon) {
+                s.push(spec.horizon);
+            }
+            s
+        }
+    };
+    let thresholds: Vec<Threshold> = spec.thresholds.iter().map(|&e| Threshold::Constant(e)).collect();
+    let progress_bar = std::io::stderr().is_terminal() && !a.json;
+    let report = |done: usize, total: usize| {
+        if progress_bar {
+            eprint!("\r  step {done}/{total}");
+            if done == total {
+                eprintln!();
+            }
+        }
+    };
+    let options = AnalysisOptions { algorithm, precision, progress: Some(&report) };
+    let (result, dt, discretization) = match &spec.model {
+        ModelSpec::Lti { system, known, noise, fault, x0, known_input } => {
+            let sys = system.build().map_err(|e| bad(e.to_string()))?;
+            let u = Mat::from_fn(known[1].saturating_sub(known[0]), spec.horizon + 1, |i, _| {
+                known_input.get(i).copied().unwrap_or(0.0)
+            });
+            let det = Detector {
+                system: &sys,
+                known: known[0]..known[1],
+                noise: noise[0]..noise[1],
+                fault: fault[0]..fault[1],
+                x0: x0.clone(),
+                known_input: u,
+            };
+            let r = analyze(&det, &components, &thresholds, &steps, &options).map_err(|e| bad(e.to_string()))?;
+            (r, sys.dt(), "given (discrete-time LTI)".to_string())
+        }
+        ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
+            let disc = match discretization.as_str() {
+                "zero-order-hold" => Discretization::ZeroOrderHold,
+                "forward-euler" => Discretization::ForwardEuler,
+                other => {
+                    return Err(bad(format!("discretization = {other:?}: must be zero-order-hold or forward-euler")));
+                }
+            };
+            let ex = PitotExample {
+                dt: *dt,
+                airspeed: *airspeed,
+                gamma_deg: *gamma_deg,
+                h0: *h0,
+                washout: *washout,
+                noise_variance: *noise_variance,
+                discretization: disc,
+                ..crate::examples::pitot::PAPER
+            };
+            let model = ex.model(spec.horizon).map_err(|e| bad(e.to_string()))?;
+            let r = analyze(&model.detector(), &components, &thresholds, &steps, &options)
+                .map_err(|e| bad(e.to_string()))?;
+            (r, *dt, disc.name().to_string())
+        }
+    };
+    if let Some(dir) = &a.out {
+        write_outputs(dir, &spec.title, &result, dt)?;
+    }
+    if a.json {
+        let doc = json!({
+            "seed": "000",
+            "title": spec.title,
+            "algorithm": format!("{:?}", result.algorithm),
+            "discretization": discretization,
+            "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
+            "thresholds": result.thresholds.iter().zip(&spec.thresholds).map(|(s, &eps)| json!({
+                "eps": eps,
+                "k": result.k,
+                "t_s": result.k.iter().map(|&k| k as f64 * dt).collect::<Vec<_>>(),
+                "p_tn": s.steps.iter().map(|m| m.p_tn).collect::<Vec<_>>(),
+                "p_fp": s.steps.iter().map(|m| m.p_fp).collect::<Vec<_>>(),
+                "p_fn": s.steps.iter().map(|m| m.p_fn).collect::<Vec<_>>(),
+                "p_tp": s.steps.iter().map(|m| m.p_tp).collect::<Vec<_>>(),
+                "p_d": s.steps.iter().map(|m| m.p_d).collect::<Vec<_>>(),
+                "p_f": s.steps.iter().map(|m| m.p_f).collect::<Vec<_>>(),
+                "error_bound": s.steps.iter().map(|m| m.error_bound).collect::<Vec<_>>(),
+                "mean": result.mean,
+                "std": result.std,
+            })).collect::<Vec<_>>(),
+            "p_h1": result.p_h1,
+        });
+        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+    } else {
+        if !spec.title.is_empty() {
+            println!("{}", spec.title);
+        }
+        println!(
+            "seed 000 metrics: {:?}, {discretization}, {} components, {} steps",
+            result.algorithm,
+            components.len(),
+            result.k.len()
+        );
+        for (s, eps) in result.thresholds.iter().zip(&spec.thresholds) {
+            println!("  ε = {eps}");
+            println!(
+                "  {:>8} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
+                "k", "t, s", "P^TN", "P^FP", "P^FN", "P^TP", "P^D", "P^F"
+            );
+            let stride = result.k.len().div_ceil(12).max(1);
+            for (i, m) in s.steps.iter().enumerate().step_by(stride) {
+                println!(
+                    "  {:>8} {:>10.2} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11} {:>11.4e}",
+                    result.k[i],
+                    result.k[i] as f64 * dt,
+                    m.p_tn,
+                    m.p_fp,
+                    m.p_fn,
+                    m.p_tp,
+                    m.p_d.map_or("-".into(), |d| format!("{d:.4e}")),
+                    m.p_f
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn write_outputs(dir: &std::path::Path, title: &str, a: &Analysis, dt: f64) -> Result<(), CliError> {
+    let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
+    let mut header = vec!["k".to_string(), "t_s".into(), "mean".into(), "std".into(), "p_h1".into()];
+    for (j, _) in a.thresholds.iter().enumerate() {
+        for n in ["p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "error_bound"] {
+            header.push(format!("{n}_{j}"));
+        }
+    }
+    let rows: Vec<Vec<f64>> =
+        a.k.iter()
+            .enumerate()
+            .map(|(i, &k)| {
+                let mut r = vec![k as f64, k as f64 * dt, a.mean[i], a.std[i], a.p_h1[i]];
+                for s in &a.thresholds {
+                    let m = s.steps[i];
+                    r.extend([m.p_tn, m.p_fp, m.p_fn, m.p_tp, m.p_d.unwrap_or(f64::NAN), m.p_f, m.error_bound]);
+                }
+                r
+            })
+            .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    write_csv(&dir.join("metrics.csv"), &header, &rows).map_err(out)?;
+    let t_end = a.k.last().copied().unwrap_or(0) as f64 * dt;
+    let series: Vec<Series> = a
+        .thresholds
+        .iter()
+        .enumerate()
+        .flat_map(|(j, s)| {
+            let pts = |f: fn(&fdcert_faultchain::StepMetrics) -> f64| -> Vec<(f64, f64)> {
+                a.k.iter().zip(&s.steps).map(|(&k, m)| (k as f64 * dt, f(m))).collect()
+            };
+            let eps = match &s.threshold {
+                Threshold::Constant(e) => *e,
+                Threshold::Sequence(v) => v[0],
+            };
+            [
+                Series {
+                    name: format!("P^D, ε = {eps}"),
+                    points: pts(|m| m.p_d.unwrap_or(0.0)),
+                    color: j,
+                    stroke: Stroke::Solid,
+                },
+                Series { name: format!("P^F, ε = {eps}"), points: pts(|m| m.p_f), color: j, stroke: Stroke::Dashed },
+            ]
+        })
+        .collect();
+    let fig = Figure {
+        panels: vec![Panel {
+            title: if title.is_empty() { "Detection and false-alarm probability".into() } else { title.into() },
+            x: Axis { label: "time, s".into(), range: (0.0, t_end.max(dt)), scale: Scale::Linear },
+            y: Axis { label: "probability".into(), range: (0.0, 1.0), scale: Scale::Linear },
+            series,
+            markers: vec![],
+        }],
+        panel_size: (900, 560),
+    };
+    fig.write(dir, "metrics").map_err(out)?;
+    Ok(())
+}
