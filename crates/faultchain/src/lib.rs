@@ -8,7 +8,8 @@
 //! |---|---|---|
 //! | failure-time laws (geometric, any pmf) | [`FailureLaw`] | Sec. III-A, IV-B |
 //! | detector, fault components, thresholds | [`Detector`], [`FaultComponent`], [`FaultSignal`], [`Threshold`] | eqs. (1)-(2), (11), (14) |
-//! | metrics P^TN, P^FP, P^FN, P^TP, P^D, P^F | [`analyze`], [`Analysis`], [`StepMetrics`] | eqs. (3)-(8) |
+//! | metrics P^TN, P^FP, P^FN, P^TP, P^D, P^F, exact or with a rigorous bound | [`analyze`], [`Analysis`], [`StepMetrics`], [`Precision`] | eqs. (3)-(8) |
+//! | the joint density's Gaussian mixture | [`mixture`] | eq. (9) |
 //! | the algorithms of Table I | [`Algorithm`] | Table I, Sec. III-B, III-C |
 //! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
@@ -28,7 +29,7 @@ mod response;
 
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
-pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze};
+pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};
 pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
 pub use oracle::fail_permanent_chain;
 pub use response::{fault_response, residual_moments};

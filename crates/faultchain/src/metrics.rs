@@ -482,3 +482,69 @@ fn fast<D: Dynamics>(
     }
     Ok(out)
 }
+
+/// The conditional Gaussian mixture of seed 000 eq. (9) at step k: `visit`
+/// is called once per failure-time tuple with non-zero probability, with
+/// P(θ_{0:k}), the conditional mean r̂_k and the failure times (`None` =
+/// healthy at k); every component has the same standard deviation
+/// sqrt(Q_k), which is returned.  The tuples are streamed, never stored.
+///
+/// # Errors
+/// As [`analyze`], and a step beyond the horizon.
+pub fn mixture<D: Dynamics>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    k: usize,
+    mut visit: impl FnMut(f64, f64, &[Option<usize>]),
+) -> Result<f64, FaultChainError> {
+    det.check(comps, &[Threshold::Constant(1.0)])?;
+    if k > det.horizon() {
+        return Err(FaultChainError::InvalidParameter {
+            name: "step",
+            value: k as f64,
+            expected: "within the horizon of the known input",
+        });
+    }
+    let nom = nominal(det)?;
+    let mut responses = if is_time_invariant(det.system, k)? {
+        Responses::shift(det, comps, k)?
+    } else {
+        Responses::superposition(comps)
+    };
+    let mut resp = vec![Vec::new(); comps.len()];
+    let first = if matches!(responses, Responses::Shift { .. }) { k } else { 0 };
+    for j in first..=k {
+        responses.at(det, comps, j, &mut resp)?;
+    }
+    let mut tuple = vec![None; comps.len()];
+    fn walk(
+        comps: &[FaultComponent],
+        resp: &[Vec<f64>],
+        k: usize,
+        i: usize,
+        mean: f64,
+        prob: f64,
+        tuple: &mut [Option<usize>],
+        visit: &mut dyn FnMut(f64, f64, &[Option<usize>]),
+    ) {
+        if i == comps.len() {
+            visit(prob, mean, tuple);
+            return;
+        }
+        let healthy = prob * comps[i].law.survival(k);
+        if healthy > 0.0 {
+            tuple[i] = None;
+            walk(comps, resp, k, i + 1, mean, healthy, tuple, visit);
+        }
+        for tau in 1..=k {
+            let p = prob * comps[i].law.at(tau);
+            if p > 0.0 {
+                tuple[i] = Some(tau);
+                walk(comps, resp, k, i + 1, mean + resp[i][tau - 1], p, tuple, visit);
+            }
+        }
+        tuple[i] = None;
+    }
+    walk(comps, &resp, k, 0, nom.mean[k], 1.0, &mut tuple, &mut visit);
+    Ok(nom.sd[k])
+}

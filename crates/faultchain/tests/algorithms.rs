@@ -193,3 +193,26 @@ fn bounded_mode_stays_within_its_bound() {
         }
     }
 }
+
+#[test]
+fn the_mixture_reproduces_the_metrics() {
+    // Integrating eq. (9)'s mixture over the alarm region gives P^TP and P^FP.
+    let sys = ltv();
+    let det = detector(&sys);
+    let (k, eps) = (T, 1.5);
+    let (mut tp, mut fp, mut total) = (0.0f64, 0.0f64, 0.0f64);
+    let mut terms = Vec::new();
+    let sd = fdcert_faultchain::mixture(&det, &components(), k, |w, m, taus| {
+        total += w;
+        terms.push((w, m, taus.iter().any(Option::is_some)));
+    })
+    .unwrap();
+    assert!((total - 1.0).abs() < 1e-14, "{total}");
+    for (w, m, failed) in terms {
+        let out = fdcert_gauss::prob_outside(eps, m, sd);
+        if failed { tp += w * out } else { fp += w * out }
+    }
+    let a = analyze(&det, &components(), &[Threshold::Constant(eps)], &[k], &opts(Algorithm::Auto)).unwrap();
+    let m = a.thresholds[0].steps[0];
+    assert!((tp / m.p_tp - 1.0).abs() < 1e-12 && (fp / m.p_fp - 1.0).abs() < 1e-12, "{tp} {} {fp} {}", m.p_tp, m.p_fp);
+}
