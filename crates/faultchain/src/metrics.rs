@@ -516,35 +516,39 @@ pub fn mixture<D: Dynamics>(
     for j in first..=k {
         responses.at(det, comps, j, &mut resp)?;
     }
-    let mut tuple = vec![None; comps.len()];
-    fn walk(
-        comps: &[FaultComponent],
-        resp: &[Vec<f64>],
-        k: usize,
-        i: usize,
-        mean: f64,
-        prob: f64,
-        tuple: &mut [Option<usize>],
-        visit: &mut dyn FnMut(f64, f64, &[Option<usize>]),
-    ) {
-        if i == comps.len() {
+    let walk = MixtureWalk { comps, resp: &resp, k };
+    walk.visit(0, nom.mean[k], 1.0, &mut vec![None; comps.len()], &mut visit);
+    Ok(nom.sd[k])
+}
+
+/// What [`mixture`] calls per tuple: weight, conditional mean, failure times.
+type Visitor<'v> = dyn FnMut(f64, f64, &[Option<usize>]) + 'v;
+
+/// The depth-first walk of [`mixture`] over the components' options at step k.
+struct MixtureWalk<'a> {
+    comps: &'a [FaultComponent],
+    resp: &'a [Vec<f64>],
+    k: usize,
+}
+
+impl MixtureWalk<'_> {
+    fn visit(&self, i: usize, mean: f64, prob: f64, tuple: &mut [Option<usize>], visit: &mut Visitor<'_>) {
+        if i == self.comps.len() {
             visit(prob, mean, tuple);
             return;
         }
-        let healthy = prob * comps[i].law.survival(k);
+        let healthy = prob * self.comps[i].law.survival(self.k);
         if healthy > 0.0 {
             tuple[i] = None;
-            walk(comps, resp, k, i + 1, mean, healthy, tuple, visit);
+            self.visit(i + 1, mean, healthy, tuple, visit);
         }
-        for tau in 1..=k {
-            let p = prob * comps[i].law.at(tau);
+        for tau in 1..=self.k {
+            let p = prob * self.comps[i].law.at(tau);
             if p > 0.0 {
                 tuple[i] = Some(tau);
-                walk(comps, resp, k, i + 1, mean + resp[i][tau - 1], p, tuple, visit);
+                self.visit(i + 1, mean + self.resp[i][tau - 1], p, tuple, visit);
             }
         }
         tuple[i] = None;
     }
-    walk(comps, &resp, k, 0, nom.mean[k], 1.0, &mut tuple, &mut visit);
-    Ok(nom.sd[k])
 }
