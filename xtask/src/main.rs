@@ -20,6 +20,7 @@ const ITEMS: &[Item] = &[
     ("seed000-fig4-5", seed000::fig4_5),
     ("seed000-fig6-7", seed000::fig6_7),
     ("seed000-sensitivity", seed000::sensitivity),
+    ("seed000-table1", seed000::table1),
     ("seed001-fig4", seed001::fig4),
     ("seed001-readings", seed001::readings),
     ("seed001-cancellation", seed001::cancellation),

@@ -461,3 +461,103 @@ pub fn sensitivity(r: &mut Report) {
     write_csv(&out.join("sensitivity_noise.csv"), &header, &rows).expect("writable");
     r.note(&table);
 }
+
+/// One measured row of Table I: algorithm, ℓ, horizons, the paper's growth,
+/// "exp" (factor per step) or "pow" (power of T), and the paper's wording.
+type TableRow = (Algorithm, usize, &'static [usize], f64, &'static str, &'static str);
+
+/// Table I as a measured table: wall time of each algorithm at one final step
+/// T for ℓ = 1, 2, 3 components on a small LTI detector, with the fitted
+/// growth next to the paper's complexity.  Timings go to table1.csv only (the
+/// report keeps the fitted exponents, rounded, and their verdicts).
+pub fn table1(r: &mut Report) {
+    use fdcert::faultchain::{Detector, FailureLaw, FaultComponent, FaultSignal};
+    use fdcert::linsys::{StateSpace, faer::Mat};
+    let sys = StateSpace::new(
+        Mat::from_fn(2, 2, |i, j| [[0.9, 0.1], [0.05, 0.8]][i][j]).as_ref(),
+        Mat::from_fn(2, 6, |i, j| [[1.0, 0.4, 0.0, 0.5, 0.0, 0.3], [0.0, 0.0, 0.3, 0.2, 0.7, -0.2]][i][j]).as_ref(),
+        Mat::from_fn(1, 2, |_, j| [1.0, -0.5][j]).as_ref(),
+        Mat::from_fn(1, 6, |_, j| [0.0, 0.3, 0.1, 0.0, 1.0, 0.5][j]).as_ref(),
+        1.0,
+    )
+    .expect("valid");
+    let comp = |i: usize| FaultComponent {
+        name: format!("c{i}"),
+        law: FailureLaw::geometric(0.01).expect("valid"),
+        signal: FaultSignal::Bias((0..3).map(|j| if j == i { 1.0 } else { 0.0 }).collect()),
+    };
+    let time_at = |l: usize, t: usize, alg: Algorithm| -> f64 {
+        let comps: Vec<FaultComponent> = (0..l).map(comp).collect();
+        let det = Detector {
+            system: &sys,
+            known: 0..1,
+            noise: 1..3,
+            fault: 3..6,
+            x0: vec![0.1, 0.0],
+            known_input: Mat::from_fn(1, t + 1, |_, k| (0.1 * k as f64).cos()),
+        };
+        let options = AnalysisOptions { algorithm: alg, ..AnalysisOptions::default() };
+        (0..3)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                analyze(&det, &comps, &[Threshold::Constant(1.0)], &[t], &options).expect("valid");
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    // (algorithm, ℓ, horizons, expected growth, kind) — kind: "exp" fits log2(time) per step, "pow" the power of T.
+    let plan: [TableRow; 11] = [
+        (Algorithm::GeneralChain, 1, &[10, 11, 12, 13, 14], 2.0, "exp", "O(m^{T+1}), m = 2"),
+        (Algorithm::GeneralChain, 2, &[5, 6, 7, 8], 4.0, "exp", "O(m^{T+1}), m = 4"),
+        (Algorithm::Restricted, 1, &[500, 1000, 2000], 2.0, "pow", "O(T^ℓ) simulations of O(T) steps: T^2"),
+        (Algorithm::Restricted, 2, &[40, 80, 160], 3.0, "pow", "T^3"),
+        (Algorithm::Restricted, 3, &[24, 36, 54], 4.0, "pow", "T^4"),
+        (Algorithm::Superposition, 1, &[2000, 4000, 8000], 2.0, "pow", "O(ℓT) responses of O(T) steps: T^2"),
+        (Algorithm::Superposition, 2, &[1000, 2000, 4000], 2.0, "pow", "T^2 (erf calls O(T^2))"),
+        (Algorithm::Superposition, 3, &[100, 200, 400], 3.0, "pow", "erf calls O(T^3)"),
+        (Algorithm::Shift, 1, &[20_000, 40_000, 80_000], 1.0, "pow", "O(ℓ) simulations, O(T) erf calls: T"),
+        (Algorithm::Shift, 2, &[1000, 2000, 4000], 2.0, "pow", "erf calls O(T^2)"),
+        (Algorithm::Shift, 3, &[100, 200, 400], 3.0, "pow", "erf calls O(T^3)"),
+    ];
+    let mut rows = Vec::new();
+    let mut table = String::from("| algorithm | ℓ | T | fitted growth | paper |\n|---|---|---|---|---|\n");
+    for (alg, l, ts, want, kind, paper) in plan {
+        let pts: Vec<(f64, f64)> = ts
+            .iter()
+            .map(|&t| {
+                let secs = time_at(l, t, alg);
+                rows.push(vec![f64::from(alg as u8), l as f64, t as f64, secs]);
+                (t as f64, secs)
+            })
+            .collect();
+        // Least squares on (x, ln time): x = T for "exp", ln T for "pow".
+        let xs: Vec<f64> = pts.iter().map(|p| if kind == "exp" { p.0 } else { p.0.ln() }).collect();
+        let ys: Vec<f64> = pts.iter().map(|p| p.1.ln()).collect();
+        let n = xs.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let slope = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
+            / xs.iter().map(|x| (x - mx) * (x - mx)).sum::<f64>();
+        let fitted = if kind == "exp" { slope.exp() } else { slope };
+        let _ = writeln!(
+            table,
+            "| {alg:?} | {l} | {} | {} {fitted:.2} | {paper} ({want}) |",
+            ts.iter().map(usize::to_string).collect::<Vec<_>>().join(", "),
+            if kind == "exp" { "×/step" } else { "T^" },
+        );
+    }
+    write_csv(&r.dir().join(DIR).join("table1.csv"), &["algorithm", "components", "T", "seconds"], &rows)
+        .expect("writable");
+    let path = r.dir().join(DIR).join("table1.md");
+    let text = "Wall times (minimum of 3 runs, release build, both cores) are in table1.csv; algorithm codes: 0 Auto, \
+                1 GeneralChain, 2 Restricted, 3 Superposition, 4 Shift. Each run evaluates the metrics at the final \
+                step T only, so superposition's T^2 for ℓ = 1 is its O(ℓT) running responses advanced over T steps. \
+                The horizons are chosen in the asymptotic regime: at T <= 24 the restricted enumeration for ℓ = 3 \
+                still grows as T^3 (the per-tuple overhead, not the O(T) simulation, dominates). Small timings are \
+                noisy: the fits move by a few tenths between runs.";
+    std::fs::write(&path, format!("# Seed 000 Table I, measured\n\n{text}\n\n{table}")).expect("writable");
+    r.note(
+        "Table I is measured, not checked (timings are not tests): target/reproduce/seed000/table1.md has the wall \
+         times' fitted growth next to the paper's complexity, table1.csv the times; `cargo bench -p fdcert-benches \
+         --bench faultchain` has the criterion medians.",
+    );
+}
