@@ -71,19 +71,20 @@ impl std::fmt::Debug for AnalysisOptions<'_> {
     }
 }
 
-/// The c with 2 Q(c) P(H_1) = tol (bisection on the normal tail), so that
-/// skipping every term beyond c standard deviations costs at most tol.
+/// The c with 2 Q(c) P(H_1) = tol/2 (bisection on the normal tail), so that
+/// skipping every term beyond c standard deviations costs at most half the
+/// tolerance (the interpolation of [`interpolated_sums`] may take the rest).
 fn cutoff_for(tol: f64, p_h1: f64) -> Cutoff {
-    let target = if p_h1 > 0.0 { tol / (2.0 * p_h1) } else { 1.0 };
+    let target = if p_h1 > 0.0 { 0.5 * tol / (2.0 * p_h1) } else { 1.0 };
     if target >= 0.5 {
-        return Cutoff { sigmas: 0.0, per_weight: 1.0 };
+        return Cutoff { sigmas: 0.0, per_weight: 1.0, tol };
     }
     let (mut lo, mut hi) = (0.0f64, 40.0f64);
     for _ in 0..100 {
         let mid = 0.5 * (lo + hi);
         if norm_sf(mid) > target { lo = mid } else { hi = mid }
     }
-    Cutoff { sigmas: hi, per_weight: 2.0 * norm_sf(hi) }
+    Cutoff { sigmas: hi, per_weight: 2.0 * norm_sf(hi), tol }
 }
 
 /// The metrics at one step k for one threshold.
@@ -157,6 +158,8 @@ pub(crate) struct Cutoff {
     pub sigmas: f64,
     /// 2 Q(c): the largest error one skipped term of unit weight can make.
     pub per_weight: f64,
+    /// The step's whole tolerance (the cutoff spends half of it).
+    pub tol: f64,
 }
 
 /// The last component's responses at step k sorted, with their weights and
@@ -204,6 +207,11 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
         let last = d.resp.len() - 1;
         SortedLeaf::new(&d.resp[last], &d.pmf[last])
     });
+    if let (Some(l), Some(cut)) = (&leaf, d.cutoff)
+        && let Some(sums) = interpolated_sums(d, l, cut)
+    {
+        return sums;
+    }
     // With one component the bounded leaf is the whole sum; otherwise
     // component 0's options (healthy, or failed at τ = 1..=k) are split.
     let options = if d.resp.len() == 1 && leaf.is_some() { 1 } else { d.k + 1 };
@@ -229,6 +237,147 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
         }
     }
     total
+}
+
+/// sup over x of |x φ(x)| (at x = 1): bounds |∂²P/∂m²| by 2·this/σ² for both
+/// P(|N(m, σ²)| > ε) and P(|N(m, σ²)| <= ε).
+const MAX_X_PDF: f64 = 0.241_970_724_519_143_37;
+
+/// Bounded mode with ℓ >= 2: the last component's sum S(o) = Σ_τ P(τ)·P(|r| ≷ ε
+/// | mean = base + o + g(τ)) depends on the other components only through
+/// their summed response o, so it is tabulated on a uniform grid of o and
+/// interpolated linearly for every combination in which some other component
+/// has failed; the combination where all others are healthy is summed
+/// directly.  Linear interpolation errs by at most h²/8·sup|S''| with
+/// sup|S''| <= W·2·MAX_X_PDF/σ² (W the last component's failure mass), which
+/// with the other components' failure mass is held to half the tolerance (the
+/// cutoff takes the other half).  `None` when the grid would not be smaller
+/// than the combinations it replaces.
+fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option<Vec<[f64; 3]>> {
+    let l = d.resp.len();
+    if l < 2 || d.k == 0 {
+        return None;
+    }
+    let last = l - 1;
+    let (mut o_min, mut o_max) = (0.0f64, 0.0f64);
+    for r in &d.resp[..last] {
+        o_min += r.iter().copied().fold(0.0, f64::min);
+        o_max += r.iter().copied().fold(0.0, f64::max);
+    }
+    let w_leaf: f64 = leaf.prefix[leaf.g.len()];
+    let w_outer_failed = -d.survival[..last].iter().map(|s| s.ln()).sum::<f64>().exp_m1();
+    let curvature = w_leaf * 2.0 * MAX_X_PDF / (d.sd * d.sd);
+    let budget = 0.5 * cut.tol;
+    let h = if w_outer_failed * curvature > 0.0 {
+        (8.0 * budget / (w_outer_failed * curvature)).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    let span = o_max - o_min;
+    let nodes = if span > 0.0 { ((span / h).ceil() as usize).max(1) + 1 } else { 2 };
+    let combos = (d.k as f64).powi(last as i32);
+    if nodes as f64 > 0.25 * combos {
+        return None;
+    }
+    let step = if nodes > 1 { span / (nodes - 1) as f64 } else { 0.0 };
+    let unit_bound = step * step / 8.0 * curvature;
+    // The table: S at every node, per threshold, [TP, FN, cutoff bound].
+    let table: Vec<Vec<[f64; 3]>> = (0..nodes)
+        .into_par_iter()
+        .with_min_len(16)
+        .map(|j| {
+            let mut acc = vec![[0.0; 3]; d.eps.len()];
+            bounded_leaf(d, leaf, o_min + step * j as f64, 1.0, false, &mut acc);
+            acc
+        })
+        .collect();
+    let mut total = vec![[0.0; 3]; d.eps.len()];
+    // All other components healthy: summed directly (the leaf's own healthy option is H0, excluded).
+    let healthy: f64 = d.survival[..last].iter().product();
+    bounded_leaf(d, leaf, 0.0, healthy, false, &mut total);
+    // Every combination with some other component failed, streamed.
+    let interp = Interpolation { d, table: &table, o_min, step, unit_bound };
+    let options = d.k + 1;
+    let chunks: Vec<std::ops::Range<usize>> =
+        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
+    let partial: Vec<Vec<[f64; 3]>> = chunks
+        .par_iter()
+        .map(|r| {
+            let mut acc = vec![[0.0; 3]; d.eps.len()];
+            interp.walk(0, r.clone(), 0.0, 1.0, false, &mut acc);
+            acc
+        })
+        .collect();
+    for p in partial {
+        for (t, v) in total.iter_mut().zip(p) {
+            for (a, b) in t.iter_mut().zip(v) {
+                *a += b;
+            }
+        }
+    }
+    Some(total)
+}
+
+/// The streamed outer combinations of [`interpolated_sums`].
+struct Interpolation<'a> {
+    d: &'a StepData<'a>,
+    table: &'a [Vec<[f64; 3]>],
+    o_min: f64,
+    step: f64,
+    unit_bound: f64,
+}
+
+impl Interpolation<'_> {
+    fn walk(
+        &self,
+        i: usize,
+        options: std::ops::Range<usize>,
+        offset: f64,
+        prob: f64,
+        any_failed: bool,
+        acc: &mut [[f64; 3]],
+    ) {
+        let d = self.d;
+        let last = d.resp.len() - 1;
+        if i == last {
+            if any_failed {
+                self.add(offset, prob, acc);
+            }
+            return;
+        }
+        for o in options {
+            let (p, shift, failed) = if o == 0 {
+                (prob * d.survival[i], 0.0, any_failed)
+            } else {
+                (prob * d.pmf[i][o - 1], d.resp[i][o - 1], true)
+            };
+            if p > 0.0 {
+                self.walk(i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
+            }
+        }
+    }
+
+    /// Weight w times S(o) interpolated, plus the leaf's healthy option exactly.
+    fn add(&self, o: f64, w: f64, acc: &mut [[f64; 3]]) {
+        let d = self.d;
+        let n = self.table.len();
+        let x = if self.step > 0.0 { ((o - self.o_min) / self.step).clamp(0.0, (n - 1) as f64) } else { 0.0 };
+        let j = (x.floor() as usize).min(n - 2);
+        let t = x - j as f64;
+        let healthy = w * d.survival[d.resp.len() - 1];
+        for (e_idx, (a, &e)) in acc.iter_mut().zip(d.eps).enumerate() {
+            let (lo, hi) = (self.table[j][e_idx], self.table[j + 1][e_idx]);
+            a[0] += w * ((1.0 - t) * lo[0] + t * hi[0]);
+            a[1] += w * ((1.0 - t) * lo[1] + t * hi[1]);
+            a[2] += w * (lo[2].max(hi[2]) + self.unit_bound);
+            if healthy > 0.0 {
+                let m = d.base + o;
+                let out = prob_outside(e, m, d.sd);
+                a[0] += healthy * out;
+                a[1] += healthy * if out <= 0.5 { 1.0 - out } else { prob_inside(e, m, d.sd) };
+            }
+        }
+    }
 }
 
 /// The last component's options for a fixed outer offset and weight, in

@@ -54,7 +54,10 @@ fn metrics_match_numpy() {
     let comps = PAPER.components().unwrap();
     let eps = [2.0, 3.5, 5.0];
     let ths: Vec<Threshold> = eps.iter().map(|&e| Threshold::Constant(e)).collect();
-    let cases = doc["cases"].as_array().unwrap();
+    // The references beyond 3 min (4 and 5 min) cost tens of seconds unoptimised; the
+    // reproduction (release) uses them.
+    let cases: Vec<&Value> =
+        doc["cases"].as_array().unwrap().iter().filter(|c| c["k"].as_u64().unwrap() <= 3600).collect();
     let at: Vec<usize> = cases.iter().map(|c| c["k"].as_u64().unwrap() as usize).collect();
     let opts = AnalysisOptions { algorithm: Algorithm::Superposition, ..AnalysisOptions::default() };
     let a = analyze(&det, &comps, &ths, &at, &opts).unwrap();
@@ -76,4 +79,27 @@ fn metrics_match_numpy() {
         }
     }
     eprintln!("worst relative difference to numpy: {worst:.1e}");
+}
+
+#[test]
+fn bounded_mode_is_within_its_bound_on_the_pitot_example() {
+    // At k = 2400 the bounded mode both skips far terms and interpolates the
+    // static-pressure sum over the total-pressure response.
+    let model = PAPER.model(2400).unwrap();
+    let det = model.detector();
+    let comps = PAPER.components().unwrap();
+    let ths: Vec<Threshold> = [2.0, 3.5, 5.0].iter().map(|&e| Threshold::Constant(e)).collect();
+    let exact = analyze(&det, &comps, &ths, &[600, 2400], &AnalysisOptions::default()).unwrap();
+    let tol = 1e-9;
+    let opts =
+        AnalysisOptions { precision: fdcert::faultchain::Precision::Bounded { tol }, ..AnalysisOptions::default() };
+    let bounded = analyze(&det, &comps, &ths, &[600, 2400], &opts).unwrap();
+    for (se, sb) in exact.thresholds.iter().zip(&bounded.thresholds) {
+        for (x, y) in se.steps.iter().zip(&sb.steps) {
+            assert!(y.error_bound > 0.0 && y.error_bound <= tol, "{}", y.error_bound);
+            for (u, v) in [(x.p_fn, y.p_fn), (x.p_tp, y.p_tp)] {
+                assert!((u - v).abs() <= y.error_bound, "{u:e} vs {v:e}, bound {:e}", y.error_bound);
+            }
+        }
+    }
 }
