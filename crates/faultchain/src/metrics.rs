@@ -222,7 +222,9 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
         .map(|r| {
             let mut acc = vec![[0.0; 3]; d.eps.len()];
             match &leaf {
-                Some(l) if d.resp.len() == 1 => bounded_leaf(d, l, 0.0, 1.0, false, &mut acc),
+                Some(l) if d.resp.len() == 1 => {
+                    bounded_leaf(d, l, d.cutoff.expect("bounded"), 0.0, 1.0, false, &mut acc)
+                }
                 _ => accumulate(d, leaf.as_ref(), 0, r.clone(), 0.0, 1.0, false, &mut acc),
             }
             acc
@@ -239,20 +241,21 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
     total
 }
 
-/// sup over x of |x φ(x)| (at x = 1): bounds |∂²P/∂m²| by 2·this/σ² for both
-/// P(|N(m, σ²)| > ε) and P(|N(m, σ²)| <= ε).
-const MAX_X_PDF: f64 = 0.241_970_724_519_143_37;
+/// sup over x of |(x³ - 3x) φ(x)| (about 0.5507, at x ≈ 0.742), rounded up:
+/// bounds |∂⁴P/∂m⁴| by 2·this/σ⁴ for both P(|N(m, σ²)| > ε) and P(|N(m, σ²)| <= ε).
+const MAX_HE3_PDF: f64 = 0.551;
 
 /// Bounded mode with ℓ >= 2: the last component's sum S(o) = Σ_τ P(τ)·P(|r| ≷ ε
 /// | mean = base + o + g(τ)) depends on the other components only through
 /// their summed response o, so it is tabulated on a uniform grid of o and
 /// interpolated linearly for every combination in which some other component
 /// has failed; the combination where all others are healthy is summed
-/// directly.  Linear interpolation errs by at most h²/8·sup|S''| with
-/// sup|S''| <= W·2·MAX_X_PDF/σ² (W the last component's failure mass), which
-/// with the other components' failure mass is held to half the tolerance (the
-/// cutoff takes the other half).  `None` when the grid would not be smaller
-/// than the combinations it replaces.
+/// directly.  Four-point Lagrange interpolation errs by at most
+/// h⁴/24·sup|S''''| with sup|S''''| <= W·2·MAX_HE3_PDF/σ⁴ (W the last
+/// component's failure mass); weighted by the other components' failure mass
+/// this is held to a quarter of the tolerance, the nodes' cutoff to another
+/// quarter, the direct sum's cutoff to half.  `None` when the grid would not
+/// be smaller than the combinations it replaces.
 fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option<Vec<[f64; 3]>> {
     let l = d.resp.len();
     if l < 2 || d.k == 0 {
@@ -266,35 +269,42 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
     }
     let w_leaf: f64 = leaf.prefix[leaf.g.len()];
     let w_outer_failed = -d.survival[..last].iter().map(|s| s.ln()).sum::<f64>().exp_m1();
-    let curvature = w_leaf * 2.0 * MAX_X_PDF / (d.sd * d.sd);
-    let budget = 0.5 * cut.tol;
-    let h = if w_outer_failed * curvature > 0.0 {
-        (8.0 * budget / (w_outer_failed * curvature)).sqrt()
+    // Budget: the direct sum's cutoff has tol/2 (cutoff_for); the tabulated
+    // part's cutoff tol/4 over its own mass, the interpolation tol/4.
+    let tabulated_mass = w_outer_failed * w_leaf;
+    let node_cut = cutoff_for(0.5 * cut.tol, tabulated_mass);
+    let fourth = w_leaf * 2.0 * MAX_HE3_PDF / d.sd.powi(4);
+    let budget = 0.25 * cut.tol;
+    // Four-point Lagrange on equispaced nodes: |error| <= max|Π(t - i)|/24 · h⁴ · sup|S''''|,
+    // with max over t in [0, 3] of |t(t-1)(t-2)(t-3)| = 1 (in the end intervals; 9/16 in the middle).
+    let lagrange = 1.0 / 24.0;
+    let h = if w_outer_failed * fourth > 0.0 {
+        (budget / (w_outer_failed * lagrange * fourth)).powf(0.25)
     } else {
         f64::INFINITY
     };
     let span = o_max - o_min;
-    let nodes = if span > 0.0 { ((span / h).ceil() as usize).max(1) + 1 } else { 2 };
+    let nodes = if span > 0.0 { ((span / h).ceil() as usize).max(3) + 1 } else { 4 };
     let combos = (d.k as f64).powi(last as i32);
     if nodes as f64 > 0.25 * combos {
         return None;
     }
-    let step = if nodes > 1 { span / (nodes - 1) as f64 } else { 0.0 };
-    let unit_bound = step * step / 8.0 * curvature;
+    let step = span / (nodes - 1) as f64;
+    let unit_bound = lagrange * step.powi(4) * fourth;
     // The table: S at every node, per threshold, [TP, FN, cutoff bound].
     let table: Vec<Vec<[f64; 3]>> = (0..nodes)
         .into_par_iter()
         .with_min_len(16)
         .map(|j| {
             let mut acc = vec![[0.0; 3]; d.eps.len()];
-            bounded_leaf(d, leaf, o_min + step * j as f64, 1.0, false, &mut acc);
+            bounded_leaf(d, leaf, node_cut, o_min + step * j as f64, 1.0, false, &mut acc);
             acc
         })
         .collect();
     let mut total = vec![[0.0; 3]; d.eps.len()];
     // All other components healthy: summed directly (the leaf's own healthy option is H0, excluded).
     let healthy: f64 = d.survival[..last].iter().product();
-    bounded_leaf(d, leaf, 0.0, healthy, false, &mut total);
+    bounded_leaf(d, leaf, cut, 0.0, healthy, false, &mut total);
     // Every combination with some other component failed, streamed.
     let interp = Interpolation { d, table: &table, o_min, step, unit_bound };
     let options = d.k + 1;
@@ -357,19 +367,32 @@ impl Interpolation<'_> {
         }
     }
 
-    /// Weight w times S(o) interpolated, plus the leaf's healthy option exactly.
+    /// Weight w times S(o) interpolated (four-point Lagrange), plus the leaf's
+    /// healthy option exactly.  The nodes' own cutoff errors pass through the
+    /// interpolation amplified by at most its Lebesgue constant (< 2 here).
     fn add(&self, o: f64, w: f64, acc: &mut [[f64; 3]]) {
         let d = self.d;
         let n = self.table.len();
         let x = if self.step > 0.0 { ((o - self.o_min) / self.step).clamp(0.0, (n - 1) as f64) } else { 0.0 };
-        let j = (x.floor() as usize).min(n - 2);
-        let t = x - j as f64;
+        let j = (x.floor() as usize).clamp(1, n - 3) - 1; // nodes j..j+3
+        let t = x - j as f64; // in [0, 3]
+        let l = [
+            -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0,
+            t * (t - 2.0) * (t - 3.0) / 2.0,
+            -t * (t - 1.0) * (t - 3.0) / 2.0,
+            t * (t - 1.0) * (t - 2.0) / 6.0,
+        ];
         let healthy = w * d.survival[d.resp.len() - 1];
         for (e_idx, (a, &e)) in acc.iter_mut().zip(d.eps).enumerate() {
-            let (lo, hi) = (self.table[j][e_idx], self.table[j + 1][e_idx]);
-            a[0] += w * ((1.0 - t) * lo[0] + t * hi[0]);
-            a[1] += w * ((1.0 - t) * lo[1] + t * hi[1]);
-            a[2] += w * (lo[2].max(hi[2]) + self.unit_bound);
+            let (mut tp, mut fn_, mut node_err) = (0.0, 0.0, 0.0f64);
+            for (li, row) in l.iter().zip(&self.table[j..j + 4]) {
+                tp += li * row[e_idx][0];
+                fn_ += li * row[e_idx][1];
+                node_err = node_err.max(row[e_idx][2]);
+            }
+            a[0] += w * tp.max(0.0);
+            a[1] += w * fn_.max(0.0);
+            a[2] += w * (2.0 * node_err + self.unit_bound);
             if healthy > 0.0 {
                 let m = d.base + o;
                 let out = prob_outside(e, m, d.sd);
@@ -384,9 +407,17 @@ impl Interpolation<'_> {
 /// bounded mode: the healthy option exactly, failures at τ = 1..=k through
 /// the sorted leaf — far-inside terms count (0, 1), far-outside (1, 0), the
 /// rest are evaluated; every skipped unit of weight adds 2Q(c) to the bound.
-fn bounded_leaf(d: &StepData<'_>, leaf: &SortedLeaf, offset: f64, prob: f64, any_failed: bool, acc: &mut [[f64; 3]]) {
+#[allow(clippy::too_many_arguments)]
+fn bounded_leaf(
+    d: &StepData<'_>,
+    leaf: &SortedLeaf,
+    cut: Cutoff,
+    offset: f64,
+    prob: f64,
+    any_failed: bool,
+    acc: &mut [[f64; 3]],
+) {
     let last = d.resp.len() - 1;
-    let cut = d.cutoff.expect("bounded mode");
     if any_failed {
         let p = prob * d.survival[last];
         if p > 0.0 {
@@ -450,7 +481,7 @@ fn accumulate(
 ) {
     let last = i + 1 == d.resp.len();
     if last && let Some(leaf) = leaf {
-        bounded_leaf(d, leaf, offset, prob, any_failed, acc);
+        bounded_leaf(d, leaf, d.cutoff.expect("bounded"), offset, prob, any_failed, acc);
         return;
     }
     for o in options {
