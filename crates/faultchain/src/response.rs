@@ -164,6 +164,13 @@ impl Responses {
                     }
                     let df_lam = dot(&s.df, &lam);
                     let bf_lam: Vec<f64> = (0..n).map(|i| dot(&s.bf[i * f..(i + 1) * f], &lam)).collect();
+                    if constant && n == 1 {
+                        // One state and a constant signal: two passes the compiler vectorises.
+                        let (a, c, b) = (s.a[0], s.c[0], bf_lam[0]);
+                        r.extend(st.iter().map(|&x| c * x + df_lam));
+                        st.iter_mut().for_each(|x| *x = a * *x + b);
+                        continue;
+                    }
                     for (col, tau) in st.chunks_exact_mut(n).zip(1..=k) {
                         if constant {
                             r.push(dot(&s.c, col) + df_lam);
