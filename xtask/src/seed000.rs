@@ -230,9 +230,8 @@ fn reference() -> Value {
 
 /// Figs. 6 (P^TN, P^FP) and 7 (P^D, P^F), a = 0.003, ε = 2, 3.5, 5 m, and the claims about them.
 pub fn fig6_7(r: &mut Report) {
-    // Every 30 s to 20 min, and every 5 s in the first 8 min (where a peak near 4 min would be).
-    let mut steps: Vec<usize> = (0..=9_600).step_by(100).chain((10_200..=HORIZON).step_by(600)).collect();
-    steps.dedup();
+    // Every second over the 20 minutes.
+    let steps: Vec<usize> = (0..=HORIZON).step_by(20).collect();
     let a = metrics(&PAPER, &steps);
     let out = r.dir().join(DIR);
     let mut rows = Vec::new();
@@ -385,7 +384,7 @@ pub fn fig6_7(r: &mut Report) {
     r.note(&format!(
         "Parameters as printed (q = 1.389e-7 per step although the text calls it an MTTF of 1000 h, which at Δt = 0.05 s is \
          q = 1.389e-8; NOTES-000 item 1), discretisation: {} (the --json output of `fdcert analyze` records it). Figs. 6-7 are \
-         sampled every 5 s to 8 min and every 30 s after, in bounded mode with a bound of {TOL:e} on every metric (largest bound \
+         sampled every second, in bounded mode with a bound of {TOL:e} on every metric (largest bound \
          incurred {bound_max:.2e}). With σ ≈ 0.046 m the thresholds are 43-108 σ: the false-alarm curves underflow to 0 and the \
          detection probability is set by which failure times put the mean beyond ε, which decreases after the first minute as \
          the early f_s jumps decay. seed000-sensitivity shows P^F becoming visible once the noise variance is 100-400 times \
