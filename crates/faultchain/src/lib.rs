@@ -13,6 +13,7 @@
 //! | the algorithms of Table I | [`Algorithm`] | Table I, Sec. III-B, III-C |
 //! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
+//! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
 //! component's failure time τ is in {1, 2, …} (NOTES-000 item 4).  Memory
@@ -31,5 +32,5 @@ pub use error::FaultChainError;
 pub use failure::FailureLaw;
 pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};
 pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
-pub use oracle::fail_permanent_chain;
+pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};

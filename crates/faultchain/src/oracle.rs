@@ -4,7 +4,7 @@
 //! the restricted chain, every failure-time tuple simulated from k = 0.
 
 use crate::error::FaultChainError;
-use crate::metrics::{StepData, StepMetrics, p_h1, step_metrics};
+use crate::metrics::{Algorithm, Analysis, StepData, StepMetrics, ThresholdSeries, p_h1, step_metrics};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::Nominal;
 use fdcert_gauss::{prob_inside, prob_outside};
@@ -166,26 +166,151 @@ pub(crate) fn general_chain<D: Dynamics>(
             })
         })
         .collect::<Result<_, _>>()?;
-    let pi = fail_permanent_chain(&q);
-    let m = pi.len();
+    Ok(chain_sums(det, &MarkovChain::fail_permanent(&q), comps, thresholds, steps, nom)?.0)
+}
+
+/// A finite Markov chain on modes 0..m: transition matrix Π (rows sum to 1),
+/// initial distribution π0, and for each mode the set of failed components as
+/// a bit mask (bit i = component i).  Modes with no failed component form
+/// H_0.  A component whose bit is set contributes λ_i(j - start) to the fault
+/// input, start being the step its current run of failure began, so chains
+/// in which components recover are allowed (seed 000 Sec. II, Table I row 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkovChain {
+    transition: Vec<Vec<f64>>,
+    initial: Vec<f64>,
+    failed: Vec<u64>,
+}
+
+impl MarkovChain {
+    /// A chain, checked.
+    ///
+    /// # Errors
+    /// Sizes that disagree, a row of Π or π0 that is not a probability vector
+    /// (entries in [0, 1], sum 1 within 1e-12).
+    pub fn new(transition: Vec<Vec<f64>>, initial: Vec<f64>, failed: Vec<u64>) -> Result<Self, FaultChainError> {
+        let m = transition.len();
+        for (what, len) in [("initial distribution", initial.len()), ("failed masks", failed.len())] {
+            if len != m {
+                return Err(FaultChainError::Dimension { what, expected: m, found: len });
+            }
+        }
+        let check = |v: &[f64], name: &'static str| -> Result<(), FaultChainError> {
+            if v.len() != m {
+                return Err(FaultChainError::Dimension { what: name, expected: m, found: v.len() });
+            }
+            if let Some(&bad) = v.iter().find(|&&p| !(0.0..=1.0).contains(&p)) {
+                return Err(FaultChainError::InvalidParameter {
+                    name,
+                    value: bad,
+                    expected: "a probability in [0, 1]",
+                });
+            }
+            let total: f64 = v.iter().sum();
+            if (total - 1.0).abs() > 1e-12 {
+                return Err(FaultChainError::InvalidParameter { name, value: total, expected: "entries summing to 1" });
+            }
+            Ok(())
+        };
+        for row in &transition {
+            check(row, "transition row")?;
+        }
+        check(&initial, "initial distribution")?;
+        Ok(MarkovChain { transition, initial, failed })
+    }
+
+    /// The chain of ℓ independent fail-permanent components ([`fail_permanent_chain`]),
+    /// starting nominal.
+    pub fn fail_permanent(q: &[f64]) -> Self {
+        let transition = fail_permanent_chain(q);
+        let m = transition.len();
+        let mut initial = vec![0.0; m];
+        initial[0] = 1.0;
+        MarkovChain { transition, initial, failed: (0..m as u64).collect() }
+    }
+}
+
+/// The metrics at `steps` over every mode sequence of `chain` (zero-probability
+/// ones included), with the fault signals of `comps` (their failure laws are
+/// not used: the chain says when components fail) — the O(m^{k+1})
+/// brute-force row of seed 000 Table I, for small horizons (at most 4^13
+/// sequences).  P(H_1,k) is the probability mass of the failed modes.
+///
+/// # Errors
+/// As [`crate::analyze`], and a chain whose masks name more components than given.
+pub fn analyze_chain<D: Dynamics>(
+    det: &Detector<'_, D>,
+    chain: &MarkovChain,
+    comps: &[FaultComponent],
+    thresholds: &[Threshold],
+    at: &[usize],
+) -> Result<Analysis, FaultChainError> {
+    det.check(comps, thresholds)?;
+    if let Some(&bad) = chain.failed.iter().find(|&&f| f >> comps.len() != 0) {
+        return Err(FaultChainError::Dimension {
+            what: "failed mask bits (components)",
+            expected: comps.len(),
+            found: bad as usize,
+        });
+    }
+    let steps: Vec<usize> = if at.is_empty() { (0..=det.horizon()).collect() } else { at.to_vec() };
+    if let Some(&bad) = steps.iter().find(|&&k| k > det.horizon()) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "step",
+            value: bad as f64,
+            expected: "within the horizon of the known input",
+        });
+    }
+    let nom = crate::response::nominal(det)?;
+    let (metrics, p_h1) = chain_sums(det, chain, comps, thresholds, &steps, &nom)?;
+    Ok(Analysis {
+        mean: steps.iter().map(|&k| nom.mean[k]).collect(),
+        std: steps.iter().map(|&k| nom.sd[k]).collect(),
+        p_h1,
+        thresholds: thresholds
+            .iter()
+            .enumerate()
+            .map(|(j, t)| ThresholdSeries { threshold: t.clone(), steps: metrics.iter().map(|s| s[j]).collect() })
+            .collect(),
+        k: steps,
+        algorithm: Algorithm::GeneralChain,
+    })
+}
+
+/// The depth-first enumeration behind [`analyze_chain`] and the GeneralChain algorithm.
+fn chain_sums<D: Dynamics>(
+    det: &Detector<'_, D>,
+    chain: &MarkovChain,
+    comps: &[FaultComponent],
+    thresholds: &[Threshold],
+    steps: &[usize],
+    nom: &Nominal,
+) -> Result<(Vec<Vec<StepMetrics>>, Vec<f64>), FaultChainError> {
+    let m = chain.transition.len();
     let last = *steps.last().expect("non-empty");
-    if (m as f64).powi(last as i32) > MAX_SEQUENCES {
+    if (m as f64).powi(last as i32 + 1) > 4.0 * MAX_SEQUENCES {
         return Err(FaultChainError::Unsupported(format!(
-            "the general-chain enumeration would visit {m}^{last} sequences (at most 4^13)"
+            "the general-chain enumeration would visit {m}^{} sequences (at most 4^14)",
+            last + 1
         )));
     }
     let neps = thresholds.len();
     // sums[k][threshold] = [TN, FP, FN, TP] over all sequences.
     let mut sums = vec![vec![[0.0f64; 4]; neps]; last + 1];
     let mut path = vec![0usize; last + 1];
-    dfs(det, comps, thresholds, nom, &pi, 0, 1.0, det.x0.clone(), &mut path, last, &mut sums)?;
-    Ok(steps
+    let walk = ChainWalk { det, comps, thresholds, nom, chain, last };
+    // Sequences from impossible initial modes are skipped (the transitions' zeros are not).
+    for (mode, &p0) in chain.initial.iter().enumerate().filter(|(_, p)| **p > 0.0) {
+        path[0] = mode;
+        walk.visit(0, p0, det.x0.clone(), &mut path, &mut sums)?;
+    }
+    let metrics: Vec<Vec<StepMetrics>> = steps
         .iter()
         .map(|&k| {
-            let p_h1k = p_h1(comps, k);
             (0..neps)
                 .map(|j| {
                     let [tn, fp, fn_, tp] = sums[k][j];
+                    let p_h1k = fn_ + tp;
                     StepMetrics {
                         p_tn: tn,
                         p_fp: fp,
@@ -198,73 +323,83 @@ pub(crate) fn general_chain<D: Dynamics>(
                 })
                 .collect()
         })
-        .collect())
+        .collect();
+    let p_h1 = steps.iter().map(|&k| sums[k].first().map_or(0.0, |s| s[2] + s[3])).collect();
+    Ok((metrics, p_h1))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn dfs<D: Dynamics>(
-    det: &Detector<'_, D>,
-    comps: &[FaultComponent],
-    thresholds: &[Threshold],
-    nom: &Nominal,
-    pi: &[Vec<f64>],
-    j: usize,
-    prob: f64,
-    x: Vec<f64>,
-    path: &mut [usize],
+/// What the depth-first walk over mode sequences carries.
+struct ChainWalk<'a, 'd, D: Dynamics> {
+    det: &'a Detector<'d, D>,
+    comps: &'a [FaultComponent],
+    thresholds: &'a [Threshold],
+    nom: &'a Nominal,
+    chain: &'a MarkovChain,
     last: usize,
-    sums: &mut [Vec<[f64; 4]>],
-) -> Result<(), FaultChainError> {
-    let sys = det.system;
-    let (n, f) = (sys.n_states(), det.fault.len());
-    let mode = path[j];
-    // Fault input at j from the run starts of the failed components.
-    let mut f_j = vec![0.0; f];
-    let mut lam = vec![0.0; f];
-    for (i, c) in comps.iter().enumerate() {
-        if mode >> i & 1 == 1 {
-            let start = (0..=j).rev().take_while(|&t| path[t] >> i & 1 == 1).last().expect("bit set at j");
-            c.signal.value_into(j - start, &mut lam);
-            f_j.iter_mut().zip(&lam).for_each(|(a, b)| *a += b);
+}
+
+impl<D: Dynamics> ChainWalk<'_, '_, D> {
+    fn visit(
+        &self,
+        j: usize,
+        prob: f64,
+        x: Vec<f64>,
+        path: &mut [usize],
+        sums: &mut [Vec<[f64; 4]>],
+    ) -> Result<(), FaultChainError> {
+        let ChainWalk { det, comps, thresholds, nom, chain, last } = *self;
+        let failed = &chain.failed;
+        let sys = det.system;
+        let (n, f) = (sys.n_states(), det.fault.len());
+        let mode = path[j];
+        // Fault input at j from the run starts of the failed components.
+        let mut f_j = vec![0.0; f];
+        let mut lam = vec![0.0; f];
+        for (i, c) in comps.iter().enumerate() {
+            if failed[mode] >> i & 1 == 1 {
+                let start = (0..=j).rev().take_while(|&t| failed[path[t]] >> i & 1 == 1).last().expect("bit set at j");
+                c.signal.value_into(j - start, &mut lam);
+                f_j.iter_mut().zip(&lam).for_each(|(a, b)| *a += b);
+            }
         }
-    }
-    let s = sys.step(j)?;
-    let input = |col: usize| -> f64 {
-        if det.known.contains(&col) {
-            det.known_input[(col - det.known.start, j)]
-        } else if det.fault.contains(&col) {
-            f_j[col - det.fault.start]
-        } else {
-            0.0
+        let s = sys.step(j)?;
+        let input = |col: usize| -> f64 {
+            if det.known.contains(&col) {
+                det.known_input[(col - det.known.start, j)]
+            } else if det.fault.contains(&col) {
+                f_j[col - det.fault.start]
+            } else {
+                0.0
+            }
+        };
+        let r = (0..n).map(|c| s.c[(0, c)] * x[c]).sum::<f64>()
+            + (0..sys.n_inputs()).map(|c| s.d[(0, c)] * input(c)).sum::<f64>();
+        for (t, acc) in thresholds.iter().zip(sums[j].iter_mut()) {
+            let e = t.at(j);
+            let (inside, outside) = (prob * prob_inside(e, r, nom.sd[j]), prob * prob_outside(e, r, nom.sd[j]));
+            if failed[mode] == 0 {
+                acc[0] += inside;
+                acc[1] += outside;
+            } else {
+                acc[2] += inside;
+                acc[3] += outside;
+            }
         }
-    };
-    let r = (0..n).map(|c| s.c[(0, c)] * x[c]).sum::<f64>()
-        + (0..sys.n_inputs()).map(|c| s.d[(0, c)] * input(c)).sum::<f64>();
-    for (t, acc) in thresholds.iter().zip(sums[j].iter_mut()) {
-        let e = t.at(j);
-        let (inside, outside) = (prob * prob_inside(e, r, nom.sd[j]), prob * prob_outside(e, r, nom.sd[j]));
-        if mode == 0 {
-            acc[0] += inside;
-            acc[1] += outside;
-        } else {
-            acc[2] += inside;
-            acc[3] += outside;
+        if j == last {
+            return Ok(());
         }
+        let next_x: Vec<f64> = (0..n)
+            .map(|row| {
+                (0..n).map(|c| s.a[(row, c)] * x[c]).sum::<f64>()
+                    + (0..sys.n_inputs()).map(|c| s.b[(row, c)] * input(c)).sum::<f64>()
+            })
+            .collect();
+        for (next, &p) in chain.transition[mode].iter().enumerate() {
+            path[j + 1] = next;
+            self.visit(j + 1, prob * p, next_x.clone(), path, sums)?;
+        }
+        Ok(())
     }
-    if j == last {
-        return Ok(());
-    }
-    let next_x: Vec<f64> = (0..n)
-        .map(|row| {
-            (0..n).map(|c| s.a[(row, c)] * x[c]).sum::<f64>()
-                + (0..sys.n_inputs()).map(|c| s.b[(row, c)] * input(c)).sum::<f64>()
-        })
-        .collect();
-    for (next, &p) in pi[mode].iter().enumerate() {
-        path[j + 1] = next;
-        dfs(det, comps, thresholds, nom, pi, j + 1, prob * p, next_x.clone(), path, last, sums)?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

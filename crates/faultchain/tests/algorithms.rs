@@ -216,3 +216,34 @@ fn the_mixture_reproduces_the_metrics() {
     let m = a.thresholds[0].steps[0];
     assert!((tp / m.p_tp - 1.0).abs() < 1e-12 && (fp / m.p_fp - 1.0).abs() < 1e-12, "{tp} {} {fp} {}", m.p_tp, m.p_fp);
 }
+
+#[test]
+fn a_user_chain_equal_to_the_fail_permanent_one_gives_the_same_metrics() {
+    let sys = ltv();
+    let chain = fdcert_faultchain::MarkovChain::fail_permanent(&[0.08, 0.15]);
+    let via_chain =
+        fdcert_faultchain::analyze_chain(&detector(&sys), &chain, &components(), &thresholds(), &[]).unwrap();
+    assert_same(&run(&sys, Algorithm::Restricted), &via_chain, "user chain vs restricted");
+}
+
+#[test]
+fn a_recovering_component_follows_its_chain() {
+    // One component that fails with probability 0.1 and recovers with 0.5 per step:
+    // P(H_1,k) is the chain's marginal, and the four metrics sum to one.
+    let sys = ltv();
+    let chain =
+        fdcert_faultchain::MarkovChain::new(vec![vec![0.9, 0.1], vec![0.5, 0.5]], vec![1.0, 0.0], vec![0, 1]).unwrap();
+    let comps = vec![components().remove(0)];
+    let a = fdcert_faultchain::analyze_chain(&detector(&sys), &chain, &comps, &thresholds(), &[]).unwrap();
+    let mut pi = [1.0, 0.0];
+    for (k, &p_h1) in a.p_h1.iter().enumerate() {
+        assert!((p_h1 - pi[1]).abs() < 1e-15, "k = {k}: {p_h1} vs {}", pi[1]);
+        for s in &a.thresholds {
+            let m = s.steps[k];
+            assert!((m.p_tn + m.p_fp + m.p_fn + m.p_tp - 1.0).abs() < 1e-14);
+        }
+        pi = [0.9 * pi[0] + 0.5 * pi[1], 0.1 * pi[0] + 0.5 * pi[1]];
+    }
+    let bad = fdcert_faultchain::MarkovChain::new(vec![vec![0.9, 0.2], vec![0.5, 0.5]], vec![1.0, 0.0], vec![0, 1]);
+    assert!(bad.unwrap_err().to_string().contains("transition row"));
+}
