@@ -171,6 +171,15 @@ impl<D: Dynamics> Detector<'_, D> {
             });
         }
         for c in components {
+            if let FaultSignal::Samples(v) = &c.signal
+                && (v.is_empty() || v.iter().any(|x| x.len() != v[0].len()))
+            {
+                return Err(FaultChainError::Dimension {
+                    what: "fault signal samples (non-empty, all the same length)",
+                    expected: self.fault.len(),
+                    found: v.first().map_or(0, Vec::len),
+                });
+            }
             if c.signal.dim() != self.fault.len() {
                 return Err(FaultChainError::Dimension {
                     what: "fault signal entries",

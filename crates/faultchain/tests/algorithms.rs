@@ -166,6 +166,9 @@ fn bad_inputs_are_named() {
     comps[0].signal = FaultSignal::Bias(vec![1.0]);
     let e = analyze(&det, &comps, &thresholds(), &[], &opts(Algorithm::Auto)).unwrap_err();
     assert!(e.to_string().contains("fault signal entries"), "{e}");
+    comps[0].signal = FaultSignal::Samples(vec![]);
+    let e = analyze(&det, &comps, &thresholds(), &[], &opts(Algorithm::Auto)).unwrap_err();
+    assert!(e.to_string().contains("samples"), "{e}");
 }
 
 #[test]
