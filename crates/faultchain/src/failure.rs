@@ -72,6 +72,17 @@ impl FailureLaw {
         Ok(FailureLaw::Pmf { pmf })
     }
 
+    /// Checks a law built directly from its variant (the constructors check already).
+    ///
+    /// # Errors
+    /// As [`FailureLaw::geometric`] and [`FailureLaw::pmf`].
+    pub fn check(&self) -> Result<(), FaultChainError> {
+        match self {
+            FailureLaw::Geometric { q } => Self::geometric(*q).map(|_| ()),
+            FailureLaw::Pmf { pmf } => Self::pmf(pmf.clone()).map(|_| ()),
+        }
+    }
+
     /// P(τ = j) for j >= 1.
     pub fn at(&self, j: usize) -> f64 {
         match self {

@@ -171,6 +171,7 @@ impl<D: Dynamics> Detector<'_, D> {
             });
         }
         for c in components {
+            c.law.check()?;
             if let FaultSignal::Samples(v) = &c.signal
                 && (v.is_empty() || v.iter().any(|x| x.len() != v[0].len()))
             {
