@@ -195,6 +195,20 @@ impl SortedLeaf {
     }
 }
 
+impl StepData<'_> {
+    /// Option o of component i (0 = healthy at k, o >= 1 = failed at τ = o)
+    /// under a combination of weight `prob`: its weight, the response it adds,
+    /// and whether some component has failed.
+    #[inline]
+    fn option(&self, i: usize, o: usize, prob: f64, any_failed: bool) -> (f64, f64, bool) {
+        if o == 0 {
+            (prob * self.survival[i], 0.0, any_failed)
+        } else {
+            (prob * self.pmf[i][o - 1], self.resp[i][o - 1], true)
+        }
+    }
+}
+
 /// Options of component 0 per parallel task.
 const CHUNK: usize = 256;
 
@@ -356,11 +370,7 @@ impl Interpolation<'_> {
             return;
         }
         for o in options {
-            let (p, shift, failed) = if o == 0 {
-                (prob * d.survival[i], 0.0, any_failed)
-            } else {
-                (prob * d.pmf[i][o - 1], d.resp[i][o - 1], true)
-            };
+            let (p, shift, failed) = d.option(i, o, prob, any_failed);
             if p > 0.0 {
                 self.walk(i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
             }
@@ -485,11 +495,7 @@ fn accumulate(
         return;
     }
     for o in options {
-        let (p, shift, failed) = if o == 0 {
-            (prob * d.survival[i], 0.0, any_failed)
-        } else {
-            (prob * d.pmf[i][o - 1], d.resp[i][o - 1], true)
-        };
+        let (p, shift, failed) = d.option(i, o, prob, any_failed);
         if p == 0.0 {
             continue;
         }

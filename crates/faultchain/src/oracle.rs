@@ -37,6 +37,37 @@ pub fn fail_permanent_chain(q: &[f64]) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// One step of eq. (12) with fault input `f_j`: the residual mean at j from
+/// the state mean `x`, and the state mean at j + 1.
+fn mean_step<D: Dynamics>(
+    det: &Detector<'_, D>,
+    j: usize,
+    x: &[f64],
+    f_j: &[f64],
+) -> Result<(f64, Vec<f64>), FaultChainError> {
+    let sys = det.system;
+    let n = sys.n_states();
+    let s = sys.step(j)?;
+    let input = |col: usize| -> f64 {
+        if det.known.contains(&col) {
+            det.known_input[(col - det.known.start, j)]
+        } else if det.fault.contains(&col) {
+            f_j[col - det.fault.start]
+        } else {
+            0.0
+        }
+    };
+    let r = (0..n).map(|c| s.c[(0, c)] * x[c]).sum::<f64>()
+        + (0..sys.n_inputs()).map(|c| s.d[(0, c)] * input(c)).sum::<f64>();
+    let next = (0..n)
+        .map(|row| {
+            (0..n).map(|c| s.a[(row, c)] * x[c]).sum::<f64>()
+                + (0..sys.n_inputs()).map(|c| s.b[(row, c)] * input(c)).sum::<f64>()
+        })
+        .collect();
+    Ok((r, next))
+}
+
 /// Residual mean at k for given failure times (`None` = not failed by k),
 /// by simulating eq. (12) with the summed fault input from k = 0.
 fn simulated_mean<D: Dynamics>(
@@ -45,41 +76,25 @@ fn simulated_mean<D: Dynamics>(
     starts: &[Option<usize>],
     k: usize,
 ) -> Result<f64, FaultChainError> {
-    let sys = det.system;
-    let (n, f) = (sys.n_states(), det.fault.len());
+    let f = det.fault.len();
     let mut x = det.x0.clone();
     let mut lam = vec![0.0; f];
-    let mut f_k = vec![0.0; f];
+    let mut f_j = vec![0.0; f];
     for j in 0..=k {
-        f_k.iter_mut().for_each(|v| *v = 0.0);
+        f_j.iter_mut().for_each(|v| *v = 0.0);
         for (c, s) in comps.iter().zip(starts) {
             if let Some(t) = *s
                 && j >= t
             {
                 c.signal.value_into(j - t, &mut lam);
-                f_k.iter_mut().zip(&lam).for_each(|(a, b)| *a += b);
+                f_j.iter_mut().zip(&lam).for_each(|(a, b)| *a += b);
             }
         }
-        let s = sys.step(j)?;
-        let input = |col: usize| -> f64 {
-            if det.known.contains(&col) {
-                det.known_input[(col - det.known.start, j)]
-            } else if det.fault.contains(&col) {
-                f_k[col - det.fault.start]
-            } else {
-                0.0
-            }
-        };
+        let (r, next) = mean_step(det, j, &x, &f_j)?;
         if j == k {
-            return Ok((0..n).map(|c| s.c[(0, c)] * x[c]).sum::<f64>()
-                + (0..sys.n_inputs()).map(|c| s.d[(0, c)] * input(c)).sum::<f64>());
+            return Ok(r);
         }
-        x = (0..n)
-            .map(|r| {
-                (0..n).map(|c| s.a[(r, c)] * x[c]).sum::<f64>()
-                    + (0..sys.n_inputs()).map(|c| s.b[(r, c)] * input(c)).sum::<f64>()
-            })
-            .collect();
+        x = next;
     }
     unreachable!("the loop returns at j = k")
 }
@@ -349,8 +364,7 @@ impl<D: Dynamics> ChainWalk<'_, '_, D> {
     ) -> Result<(), FaultChainError> {
         let ChainWalk { det, comps, thresholds, nom, chain, last } = *self;
         let failed = &chain.failed;
-        let sys = det.system;
-        let (n, f) = (sys.n_states(), det.fault.len());
+        let f = det.fault.len();
         let mode = path[j];
         // Fault input at j from the run starts of the failed components.
         let mut f_j = vec![0.0; f];
@@ -362,18 +376,7 @@ impl<D: Dynamics> ChainWalk<'_, '_, D> {
                 f_j.iter_mut().zip(&lam).for_each(|(a, b)| *a += b);
             }
         }
-        let s = sys.step(j)?;
-        let input = |col: usize| -> f64 {
-            if det.known.contains(&col) {
-                det.known_input[(col - det.known.start, j)]
-            } else if det.fault.contains(&col) {
-                f_j[col - det.fault.start]
-            } else {
-                0.0
-            }
-        };
-        let r = (0..n).map(|c| s.c[(0, c)] * x[c]).sum::<f64>()
-            + (0..sys.n_inputs()).map(|c| s.d[(0, c)] * input(c)).sum::<f64>();
+        let (r, next_x) = mean_step(det, j, &x, &f_j)?;
         for (t, acc) in thresholds.iter().zip(sums[j].iter_mut()) {
             let e = t.at(j);
             let (inside, outside) = (prob * prob_inside(e, r, nom.sd[j]), prob * prob_outside(e, r, nom.sd[j]));
@@ -388,12 +391,6 @@ impl<D: Dynamics> ChainWalk<'_, '_, D> {
         if j == last {
             return Ok(());
         }
-        let next_x: Vec<f64> = (0..n)
-            .map(|row| {
-                (0..n).map(|c| s.a[(row, c)] * x[c]).sum::<f64>()
-                    + (0..sys.n_inputs()).map(|c| s.b[(row, c)] * input(c)).sum::<f64>()
-            })
-            .collect();
         for (next, &p) in chain.transition[mode].iter().enumerate() {
             path[j + 1] = next;
             self.visit(j + 1, prob * p, next_x.clone(), path, sums)?;

@@ -12,20 +12,11 @@ use fdcert_linsys::{LtvSystem, StateSpace};
 
 const T: usize = 8;
 
-/// A two-state LTV detector: inputs [u, v1, v2, f1, f2], one residual.
+mod common;
+
+/// The shared LTV detector over the horizon (plus a margin).
 fn ltv() -> LtvSystem {
-    let steps = (0..=T + 4)
-        .map(|k| {
-            let w = 0.1 * (k as f64).sin();
-            [
-                Mat::from_fn(2, 2, |i, j| [[0.9, w], [0.05, 0.8]][i][j]),
-                Mat::from_fn(2, 5, |i, j| [[1.0, 0.4, 0.0, 0.5, 0.0], [0.0, 0.0, 0.3, 0.2, 0.7]][i][j]),
-                Mat::from_fn(1, 2, |_, j| [1.0, -0.5 + w][j]),
-                Mat::from_fn(1, 5, |_, j| [0.0, 0.3, 0.1, 0.0, 1.0][j]),
-            ]
-        })
-        .collect();
-    LtvSystem::new(steps).unwrap()
+    common::two_state_ltv(T + 4, 1.0)
 }
 
 fn lti() -> StateSpace {

@@ -14,19 +14,10 @@ use rand_distr::{Distribution, StandardNormal};
 
 const T: usize = 30;
 
+mod common;
+
 fn system() -> LtvSystem {
-    let steps = (0..=T)
-        .map(|k| {
-            let w = 0.1 * (k as f64 * 0.7).sin();
-            [
-                Mat::from_fn(2, 2, |i, j| [[0.9, w], [0.05, 0.8]][i][j]),
-                Mat::from_fn(2, 5, |i, j| [[1.0, 0.4, 0.0, 0.5, 0.0], [0.0, 0.0, 0.3, 0.2, 0.7]][i][j]),
-                Mat::from_fn(1, 2, |_, j| [1.0, -0.5 + w][j]),
-                Mat::from_fn(1, 5, |_, j| [0.0, 0.3, 0.1, 0.0, 1.0][j]),
-            ]
-        })
-        .collect();
-    LtvSystem::new(steps).unwrap()
+    common::two_state_ltv(T, 0.7)
 }
 
 /// The Wilson score interval for x successes in n trials at normal quantile z.
