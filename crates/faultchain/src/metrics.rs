@@ -35,9 +35,11 @@ pub enum Precision {
     /// Every term evaluated (the default).
     Exact,
     /// Terms whose mean lies more than c standard deviations from both ±ε are
-    /// counted as certain (P = 0 or 1) without evaluation, with c chosen at
-    /// each step so that the total error of P^FN and of P^TP is at most
-    /// `tol` (absolute); the bound actually incurred is reported per step.
+    /// counted as certain (P = 0 or 1) without evaluation, and with ℓ >= 2 the
+    /// last component's sum is interpolated over the other components'
+    /// summed response; c and the interpolation grid are chosen at each step so
+    /// that the total error of P^FN and of P^TP is at most `tol` (absolute).
+    /// The bound actually incurred is reported per step.
     Bounded {
         /// Absolute bound on the error of every metric.
         tol: f64,
@@ -102,8 +104,8 @@ pub struct StepMetrics {
     pub p_d: Option<f64>,
     /// P^F_k = P^FP/(P^TN + P^FP), eq. (8).
     pub p_f: f64,
-    /// A rigorous bound on |error| of P^FN and of P^TP from the terms the
-    /// bounded mode did not evaluate (0 in exact mode); P^D's bound is this
+    /// A rigorous bound on |error| of P^FN and of P^TP from what the bounded
+    /// mode skipped or interpolated (0 in exact mode); P^D's bound is this
     /// over P(H_1,k).
     pub error_bound: f64,
 }
