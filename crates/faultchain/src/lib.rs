@@ -7,7 +7,7 @@
 //! | piece | items | seed 000 |
 //! |---|---|---|
 //! | failure-time laws (geometric, any pmf) | [`FailureLaw`] | Sec. III-A, IV-B |
-//! | detector, fault components, thresholds | [`Detector`], [`FaultComponent`], [`FaultSignal`], [`Threshold`] | eqs. (1)-(2), (11), (14) |
+//! | detector, fault components, thresholds | [`Detector`], [`combined_system`], [`FaultComponent`], [`FaultSignal`], [`Threshold`] | eqs. (1)-(2), (11), (14) |
 //! | metrics P^TN, P^FP, P^FN, P^TP, P^D, P^F, exact or with a rigorous bound | [`analyze`], [`Analysis`], [`StepMetrics`], [`Precision`] | eqs. (3)-(8) |
 //! | the joint density's Gaussian mixture | [`mixture`] | eq. (9) |
 //! | the algorithms of Table I | [`Algorithm`] | Table I, Sec. III-B, III-C |
@@ -31,6 +31,6 @@ mod response;
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
 pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};
-pub use model::{Detector, FaultComponent, FaultSignal, Threshold};
+pub use model::{Detector, FaultComponent, FaultSignal, Threshold, combined_system};
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};

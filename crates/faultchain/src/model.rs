@@ -195,3 +195,49 @@ impl<D: Dynamics> Detector<'_, D> {
         thresholds.iter().try_for_each(Threshold::check)
     }
 }
+
+/// The combined system of seed 000 eq. (11) from a plant (eq. (1): inputs
+/// [u, v, f] in that order, outputs y) and a residual filter (eq. (2):
+/// inputs [u, y], one output r): states (x, ξ), inputs [u, v, f], output r.
+/// The plant's outputs are augmented with u, then put in series with the
+/// filter, so the algebra is linsys's `series`.
+///
+/// # Errors
+/// `known_inputs` larger than the plant's inputs, a filter whose inputs are
+/// not known_inputs + the plant's outputs, or that has more than one output;
+/// different sample times.
+pub fn combined_system(
+    plant: &fdcert_linsys::StateSpace,
+    filter: &fdcert_linsys::StateSpace,
+    known_inputs: usize,
+) -> Result<fdcert_linsys::StateSpace, FaultChainError> {
+    let (m, ny) = (plant.n_inputs(), plant.n_outputs());
+    if known_inputs > m {
+        return Err(FaultChainError::Dimension { what: "known inputs of the plant", expected: m, found: known_inputs });
+    }
+    if filter.n_inputs() != known_inputs + ny {
+        return Err(FaultChainError::Dimension {
+            what: "filter inputs (known inputs, then the plant's outputs)",
+            expected: known_inputs + ny,
+            found: filter.n_inputs(),
+        });
+    }
+    if filter.n_outputs() != 1 {
+        return Err(FaultChainError::Dimension {
+            what: "filter outputs (the residual)",
+            expected: 1,
+            found: filter.n_outputs(),
+        });
+    }
+    let n = plant.n_states();
+    let c = Mat::from_fn(
+        known_inputs + ny,
+        n,
+        |i, j| if i < known_inputs { 0.0 } else { plant.c()[(i - known_inputs, j)] },
+    );
+    let d = Mat::from_fn(known_inputs + ny, m, |i, j| {
+        if i < known_inputs { f64::from(u8::from(i == j)) } else { plant.d()[(i - known_inputs, j)] }
+    });
+    let augmented = fdcert_linsys::StateSpace::new(plant.a(), plant.b(), c.as_ref(), d.as_ref(), plant.dt())?;
+    Ok(augmented.series(filter)?)
+}

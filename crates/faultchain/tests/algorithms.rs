@@ -241,3 +241,35 @@ fn a_recovering_component_follows_its_chain() {
     let bad = fdcert_faultchain::MarkovChain::new(vec![vec![0.9, 0.2], vec![0.5, 0.5]], vec![1.0, 0.0], vec![0, 1]);
     assert!(bad.unwrap_err().to_string().contains("transition row"));
 }
+
+#[test]
+fn the_combined_system_is_the_filter_driven_by_the_plant() {
+    use fdcert_linsys::simulate;
+    // Plant: inputs [u, v, f], two outputs; filter: inputs [u, y1, y2], one output.
+    let plant = StateSpace::new(
+        Mat::from_fn(2, 2, |i, j| [[0.8, 0.1], [-0.2, 0.7]][i][j]).as_ref(),
+        Mat::from_fn(2, 3, |i, j| [[1.0, 0.3, 0.5], [0.2, 0.0, -0.4]][i][j]).as_ref(),
+        Mat::from_fn(2, 2, |i, j| [[1.0, 0.0], [0.5, -1.0]][i][j]).as_ref(),
+        Mat::from_fn(2, 3, |i, j| [[0.0, 0.2, 1.0], [0.1, 0.0, 0.0]][i][j]).as_ref(),
+        0.1,
+    )
+    .unwrap();
+    let filter = StateSpace::new(
+        Mat::from_fn(1, 1, |_, _| 0.6).as_ref(),
+        Mat::from_fn(1, 3, |_, j| [0.4, -0.3, 0.2][j]).as_ref(),
+        Mat::from_fn(1, 1, |_, _| 1.5).as_ref(),
+        Mat::from_fn(1, 3, |_, j| [0.1, 1.0, -0.5][j]).as_ref(),
+        0.1,
+    )
+    .unwrap();
+    let combined = fdcert_faultchain::combined_system(&plant, &filter, 1).unwrap();
+    let w = Mat::from_fn(3, 20, |i, k| ((i * 7 + k * 3) as f64 * 0.37).sin());
+    let y = simulate(&plant, &[0.2, -0.1], w.as_ref()).unwrap().outputs;
+    let filter_in = Mat::from_fn(3, 20, |i, k| if i == 0 { w[(0, k)] } else { y[(i - 1, k)] });
+    let r = simulate(&filter, &[0.3], filter_in.as_ref()).unwrap().outputs;
+    let r2 = simulate(&combined, &[0.2, -0.1, 0.3], w.as_ref()).unwrap().outputs;
+    for k in 0..20 {
+        assert!((r[(0, k)] - r2[(0, k)]).abs() < 1e-13, "k = {k}");
+    }
+    assert!(fdcert_faultchain::combined_system(&plant, &filter, 2).is_err());
+}

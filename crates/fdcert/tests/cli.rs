@@ -233,3 +233,20 @@ fn analyze_bad_specs_exit_2_with_one_line() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("step"));
 }
+
+#[test]
+fn analyze_combines_a_plant_and_a_filter() {
+    let out = fdcert(&["analyze", &example("plant_filter.toml"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["algorithm"].as_str(), Some("Shift"), "an LTI plant and filter are shifted");
+    let pd = doc["thresholds"][0]["p_d"].as_array().unwrap();
+    assert!(pd.last().and_then(|v| v.as_f64()).is_some_and(|d| d > 0.99), "{pd:?}");
+    let bad = std::fs::read_to_string(example("plant_filter.toml")).unwrap().replace("fault = 1", "fault = 2");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, bad).unwrap();
+    let out = fdcert(&["analyze", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the plant has 3 inputs"));
+}

@@ -7,7 +7,7 @@ use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::{StateSpaceSpec, load};
 use fdcert_faultchain::{
     Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
-    analyze,
+    analyze, combined_system,
 };
 use fdcert_linsys::faer::Mat;
 use serde::Deserialize;
@@ -45,6 +45,21 @@ enum ModelSpec {
         /// [start, end) of the fault inputs f.
         fault: [usize; 2],
         /// E[x_0].
+        x0: Vec<f64>,
+        /// u_k held constant (one value per known input); zero if absent.
+        #[serde(default)]
+        known_input: Vec<f64>,
+    },
+    /// A plant (eq. (1): inputs [u, v, f], outputs y) and a residual filter
+    /// (eq. (2): inputs [u, y], output r), combined as eq. (11).
+    PlantFilter {
+        plant: StateSpaceSpec,
+        filter: StateSpaceSpec,
+        /// Numbers of known inputs u, unit-noise inputs v and fault inputs f of the plant.
+        known: usize,
+        noise: usize,
+        fault: usize,
+        /// E[x_0] of the plant, then of the filter.
         x0: Vec<f64>,
         /// u_k held constant (one value per known input); zero if absent.
         #[serde(default)]
@@ -209,6 +224,31 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             };
             let r = analyze(&det, &components, &thresholds, &steps, &options).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
+        }
+        ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input } => {
+            let (p, f) = (
+                plant.build().map_err(|e| bad(format!("plant: {e}")))?,
+                filter.build().map_err(|e| bad(format!("filter: {e}")))?,
+            );
+            if known + noise + fault != p.n_inputs() {
+                return Err(bad(format!(
+                    "known + noise + fault = {} but the plant has {} inputs",
+                    known + noise + fault,
+                    p.n_inputs()
+                )));
+            }
+            let sys = combined_system(&p, &f, *known).map_err(|e| bad(e.to_string()))?;
+            let u = Mat::from_fn(*known, spec.horizon + 1, |i, _| known_input.get(i).copied().unwrap_or(0.0));
+            let det = Detector {
+                system: &sys,
+                known: 0..*known,
+                noise: *known..known + noise,
+                fault: known + noise..known + noise + fault,
+                x0: x0.clone(),
+                known_input: u,
+            };
+            let r = analyze(&det, &components, &thresholds, &steps, &options).map_err(|e| bad(e.to_string()))?;
+            (r, sys.dt(), "given (discrete-time plant and filter)".to_string())
         }
         ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
             let disc = match discretization.as_str() {
