@@ -2,4 +2,5 @@
 
 pub mod aileron;
 pub mod duplex;
+pub mod f100;
 pub mod pitot;
