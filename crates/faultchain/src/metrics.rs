@@ -214,6 +214,35 @@ impl StepData<'_> {
 /// Options of component 0 per parallel task.
 const CHUNK: usize = 256;
 
+/// Σ over component 0's options 0..`options`, cut into fixed chunks run in
+/// parallel and added in chunk order, so the result is bit-identical
+/// whatever the thread count.
+fn chunked_sum(
+    d: &StepData<'_>,
+    options: usize,
+    part: impl Fn(std::ops::Range<usize>, &mut [[f64; 3]]) + Sync,
+) -> Vec<[f64; 3]> {
+    let chunks: Vec<std::ops::Range<usize>> =
+        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
+    let partial: Vec<Vec<[f64; 3]>> = chunks
+        .par_iter()
+        .map(|r| {
+            let mut acc = vec![[0.0; 3]; d.eps.len()];
+            part(r.clone(), &mut acc);
+            acc
+        })
+        .collect();
+    let mut total = vec![[0.0; 3]; d.eps.len()];
+    for p in partial {
+        for (t, v) in total.iter_mut().zip(p) {
+            for (a, b) in t.iter_mut().zip(v) {
+                *a += b;
+            }
+        }
+    }
+    total
+}
+
 /// Σ over tuples with at least one failure of p(τ)·[P(|r| > ε), P(|r| <= ε)],
 /// per threshold: (TP, FN).  Deterministic whatever the thread count: the
 /// top-level options are cut into fixed chunks whose partial sums are added
@@ -231,30 +260,10 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
     // With one component the bounded leaf is the whole sum; otherwise
     // component 0's options (healthy, or failed at τ = 1..=k) are split.
     let options = if d.resp.len() == 1 && leaf.is_some() { 1 } else { d.k + 1 };
-    let chunks: Vec<std::ops::Range<usize>> =
-        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
-    let partial: Vec<Vec<[f64; 3]>> = chunks
-        .par_iter()
-        .map(|r| {
-            let mut acc = vec![[0.0; 3]; d.eps.len()];
-            match &leaf {
-                Some(l) if d.resp.len() == 1 => {
-                    bounded_leaf(d, l, d.cutoff.expect("bounded"), 0.0, 1.0, false, &mut acc)
-                }
-                _ => accumulate(d, leaf.as_ref(), 0, r.clone(), 0.0, 1.0, false, &mut acc),
-            }
-            acc
-        })
-        .collect();
-    let mut total = vec![[0.0; 3]; d.eps.len()];
-    for p in partial {
-        for (t, v) in total.iter_mut().zip(p) {
-            for (a, b) in t.iter_mut().zip(v) {
-                *a += b;
-            }
-        }
-    }
-    total
+    chunked_sum(d, options, |r, acc| match &leaf {
+        Some(l) if d.resp.len() == 1 => bounded_leaf(d, l, d.cutoff.expect("bounded"), 0.0, 1.0, false, acc),
+        _ => accumulate(d, leaf.as_ref(), 0, r, 0.0, 1.0, false, acc),
+    })
 }
 
 /// sup over x of |(x³ - 3x) φ(x)| (about 0.5507, at x ≈ 0.742), rounded up:
@@ -323,22 +332,10 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
     bounded_leaf(d, leaf, cut, 0.0, healthy, false, &mut total);
     // Every combination with some other component failed, streamed.
     let interp = Interpolation { d, table: &table, o_min, step, unit_bound };
-    let options = d.k + 1;
-    let chunks: Vec<std::ops::Range<usize>> =
-        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
-    let partial: Vec<Vec<[f64; 3]>> = chunks
-        .par_iter()
-        .map(|r| {
-            let mut acc = vec![[0.0; 3]; d.eps.len()];
-            interp.walk(0, r.clone(), 0.0, 1.0, false, &mut acc);
-            acc
-        })
-        .collect();
-    for p in partial {
-        for (t, v) in total.iter_mut().zip(p) {
-            for (a, b) in t.iter_mut().zip(v) {
-                *a += b;
-            }
+    let streamed = chunked_sum(d, d.k + 1, |r, acc| interp.walk(0, r, 0.0, 1.0, false, acc));
+    for (t, v) in total.iter_mut().zip(streamed) {
+        for (a, b) in t.iter_mut().zip(v) {
+            *a += b;
         }
     }
     Some(total)
