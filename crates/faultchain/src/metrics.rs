@@ -145,7 +145,7 @@ pub(crate) struct StepData<'a> {
     /// resp[i][τ-1] = g_i(k, τ).
     pub resp: &'a [Vec<f64>],
     /// pmf[i][τ-1] = P(τ_i = τ).
-    pub pmf: &'a [Vec<f64>],
+    pub pmf: &'a [&'a [f64]],
     /// P(τ_i > k).
     pub survival: &'a [f64],
     /// Bounded mode: terms whose mean is more than `cutoff` standard deviations
@@ -250,7 +250,7 @@ fn chunked_sum(
 pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
     let leaf = d.cutoff.map(|_| {
         let last = d.resp.len() - 1;
-        SortedLeaf::new(&d.resp[last], &d.pmf[last])
+        SortedLeaf::new(&d.resp[last], d.pmf[last])
     });
     if let (Some(l), Some(cut)) = (&leaf, d.cutoff)
         && let Some(sums) = interpolated_sums(d, l, cut)
@@ -260,10 +260,60 @@ pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
     // With one component the bounded leaf is the whole sum; otherwise
     // component 0's options (healthy, or failed at τ = 1..=k) are split.
     let options = if d.resp.len() == 1 && leaf.is_some() { 1 } else { d.k + 1 };
-    chunked_sum(d, options, |r, acc| match &leaf {
-        Some(l) if d.resp.len() == 1 => bounded_leaf(d, l, d.cutoff.expect("bounded"), 0.0, 1.0, false, acc),
-        _ => accumulate(d, leaf.as_ref(), 0, r, 0.0, 1.0, false, acc),
+    chunked_sum(d, options, |r, acc| match (&leaf, d.cutoff) {
+        (Some(l), Some(cut)) => walk(d, 0, r, Prefix::START, acc, &|_, pre: Prefix, acc: &mut [[f64; 3]]| {
+            bounded_leaf(d, l, cut, pre.offset, pre.prob, pre.any_failed, acc)
+        }),
+        _ => walk(d, 0, r, Prefix::START, acc, &|options, pre: Prefix, acc: &mut [[f64; 3]]| {
+            let last = d.resp.len() - 1;
+            for o in options {
+                let (p, shift, failed) = d.option(last, o, pre.prob, pre.any_failed);
+                if p > 0.0 && failed {
+                    add_term(acc, d.eps, d.base + pre.offset + shift, d.sd, p);
+                }
+            }
+        }),
     })
+}
+
+/// The other components' contribution to a tuple: summed response, weight,
+/// and whether one of them has failed.
+#[derive(Clone, Copy)]
+struct Prefix {
+    offset: f64,
+    prob: f64,
+    any_failed: bool,
+}
+
+impl Prefix {
+    const START: Prefix = Prefix { offset: 0.0, prob: 1.0, any_failed: false };
+}
+
+/// What a walk does with the last component's options (a range of them)
+/// given the prefix of the others.
+type Leaf<'l> = dyn Fn(std::ops::Range<usize>, Prefix, &mut [[f64; 3]]) + Sync + 'l;
+
+/// Depth-first over the options of components i, i+1, … (option o: 0 =
+/// healthy at k, o >= 1 = failed at τ = o), handing the last component's
+/// options to `leaf`; zero-weight branches are pruned.
+fn walk(
+    d: &StepData<'_>,
+    i: usize,
+    options: std::ops::Range<usize>,
+    pre: Prefix,
+    acc: &mut [[f64; 3]],
+    leaf: &Leaf<'_>,
+) {
+    if i + 1 == d.resp.len() {
+        leaf(options, pre, acc);
+        return;
+    }
+    for o in options {
+        let (prob, shift, any_failed) = d.option(i, o, pre.prob, pre.any_failed);
+        if prob > 0.0 {
+            walk(d, i + 1, 0..d.k + 1, Prefix { offset: pre.offset + shift, prob, any_failed }, acc, leaf);
+        }
+    }
 }
 
 /// sup over x of |(x³ - 3x) φ(x)| (about 0.5507, at x ≈ 0.742), rounded up:
@@ -332,7 +382,13 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
     bounded_leaf(d, leaf, cut, 0.0, healthy, false, &mut total);
     // Every combination with some other component failed, streamed.
     let interp = Interpolation { d, table: &table, o_min, step, unit_bound };
-    let streamed = chunked_sum(d, d.k + 1, |r, acc| interp.walk(0, r, 0.0, 1.0, false, acc));
+    let streamed = chunked_sum(d, d.k + 1, |r, acc| {
+        walk(d, 0, r, Prefix::START, acc, &|_, pre: Prefix, acc: &mut [[f64; 3]]| {
+            if pre.any_failed {
+                interp.add(pre.offset, pre.prob, acc);
+            }
+        })
+    });
     for (t, v) in total.iter_mut().zip(streamed) {
         for (a, b) in t.iter_mut().zip(v) {
             *a += b;
@@ -341,7 +397,7 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
     Some(total)
 }
 
-/// The streamed outer combinations of [`interpolated_sums`].
+/// The table of [`interpolated_sums`] and how to read it.
 struct Interpolation<'a> {
     d: &'a StepData<'a>,
     table: &'a [Vec<[f64; 3]>],
@@ -351,31 +407,6 @@ struct Interpolation<'a> {
 }
 
 impl Interpolation<'_> {
-    fn walk(
-        &self,
-        i: usize,
-        options: std::ops::Range<usize>,
-        offset: f64,
-        prob: f64,
-        any_failed: bool,
-        acc: &mut [[f64; 3]],
-    ) {
-        let d = self.d;
-        let last = d.resp.len() - 1;
-        if i == last {
-            if any_failed {
-                self.add(offset, prob, acc);
-            }
-            return;
-        }
-        for o in options {
-            let (p, shift, failed) = d.option(i, o, prob, any_failed);
-            if p > 0.0 {
-                self.walk(i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
-            }
-        }
-    }
-
     /// Weight w times S(o) interpolated (four-point Lagrange), plus the leaf's
     /// healthy option exactly.  The nodes' own cutoff errors pass through the
     /// interpolation amplified by at most its Lebesgue constant (< 2 here).
@@ -473,38 +504,6 @@ fn add_term(acc: &mut [[f64; 3]], eps: &[f64], m: f64, sd: f64, w: f64) {
         let inside = if out <= 0.5 { 1.0 - out } else { prob_inside(e, m, sd) };
         a[0] += w * out;
         a[1] += w * inside;
-    }
-}
-
-/// Option o of component i: 0 = healthy at k, o >= 1 = failed at τ = o.
-#[allow(clippy::too_many_arguments)]
-fn accumulate(
-    d: &StepData<'_>,
-    leaf: Option<&SortedLeaf>,
-    i: usize,
-    options: std::ops::Range<usize>,
-    offset: f64,
-    prob: f64,
-    any_failed: bool,
-    acc: &mut [[f64; 3]],
-) {
-    let last = i + 1 == d.resp.len();
-    if last && let Some(leaf) = leaf {
-        bounded_leaf(d, leaf, d.cutoff.expect("bounded"), offset, prob, any_failed, acc);
-        return;
-    }
-    for o in options {
-        let (p, shift, failed) = d.option(i, o, prob, any_failed);
-        if p == 0.0 {
-            continue;
-        }
-        if last {
-            if failed {
-                add_term(acc, d.eps, d.base + offset + shift, d.sd, p);
-            }
-        } else {
-            accumulate(d, leaf, i + 1, 0..d.k + 1, offset + shift, p, failed, acc);
-        }
     }
 }
 
@@ -643,7 +642,7 @@ fn fast<D: Dynamics>(
         wanted.next();
         let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
         let survival: Vec<f64> = comps.iter().map(|c| c.law.survival(k)).collect();
-        let pmf_k: Vec<Vec<f64>> = pmf.iter().map(|p| p[..k].to_vec()).collect();
+        let pmf_k: Vec<&[f64]> = pmf.iter().map(|p| &p[..k]).collect();
         let ph1 = p_h1(comps, k);
         let cutoff = match options.precision {
             Precision::Exact => None,

@@ -25,6 +25,7 @@ use crate::error::GaussError;
 use crate::interval::prob_outside;
 use crate::normal::norm_pdf;
 use crate::quad::kronrod_nodes;
+use crate::sidak::{require_threshold, require_variance};
 
 /// Kernel entries below this fraction of the peak density are dropped
 /// (e^-40: far below the rounding of the row sums).
@@ -58,13 +59,7 @@ const SETTLED: f64 = 1e-15;
 /// assert!((exact / fdcert_gauss::sidak_bound(p1, 100).unwrap() - 1.0).abs() < 1e-12);
 /// ```
 pub fn ar1_false_alarm(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
-    if !(beta0 > 0.0 && beta0.is_finite()) {
-        return Err(GaussError::InvalidParameter {
-            name: "beta0",
-            value: beta0,
-            expected: "a positive, finite variance",
-        });
-    }
+    require_variance(beta0)?;
     let rho = beta1 / beta0;
     if rho.is_nan() || rho.abs() > 0.999 {
         return Err(GaussError::InvalidParameter {
@@ -73,9 +68,7 @@ pub fn ar1_false_alarm(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result
             expected: "a lag-one covariance with |beta1| <= 0.999 beta0",
         });
     }
-    if threshold.is_nan() || threshold <= 0.0 {
-        return Err(GaussError::InvalidParameter { name: "threshold", value: threshold, expected: "positive" });
-    }
+    require_threshold(threshold)?;
     if n == 0 {
         return Err(GaussError::InvalidParameter { name: "n", value: 0.0, expected: "at least 1" });
     }

@@ -8,6 +8,24 @@ use crate::error::GaussError;
 use crate::interval::{prob_inside, prob_outside};
 use crate::trivariate::box3_escape;
 
+/// `beta0` must be a positive, finite variance (the bounds' and the AR(1) truth's check).
+pub(crate) fn require_variance(beta0: f64) -> Result<(), GaussError> {
+    if beta0 > 0.0 && beta0.is_finite() {
+        Ok(())
+    } else {
+        Err(GaussError::InvalidParameter { name: "beta0", value: beta0, expected: "a positive, finite variance" })
+    }
+}
+
+/// The threshold T of |r| > T must be positive (+inf allowed).
+pub(crate) fn require_threshold(threshold: f64) -> Result<(), GaussError> {
+    if threshold > 0.0 {
+        Ok(())
+    } else {
+        Err(GaussError::InvalidParameter { name: "threshold", value: threshold, expected: "positive" })
+    }
+}
+
 /// The Sidak bound `1 - (1 - p1)^n` on the probability of at least one false
 /// alarm in n frames, each with false-alarm probability p1 (seed 001 eq. (19)).
 ///
@@ -71,13 +89,7 @@ pub fn sidak_bound(p1: f64, n: u64) -> Result<f64, GaussError> {
 /// assert!(ext < plain);
 /// ```
 pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
-    if !(beta0 > 0.0 && beta0.is_finite()) {
-        return Err(GaussError::InvalidParameter {
-            name: "beta0",
-            value: beta0,
-            expected: "a positive, finite variance",
-        });
-    }
+    require_variance(beta0)?;
     if beta1.is_nan() || beta1.abs() >= beta0 {
         return Err(GaussError::InvalidParameter {
             name: "beta1",
@@ -85,9 +97,7 @@ pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> R
             expected: "a lag-one covariance with |beta1| < beta0",
         });
     }
-    if threshold.is_nan() || threshold <= 0.0 {
-        return Err(GaussError::InvalidParameter { name: "threshold", value: threshold, expected: "positive" });
-    }
+    require_threshold(threshold)?;
     if n < 2 {
         return Err(GaussError::InvalidParameter { name: "n", value: n as f64, expected: "at least 2" });
     }
