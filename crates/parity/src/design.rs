@@ -1,0 +1,133 @@
+//! Program DESIGN (seed 003 Appendix C.1, eqs. (C-3)-(C-11)): parity checks
+//! of orders 0..=NPMAX from an ensemble, by robust residual or robust
+//! detection, on the null-space or ACF C₀, with their signal-to-noise ratios.
+
+use crate::ensemble::Ensemble;
+use crate::error::{ParityError, invalid};
+use crate::linalg::quadratic;
+use crate::redundancy::{
+    GramMethod, ParityCheck, gram, gram_eigenvalues, robust_detection, robust_residual, signal_to_noise,
+};
+use crate::statistics::{Noise, acf};
+use crate::window::Window;
+
+/// How the checks are chosen from C₀.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckMethod {
+    /// The eigenvectors of C₀ with the smallest eigenvalues (RD_FLAG = F, eq. (4-9)).
+    RobustResidual,
+    /// One check per sensor and order, w ∝ C₀⁻¹ b_j (RD_FLAG = T, eqs. (C-9)-(C-10)).
+    RobustDetection,
+}
+
+/// DESIGN's settings (Fig. C-2), the ensemble aside.
+#[derive(Debug, Clone)]
+pub struct DesignOptions {
+    /// NPMAX.
+    pub max_order: usize,
+    /// NP_ALL: orders 0..=NPMAX pooled (true) or NPMAX only.
+    pub all_orders: bool,
+    /// N_PAR_CHECK: robust residual keeps the smallest metrics over the pooled
+    /// orders; robust detection the lowest orders, sensor by sensor.
+    pub checks: usize,
+    /// ACF_FLAG: which C₀.
+    pub gram: GramMethod,
+    /// RD_FLAG.
+    pub method: CheckMethod,
+    /// Q and R (white controls and sensor noise) for the ACF.
+    pub noise: Noise,
+    /// BFM: the design bias size of each sensor (scaled units), for S/N.
+    pub bias_sizes: Vec<f64>,
+}
+
+/// One designed check with DESIGN's secondary output.
+#[derive(Debug, Clone)]
+pub struct DesignedCheck {
+    /// The check (order, metric, coefficients).
+    pub check: ParityCheck,
+    /// √(wᵀ ACF w): the residual standard deviation under no failure.
+    pub residual_std: f64,
+    /// c_j = wᵀ b_j for each sensor (eq. (C-14a)).
+    pub sensitivities: Vec<f64>,
+    /// S/N_j (eq. (C-11)).
+    pub signal_to_noise: Vec<f64>,
+}
+
+/// Per-order facts about C₀.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderSummary {
+    /// p.
+    pub order: usize,
+    /// tr C₀ (DESIGN's secondary output).
+    pub trace: f64,
+    /// Eigenvalues of C₀, ascending.
+    pub eigenvalues: Vec<f64>,
+}
+
+/// DESIGN's result.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// The checks, in DESIGN's order.
+    pub checks: Vec<DesignedCheck>,
+    /// One summary per order used.
+    pub orders: Vec<OrderSummary>,
+}
+
+/// Runs DESIGN on `ensemble`.
+///
+/// # Errors
+/// `checks` = 0 or more than the pooled orders offer ([`ParityError::TooManyChecks`]),
+/// bias sizes not one per sensor, a singular C₀ (robust detection), or an
+/// unstable model (the ACF needs stationary statistics), named by index.
+pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, ParityError> {
+    let (_, nc, no) = ensemble.dims();
+    if options.checks == 0 {
+        return Err(invalid("number of parity checks", 0.0, "at least 1"));
+    }
+    let orders: Vec<usize> =
+        if options.all_orders { (0..=options.max_order).collect() } else { vec![options.max_order] };
+    let mut candidates: Vec<(ParityCheck, Window)> = Vec::new();
+    let mut summaries = Vec::new();
+    let mut acfs = Vec::new();
+    for &p in &orders {
+        let window = Window::new(p, no, nc);
+        let c0 = gram(ensemble, p, options.gram, &options.noise)?;
+        let eigenvalues = gram_eigenvalues(c0.as_ref(), &window)?;
+        summaries.push(OrderSummary { order: p, trace: (0..c0.nrows()).map(|i| c0[(i, i)]).sum(), eigenvalues });
+        match options.method {
+            CheckMethod::RobustResidual => {
+                for check in robust_residual(c0.as_ref(), &window, window.len())? {
+                    candidates.push((check, window));
+                }
+            }
+            CheckMethod::RobustDetection => {
+                for j in 0..no {
+                    candidates.push((robust_detection(c0.as_ref(), &window, j)?, window));
+                }
+            }
+        }
+        acfs.push(acf(ensemble, &options.noise, &window)?);
+    }
+    if options.checks > candidates.len() {
+        return Err(ParityError::TooManyChecks { requested: options.checks, available: candidates.len() });
+    }
+    if options.method == CheckMethod::RobustResidual {
+        // Stable: equal metrics keep the lower order first.
+        candidates.sort_by(|a, b| a.0.metric.total_cmp(&b.0.metric));
+    }
+    candidates.truncate(options.checks);
+    let checks = candidates
+        .into_iter()
+        .map(|(check, window)| {
+            let acf = &acfs[orders.iter().position(|&p| p == window.order).expect("order was designed")];
+            let snr = signal_to_noise(&check, acf.as_ref(), &options.bias_sizes)?;
+            Ok(DesignedCheck {
+                residual_std: quadratic(&check.coefficients, acf.as_ref(), &check.coefficients).sqrt(),
+                sensitivities: check.bias_sensitivities(),
+                signal_to_noise: snr,
+                check,
+            })
+        })
+        .collect::<Result<_, ParityError>>()?;
+    Ok(Design { checks, orders: summaries })
+}

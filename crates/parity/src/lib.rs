@@ -1,0 +1,70 @@
+//! # fdcert-parity
+//!
+//! Robust parity relations and statistical distance metrics for sensor fault
+//! detection and isolation under model uncertainty (Weiss, Pattipati,
+//! Willsky, Eterno, Crawford, NASA CR-174797, 1985; seed 003 Sec. 4, Sec.
+//! 5.1, Appendices A and C).
+//!
+//! | piece | items | seed 003 |
+//! |---|---|---|
+//! | model ensembles, Gaussian perturbation | [`Ensemble`], [`Perturbation`] | eqs. (4-1)-(4-2), (C-2) |
+//! | parity windows, bias directions | [`Window`] | eqs. (4-3)-(4-7), (C-9), (C-14a) |
+//! | stationary window statistics, the ACF | [`Noise`], [`signal_lag_covariances`], [`window_lag_covariance`], [`acf`] | eqs. (C-5)-(C-8), (A-2-45)-(A-2-47) |
+//! | exact parity space, robust redundancy, J*(p, t) | [`parity_space`], [`gram`], [`expected_gram_order0`], [`estimate_gram`], [`robust_residual`], [`robust_redundancy_function`] | Table 4-2, eqs. (4-8)-(4-9), (C-4), (A-2-56) |
+//! | robust detection, S/N | [`robust_detection`], [`signal_to_noise`] | eqs. (4-10)-(4-12), (C-10)-(C-11) |
+//! | minimum-entropy parity | [`minimum_entropy_parity`], [`average_entropy`] | eqs. (A-2-31)-(A-2-35), (A-2-57)-(A-2-59) |
+//! | distances between Gaussians | [`Gaussian`], [`i_divergence`], [`j_divergence`], [`bhattacharyya`], [`mahalanobis`] | eqs. (4-17)-(4-21), (A-3-16)-(A-3-22), (C-15a) |
+//! | maximal-separation parity | [`mean_separation`], [`covariance_separation`] | eqs. (4-21)-(4-22), Theorems 3.1-3.2 |
+//! | error-probability bounds | [`bhattacharyya_bounds`], [`j_divergence_lower_bound`], [`sufficient_samples`] | eqs. (A-3-27)-(A-3-32), (A-3-47), (C-15b)-(C-15d) |
+//! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
+//! | programs DESIGN and PARCEV | [`design`], [`evaluate`], [`residual_lag_covariances`] | Appendix C.1-C.2 |
+//!
+//! Where the printed mathematics is wrong the functions implement the
+//! correct form and say so in their docs (the Bhattacharyya square-root form,
+//! the eigenvalue choice of eq. (4-22), the lower bound of eq. (A-3-29), the
+//! successive substitution of eq. (A-2-35), the (q + 1)² of eq. (5-17)).
+//! Random ensembles are drawn from a seeded ChaCha20 stream: the same seed
+//! gives the same models on every machine.
+//!
+//! ```
+//! use fdcert_parity::{Ensemble, GramMethod, Noise, Window, gram, robust_detection};
+//! use fdcert_linsys::{StateSpace, faer::mat};
+//! // Two sensors of one state, y = [x; 1.2 x]: the p = 0 detection check for sensor 1.
+//! let sys = StateSpace::new(mat![[0.5]].as_ref(), mat![[0.0]].as_ref(), mat![[1.0], [1.2]].as_ref(),
+//!                           mat![[0.0], [0.0]].as_ref(), 1.0).unwrap();
+//! let ensemble = Ensemble::uniform(vec![sys]).unwrap();
+//! let c0 = gram(&ensemble, 0, GramMethod::NullSpace, &Noise::diagonal(&[0.0], &[0.0, 0.0]).unwrap()).unwrap();
+//! let check = robust_detection(c0.as_ref(), &Window::new(0, 2, 1), 0).unwrap();
+//! assert!(check.coefficients[0] > 0.0 && check.metric > 0.0);
+//! ```
+
+mod bounds;
+mod design;
+mod distance;
+mod ensemble;
+mod entropy;
+mod error;
+mod evaluate;
+mod linalg;
+mod redundancy;
+mod separation;
+mod statistics;
+mod window;
+mod windowed;
+
+pub use bounds::{ErrorBounds, bhattacharyya_bounds, j_divergence_lower_bound, sufficient_samples};
+pub use design::{CheckMethod, Design, DesignOptions, DesignedCheck, OrderSummary, design};
+pub use distance::{Gaussian, bhattacharyya, i_divergence, j_divergence, mahalanobis};
+pub use ensemble::{Ensemble, Perturbation};
+pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entropy_parity};
+pub use error::ParityError;
+pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
+pub use redundancy::{
+    GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,
+    gram_eigenvalues, parity_matrix, parity_space, robust_detection, robust_redundancy_function, robust_residual,
+    signal_to_noise,
+};
+pub use separation::{CovarianceSeparation, Divergence, MeanSeparation, covariance_separation, mean_separation};
+pub use statistics::{Noise, acf, ensemble_window_lag_covariance, signal_lag_covariances, window_lag_covariance};
+pub use window::Window;
+pub use windowed::{WindowedStatistic, windowed_statistics};
