@@ -6,20 +6,28 @@
 //! The printed successive substitution G ← Σ p_ℓ Ĉ_ℓ G (Gᵀ Ĉ_ℓ G)⁻¹
 //! (eq. (A-2-35)) is repelled by the minimum (it climbs to the maximum-entropy
 //! direction on Example 2.2; NOTES-003 item 3).  This module descends instead:
-//! Riemannian gradient steps on the Stiefel manifold with a QR retraction and
-//! Armijo backtracking, so every accepted step strictly decreases H; it
+//! Riemannian gradient steps on the Stiefel manifold with a QR retraction,
+//! Barzilai–Borwein trial steps and Armijo backtracking, so every accepted step strictly decreases H; it
 //! starts from the Gaussian-sum solution (the t smallest eigenvectors of
 //! Σ p_ℓ Ĉ_ℓ, Theorem 2.2) and stops when the Riemannian gradient norm is
-//! below the tolerance, a first-order stationarity certificate of eq. (A-2-34).
+//! below the tolerance (a first-order stationarity certificate of eq.
+//! (A-2-34)), or when the decrease a step could bring, s‖ξ‖², falls below the
+//! rounding of H (16 ε |H|): H is then minimal to working precision and the
+//! reported gradient norm says how stationary G is.
 
 use crate::error::{ParityError, invalid, require_len};
 use crate::linalg::{cholesky, cholesky_solve, ln_det_from_cholesky, symmetric_eigen};
 use fdcert_linsys::faer::{Mat, MatRef};
 
+/// Below this relative size a decrease of H is lost in rounding (a few ε).
+const RESOLUTION: f64 = 16.0 * f64::EPSILON;
+
 /// Controls of the descent.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EntropyOptions {
-    /// Stop when the Frobenius norm of the Riemannian gradient is below this.
+    /// Stop when the Frobenius norm of the Riemannian gradient is below this
+    /// (default 1e-9: H is then within ~g²/curvature ≈ 1e-18 of its stationary
+    /// value; in double precision the gradient of H stops resolving near 1e-10).
     pub gradient_tol: f64,
     /// Give up (with [`ParityError::NotConverged`]) after this many steps.
     pub max_iterations: usize,
@@ -27,7 +35,7 @@ pub struct EntropyOptions {
 
 impl Default for EntropyOptions {
     fn default() -> Self {
-        EntropyOptions { gradient_tol: 1e-10, max_iterations: 10_000 }
+        EntropyOptions { gradient_tol: 1e-9, max_iterations: 10_000 }
     }
 }
 
@@ -102,6 +110,10 @@ fn orthonormalize(m: &Mat<f64>) -> Result<Mat<f64>, ParityError> {
     Ok(q)
 }
 
+fn inner(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+    (0..a.ncols()).map(|j| (0..a.nrows()).map(|i| a[(i, j)] * b[(i, j)]).sum::<f64>()).sum()
+}
+
 fn frobenius(m: &Mat<f64>) -> f64 {
     (0..m.ncols()).flat_map(|j| (0..m.nrows()).map(move |i| (i, j))).map(|(i, j)| m[(i, j)].powi(2)).sum::<f64>().sqrt()
 }
@@ -140,6 +152,7 @@ pub fn minimum_entropy_parity(
     let (mut h, mut euclid) = entropy_and_gradient(covariances, g.as_ref(), true)?;
     let start_entropy = h;
     let mut step = 1.0;
+    let mut previous: Option<(Mat<f64>, Mat<f64>)> = None;
     for iteration in 0..=options.max_iterations {
         // Gᵀ∇ = I_t (H is invariant under G → G O), so the Riemannian gradient is ∇ − G.
         let xi = &euclid - &g;
@@ -154,23 +167,32 @@ pub fn minimum_entropy_parity(
                 gradient_norm: norm,
             });
         }
-        // Armijo backtracking: accept the first step with H(new) <= H − 1e-4 s ‖ξ‖².
-        step *= 2.0;
+        // First trial step: Barzilai–Borwein from the last move (fast on ill-conditioned
+        // problems); Armijo backtracking then keeps every accepted step a strict decrease.
+        if let Some((g_old, xi_old)) = &previous {
+            let s = &g - g_old;
+            let y = &xi - xi_old;
+            let sy: f64 = inner(&s, &y).abs();
+            if sy > 0.0 {
+                step = (inner(&s, &s) / sy).clamp(1e-12, 1e12);
+            }
+        }
         loop {
+            if step * norm * norm <= RESOLUTION * h.abs().max(1.0) {
+                // The decrease this step could bring is below the rounding of H: the minimum
+                // is attained to working precision (the gradient norm reports how closely).
+                return Ok(MinimumEntropy { g, entropy: h, start_entropy, iterations: iteration, gradient_norm: norm });
+            }
             let trial = orthonormalize(&(&g - &xi * step))?;
             if let Ok((h_new, grad_new)) = entropy_and_gradient(covariances, trial.as_ref(), true)
                 && h_new <= h - 1e-4 * step * norm * norm
             {
-                g = trial;
+                previous = Some((std::mem::replace(&mut g, trial), xi));
                 h = h_new;
                 euclid = grad_new;
                 break;
             }
             step *= 0.5;
-            if step < 1e-30 {
-                // No decrease is representable: stationary to working precision.
-                return Ok(MinimumEntropy { g, entropy: h, start_entropy, iterations: iteration, gradient_norm: norm });
-            }
         }
     }
     unreachable!("the loop returns at max_iterations")
