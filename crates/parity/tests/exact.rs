@@ -162,7 +162,7 @@ fn bad_input_is_a_typed_error() {
             .unwrap();
     let check = robust_detection(c0_ens.as_ref(), &window, 0).unwrap();
     assert!(matches!(
-        evaluate(&[check.clone()], &one, &noise, &[5e-3; 4]),
+        evaluate(std::slice::from_ref(&check), &one, &noise, &[5e-3; 4]),
         Err(ParityError::Dimension { expected: 5, found: 4, .. })
     ));
     assert!(windowed_statistics(&[mat![[1.0]]], &[1.0, 2.0], 0).is_err());

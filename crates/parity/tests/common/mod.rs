@@ -6,7 +6,7 @@ use fdcert_linsys::faer::Mat;
 use serde_json::Value;
 
 pub fn mat(v: &Value) -> Mat<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(|r| vec_f64(r)).collect();
+    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vec_f64).collect();
     Mat::from_fn(rows.len(), rows.first().map_or(0, Vec::len), |i, j| rows[i][j])
 }
 
