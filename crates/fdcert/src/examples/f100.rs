@@ -7,12 +7,52 @@
 //! testdata/gen/f100.py (which names the lines); Table 4-1 is the canonical
 //! copy (NOTES-003 4.2: Fig. C-2 differs in 17 entries by OCR digit
 //! confusions, and only Table 4-1's D reproduces the p = 0 parity check of
-//! Table 4-2 — tested below).
+//! Table 4-2 — tested below).  The file also carries the scale factors of
+//! Table 5-1, DESIGN's sample noise and bias sizes (Fig. C-2, with R(1) read
+//! 1.94E-06) and the base points of Table 5-6.
+//!
+//! The three PLA operating points of Appendix A, Table A-2-1 (continuous-time
+//! A and C, printed column by column) are testdata/f100/pla.json; see
+//! [`PlaPoint`].
 
-use fdcert_linsys::{LinsysError, StateSpace, faer::Mat, mat_from_rows};
+use fdcert_linsys::{LinsysError, StateSpace, expm, faer::Mat, mat_from_rows};
+use fdcert_parity::{Ensemble, Noise, ParityError, Perturbation};
 use serde::Deserialize;
 
 const MODEL_JSON: &str = include_str!("../../../../testdata/f100/model.json");
+const PLA_JSON: &str = include_str!("../../../../testdata/f100/pla.json");
+
+/// DESIGN's sample inputs (Fig. C-2), in scaled units.
+#[derive(Debug, Clone, Deserialize)]
+pub struct DesignInputs {
+    /// Diagonal of the white control covariance Q.
+    pub q: Vec<f64>,
+    /// Diagonal of the sensor-noise covariance R, R(1) read 1.94E-06 (NOTES-003 item 1).
+    pub r: Vec<f64>,
+    /// R as printed (R(1) = 1.94E-04).
+    pub r_printed: Vec<f64>,
+    /// BFM: bias failure magnitudes (50 rpm, 50 rpm, 3 PSI, 3 PSI, 8 °F, scaled).
+    pub bias_sizes: Vec<f64>,
+    /// NL.
+    pub ensemble_size: usize,
+    /// TRUE_MODEL.
+    pub true_model: bool,
+    /// SEED0 of the VAX generator (not reproducible: NOTES-003 item 12).
+    pub seed0_vax: u64,
+}
+
+/// The nominal base points and sensor bias sizes of Table 5-6, physical units.
+#[derive(Debug, Clone, Deserialize)]
+pub struct BasePoints {
+    /// X_B⁰.
+    pub x: Vec<f64>,
+    /// U_B⁰.
+    pub u: Vec<f64>,
+    /// Y_B⁰.
+    pub y: Vec<f64>,
+    /// Sensor bias failure magnitudes.
+    pub bias_sizes: Vec<f64>,
+}
 
 /// The F-100 model: nominal matrices, their element standard deviations and the signal names.
 #[derive(Debug, Clone, Deserialize)]
@@ -33,6 +73,14 @@ pub struct F100Model {
     del_b: Vec<Vec<f64>>,
     del_c: Vec<Vec<f64>>,
     del_d: Vec<Vec<f64>>,
+    /// S_y of Table 5-1: y_scaled = Y_physical / S_y.
+    pub scale_outputs: Vec<f64>,
+    /// S_u of Table 5-1: u_scaled = U_physical / S_u.
+    pub scale_controls: Vec<f64>,
+    /// DESIGN's sample inputs.
+    pub design_inputs: DesignInputs,
+    /// Table 5-6.
+    pub base_points: BasePoints,
 }
 
 /// The four matrices of a model as (A, B, C, D).
@@ -83,6 +131,84 @@ impl F100Model {
     }
 }
 
+impl F100Model {
+    /// The element standard deviations as an eq. (C-2) perturbation of the nominal model.
+    ///
+    /// # Errors
+    /// Never for the shipped data.
+    pub fn perturbation(&self) -> Result<Perturbation, ParityError> {
+        let (da, db, dc, dd) = self.uncertainty()?;
+        Perturbation::new(&self.system()?, da.as_ref(), db.as_ref(), dc.as_ref(), dd.as_ref())
+    }
+
+    /// `size` models drawn by eq. (C-2) with `seed` (model 1 nominal when `true_model`).
+    ///
+    /// # Errors
+    /// `size` = 0.
+    pub fn ensemble(&self, size: usize, seed: u64, true_model: bool) -> Result<Ensemble, ParityError> {
+        Ensemble::perturbed(&self.system()?, &self.perturbation()?, size, seed, true_model)
+    }
+
+    /// DESIGN's Q and R (Fig. C-2, R(1) = 1.94E-06).
+    ///
+    /// # Errors
+    /// Never for the shipped data.
+    pub fn design_noise(&self) -> Result<Noise, ParityError> {
+        Noise::diagonal(&self.design_inputs.q, &self.design_inputs.r)
+    }
+}
+
+/// One operating point of Table A-2-1: the continuous-time Jacobians of the
+/// simplified nonlinear F-100 simulation (no controls), PLA 60°, 65° or 70°.
+#[derive(Debug, Clone, Deserialize)]
+pub struct PlaPoint {
+    /// Power lever angle, degrees.
+    pub pla_deg: f64,
+    a: Vec<Vec<f64>>,
+    c: Vec<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+struct PlaFile {
+    points: Vec<PlaPoint>,
+    table_a_2_2: Vec<Vec<f64>>,
+}
+
+impl PlaPoint {
+    /// The three points of Table A-2-1.
+    ///
+    /// # Panics
+    /// Never for the shipped file (a test parses it).
+    pub fn table_a_2_1() -> Vec<PlaPoint> {
+        serde_json::from_str::<PlaFile>(PLA_JSON).expect("testdata/f100/pla.json parses (tested)").points
+    }
+
+    /// The published parity matrix of Table A-2-2 (rows over [Y(k−2); Y(k−1); Y(k)]).
+    /// It has not been reproduced under any reading (NOTES-003 item 2).
+    pub fn table_a_2_2() -> Vec<Vec<f64>> {
+        serde_json::from_str::<PlaFile>(PLA_JSON).expect("testdata/f100/pla.json parses (tested)").table_a_2_2
+    }
+
+    /// (A, C), continuous time.
+    ///
+    /// # Errors
+    /// Ragged rows.
+    pub fn continuous(&self) -> Result<(Mat<f64>, Mat<f64>), LinsysError> {
+        Ok((mat_from_rows("A", &self.a)?, mat_from_rows("C", &self.c)?))
+    }
+
+    /// The declared discretisation used to regenerate Fig. A-2-3 (Appendix A
+    /// gives no sample time): x(k+1) = expm(A Δt) x(k), y = C x, no controls.
+    ///
+    /// # Errors
+    /// A non-positive `dt`.
+    pub fn discrete(&self, dt: f64) -> Result<StateSpace, LinsysError> {
+        let (a, c) = self.continuous()?;
+        let ad = expm((&a * dt).as_ref())?;
+        StateSpace::new(ad.as_ref(), Mat::zeros(4, 0).as_ref(), c.as_ref(), Mat::zeros(5, 0).as_ref(), dt)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +226,16 @@ mod tests {
         assert_eq!(a[(0, 2)], -7.6181483e-3);
         assert_eq!(b[(2, 2)], -7.8124125e-5);
         assert_eq!(d[(3, 1)], -5.3470520e-1);
+        assert_eq!(m.design_inputs.r[0], 1.94e-6);
+        assert_eq!(m.scale_outputs[4], 1600.0);
+        m.perturbation().unwrap();
+        let points = PlaPoint::table_a_2_1();
+        assert_eq!(points.iter().map(|p| p.pla_deg).collect::<Vec<_>>(), [60.0, 65.0, 70.0]);
+        // The column-major reading: A60 row 1 = [-5.133, 4.750, -0.323, 1.408].
+        let (a, _) = points[0].continuous().unwrap();
+        assert_eq!((a[(0, 1)], a[(1, 0)]), (4.750, -0.298));
+        assert_eq!(points[0].discrete(0.02).unwrap().n_outputs(), 5);
+        assert_eq!(PlaPoint::table_a_2_2().len(), 5);
     }
 
     #[test]
