@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""The published parity tables of seed 003 (NASA CR-174797), extracted from the
+seed text into testdata/seed003/published.json, each vector in fdcert's window
+ordering [y(k-p) .. y(k), u(k-p) .. u(k)] with the line numbers it came from.
+
+Usage:  python3 testdata/gen/seed003_tables.py [path/to/003_507e26eca991e210.txt]
+
+Tables: 4-2 (left null space of M_p, p = 0, 1), 4-3 (robust redundancy, the 10
+smallest eigenvalues of C0 over p = 0, 1), 4-4 (robust detection, p = 0, 1),
+5-1 (= the p = 0 rows of 4-4; FTIT of check 1 printed 0.4456 there, 0.4465 in
+Table 4-4), and the quoted largest eigenvalues of C0 (5.62 for p = 0, 8.60 for
+p = 1; seed line 368).
+
+Layouts: in Tables 4-2 and 4-4 a p = 1 check takes two lines (k-1, then k); in
+Table 4-3 each cell of a p = 1 check holds two numbers (k-1, k).  The
+underlining of Table 4-4 (<u>..</u>) is dropped.
+"""
+import json
+import os
+import re
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+SEED = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "seeds", "003_507e26eca991e210.txt")
+NO = NC = 5
+
+
+def numbers(cells):
+    return [float(re.sub(r"</?u>", "", c)) for c in cells]
+
+
+def window_vector(p, lines_of_numbers):
+    """lines_of_numbers[k] = the 10 coefficients (5 sensors, 5 controls) at sample k-p+k."""
+    y = [x for row in lines_of_numbers for x in row[:NO]]
+    u = [x for row in lines_of_numbers for x in row[NO:]]
+    assert len(y) == (p + 1) * NO and len(u) == (p + 1) * NC
+    return y + u
+
+
+def find(lines, prefix):
+    return next(i for i, l in enumerate(lines) if l.startswith(prefix))
+
+
+def table_4_2(lines):
+    start = find(lines, "TABLE 4-2.")
+    rows, i = [], start
+    while i < start + 30:
+        cells = lines[i].split("\t")
+        if cells[0] in ("0", "1") and len(cells) == 11:
+            p = int(cells[0])
+            block = [numbers(cells[1:])]
+            if p == 1:
+                block.append(numbers(lines[i + 1].split("\t")[1:]))
+            rows.append({"p": p, "w": window_vector(p, block), "line": i + 1})
+            i += p + 1
+        else:
+            i += 1
+    assert [r["p"] for r in rows] == [1, 1, 0, 1, 1, 1, 1], rows
+    return rows
+
+
+def table_4_3(lines):
+    start = find(lines, "TABLE 4-3.")
+    rows = []
+    for i in range(start, start + 20):
+        cells = lines[i].split("\t")
+        if cells[0] in ("0", "1") and len(cells) == 12 and "E" in cells[1]:
+            p = int(cells[0])
+            per_cell = [c.split() for c in cells[2:]]
+            assert all(len(c) == p + 1 for c in per_cell), (i, per_cell)
+            block = [[float(c[k]) for c in per_cell] for k in range(p + 1)]
+            rows.append({"p": p, "metric": float(cells[1]), "w": window_vector(p, block), "line": i + 1})
+    assert len(rows) == 10
+    return rows
+
+
+def detection_table(lines, prefix, expected):
+    start = find(lines, prefix)
+    rows, i = [], start
+    while i < start + 25 and len(rows) < expected:
+        cells = lines[i].split("\t")
+        if len(cells) == 13 and cells[0] in "12345" and cells[1] in ("0", "1"):
+            p = int(cells[1])
+            block = [numbers(cells[3:])]
+            if p == 1:
+                block.append(numbers(lines[i + 1].split("\t")[3:]))
+            rows.append({"sensor": int(cells[0]), "p": p, "metric": float(cells[2]), "w": window_vector(p, block),
+                         "line": i + 1})
+            i += p + 1
+        else:
+            i += 1
+    assert len(rows) == expected
+    return rows
+
+
+def main():
+    lines = open(SEED, encoding="utf-8").read().splitlines()
+    doc = {
+        "provenance": {
+            "source": "seed 003 (NASA CR-174797) Tables 4-2, 4-3, 4-4, 5-1 and line 368",
+            "seed_file": os.path.basename(SEED),
+            "generator": "testdata/gen/seed003_tables.py",
+            "ordering": "window [y(k-p)..y(k), u(k-p)..u(k)], y = [N1, N2, PT4, PT6, FTIT], u = [WF, AJ, FGV, SVA, BLC]",
+        },
+        "table_4_2": table_4_2(lines),
+        "table_4_3": table_4_3(lines),
+        "table_4_4": detection_table(lines, "TABLE 4-4.", 10),
+        "table_5_1": detection_table(lines, "TABLE 5-1", 5),
+        "largest_eigenvalues": {"p0": 5.62, "p1": 8.60, "line": find(lines, "Table 4-3 shows the 10 best") + 1},
+        # OCR damage found by the unit-norm test (every printed check is a unit vector) and
+        # the readings used; index = position in the window vector above.
+        "readings": [
+            {"table": "table_4_3", "row": 5, "index": 8, "printed": 0.9921, "read": 0.0,
+             "why": "PT6(k) of check 6: with 0.9921 the vector has norm 1.409; with the entry near 0 it is 1.0000 "
+                    "(the value itself is lost; 0 is within 0.01 of it)"},
+            {"table": "table_4_3", "row": 9, "index": 4, "printed": 0.264, "read": 0.0264,
+             "why": "FTIT of check 10 is printed with three decimals; 0.0264 restores the unit norm (1.0339 -> 1.0000)"},
+            {"table": "table_5_1", "row": 0, "index": 4, "printed": 0.4456, "read": 0.4465,
+             "why": "Table 4-4 prints 0.4465 for the same check; with 0.4456 the norm is 0.9996, with 0.4465 1.0000"},
+        ],
+        "unreadable": [
+            {"table": "table_4_2", "rows": [0, 5],
+             "why": "rows 1 and 6 repeat values (-0.1272 twice in row 1 and again in row 6, 0.0352 twice) and row 1 "
+                    "has norm 0.883; no line recombination places them in the null space"},
+        ],
+    }
+    out = os.path.join(ROOT, "testdata", "seed003", "published.json")
+    with open(out, "w") as fh:
+        json.dump(doc, fh, indent=1)
+        fh.write("\n")
+    for name in ("table_4_2", "table_4_3", "table_4_4", "table_5_1"):
+        norms = [round(sum(x * x for x in r["w"]) ** 0.5, 4) for r in doc[name]]
+        print(name, "vector norms", norms)
+    print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()
