@@ -7,6 +7,7 @@ mod report;
 mod seed000;
 mod seed001;
 mod seed002;
+mod seed003;
 
 use report::{Report, Verdict};
 use std::path::PathBuf;
@@ -28,6 +29,11 @@ const ITEMS: &[Item] = &[
     ("seed002-fig3", seed002::fig3),
     ("seed002-fig4", seed002::fig4),
     ("seed002-fig5", seed002::fig5),
+    ("seed003-table4-2", seed003::table4_2),
+    ("seed003-table4-3", seed003::table4_3),
+    ("seed003-table4-4", seed003::table4_4),
+    ("seed003-table5-1", seed003::table5_1),
+    ("seed003-figA-2-3", seed003::fig_a2_3),
 ];
 
 fn usage() -> ExitCode {
