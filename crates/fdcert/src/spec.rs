@@ -32,7 +32,8 @@ pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
             let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
             let what = e.message().lines().next().unwrap_or("invalid TOML").to_string();
             err(match line {
-                Some(l) => format!("line {l}: {what}"),
+                // The line itself names the key and the value.
+                Some(l) => format!("line {l} `{}`: {what}", text.lines().nth(l - 1).unwrap_or("").trim()),
                 None => what,
             })
         })

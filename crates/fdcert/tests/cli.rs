@@ -250,3 +250,99 @@ fn analyze_combines_a_plant_and_a_filter() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("the plant has 3 inputs"));
 }
+
+fn repo(path: &str) -> String {
+    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn parity_design_json_matches_the_library_bit_for_bit() {
+    let out = fdcert(&["parity", "design", &repo("examples/f100_design.toml"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let checks = doc["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 10);
+    assert_eq!(doc["orders"].as_array().unwrap().len(), 2);
+    assert_eq!(doc["ensemble"]["seed"].as_u64(), Some(239457));
+    // The same design from the library.
+    use fdcert::examples::f100::F100Model;
+    use fdcert::parity::{CheckMethod, DesignOptions, GramMethod, design};
+    let m = F100Model::table_4_1();
+    let ensemble = m.ensemble(20, 239457, false).unwrap();
+    let options = DesignOptions {
+        max_order: 1,
+        all_orders: true,
+        checks: 10,
+        gram: GramMethod::NullSpace,
+        method: CheckMethod::RobustDetection,
+        noise: m.design_noise().unwrap(),
+        bias_sizes: m.design_inputs.bias_sizes.clone(),
+    };
+    let lib = design(&ensemble, &options).unwrap();
+    for (c, l) in checks.iter().zip(&lib.checks) {
+        assert_eq!(c["metric"].as_f64(), Some(l.check.metric));
+        let w: Vec<f64> = c["coefficients"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(w, l.check.coefficients);
+        assert_eq!(c["order"].as_u64(), Some(l.check.window.order as u64));
+    }
+}
+
+#[test]
+fn parity_evaluate_gives_a_symmetric_table_over_the_eleven_hypotheses() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = fdcert(&[
+        "parity",
+        "evaluate",
+        &repo("examples/f100_design.toml"),
+        "--json",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let h: Vec<i64> = doc["hypotheses"].as_array().unwrap().iter().map(|x| x.as_i64().unwrap()).collect();
+    assert_eq!(h, (-5..=5).collect::<Vec<_>>());
+    let b = &doc["bhattacharyya"];
+    for i in 0..11 {
+        assert_eq!(b[i][i].as_f64(), Some(0.0));
+        for j in 0..11 {
+            assert_eq!(b[i][j], b[j][i]);
+        }
+        // ± the same bias is equally far from no failure (common covariance).
+        assert_eq!(b[5][i].as_f64(), b[5][10 - i].as_f64());
+    }
+    for stem in ["bhattacharyya", "correlation", "lower_bound", "upper_bound"] {
+        assert!(dir.path().join(format!("{stem}.csv")).exists(), "{stem}.csv");
+    }
+    // The user-model example runs too (robust residual on the ACF).
+    let user = fdcert(&["parity", "evaluate", &repo("examples/parity_user_model.toml")]);
+    assert!(user.status.success(), "{}", String::from_utf8_lossy(&user.stderr));
+}
+
+#[test]
+fn parity_bad_specs_exit_2_with_one_line_naming_the_field() {
+    let base = std::fs::read_to_string(repo("examples/parity_user_model.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (from, to, needle, command) in [
+        ("max_order = 0", "max_order = -1", "max_order = -1", "design"),
+        ("checks = 2", "checks = 5", "5 parity checks requested, but only 4 exist", "design"),
+        ("bias_sizes = [0.05, 0.05, 0.05]", "bias_sizes = [0.05]", "bias failure magnitudes", "evaluate"),
+        ("r = [1e-4, 1e-4, 1e-4]", "r = [1e-4, -1e-4, 1e-4]", "R", "design"),
+        ("method = \"robust-residual\"", "method = \"robust\"", "design.method", "design"),
+        (
+            "bias_sizes = [0.05, 0.05, 0.05]",
+            "bias_sizes = [0.05, 0.05, 0.05]\n\n[[checks]]\norder = 0\ncoefficients = [1.0, 0.0]",
+            "checks[0].coefficients",
+            "evaluate",
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let path = dir.path().join("spec.toml");
+        std::fs::write(&path, base.replace(from, to)).unwrap();
+        let out = fdcert(&["parity", command, path.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{to}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{to}: {err}");
+    }
+}

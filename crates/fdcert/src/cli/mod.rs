@@ -6,6 +6,7 @@
 mod analyze;
 mod duplex;
 mod false_alarm;
+mod parity;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,6 +31,10 @@ enum Command {
     /// residual (seed 001).
     #[command(subcommand)]
     FalseAlarm(false_alarm::FalseAlarmCommand),
+    /// Robust parity relations of an uncertain model and their separability
+    /// of sensor-bias failures: programs DESIGN and PARCEV (seed 003).
+    #[command(subcommand)]
+    Parity(parity::ParityCommand),
 }
 
 /// How a command failed.
@@ -67,6 +72,7 @@ pub fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(&args),
         Command::Duplex(args) => duplex::run(&args),
         Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
+        Command::Parity(cmd) => parity::run(&cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
