@@ -25,6 +25,7 @@ fn gram_acf_lag_covariance_and_parity_space() {
         let window = Window::new(p, 5, 5);
         let c0 = gram(&ensemble, p, GramMethod::NullSpace, &noise).unwrap();
         assert!(rel_max_diff(&c0, &mat(&order["c0_null_space"])) < TOL, "C0 p={p}");
+        eprintln!("p = {p}: C0 {:.1e}", rel_max_diff(&c0, &mat(&order["c0_null_space"])));
         let ev = gram_eigenvalues(c0.as_ref(), &window).unwrap();
         let want = vec_f64(&order["c0_eigenvalues"]);
         let top = want.last().copied().unwrap();
@@ -33,6 +34,7 @@ fn gram_acf_lag_covariance_and_parity_space() {
         }
         let acf = acf(&ensemble, &noise, &window).unwrap();
         assert!(rel_max_diff(&acf, &mat(&order["acf"])) < TOL, "ACF p={p}");
+        eprintln!("p = {p}: ACF {:.1e}", rel_max_diff(&acf, &mat(&order["acf"])));
         let acf_gram = gram(&ensemble, p, GramMethod::Acf, &noise).unwrap();
         assert_eq!(acf_gram, acf);
         let lag1 = ensemble_window_lag_covariance(&ensemble, &noise, &window, 1).unwrap();
@@ -41,7 +43,8 @@ fn gram_acf_lag_covariance_and_parity_space() {
         let basis = parity_space(&f100_nominal(), p).unwrap();
         assert_eq!(basis.ncols() as u64, order["parity_space_dim"].as_u64().unwrap());
         let projector = &basis * basis.transpose();
-        assert!(rel_max_diff(&projector, &mat(&order["parity_space_projector"])) < 1e-9, "parity space p={p}");
+        assert!(rel_max_diff(&projector, &mat(&order["parity_space_projector"])) < TOL, "parity space p={p}");
+        eprintln!("p = {p}: parity-space projector {:.1e}", rel_max_diff(&projector, &mat(&order["parity_space_projector"])));
     }
 }
 
@@ -60,6 +63,7 @@ fn robust_detection_vectors_metrics_and_snr() {
             let w = vec_f64(&want["w"]);
             let err = check.coefficients.iter().zip(&w).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             assert!(err < TOL, "w p={p} sensor {j}: {err:e}");
+            eprintln!("p = {p} sensor {j}: robust detection w {err:.1e}");
             let metric = want["metric"].as_f64().unwrap();
             assert!((check.metric - metric).abs() <= TOL * metric, "metric p={p} sensor {j}");
             let snr = signal_to_noise(&check, acf.as_ref(), &bfm).unwrap();
@@ -86,6 +90,7 @@ fn parcev_table() {
     assert_eq!(table.hypotheses, (-5..=5).collect::<Vec<_>>());
     assert!(rel_max_diff(&table.covariance, &mat(&want["cv"])) < TOL);
     assert!(rel_max_diff(&table.distance, &mat(&want["b"])) < TOL);
+    eprintln!("PARCEV B table {:.1e}", rel_max_diff(&table.distance, &mat(&want["b"])));
     for i in 0..11 {
         for j in 0..11 {
             let b = table.distance[(i, j)];
@@ -108,6 +113,7 @@ fn residual_lag_covariances_and_windowed_statistic() {
     let stats = windowed_statistics(&lags, &vec_f64(&want["mean"]), 5).unwrap();
     for (s, b) in stats.iter().zip(vec_f64(&want["b10"])) {
         assert!((s.bhattacharyya - b).abs() <= TOL * b, "B10(q={}) {} vs {b}", s.q, s.bhattacharyya);
+        eprintln!("B10(q = {}) {:.1e}", s.q, (s.bhattacharyya - b).abs() / b);
     }
 }
 
@@ -121,6 +127,13 @@ fn distances_and_covariance_separation() {
         assert!(close(i_divergence(&g1, &g2).unwrap(), case["i12"].as_f64().unwrap()));
         assert!(close(j_divergence(&g1, &g2).unwrap(), case["j"].as_f64().unwrap()));
         assert!(close(bhattacharyya(&g1, &g2).unwrap(), case["b"].as_f64().unwrap()));
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        eprintln!(
+            "I {:.1e}, J {:.1e}, B {:.1e}",
+            rel(i_divergence(&g1, &g2).unwrap(), case["i12"].as_f64().unwrap()),
+            rel(j_divergence(&g1, &g2).unwrap(), case["j"].as_f64().unwrap()),
+            rel(bhattacharyya(&g1, &g2).unwrap(), case["b"].as_f64().unwrap())
+        );
         let (c_n, c_f): (Mat<f64>, Mat<f64>) = (mat(&case["s1"]), mat(&case["s2"]));
         for (key, div) in [("jb", Divergence::JOrBhattacharyya), ("i", Divergence::I)] {
             let want = &case["separation_t2"][key];
