@@ -44,7 +44,10 @@ fn gram_acf_lag_covariance_and_parity_space() {
         assert_eq!(basis.ncols() as u64, order["parity_space_dim"].as_u64().unwrap());
         let projector = &basis * basis.transpose();
         assert!(rel_max_diff(&projector, &mat(&order["parity_space_projector"])) < TOL, "parity space p={p}");
-        eprintln!("p = {p}: parity-space projector {:.1e}", rel_max_diff(&projector, &mat(&order["parity_space_projector"])));
+        eprintln!(
+            "p = {p}: parity-space projector {:.1e}",
+            rel_max_diff(&projector, &mat(&order["parity_space_projector"]))
+        );
     }
 }
 
