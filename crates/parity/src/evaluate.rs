@@ -39,10 +39,9 @@ pub type Hypothesis = i32;
 pub struct SeparabilityTable {
     /// Hypotheses in order −NO, …, −1, 0, 1, …, NO.
     pub hypotheses: Vec<Hypothesis>,
-    /// Residual mean v̄_j = BFM_j c_j under each hypothesis (eq. (C-14b)).
-    pub means: Vec<Vec<f64>>,
-    /// The residual covariance C_v = W · ACF · Wᵀ (eq. (C-13)), common to all.
-    pub covariance: Mat<f64>,
+    /// The residual's Gaussian under each hypothesis (PARCEV: mean BFM_j c_j,
+    /// eq. (C-14b), and the common covariance W · ACF · Wᵀ, eq. (C-13)).
+    pub densities: Vec<Gaussian>,
     /// B_ij (eq. (C-15a)).
     pub distance: Mat<f64>,
     /// ρ_ij = e^{−B_ij} (eq. (C-15b)).
@@ -89,20 +88,32 @@ pub fn evaluate(
             sensitivities.iter().map(|c| if h == 0 { 0.0 } else { size * c[j - 1] }).collect()
         })
         .collect();
-    let gaussians: Vec<Gaussian> =
-        means.iter().map(|m| Gaussian::new(m.clone(), covariance.as_ref())).collect::<Result<_, _>>().map_err(|e| {
-            match e {
+    let densities: Vec<Gaussian> =
+        means.into_iter().map(|m| Gaussian::new(m, covariance.as_ref())).collect::<Result<_, _>>().map_err(
+            |e| match e {
                 ParityError::NotPositiveDefinite { detail, .. } => {
                     ParityError::NotPositiveDefinite { what: "C_v = W ACF Wᵀ", detail }
                 }
                 other => other,
-            }
-        })?;
+            },
+        )?;
+    pairwise_table(hypotheses, densities)
+}
+
+/// B_ij, ρ_ij and the bounds of eqs. (C-15a)-(C-15d) for every pair of hypothesis densities.
+///
+/// # Errors
+/// Densities of different dimensions, or a hypothesis count mismatch.
+pub(crate) fn pairwise_table(
+    hypotheses: Vec<Hypothesis>,
+    densities: Vec<Gaussian>,
+) -> Result<SeparabilityTable, ParityError> {
+    require_len("hypothesis densities", hypotheses.len(), densities.len())?;
     let k = hypotheses.len();
     let mut distance = Mat::<f64>::zeros(k, k);
     for i in 0..k {
         for j in 0..i {
-            let b = bhattacharyya(&gaussians[i], &gaussians[j])?;
+            let b = bhattacharyya(&densities[i], &densities[j])?;
             distance[(i, j)] = b;
             distance[(j, i)] = b;
         }
@@ -117,5 +128,5 @@ pub fn evaluate(
         }
     }
     let correlation = Mat::from_fn(k, k, |i, j| (-distance[(i, j)]).exp());
-    Ok(SeparabilityTable { hypotheses, means, covariance, distance, correlation, lower_bound, upper_bound })
+    Ok(SeparabilityTable { hypotheses, densities, distance, correlation, lower_bound, upper_bound })
 }

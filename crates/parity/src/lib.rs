@@ -45,6 +45,7 @@ mod ensemble;
 mod entropy;
 mod error;
 mod evaluate;
+mod kalman;
 mod linalg;
 mod redundancy;
 mod separation;
@@ -59,6 +60,10 @@ pub use ensemble::{Ensemble, Perturbation};
 pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entropy_parity};
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
+pub use kalman::{
+    BasePointEquations, BasePointError, KalmanFilter, ResidualStatistics, ensemble_residual, kalman_separability,
+    residual_statistics,
+};
 pub use redundancy::{
     GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,
     gram_eigenvalues, parity_matrix, parity_space, robust_detection, robust_redundancy_function, robust_residual,

@@ -91,7 +91,7 @@ fn parcev_table() {
     let table = evaluate(&checks, &ensemble, &noise, &vec_f64(&r["bfm"])).unwrap();
     let want = &r["parcev_p0"];
     assert_eq!(table.hypotheses, (-5..=5).collect::<Vec<_>>());
-    assert!(rel_max_diff(&table.covariance, &mat(&want["cv"])) < TOL);
+    assert!(rel_max_diff(&table.densities[0].covariance().to_owned(), &mat(&want["cv"])) < TOL);
     assert!(rel_max_diff(&table.distance, &mat(&want["b"])) < TOL);
     eprintln!("PARCEV B table {:.1e}", rel_max_diff(&table.distance, &mat(&want["b"])));
     for i in 0..11 {

@@ -1,0 +1,329 @@
+//! Evaluation of a nominal Kalman filter's residuals under model mismatch,
+//! sensor biases and base-point errors (seed 003 Sec. 5.2, eqs. (5-20)-(5-35);
+//! program KFRES, eqs. (C-16)-(C-22)).
+//!
+//! The filter is built on the nominal model (A, B, C, D) with the
+//! measurement-update gain K (Table 5-2 is in this form; the predictor gain is
+//! A K, NOTES-003 item 10):  x̄(k) = A x̂(k−1) + B u(k−1),  v(k) = y(k) − C x̄(k) − D u(k),
+//! x̂(k) = x̄(k) + K v(k).  Driven by a truth model ℓ with white controls u ~
+//! (0, Q) and sensor noise n ~ (0, R), the augmented state x_a = [x; x̄] obeys
+//! eqs. (5-22)-(5-28): x_a⁺ = F x_a + G u + K̄ (n + b), v = H x_a + M u + n + b.
+
+use crate::distance::Gaussian;
+use crate::ensemble::Ensemble;
+use crate::error::{ParityError, invalid, require_len};
+use crate::evaluate::{Hypothesis, SeparabilityTable, pairwise_table};
+use crate::linalg::{column, require_finite};
+use crate::statistics::Noise;
+use fdcert_linsys::faer::linalg::solvers::Solve;
+use fdcert_linsys::faer::{Mat, MatRef};
+use fdcert_linsys::{KalmanSolution, LinsysError, StateSpace, dlyap, kalman_steady_state_with_noise_input};
+
+/// A steady-state Kalman filter on the nominal model.
+#[derive(Debug, Clone)]
+pub struct KalmanFilter {
+    nominal: StateSpace,
+    gain: Mat<f64>,
+}
+
+impl KalmanFilter {
+    /// The filter with measurement-update gain `gain` (NS × NO).
+    ///
+    /// # Errors
+    /// A gain of the wrong shape or with non-finite entries, or error dynamics
+    /// A(I − K C) that are not Schur stable.
+    pub fn new(nominal: &StateSpace, gain: MatRef<'_, f64>) -> Result<Self, ParityError> {
+        require_len("Kalman gain rows (states)", nominal.n_states(), gain.nrows())?;
+        require_len("Kalman gain columns (outputs)", nominal.n_outputs(), gain.ncols())?;
+        require_finite("Kalman gain", gain)?;
+        let filter = KalmanFilter { nominal: nominal.clone(), gain: gain.to_owned() };
+        let rho = filter.error_dynamics_radius()?;
+        if rho >= 1.0 {
+            return Err(ParityError::System(LinsysError::NotStable { what: "A(I − K C)", spectral_radius: rho }));
+        }
+        Ok(filter)
+    }
+
+    /// The steady-state gain for process noise w ~ (0, Q_w) entering through
+    /// `process_input` (x⁺ = A x + B u + G w) and sensor noise R, from the
+    /// filtering Riccati equation of fdcert-linsys (Table 5-2: w is the fuel
+    /// flow, G = B's first column).
+    ///
+    /// # Errors
+    /// Those of [`fdcert_linsys::kalman_steady_state_with_noise_input`].
+    pub fn design(
+        nominal: &StateSpace,
+        process_input: MatRef<'_, f64>,
+        process_covariance: MatRef<'_, f64>,
+        sensor_covariance: MatRef<'_, f64>,
+    ) -> Result<(Self, KalmanSolution), ParityError> {
+        let solution = kalman_steady_state_with_noise_input(
+            nominal.a(),
+            process_input,
+            nominal.c(),
+            process_covariance,
+            sensor_covariance,
+            None,
+        )?;
+        Ok((KalmanFilter::new(nominal, solution.filter_gain.as_ref())?, solution))
+    }
+
+    /// K.
+    pub fn gain(&self) -> MatRef<'_, f64> {
+        self.gain.as_ref()
+    }
+
+    /// The nominal model.
+    pub fn nominal(&self) -> &StateSpace {
+        &self.nominal
+    }
+
+    /// A(I − K C): the dynamics of the estimation error.
+    pub fn error_dynamics(&self) -> Mat<f64> {
+        let n = self.nominal.n_states();
+        self.nominal.a() * (Mat::<f64>::identity(n, n) - &self.gain * self.nominal.c())
+    }
+
+    fn error_dynamics_radius(&self) -> Result<f64, ParityError> {
+        let eig = self.error_dynamics().eigenvalues().map_err(|_| {
+            ParityError::System(LinsysError::Decomposition {
+                what: "A(I − K C)",
+                decomposition: "eigenvalue iteration",
+            })
+        })?;
+        Ok(eig.iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max))
+    }
+
+    /// The "equivalent continuous-time eigenvalues" of Sec. 5.2, (λ − 1)/Δt for
+    /// the eigenvalues λ of A(I − K C) (real part, imaginary part), sorted by
+    /// real part.  This Euler map gives the text's −40, −6, −2, −0.8 rad/s for
+    /// Table 5-2's gain; ln(λ)/Δt would give −79 for the fastest (NOTES-003 item 10).
+    ///
+    /// # Errors
+    /// The eigenvalue iteration failed.
+    pub fn continuous_eigenvalues(&self) -> Result<Vec<(f64, f64)>, ParityError> {
+        let dt = self.nominal.dt();
+        let eig = self.error_dynamics().eigenvalues().map_err(|_| {
+            ParityError::System(LinsysError::Decomposition {
+                what: "A(I − K C)",
+                decomposition: "eigenvalue iteration",
+            })
+        })?;
+        let mut out: Vec<(f64, f64)> = eig.iter().map(|z| ((z.re - 1.0) / dt, z.im / dt)).collect();
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(out)
+    }
+
+    /// The augmented system of eqs. (5-24)-(5-28) for a truth model.
+    fn augmented(&self, truth: &StateSpace) -> Result<Augmented, ParityError> {
+        let nom = &self.nominal;
+        require_len("truth model states", nom.n_states(), truth.n_states())?;
+        require_len("truth model inputs", nom.n_inputs(), truth.n_inputs())?;
+        require_len("truth model outputs", nom.n_outputs(), truth.n_outputs())?;
+        let n = nom.n_states();
+        let (a0, b0, c0, d0) = (nom.a(), nom.b(), nom.c(), nom.d());
+        let ak = a0 * &self.gain;
+        let m = truth.d() - d0;
+        let lower = &ak * truth.c();
+        let err = self.error_dynamics();
+        let f = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => truth.a()[(i, j)],
+            (true, false) => 0.0,
+            (false, true) => lower[(i - n, j)],
+            (false, false) => err[(i - n, j - n)],
+        });
+        let g_low = b0 + &ak * &m;
+        let g = Mat::from_fn(2 * n, nom.n_inputs(), |i, j| if i < n { truth.b()[(i, j)] } else { g_low[(i - n, j)] });
+        let k_bar = Mat::from_fn(2 * n, nom.n_outputs(), |i, j| if i < n { 0.0 } else { ak[(i - n, j)] });
+        let h = Mat::from_fn(nom.n_outputs(), 2 * n, |i, j| if j < n { truth.c()[(i, j)] } else { -c0[(i, j - n)] });
+        Ok(Augmented { f, g, k_bar, h, m })
+    }
+}
+
+/// x_a⁺ = F x_a + G u + K̄ (n + b),  v = H x_a + M u + n + b.
+struct Augmented {
+    f: Mat<f64>,
+    g: Mat<f64>,
+    k_bar: Mat<f64>,
+    h: Mat<f64>,
+    m: Mat<f64>,
+}
+
+/// A base-point error of one truth model: the deviations of its true base point
+/// from the nominal one, δx_B, δu_B, δy_B (scaled units; eqs. (5-32)-(5-35), (C-17)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasePointError {
+    /// X_B^ℓ − X_B^0.
+    pub state: Vec<f64>,
+    /// U_B^ℓ − U_B^0.
+    pub control: Vec<f64>,
+    /// Y_B^ℓ − Y_B^0.
+    pub output: Vec<f64>,
+}
+
+/// Which equations turn a base-point error into residual offsets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BasePointEquations {
+    /// The main-body derivation, eqs. (5-34)-(5-35): the truth model's own A_ℓ,
+    /// B_ℓ, C_ℓ, D_ℓ, no mean control.  Used by default: it is derived in the
+    /// text, and it puts the published PT6 entries of Table 5-7 inside the band.
+    MainBody,
+    /// Program KFRES as printed, eqs. (C-18)-(C-21): the nominal B, C, D in the
+    /// deviations, the truth A_ℓ (reading C-18a's "A_P" as A_ℓ) and the mean
+    /// control u_Bℓ driving G and D̄ (NOTES-003 item 8).
+    Kfres,
+}
+
+/// The steady-state residual statistics of the filter under one truth model
+/// and one hypothesis: mean and lag covariances E[(v(k+i) − v̄)(v(k) − v̄)ᵀ].
+#[derive(Debug, Clone)]
+pub struct ResidualStatistics {
+    /// v̄ (eqs. (5-29), (C-21a)).
+    pub mean: Vec<f64>,
+    /// Lags 0..=max_lag (eq. (C-21b), with Fⁱ — the print's F^{i−1} in the
+    /// first term is an OCR slip, NOTES-003 4.4).
+    pub lag_covariances: Vec<Mat<f64>>,
+}
+
+/// The residual statistics of `filter` when `truth` generates the data with
+/// white controls and sensor noise `noise`, a sensor bias `bias` (one entry
+/// per sensor, scaled) and an optional base-point error.
+///
+/// Covariance: C_a = F C_a Fᵀ + G Q Gᵀ + K̄ R K̄ᵀ (eqs. (5-31), (C-20)); lag 0:
+/// H C_a Hᵀ + M Q Mᵀ + R; lag i >= 1: H Fⁱ C_a Hᵀ + H F^{i−1}(G Q Mᵀ + K̄ R).
+///
+/// # Errors
+/// Mismatched sizes, or an unstable truth model (F not Schur stable).
+pub fn residual_statistics(
+    filter: &KalmanFilter,
+    truth: &StateSpace,
+    noise: &Noise,
+    bias: &[f64],
+    base_point: Option<(&BasePointError, BasePointEquations)>,
+    max_lag: usize,
+) -> Result<ResidualStatistics, ParityError> {
+    let no = truth.n_outputs();
+    require_len("bias (one entry per sensor)", no, bias.len())?;
+    require_len("Q (controls)", truth.n_inputs(), noise.q().nrows())?;
+    require_len("R (outputs)", no, noise.r().nrows())?;
+    let aug = filter.augmented(truth)?;
+    let (q, r) = (noise.q(), noise.r());
+    let drive = &aug.g * q * aug.g.transpose() + &aug.k_bar * r * aug.k_bar.transpose();
+    let ca = dlyap(aug.f.as_ref(), drive.as_ref())?;
+    let mut lags = vec![&aug.h * &ca * aug.h.transpose() + &aug.m * q * aug.m.transpose() + r];
+    let cross = &aug.g * q * aug.m.transpose() + &aug.k_bar * r;
+    // h_f = H F^(i-1) as i runs from 1.
+    let mut h_f = aug.h.clone();
+    for _ in 1..=max_lag {
+        let term = &h_f * &cross;
+        h_f = &h_f * &aug.f;
+        lags.push(&h_f * &ca * aug.h.transpose() + term);
+    }
+    // Mean: x̄ = (I − F)⁻¹ (drive terms), v̄ = H x̄ + offsets + b.
+    let n2 = aug.f.nrows();
+    let mut x_drive = &aug.k_bar * column(bias);
+    let mut v_offset = column(bias);
+    if let Some((bp, equations)) = base_point {
+        let n = truth.n_states();
+        require_len("base-point state error", n, bp.state.len())?;
+        require_len("base-point control error", truth.n_inputs(), bp.control.len())?;
+        require_len("base-point output error", no, bp.output.len())?;
+        let (dx, du, dy) = (column(&bp.state), column(&bp.control), column(&bp.output));
+        let nom = filter.nominal();
+        let eye = Mat::<f64>::identity(n, n);
+        match equations {
+            BasePointEquations::MainBody => {
+                // b_v = δy − C_ℓ δx − D_ℓ δu;  b_a = [(I − A_ℓ) δx − B_ℓ δu; A K b_v].
+                let b_v = &dy - truth.c() * &dx - truth.d() * &du;
+                let top = (&eye - truth.a()) * &dx - truth.b() * &du;
+                let low = nom.a() * &filter.gain * &b_v;
+                x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { top[(i, 0)] } else { low[(i - n, 0)] });
+                v_offset += &b_v;
+            }
+            BasePointEquations::Kfres => {
+                // δx_B = (I − A_ℓ) x_B − B u_B, δy_B = y_B − C x_B − D u_B (nominal B, C, D);
+                // x̄ = (I − F)⁻¹[G u_B + K̄ δy_B + (δx_B; 0)], v̄ += M u_B + δy_B.
+                let dxb = (&eye - truth.a()) * &dx - nom.b() * &du;
+                let dyb = &dy - nom.c() * &dx - nom.d() * &du;
+                x_drive += &aug.g * &du + &aug.k_bar * &dyb;
+                x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { dxb[(i, 0)] } else { 0.0 });
+                v_offset += &aug.m * &du + &dyb;
+            }
+        }
+    }
+    let lhs = Mat::<f64>::identity(n2, n2) - &aug.f;
+    let x_mean = lhs.partial_piv_lu().solve(&x_drive);
+    let v = &aug.h * &x_mean + &v_offset;
+    let mean: Vec<f64> = (0..no).map(|i| v[(i, 0)]).collect();
+    if mean.iter().any(|x| !x.is_finite()) {
+        return Err(invalid("residual mean (I − F singular)", f64::NAN, "finite"));
+    }
+    Ok(ResidualStatistics { mean, lag_covariances: lags })
+}
+
+/// The moment-matched Gaussian of the lag-0 residual over an ensemble of truth
+/// models for one bias (eq. (C-22)): mean (1/L) Σ v̄^ℓ, covariance
+/// Σ p_ℓ [C_v^ℓ + v̄^ℓ v̄^ℓᵀ] − v̄ v̄ᵀ.  `base_points[ℓ]` is model ℓ's
+/// base-point error, if any.
+///
+/// # Errors
+/// As [`residual_statistics`], with the failing model's index.
+pub fn ensemble_residual(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    bias: &[f64],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+) -> Result<Gaussian, ParityError> {
+    let mut components = Vec::with_capacity(ensemble.models().len());
+    for (index, (model, &w)) in ensemble.models().iter().zip(ensemble.weights()).enumerate() {
+        let bp = match base_points {
+            None => None,
+            Some((all, eq)) => Some((
+                all.get(index).ok_or(ParityError::Dimension {
+                    what: "base-point errors (one per model)",
+                    expected: ensemble.models().len(),
+                    found: all.len(),
+                })?,
+                eq,
+            )),
+        };
+        let stats = residual_statistics(filter, model, noise, bias, bp, 0).map_err(|e| match e {
+            ParityError::System(source) => ParityError::Model { index, source },
+            other => other,
+        })?;
+        components.push((w, Gaussian::new(stats.mean, stats.lag_covariances[0].as_ref())?));
+    }
+    Gaussian::moment_match(&components)
+}
+
+/// KFRES: the pairwise Bhattacharyya table of the filter's residuals over no
+/// failure and a ± bias of the design size on each sensor (hypotheses −NO … NO
+/// as in PARCEV), each hypothesis moment-matched over the ensemble.
+///
+/// # Errors
+/// As [`ensemble_residual`], or bias sizes not one per sensor.
+pub fn kalman_separability(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    bias_sizes: &[f64],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+) -> Result<SeparabilityTable, ParityError> {
+    let (_, _, no) = ensemble.dims();
+    require_len("bias failure magnitudes (one per sensor)", no, bias_sizes.len())?;
+    let no_i = no as i32;
+    let hypotheses: Vec<Hypothesis> = (-no_i..=no_i).collect();
+    let gaussians = hypotheses
+        .iter()
+        .map(|&h| {
+            let mut bias = vec![0.0; no];
+            if h != 0 {
+                let j = h.unsigned_abs() as usize - 1;
+                bias[j] = f64::from(h.signum()) * bias_sizes[j];
+            }
+            ensemble_residual(filter, ensemble, noise, &bias, base_points)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    pairwise_table(hypotheses, gaussians)
+}
