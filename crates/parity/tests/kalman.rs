@@ -1,0 +1,166 @@
+//! The Kalman-filter evaluation against the independent numpy implementation
+//! of testdata/gen/kalman.py (Table 5-2's gain, the committed ensemble), and
+//! the analytic steady-state residual statistics against a Monte Carlo run of
+//! the filter on a perturbed truth model.
+
+mod common;
+
+use common::{f100_nominal, mat, model, rel_max_diff, vec_f64};
+use fdcert_linsys::faer::Mat;
+use fdcert_parity::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha20Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+const TOL: f64 = 1e-10;
+
+fn reference() -> serde_json::Value {
+    serde_json::from_str(include_str!("../../../testdata/seed003/kalman_reference.json")).unwrap()
+}
+
+fn setup() -> (KalmanFilter, Ensemble, Noise, Vec<f64>, serde_json::Value) {
+    let r = reference();
+    let filter = KalmanFilter::new(&f100_nominal(), mat(&r["gain"]).as_ref()).unwrap();
+    let parity: serde_json::Value =
+        serde_json::from_str(include_str!("../../../testdata/seed003/parity_reference.json")).unwrap();
+    let ensemble = Ensemble::uniform(parity["models"].as_array().unwrap().iter().map(model).collect()).unwrap();
+    let noise = Noise::diagonal(&vec_f64(&r["q"]), &vec_f64(&r["r"])).unwrap();
+    let bfm = vec_f64(&r["bfm"]);
+    (filter, ensemble, noise, bfm, r)
+}
+
+#[test]
+fn residual_statistics_of_one_model() {
+    let (filter, ensemble, noise, bfm, r) = setup();
+    let mut bias = vec![0.0; 5];
+    bias[0] = bfm[0];
+    let stats = residual_statistics(&filter, &ensemble.models()[0], &noise, &bias, None, 3).unwrap();
+    let want = &r["model0_sensor1"];
+    for (a, b) in stats.mean.iter().zip(vec_f64(&want["mean"])) {
+        assert!((a - b).abs() <= TOL * b.abs().max(1e-3), "mean {a} vs {b}");
+    }
+    for (i, (got, w)) in stats.lag_covariances.iter().zip(want["lags"].as_array().unwrap()).enumerate() {
+        let d = rel_max_diff(got, &mat(w));
+        eprintln!("lag {i}: {d:.1e}");
+        assert!(d < TOL, "lag {i}: {d:e}");
+    }
+}
+
+#[test]
+fn kfres_tables_ensemble_and_nominal() {
+    let (filter, ensemble, noise, bfm, r) = setup();
+    let table = kalman_separability(&filter, &ensemble, &noise, &bfm, None).unwrap();
+    let d = rel_max_diff(&table.distance, &mat(&r["ensemble_table"]["b"]));
+    eprintln!("ensemble B table {d:.1e}");
+    assert!(d < TOL);
+    let nominal = Ensemble::uniform(vec![f100_nominal()]).unwrap();
+    let table = kalman_separability(&filter, &nominal, &noise, &bfm, None).unwrap();
+    let d = rel_max_diff(&table.distance, &mat(&r["nominal_table"]["b"]));
+    eprintln!("nominal B table {d:.1e}");
+    assert!(d < TOL);
+}
+
+#[test]
+fn riccati_gain_matches_scipy() {
+    let (_, _, noise, _, r) = setup();
+    let sys = f100_nominal();
+    let g = Mat::from_fn(4, 1, |i, _| sys.b()[(i, 0)]);
+    let q = Mat::from_fn(1, 1, |_, _| noise.q()[(0, 0)]);
+    let (filter, solution) = KalmanFilter::design(&sys, g.as_ref(), q.as_ref(), noise.r()).unwrap();
+    let d = rel_max_diff(&filter.gain().to_owned(), &mat(&r["riccati_gain"]));
+    eprintln!("Riccati gain {d:.1e}, Riccati residual {:.1e}", solution.residual);
+    assert!(d < 1e-9 && solution.residual < 1e-12);
+}
+
+#[test]
+fn bad_gain_and_bias_are_typed_errors() {
+    let sys = f100_nominal();
+    assert!(matches!(KalmanFilter::new(&sys, Mat::<f64>::zeros(4, 4).as_ref()), Err(ParityError::Dimension { .. })));
+    // A gain that destabilises A(I − K C).
+    let big = Mat::from_fn(4, 5, |i, j| if i == j { -60.0 } else { 0.0 });
+    assert!(KalmanFilter::new(&sys, big.as_ref()).is_err());
+    let (filter, ensemble, noise, _, _) = setup();
+    assert!(residual_statistics(&filter, &ensemble.models()[0], &noise, &[0.0; 4], None, 0).is_err());
+}
+
+/// Simulates the truth model and the nominal filter (x̄(k) = A x̂(k−1) + B u(k−1),
+/// v = y − C x̄ − D u, x̂ = x̄ + K v) and compares the sample mean and lag-0
+/// covariance of v with the analytic steady state.  Batch means over 80 batches
+/// of 5 000 steps (the residuals decorrelate within a few hundred steps); each
+/// entry must lie within 4.5 standard errors: a false failure has probability
+/// below 1e-4 over the 20 + 15 entries compared.
+#[test]
+fn monte_carlo_residual_mean_and_covariance() {
+    let (filter, ensemble, noise, bfm, _) = setup();
+    let truth = &ensemble.models()[2];
+    let mut bias = vec![0.0; 5];
+    bias[1] = 2.0 * bfm[1];
+    let stats = residual_statistics(&filter, truth, &noise, &bias, None, 0).unwrap();
+    let nom = filter.nominal();
+    let (a, b, c, d) = (truth.a(), truth.b(), truth.c(), truth.d());
+    let (a0, b0, c0, d0, k) = (nom.a(), nom.b(), nom.c(), nom.d(), filter.gain());
+    let qs: Vec<f64> = (0..5).map(|i| noise.q()[(i, i)].sqrt()).collect();
+    let rs: Vec<f64> = (0..5).map(|i| noise.r()[(i, i)].sqrt()).collect();
+    let mut rng = ChaCha20Rng::seed_from_u64(0x5eed_0008);
+    let mut x = vec![0.0; 4];
+    let (batches, per) = (80usize, 5_000usize);
+    let mut batch_mean = vec![vec![0.0; 5]; batches];
+    let mut batch_cov = vec![vec![0.0; 25]; batches];
+    let mut u_prev = vec![0.0; 5];
+    let mut xhat = vec![0.0; 4];
+    for step in 0..(2_000 + batches * per) {
+        let mut normal = || -> f64 { StandardNormal.sample(&mut rng) };
+        let u: Vec<f64> = qs.iter().map(|s| s * normal()).collect();
+        let n: Vec<f64> = rs.iter().map(|s| s * normal()).collect();
+        // x̄(k) = A0 x̂(k−1) + B0 u(k−1).
+        let xbar: Vec<f64> = (0..4)
+            .map(|i| {
+                (0..4).map(|j| a0[(i, j)] * xhat[j]).sum::<f64>() + (0..5).map(|j| b0[(i, j)] * u_prev[j]).sum::<f64>()
+            })
+            .collect();
+        let y: Vec<f64> = (0..5)
+            .map(|i| {
+                (0..4).map(|j| c[(i, j)] * x[j]).sum::<f64>()
+                    + (0..5).map(|j| d[(i, j)] * u[j]).sum::<f64>()
+                    + n[i]
+                    + bias[i]
+            })
+            .collect();
+        let v: Vec<f64> = (0..5)
+            .map(|i| {
+                y[i] - (0..4).map(|j| c0[(i, j)] * xbar[j]).sum::<f64>()
+                    - (0..5).map(|j| d0[(i, j)] * u[j]).sum::<f64>()
+            })
+            .collect();
+        xhat = (0..4).map(|i| xbar[i] + (0..5).map(|j| k[(i, j)] * v[j]).sum::<f64>()).collect();
+        x = (0..4)
+            .map(|i| (0..4).map(|j| a[(i, j)] * x[j]).sum::<f64>() + (0..5).map(|j| b[(i, j)] * u[j]).sum::<f64>())
+            .collect();
+        u_prev = u;
+        if step >= 2_000 {
+            let bi = (step - 2_000) / per;
+            for i in 0..5 {
+                batch_mean[bi][i] += v[i] / per as f64;
+                for j in 0..5 {
+                    batch_cov[bi][i * 5 + j] += (v[i] - stats.mean[i]) * (v[j] - stats.mean[j]) / per as f64;
+                }
+            }
+        }
+    }
+    let check = |values: Vec<f64>, want: f64, what: String| {
+        let m = values.iter().sum::<f64>() / values.len() as f64;
+        let var = values.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (values.len() - 1) as f64;
+        let se = (var / values.len() as f64).sqrt();
+        assert!((m - want).abs() <= 4.5 * se, "{what}: Monte Carlo {m:e} ± {se:e} vs analytic {want:e}");
+    };
+    for i in 0..5 {
+        check(batch_mean.iter().map(|b| b[i]).collect(), stats.mean[i], format!("mean {i}"));
+        for j in i..5 {
+            check(
+                batch_cov.iter().map(|b| b[i * 5 + j]).collect(),
+                stats.lag_covariances[0][(i, j)],
+                format!("cov {i},{j}"),
+            );
+        }
+    }
+}
