@@ -18,6 +18,9 @@
 //! | error-probability bounds | [`bhattacharyya_bounds`], [`j_divergence_lower_bound`], [`sufficient_samples`] | eqs. (A-3-27)-(A-3-32), (A-3-47), (C-15b)-(C-15d) |
 //! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
 //! | programs DESIGN and PARCEV | [`design`], [`evaluate`], [`residual_lag_covariances`] | Appendix C.1-C.2 |
+//! | Kalman-filter residuals under mismatch, bias, base-point error (KFRES) | [`KalmanFilter`], [`residual_statistics`], [`ensemble_residual`], [`kalman_separability`], [`BasePointError`] | eqs. (5-20)-(5-35), (C-16)-(C-22) |
+//! | WSSR moments (corrected) | [`wssr_moments`] | eqs. (5-36)-(5-38), Theorem 3.3 |
+//! | robust ARMA (MISO) and AR models | [`miso_arma`], [`robust_ar_predictor`] | Table 5-8, eqs. (B-9)-(B-18) |
 //!
 //! Where the printed mathematics is wrong the functions implement the
 //! correct form and say so in their docs (the Bhattacharyya square-root form,
@@ -38,6 +41,7 @@
 //! assert!(check.coefficients[0] > 0.0 && check.metric > 0.0);
 //! ```
 
+mod arma;
 mod bounds;
 mod design;
 mod distance;
@@ -52,7 +56,9 @@ mod separation;
 mod statistics;
 mod window;
 mod windowed;
+mod wssr;
 
+pub use arma::{ArPredictor, ArmaModel, miso_arma, robust_ar_predictor};
 pub use bounds::{ErrorBounds, bhattacharyya_bounds, j_divergence_lower_bound, sufficient_samples};
 pub use design::{CheckMethod, Design, DesignOptions, DesignedCheck, OrderSummary, design};
 pub use distance::{Gaussian, bhattacharyya, i_divergence, j_divergence, mahalanobis};
@@ -73,3 +79,4 @@ pub use separation::{CovarianceSeparation, Divergence, MeanSeparation, covarianc
 pub use statistics::{Noise, acf, ensemble_window_lag_covariance, signal_lag_covariances, window_lag_covariance};
 pub use window::Window;
 pub use windowed::{WindowedStatistic, windowed_statistics};
+pub use wssr::{WssrMoments, wssr_moments};
