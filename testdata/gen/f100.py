@@ -62,11 +62,16 @@ def main():
         # Table 5-1 footer (seed lines 727-737): y_scaled = Y_physical / S_y, u_scaled = U / S_u.
         "scale_outputs": [1e4, 1.5e4, 550.0, 130.0, 1600.0],
         "scale_controls": [1.5e4, 5.0, 50.0, 10.0, 1.0],
-        # Fig. C-2 (DESIGN's sample input, seed lines 3301-3306); R(1) printed 1.94E-04 is read
-        # 1.94E-06 (its annotation "14 RPM": (14/1E4)^2 = 1.96E-6; NOTES-003 item 1).
+        # Fig. C-2 (DESIGN's sample input, seed lines 3301-3306).  R is read
+        # [1.96E-06, 6.49E-07, 1.5E-06, 4.86E-07, 1.82E-06]: R(1) printed 1.94E-04 is its
+        # annotation "14 RPM", (14/1E4)^2 = 1.96E-06 (NOTES-003 item 1 reads 1.94E-06), and
+        # R(5) printed 1.92E-06 is read 1.82E-06 (an 8/9 OCR confusion): with these two,
+        # Table 5-5 (no random part) reproduces to 0.04 % and the Riccati gain of Table 5-2
+        # to 0.2 %, against 2.3 % and 3.4 % with 1.94E-06 and 1.92E-06 (cargo xtask
+        # reproduce seed003-table5-5, seed003-table5-2).
         "design_inputs": {
             "q": [5.343e-4, 1e-8, 1e-8, 1e-8, 1e-8],
-            "r": [1.94e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6],
+            "r": [1.96e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.82e-6],
             "r_printed": [1.94e-4, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6],
             "bias_sizes": [5.0e-3, 3.3333333e-3, 5.4545455e-3, 2.3076923e-2, 5.0e-3],
             "ensemble_size": 20,

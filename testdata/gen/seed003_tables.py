@@ -94,6 +94,45 @@ def detection_table(lines, prefix, expected):
     return rows
 
 
+def distance_table(lines, prefix):
+    """Rows 1+, 1-, 2+, ... 5-; row j+/- holds B against no failure (column 0) and the
+    positive failures of sensors 1 .. j-1.  "3.731+00" (Table 5-5) lost its E."""
+    start = find(lines, prefix)
+    rows, i = [], start + 1
+    while len(rows) < 10:
+        found = re.findall(r"-?\d+\.\d+E?[+-]\d\d", lines[i])
+        if found:
+            values = [float(x if "E" in x else x[:-3] + "E" + x[-3:]) for x in found]
+            sensor, sign = len(rows) // 2 + 1, "+" if len(rows) % 2 == 0 else "-"
+            assert len(values) == sensor, (i, lines[i])
+            rows.append({"sensor": sensor, "sign": sign, "values": values, "line": i + 1})
+        i += 1
+    return rows
+
+
+def table_5_8(lines):
+    start = find(lines, "TABLE 5-8.")
+    models, i = [], start + 1
+    while len(models) < 5:
+        cells = lines[i].split("\t")
+        if cells[0] in ("N1", "N2", "PT4", "PT6", "FTIT"):
+            rows = [numbers(cells[2:])] + [numbers(lines[i + r].split("\t")[2:]) for r in range(1, 6)]
+            assert all(len(r) == 6 for r in rows), (i, rows)
+            models.append({"sensor": cells[0], "metric": float(cells[1]), "ar": [r[0] for r in rows],
+                           "ma": [r[1:] for r in rows], "line": i + 1})
+            i += 6
+        else:
+            i += 1
+    return models
+
+
+def gain(lines):
+    start = find(lines, "TABLE 5-2.")
+    rows = [numbers(l.split("\t")) for l in lines[start:start + 8] if re.match(r"^-?\d\.\d+E", l)]
+    assert len(rows) == 4 and all(len(r) == 5 for r in rows)
+    return {"k": rows, "line": start + 1, "continuous_eigenvalues": [-40.0, -6.0, -2.0, -0.8]}
+
+
 def main():
     lines = open(SEED, encoding="utf-8").read().splitlines()
     doc = {
@@ -107,6 +146,14 @@ def main():
         "table_4_3": table_4_3(lines),
         "table_4_4": detection_table(lines, "TABLE 4-4.", 10),
         "table_5_1": detection_table(lines, "TABLE 5-1", 5),
+        "table_5_2": gain(lines),
+        "table_5_3": distance_table(lines, "TABLE 5-3."),
+        "table_5_4": distance_table(lines, "TABLE 5-4."),
+        "table_5_5": distance_table(lines, "TABLE 5-5."),
+        "table_5_7": distance_table(lines, "TABLE 5-7."),
+        "table_5_8": table_5_8(lines),
+        # Sec. 5.2 (seed line 811): the expected KF residual (x 1000, scaled) under a 50 rpm N1 bias.
+        "kf_mean_n1_bias_x1000": {"values": [4.1, -0.4, -0.3, -0.2, 1.5], "line": find(lines, "With no sensor noise and measurable") + 1},
         "largest_eigenvalues": {"p0": 5.62, "p1": 8.60, "line": find(lines, "Table 4-3 shows the 10 best") + 1},
         # OCR damage found by the unit-norm test (every printed check is a unit vector) and
         # the readings used; index = position in the window vector above.

@@ -3,6 +3,7 @@
 //! the published one.  Items are named after the paper's numbering
 //! (`seed002-fig3`, …); with none named, all run.
 
+mod band;
 mod report;
 mod seed000;
 mod seed001;

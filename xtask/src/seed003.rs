@@ -11,6 +11,7 @@
 //! p = 0, a 20 000-model estimate at p = 1) against the same angle for the
 //! seeded draws.
 
+use crate::band::{Band, percentile};
 use crate::report::{Report, Verdict};
 use fdcert::examples::f100::{F100Model, PlaPoint};
 use fdcert::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
@@ -60,44 +61,6 @@ fn rows(table: &str) -> Vec<Value> {
 
 fn window(p: usize) -> Window {
     Window::new(p, 5, 5)
-}
-
-/// The 1, 50 and 99 % points of a sample (linear interpolation between order statistics).
-#[derive(Debug, Clone, Copy)]
-struct Band {
-    lo: f64,
-    median: f64,
-    hi: f64,
-}
-
-impl Band {
-    fn of(mut values: Vec<f64>) -> Band {
-        values.sort_by(f64::total_cmp);
-        let q = |f: f64| {
-            let x = f * (values.len() - 1) as f64;
-            let (i, t) = (x.floor() as usize, x - x.floor());
-            values[i] + t * (values[(i + 1).min(values.len() - 1)] - values[i])
-        };
-        Band { lo: q(0.01), median: q(0.5), hi: q(0.99) }
-    }
-
-    fn contains(&self, x: f64) -> bool {
-        (self.lo..=self.hi).contains(&x)
-    }
-
-    fn show(&self) -> String {
-        format!("1-99 %: [{:.3e}, {:.3e}], median {:.3e}", self.lo, self.hi, self.median)
-    }
-}
-
-/// The percentage of `values` below `x` (where the published value sits in the draws).
-fn percentile(values: impl Iterator<Item = f64>, x: f64) -> String {
-    let (mut below, mut n) = (0usize, 0usize);
-    for v in values {
-        below += usize::from(v < x);
-        n += 1;
-    }
-    format!("{:.1} %", 100.0 * below as f64 / n as f64)
 }
 
 /// What one seeded ensemble of NL models gives.

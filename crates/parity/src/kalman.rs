@@ -202,99 +202,124 @@ pub fn residual_statistics(
     base_point: Option<(&BasePointError, BasePointEquations)>,
     max_lag: usize,
 ) -> Result<ResidualStatistics, ParityError> {
-    let no = truth.n_outputs();
-    require_len("bias (one entry per sensor)", no, bias.len())?;
-    require_len("Q (controls)", truth.n_inputs(), noise.q().nrows())?;
-    require_len("R (outputs)", no, noise.r().nrows())?;
-    let aug = filter.augmented(truth)?;
-    let (q, r) = (noise.q(), noise.r());
-    let drive = &aug.g * q * aug.g.transpose() + &aug.k_bar * r * aug.k_bar.transpose();
-    let ca = dlyap(aug.f.as_ref(), drive.as_ref())?;
-    let mut lags = vec![&aug.h * &ca * aug.h.transpose() + &aug.m * q * aug.m.transpose() + r];
-    let cross = &aug.g * q * aug.m.transpose() + &aug.k_bar * r;
-    // h_f = H F^(i-1) as i runs from 1.
-    let mut h_f = aug.h.clone();
-    for _ in 1..=max_lag {
-        let term = &h_f * &cross;
-        h_f = &h_f * &aug.f;
-        lags.push(&h_f * &ca * aug.h.transpose() + term);
-    }
-    // Mean: x̄ = (I − F)⁻¹ (drive terms), v̄ = H x̄ + offsets + b.
-    let n2 = aug.f.nrows();
-    let mut x_drive = &aug.k_bar * column(bias);
-    let mut v_offset = column(bias);
-    if let Some((bp, equations)) = base_point {
-        let n = truth.n_states();
-        require_len("base-point state error", n, bp.state.len())?;
-        require_len("base-point control error", truth.n_inputs(), bp.control.len())?;
-        require_len("base-point output error", no, bp.output.len())?;
-        let (dx, du, dy) = (column(&bp.state), column(&bp.control), column(&bp.output));
-        let nom = filter.nominal();
-        let eye = Mat::<f64>::identity(n, n);
-        match equations {
-            BasePointEquations::MainBody => {
-                // b_v = δy − C_ℓ δx − D_ℓ δu;  b_a = [(I − A_ℓ) δx − B_ℓ δu; A K b_v].
-                let b_v = &dy - truth.c() * &dx - truth.d() * &du;
-                let top = (&eye - truth.a()) * &dx - truth.b() * &du;
-                let low = nom.a() * &filter.gain * &b_v;
-                x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { top[(i, 0)] } else { low[(i - n, 0)] });
-                v_offset += &b_v;
-            }
-            BasePointEquations::Kfres => {
-                // δx_B = (I − A_ℓ) x_B − B u_B, δy_B = y_B − C x_B − D u_B (nominal B, C, D);
-                // x̄ = (I − F)⁻¹[G u_B + K̄ δy_B + (δx_B; 0)], v̄ += M u_B + δy_B.
-                let dxb = (&eye - truth.a()) * &dx - nom.b() * &du;
-                let dyb = &dy - nom.c() * &dx - nom.d() * &du;
-                x_drive += &aug.g * &du + &aug.k_bar * &dyb;
-                x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { dxb[(i, 0)] } else { 0.0 });
-                v_offset += &aug.m * &du + &dyb;
-            }
-        }
-    }
-    let lhs = Mat::<f64>::identity(n2, n2) - &aug.f;
-    let x_mean = lhs.partial_piv_lu().solve(&x_drive);
-    let v = &aug.h * &x_mean + &v_offset;
-    let mean: Vec<f64> = (0..no).map(|i| v[(i, 0)]).collect();
-    if mean.iter().any(|x| !x.is_finite()) {
-        return Err(invalid("residual mean (I − F singular)", f64::NAN, "finite"));
-    }
-    Ok(ResidualStatistics { mean, lag_covariances: lags })
+    let steady = SteadyState::new(filter, truth, noise, max_lag)?;
+    Ok(ResidualStatistics { mean: steady.mean(filter, truth, bias, base_point)?, lag_covariances: steady.lags })
 }
 
-/// The moment-matched Gaussian of the lag-0 residual over an ensemble of truth
-/// models for one bias (eq. (C-22)): mean (1/L) Σ v̄^ℓ, covariance
+/// The bias-independent part of the residual statistics of one truth model:
+/// the augmented system, the lag covariances and the factored I − F.
+struct SteadyState {
+    aug: Augmented,
+    lags: Vec<Mat<f64>>,
+    lu: fdcert_linsys::faer::linalg::solvers::PartialPivLu<f64>,
+}
+
+impl SteadyState {
+    fn new(filter: &KalmanFilter, truth: &StateSpace, noise: &Noise, max_lag: usize) -> Result<Self, ParityError> {
+        require_len("Q (controls)", truth.n_inputs(), noise.q().nrows())?;
+        require_len("R (outputs)", truth.n_outputs(), noise.r().nrows())?;
+        let aug = filter.augmented(truth)?;
+        let (q, r) = (noise.q(), noise.r());
+        let drive = &aug.g * q * aug.g.transpose() + &aug.k_bar * r * aug.k_bar.transpose();
+        let ca = dlyap(aug.f.as_ref(), drive.as_ref())?;
+        let mut lags = vec![&aug.h * &ca * aug.h.transpose() + &aug.m * q * aug.m.transpose() + r];
+        let cross = &aug.g * q * aug.m.transpose() + &aug.k_bar * r;
+        // h_f = H F^(i-1) as i runs from 1.
+        let mut h_f = aug.h.clone();
+        for _ in 1..=max_lag {
+            let term = &h_f * &cross;
+            h_f = &h_f * &aug.f;
+            lags.push(&h_f * &ca * aug.h.transpose() + term);
+        }
+        let n2 = aug.f.nrows();
+        let lu = (Mat::<f64>::identity(n2, n2) - &aug.f).partial_piv_lu();
+        Ok(SteadyState { aug, lags, lu })
+    }
+
+    /// v̄ = H (I − F)⁻¹ (drive) + offsets + b.
+    fn mean(
+        &self,
+        filter: &KalmanFilter,
+        truth: &StateSpace,
+        bias: &[f64],
+        base_point: Option<(&BasePointError, BasePointEquations)>,
+    ) -> Result<Vec<f64>, ParityError> {
+        let no = truth.n_outputs();
+        require_len("bias (one entry per sensor)", no, bias.len())?;
+        let aug = &self.aug;
+        let n2 = aug.f.nrows();
+        let mut x_drive = &aug.k_bar * column(bias);
+        let mut v_offset = column(bias);
+        if let Some((bp, equations)) = base_point {
+            let n = truth.n_states();
+            require_len("base-point state error", n, bp.state.len())?;
+            require_len("base-point control error", truth.n_inputs(), bp.control.len())?;
+            require_len("base-point output error", no, bp.output.len())?;
+            let (dx, du, dy) = (column(&bp.state), column(&bp.control), column(&bp.output));
+            let nom = filter.nominal();
+            let eye = Mat::<f64>::identity(n, n);
+            match equations {
+                BasePointEquations::MainBody => {
+                    // b_v = δy − C_ℓ δx − D_ℓ δu;  b_a = [(I − A_ℓ) δx − B_ℓ δu; A K b_v].
+                    let b_v = &dy - truth.c() * &dx - truth.d() * &du;
+                    let top = (&eye - truth.a()) * &dx - truth.b() * &du;
+                    let low = nom.a() * &filter.gain * &b_v;
+                    x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { top[(i, 0)] } else { low[(i - n, 0)] });
+                    v_offset += &b_v;
+                }
+                BasePointEquations::Kfres => {
+                    // δx_B = (I − A_ℓ) x_B − B u_B, δy_B = y_B − C x_B − D u_B (nominal B, C, D);
+                    // x̄ = (I − F)⁻¹[G u_B + K̄ δy_B + (δx_B; 0)], v̄ += M u_B + δy_B.
+                    let dxb = (&eye - truth.a()) * &dx - nom.b() * &du;
+                    let dyb = &dy - nom.c() * &dx - nom.d() * &du;
+                    x_drive += &aug.g * &du + &aug.k_bar * &dyb;
+                    x_drive += Mat::from_fn(n2, 1, |i, _| if i < n { dxb[(i, 0)] } else { 0.0 });
+                    v_offset += &aug.m * &du + &dyb;
+                }
+            }
+        }
+        let x_mean = self.lu.solve(&x_drive);
+        let v = &aug.h * &x_mean + &v_offset;
+        let mean: Vec<f64> = (0..no).map(|i| v[(i, 0)]).collect();
+        if mean.iter().any(|x| !x.is_finite()) {
+            return Err(invalid("residual mean (I − F singular)", f64::NAN, "finite"));
+        }
+        Ok(mean)
+    }
+}
+
+/// The moment-matched Gaussians of the lag-0 residual over an ensemble of
+/// truth models, one per bias vector (eq. (C-22)): mean Σ p_ℓ v̄^ℓ, covariance
 /// Σ p_ℓ [C_v^ℓ + v̄^ℓ v̄^ℓᵀ] − v̄ v̄ᵀ.  `base_points[ℓ]` is model ℓ's
 /// base-point error, if any.
 ///
 /// # Errors
 /// As [`residual_statistics`], with the failing model's index.
-pub fn ensemble_residual(
+pub fn ensemble_residuals(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
     noise: &Noise,
-    bias: &[f64],
+    biases: &[Vec<f64>],
     base_points: Option<(&[BasePointError], BasePointEquations)>,
-) -> Result<Gaussian, ParityError> {
-    let mut components = Vec::with_capacity(ensemble.models().len());
+) -> Result<Vec<Gaussian>, ParityError> {
+    let l = ensemble.models().len();
+    if let Some((all, _)) = base_points {
+        require_len("base-point errors (one per model)", l, all.len())?;
+    }
+    let mut components: Vec<Vec<(f64, Gaussian)>> = vec![Vec::with_capacity(l); biases.len()];
     for (index, (model, &w)) in ensemble.models().iter().zip(ensemble.weights()).enumerate() {
-        let bp = match base_points {
-            None => None,
-            Some((all, eq)) => Some((
-                all.get(index).ok_or(ParityError::Dimension {
-                    what: "base-point errors (one per model)",
-                    expected: ensemble.models().len(),
-                    found: all.len(),
-                })?,
-                eq,
-            )),
-        };
-        let stats = residual_statistics(filter, model, noise, bias, bp, 0).map_err(|e| match e {
+        let named = |e: ParityError| match e {
             ParityError::System(source) => ParityError::Model { index, source },
             other => other,
-        })?;
-        components.push((w, Gaussian::new(stats.mean, stats.lag_covariances[0].as_ref())?));
+        };
+        let steady = SteadyState::new(filter, model, noise, 0).map_err(named)?;
+        let bp = base_points.map(|(all, eq)| (&all[index], eq));
+        for (bias, out) in biases.iter().zip(components.iter_mut()) {
+            let mean = steady.mean(filter, model, bias, bp).map_err(named)?;
+            out.push((w, Gaussian::new(mean, steady.lags[0].as_ref())?));
+        }
     }
-    Gaussian::moment_match(&components)
+    components.iter().map(|c| Gaussian::moment_match(c)).collect()
 }
 
 /// KFRES: the pairwise Bhattacharyya table of the filter's residuals over no
@@ -302,7 +327,7 @@ pub fn ensemble_residual(
 /// as in PARCEV), each hypothesis moment-matched over the ensemble.
 ///
 /// # Errors
-/// As [`ensemble_residual`], or bias sizes not one per sensor.
+/// As [`ensemble_residuals`], or bias sizes not one per sensor.
 pub fn kalman_separability(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
@@ -314,7 +339,7 @@ pub fn kalman_separability(
     require_len("bias failure magnitudes (one per sensor)", no, bias_sizes.len())?;
     let no_i = no as i32;
     let hypotheses: Vec<Hypothesis> = (-no_i..=no_i).collect();
-    let gaussians = hypotheses
+    let biases: Vec<Vec<f64>> = hypotheses
         .iter()
         .map(|&h| {
             let mut bias = vec![0.0; no];
@@ -322,8 +347,9 @@ pub fn kalman_separability(
                 let j = h.unsigned_abs() as usize - 1;
                 bias[j] = f64::from(h.signum()) * bias_sizes[j];
             }
-            ensemble_residual(filter, ensemble, noise, &bias, base_points)
+            bias
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect();
+    let gaussians = ensemble_residuals(filter, ensemble, noise, &biases, base_points)?;
     pairwise_table(hypotheses, gaussians)
 }

@@ -18,7 +18,7 @@
 //! | error-probability bounds | [`bhattacharyya_bounds`], [`j_divergence_lower_bound`], [`sufficient_samples`] | eqs. (A-3-27)-(A-3-32), (A-3-47), (C-15b)-(C-15d) |
 //! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
 //! | programs DESIGN and PARCEV | [`design`], [`evaluate`], [`residual_lag_covariances`] | Appendix C.1-C.2 |
-//! | Kalman-filter residuals under mismatch, bias, base-point error (KFRES) | [`KalmanFilter`], [`residual_statistics`], [`ensemble_residual`], [`kalman_separability`], [`BasePointError`] | eqs. (5-20)-(5-35), (C-16)-(C-22) |
+//! | Kalman-filter residuals under mismatch, bias, base-point error (KFRES) | [`KalmanFilter`], [`residual_statistics`], [`ensemble_residuals`], [`kalman_separability`], [`BasePointError`] | eqs. (5-20)-(5-35), (C-16)-(C-22) |
 //! | WSSR moments (corrected) | [`wssr_moments`] | eqs. (5-36)-(5-38), Theorem 3.3 |
 //! | robust ARMA (MISO) and AR models | [`miso_arma`], [`robust_ar_predictor`] | Table 5-8, eqs. (B-9)-(B-18) |
 //!
@@ -67,7 +67,7 @@ pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entro
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
 pub use kalman::{
-    BasePointEquations, BasePointError, KalmanFilter, ResidualStatistics, ensemble_residual, kalman_separability,
+    BasePointEquations, BasePointError, KalmanFilter, ResidualStatistics, ensemble_residuals, kalman_separability,
     residual_statistics,
 };
 pub use redundancy::{

@@ -143,7 +143,7 @@ fn bad_input_is_a_typed_error() {
     let nominal = f100_nominal();
     let one = Ensemble::uniform(vec![nominal.clone()]).unwrap();
     let noise =
-        Noise::diagonal(&[5.343e-4, 1e-8, 1e-8, 1e-8, 1e-8], &[1.94e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6]).unwrap();
+        Noise::diagonal(&[5.343e-4, 1e-8, 1e-8, 1e-8, 1e-8], &[1.96e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.82e-6]).unwrap();
     let window = Window::new(0, 5, 5);
     // A known model has an exact parity relation: C₀ is singular and robust detection says so.
     let c0 = gram(&one, 0, GramMethod::NullSpace, &noise).unwrap();

@@ -8,8 +8,9 @@
 //! copy (NOTES-003 4.2: Fig. C-2 differs in 17 entries by OCR digit
 //! confusions, and only Table 4-1's D reproduces the p = 0 parity check of
 //! Table 4-2 — tested below).  The file also carries the scale factors of
-//! Table 5-1, DESIGN's sample noise and bias sizes (Fig. C-2, with R(1) read
-//! 1.94E-06) and the base points of Table 5-6.
+//! Table 5-1, DESIGN's sample noise and bias sizes (Fig. C-2, R read as
+//! [1.96E-06, 6.49E-07, 1.5E-06, 4.86E-07, 1.82E-06]: see [`DesignInputs::r`])
+//! and the base points of Table 5-6.
 //!
 //! The three PLA operating points of Appendix A, Table A-2-1 (continuous-time
 //! A and C, printed column by column) are testdata/f100/pla.json; see
@@ -27,7 +28,11 @@ const PLA_JSON: &str = include_str!("../../../../testdata/f100/pla.json");
 pub struct DesignInputs {
     /// Diagonal of the white control covariance Q.
     pub q: Vec<f64>,
-    /// Diagonal of the sensor-noise covariance R, R(1) read 1.94E-06 (NOTES-003 item 1).
+    /// Diagonal of the sensor-noise covariance R, read [1.96E-06, 6.49E-07, 1.5E-06,
+    /// 4.86E-07, 1.82E-06]: R(1), printed 1.94E-04, is its annotation "14 RPM" squared
+    /// (NOTES-003 item 1 reads 1.94E-06); R(5), printed 1.92E-06, is read 1.82E-06 (an
+    /// 8/9 OCR confusion).  With these Table 5-5 reproduces to 0.04 % and Table 5-2's
+    /// gain to 0.2 % (`cargo xtask reproduce seed003-table5-5 seed003-table5-2`).
     pub r: Vec<f64>,
     /// R as printed (R(1) = 1.94E-04).
     pub r_printed: Vec<f64>,
@@ -149,7 +154,7 @@ impl F100Model {
         Ensemble::perturbed(&self.system()?, &self.perturbation()?, size, seed, true_model)
     }
 
-    /// DESIGN's Q and R (Fig. C-2, R(1) = 1.94E-06).
+    /// DESIGN's Q and R (Fig. C-2, R as read in [`DesignInputs::r`]).
     ///
     /// # Errors
     /// Never for the shipped data.
@@ -226,7 +231,7 @@ mod tests {
         assert_eq!(a[(0, 2)], -7.6181483e-3);
         assert_eq!(b[(2, 2)], -7.8124125e-5);
         assert_eq!(d[(3, 1)], -5.3470520e-1);
-        assert_eq!(m.design_inputs.r[0], 1.94e-6);
+        assert_eq!((m.design_inputs.r[0], m.design_inputs.r[4]), (1.96e-6, 1.82e-6));
         assert_eq!(m.scale_outputs[4], 1600.0);
         m.perturbation().unwrap();
         let points = PlaPoint::table_a_2_1();
