@@ -9,6 +9,7 @@ mod seed000;
 mod seed001;
 mod seed002;
 mod seed003;
+mod seed003_kf;
 
 use report::{Report, Verdict};
 use std::path::PathBuf;
@@ -35,6 +36,11 @@ const ITEMS: &[Item] = &[
     ("seed003-table4-4", seed003::table4_4),
     ("seed003-table5-1", seed003::table5_1),
     ("seed003-figA-2-3", seed003::fig_a2_3),
+    ("seed003-table5-2", seed003_kf::table5_2),
+    ("seed003-table5-5", seed003_kf::table5_5),
+    ("seed003-tables5-3-5-4", seed003_kf::tables5_3_5_4),
+    ("seed003-table5-7", seed003_kf::table5_7),
+    ("seed003-table5-8", seed003_kf::table5_8),
 ];
 
 fn usage() -> ExitCode {
