@@ -1,0 +1,36 @@
+//! # fdcert-detect
+//!
+//! Decision logic over residual streams, robust accommodation, the SIMULATE
+//! program of seed 003, and Monte Carlo estimators with confidence intervals.
+//!
+//! | piece | items | seed |
+//! |---|---|---|
+//! | threshold, up-down counter (with its exact Markov-chain false alarm) | [`Threshold`], [`UpDownCounter`] | 000 eq. (14), Sec. V |
+//! | WSSR trigger, α from τ and Δt | [`WssrTrigger`], [`age_weight`] | 003 eq. (5-18) |
+//! | SPRT, Wald thresholds and average sample numbers | [`Sprt`], [`wald_thresholds`] | 003 eq. (5-19) |
+//! | windowed ML/LLR statistic | [`WindowedLlr`], [`window_covariance`] | 003 eqs. (5-1)-(5-11) |
+//! | two-level trigger → verify/isolate logic | [`TwoLevel`], [`PairTest`], [`FdiEvent`] | 003 Sec. 5.1.3, Fig. 5-2 |
+//! | accommodation estimator | [`SensorEstimator`] | 003 eqs. (B-3)-(B-6) |
+//! | simulation (SIMULATE) | [`simulate`], [`Simulation`], [`InputModel`], [`BiasFailure`], [`Trace`] | 003 eqs. (C-23)-(C-26) |
+//! | Monte Carlo with Wilson / Clopper–Pearson intervals | [`estimate_probability`], [`Proportion`], [`sample_mean`], [`trial_rng`] | all |
+
+mod accommodation;
+mod error;
+mod linalg;
+mod llr;
+mod monte_carlo;
+mod simulate;
+mod sprt;
+mod threshold;
+mod two_level;
+mod wssr;
+
+pub use accommodation::SensorEstimator;
+pub use error::DetectError;
+pub use llr::{WindowedLlr, window_covariance};
+pub use monte_carlo::{Proportion, SampleMean, estimate_probability, sample_mean, trial_rng};
+pub use simulate::{BiasFailure, InputModel, Simulation, Trace, simulate};
+pub use sprt::{Sprt, SprtOutcome, wald_thresholds};
+pub use threshold::{Threshold, UpDownCounter};
+pub use two_level::{FdiEvent, Hypothesis, PairTest, TwoLevel};
+pub use wssr::{WssrTrigger, age_weight};

@@ -1,0 +1,127 @@
+//! Monte Carlo estimates with confidence intervals, for cross-checking the
+//! analytic probabilities of fdcert (false alarm, detection, isolation) and
+//! for detection delays.  Trial t draws from ChaCha20 seeded with (seed, t),
+//! so a run is reproducible and any trial can be replayed alone.
+
+use crate::error::{DetectError, invalid};
+use fdcert_gauss::norm_sf;
+use rand::SeedableRng;
+use rand_chacha::ChaCha20Rng;
+use statrs::distribution::{Beta, ContinuousCDF};
+
+/// k successes in n trials.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Proportion {
+    /// Successes.
+    pub successes: u64,
+    /// Trials.
+    pub trials: u64,
+}
+
+/// z with P(|Z| > z) = 1 − confidence, by bisection on the normal tail.
+fn two_sided_z(confidence: f64) -> Result<f64, DetectError> {
+    if !(confidence > 0.0 && confidence < 1.0) {
+        return Err(invalid("confidence", confidence, "in (0, 1)"));
+    }
+    let tail = 0.5 * (1.0 - confidence);
+    let (mut lo, mut hi) = (0.0_f64, 40.0_f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if norm_sf(mid) > tail { lo = mid } else { hi = mid }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+impl Proportion {
+    /// k/n.
+    pub fn estimate(&self) -> f64 {
+        self.successes as f64 / self.trials as f64
+    }
+
+    /// Wilson's score interval at `confidence` (e.g. 0.999).
+    ///
+    /// # Errors
+    /// No trials, or a confidence outside (0, 1).
+    pub fn wilson(&self, confidence: f64) -> Result<(f64, f64), DetectError> {
+        let z = two_sided_z(confidence)?;
+        if self.trials == 0 {
+            return Err(invalid("trials", 0.0, "at least 1"));
+        }
+        let (k, n) = (self.successes as f64, self.trials as f64);
+        let p = k / n;
+        let den = 1.0 + z * z / n;
+        let centre = (p + z * z / (2.0 * n)) / den;
+        let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / den;
+        Ok(((centre - half).max(0.0), (centre + half).min(1.0)))
+    }
+
+    /// The exact (Clopper–Pearson) interval: Beta quantiles, conservative.
+    ///
+    /// # Errors
+    /// No trials, or a confidence outside (0, 1).
+    pub fn clopper_pearson(&self, confidence: f64) -> Result<(f64, f64), DetectError> {
+        two_sided_z(confidence)?;
+        if self.trials == 0 {
+            return Err(invalid("trials", 0.0, "at least 1"));
+        }
+        let (k, n) = (self.successes as f64, self.trials as f64);
+        let a = 0.5 * (1.0 - confidence);
+        let lo = if self.successes == 0 {
+            0.0
+        } else {
+            Beta::new(k, n - k + 1.0).map_err(|_| invalid("successes", k, "<= trials"))?.inverse_cdf(a)
+        };
+        let hi = if self.successes == self.trials {
+            1.0
+        } else {
+            Beta::new(k + 1.0, n - k).map_err(|_| invalid("successes", k, "<= trials"))?.inverse_cdf(1.0 - a)
+        };
+        Ok((lo, hi))
+    }
+}
+
+/// Runs `trials` independent trials of `event` (trial t gets its own
+/// ChaCha20 stream from (seed, t)) and counts the true outcomes.
+pub fn estimate_probability<F>(trials: u64, seed: u64, mut event: F) -> Proportion
+where
+    F: FnMut(&mut ChaCha20Rng) -> bool,
+{
+    let mut successes = 0;
+    for t in 0..trials {
+        let mut rng = trial_rng(seed, t);
+        successes += u64::from(event(&mut rng));
+    }
+    Proportion { successes, trials }
+}
+
+/// The generator of trial `t` of a run seeded with `seed`.
+pub fn trial_rng(seed: u64, t: u64) -> ChaCha20Rng {
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    rng.set_stream(t);
+    rng
+}
+
+/// Mean and standard error of a sample (detection delays, event times).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleMean {
+    /// The mean.
+    pub mean: f64,
+    /// Its standard error s/√n.
+    pub standard_error: f64,
+    /// n.
+    pub count: usize,
+}
+
+/// See [`SampleMean`].
+///
+/// # Errors
+/// Fewer than two values.
+pub fn sample_mean(values: &[f64]) -> Result<SampleMean, DetectError> {
+    if values.len() < 2 {
+        return Err(invalid("sample size", values.len() as f64, "at least 2"));
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    Ok(SampleMean { mean, standard_error: (var / n).sqrt(), count: values.len() })
+}

@@ -1,0 +1,162 @@
+//! The two-level FDI structure of seed 003 Sec. 5.1.3 (Fig. 5-2): WSSR
+//! triggers on fast, low-order residuals; a trigger starts the verify SPRTs
+//! (each sensor failure against no failure) and the isolate SPRTs (every pair
+//! of sensor failures); a failure is identified when every SPRT involving it
+//! votes for it, and the alarm is cleared when every verify SPRT accepts no
+//! failure.  Between the two, the hypotheses not yet excluded form the
+//! ambiguity set.
+
+use crate::error::DetectError;
+use crate::sprt::{Sprt, SprtOutcome};
+use crate::wssr::WssrTrigger;
+
+/// A hypothesis: 0 = no failure, i >= 1 = a bias of sensor i.
+pub type Hypothesis = usize;
+
+/// One SPRT of the second level: `first` against `second`.
+#[derive(Debug, Clone)]
+pub struct PairTest {
+    /// The hypothesis favoured by s > t⁺.
+    pub first: Hypothesis,
+    /// The hypothesis favoured by s < t⁻.
+    pub second: Hypothesis,
+    /// The test.
+    pub sprt: Sprt,
+}
+
+/// Something the logic decided at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FdiEvent {
+    /// A WSSR trigger (index) fired: the SPRTs start.
+    Triggered { step: usize, trigger: usize },
+    /// Every verify SPRT accepted no failure: back to monitoring.
+    Cleared { step: usize },
+    /// Every SPRT involving this sensor voted for it.
+    Isolated { step: usize, sensor: Hypothesis },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Phase {
+    Monitoring,
+    Testing,
+    Isolated(Hypothesis),
+}
+
+/// The two-level logic.
+#[derive(Debug, Clone)]
+pub struct TwoLevel {
+    triggers: Vec<WssrTrigger>,
+    tests: Vec<PairTest>,
+    votes: Vec<Option<Hypothesis>>,
+    sensors: usize,
+    phase: Phase,
+    step: usize,
+}
+
+impl TwoLevel {
+    /// Triggers and second-level tests over hypotheses 0..=sensors.
+    ///
+    /// # Errors
+    /// No trigger, or a test naming a hypothesis beyond `sensors` or the same one twice.
+    pub fn new(triggers: Vec<WssrTrigger>, tests: Vec<PairTest>, sensors: usize) -> Result<Self, DetectError> {
+        if triggers.is_empty() {
+            return Err(DetectError::Dimension { what: "WSSR triggers", expected: 1, found: 0 });
+        }
+        for t in &tests {
+            if t.first > sensors || t.second > sensors || t.first == t.second {
+                return Err(crate::error::invalid(
+                    "SPRT hypothesis",
+                    t.first.max(t.second) as f64,
+                    "distinct and <= the sensor count",
+                ));
+            }
+        }
+        let votes = vec![None; tests.len()];
+        Ok(TwoLevel { triggers, tests, votes, sensors, phase: Phase::Monitoring, step: 0 })
+    }
+
+    /// The hypotheses no SPRT has voted against (all of them while monitoring).
+    pub fn ambiguity_set(&self) -> Vec<Hypothesis> {
+        (0..=self.sensors)
+            .filter(|&h| {
+                self.tests.iter().zip(&self.votes).all(|(t, v)| match v {
+                    Some(winner) => !((t.first == h || t.second == h) && *winner != h),
+                    None => true,
+                })
+            })
+            .collect()
+    }
+
+    /// The SPRT statistics (for plotting), in test order.
+    pub fn sprt_statistics(&self) -> Vec<f64> {
+        self.tests.iter().map(|t| t.sprt.statistic()).collect()
+    }
+
+    /// The WSSR statistics, in trigger order.
+    pub fn trigger_statistics(&self) -> Vec<f64> {
+        self.triggers.iter().map(WssrTrigger::statistic).collect()
+    }
+
+    /// Feeds the residual vector of one sample.
+    ///
+    /// # Errors
+    /// A residual index beyond `v`.
+    pub fn step(&mut self, v: &[f64]) -> Result<Vec<FdiEvent>, DetectError> {
+        let step = self.step;
+        self.step += 1;
+        let mut events = Vec::new();
+        let mut fired = None;
+        for (i, trig) in self.triggers.iter_mut().enumerate() {
+            if trig.step(v)? && fired.is_none() {
+                fired = Some(i);
+            }
+        }
+        match self.phase {
+            Phase::Isolated(_) => return Ok(events),
+            Phase::Monitoring => {
+                let Some(trigger) = fired else { return Ok(events) };
+                events.push(FdiEvent::Triggered { step, trigger });
+                self.phase = Phase::Testing;
+                for t in &mut self.tests {
+                    t.sprt.reset();
+                }
+                self.votes.iter_mut().for_each(|v| *v = None);
+            }
+            Phase::Testing => {}
+        }
+        for (t, vote) in self.tests.iter_mut().zip(self.votes.iter_mut()) {
+            if vote.is_some() {
+                continue;
+            }
+            match t.sprt.step(v)? {
+                SprtOutcome::AcceptFirst => *vote = Some(t.first),
+                SprtOutcome::AcceptSecond => *vote = Some(t.second),
+                SprtOutcome::Continue => {}
+            }
+        }
+        // Cleared: every verify test (one side 0) voted 0.
+        let verify: Vec<&Option<Hypothesis>> =
+            self.tests.iter().zip(&self.votes).filter(|(t, _)| t.first == 0 || t.second == 0).map(|(_, v)| v).collect();
+        if !verify.is_empty() && verify.iter().all(|v| **v == Some(0)) {
+            events.push(FdiEvent::Cleared { step });
+            self.phase = Phase::Monitoring;
+            self.triggers.iter_mut().for_each(WssrTrigger::reset);
+            return Ok(events);
+        }
+        for sensor in 1..=self.sensors {
+            let involved: Vec<&Option<Hypothesis>> = self
+                .tests
+                .iter()
+                .zip(&self.votes)
+                .filter(|(t, _)| t.first == sensor || t.second == sensor)
+                .map(|(_, v)| v)
+                .collect();
+            if !involved.is_empty() && involved.iter().all(|v| **v == Some(sensor)) {
+                events.push(FdiEvent::Isolated { step, sensor });
+                self.phase = Phase::Isolated(sensor);
+                break;
+            }
+        }
+        Ok(events)
+    }
+}
