@@ -10,6 +10,7 @@ mod seed001;
 mod seed002;
 mod seed003;
 mod seed003_kf;
+mod seed003_sim;
 
 use report::{Report, Verdict};
 use std::path::PathBuf;
@@ -41,6 +42,7 @@ const ITEMS: &[Item] = &[
     ("seed003-tables5-3-5-4", seed003_kf::tables5_3_5_4),
     ("seed003-table5-7", seed003_kf::table5_7),
     ("seed003-table5-8", seed003_kf::table5_8),
+    ("seed003-figs5-3-to-5-7", seed003_sim::figs5_3_to_5_7),
 ];
 
 fn usage() -> ExitCode {

@@ -32,5 +32,5 @@ pub use monte_carlo::{Proportion, SampleMean, estimate_probability, sample_mean,
 pub use simulate::{BiasFailure, InputModel, Simulation, Trace, simulate};
 pub use sprt::{Sprt, SprtOutcome, wald_thresholds};
 pub use threshold::{Threshold, UpDownCounter};
-pub use two_level::{FdiEvent, Hypothesis, PairTest, TwoLevel};
+pub use two_level::{FdiEvent, Hypothesis, PairTest, SensorChecks, TwoLevel};
 pub use wssr::{WssrTrigger, age_weight};

@@ -87,6 +87,11 @@ impl TwoLevel {
             .collect()
     }
 
+    /// The hypothesis each second-level test has voted for (None: undecided), in test order.
+    pub fn votes(&self) -> &[Option<Hypothesis>] {
+        &self.votes
+    }
+
     /// The SPRT statistics (for plotting), in test order.
     pub fn sprt_statistics(&self) -> Vec<f64> {
         self.tests.iter().map(|t| t.sprt.statistic()).collect()
@@ -158,5 +163,92 @@ impl TwoLevel {
             }
         }
         Ok(events)
+    }
+}
+
+/// The structure of Sec. 5.1.4 for one detection check per sensor (check j
+/// most sensitive to sensor j, as Table 5-1): WSSR trigger j on residual j;
+/// verify SPRT j (bias of sensor j against no failure) on residual j; isolate
+/// SPRT (i, j), i > j, on residuals {i, j} (bias of sensor i against bias of
+/// sensor j, as the s_21 … s_51 of Fig. 5-6).  Signatures are the residual
+/// means b_j c_ij; covariances are sub-blocks of `covariance` (the residual
+/// covariance W · ACF · Wᵀ), the isolate tests' in full or diagonal.
+#[derive(Debug, Clone)]
+pub struct SensorChecks<'a> {
+    /// c_ij = w_iᵀ b_j: row i = check i, column j = sensor j.
+    pub sensitivities: &'a [Vec<f64>],
+    /// The residual covariance (checks × checks).
+    pub covariance: fdcert_linsys::faer::MatRef<'a, f64>,
+    /// Design bias size of each sensor.
+    pub bias_sizes: &'a [f64],
+    /// WSSR α.
+    pub alpha: f64,
+    /// WSSR threshold (the same for every trigger).
+    pub wssr_threshold: f64,
+    /// SPRT thresholds (t⁺, t⁻).
+    pub sprt_thresholds: (f64, f64),
+    /// Treat the two residuals of an isolate test as uncorrelated (SP_COV
+    /// diagonal).  SIMULATE's SP_COV of the isolate tests is not printed
+    /// (Fig. C-7 elides it); only this reading reproduces the text's "the most
+    /// difficult decision is between sensor 1 and 5" (cargo xtask reproduce
+    /// seed003-figs5-3-to-5-7).
+    pub diagonal_isolation: bool,
+}
+
+impl TwoLevel {
+    /// See [`SensorChecks`].
+    ///
+    /// # Errors
+    /// Sizes that disagree, or a covariance that is not positive definite.
+    pub fn for_sensor_checks(s: &SensorChecks<'_>) -> Result<Self, DetectError> {
+        let n = s.sensitivities.len();
+        crate::error::require_len("bias sizes (one per sensor)", n, s.bias_sizes.len())?;
+        crate::error::require_len("residual covariance rows", n, s.covariance.nrows())?;
+        for row in s.sensitivities {
+            crate::error::require_len("sensitivities per check (one per sensor)", n, row.len())?;
+        }
+        let sub = |idx: &[usize]| {
+            fdcert_linsys::faer::Mat::from_fn(idx.len(), idx.len(), |a, b| {
+                if a == b || !s.diagonal_isolation { s.covariance[(idx[a], idx[b])] } else { 0.0 }
+            })
+        };
+        // Mean of residuals idx under a bias of sensor j (0 = none).
+        let signature = |idx: &[usize], sensor: usize| -> Vec<f64> {
+            idx.iter()
+                .map(|&i| if sensor == 0 { 0.0 } else { s.bias_sizes[sensor - 1] * s.sensitivities[i][sensor - 1] })
+                .collect()
+        };
+        let mut triggers = Vec::with_capacity(n);
+        let mut tests = Vec::new();
+        for j in 0..n {
+            triggers.push(WssrTrigger::new(vec![j], sub(&[j]).as_ref(), s.alpha, s.wssr_threshold)?);
+            let sprt = Sprt::new(
+                vec![j],
+                &signature(&[j], j + 1),
+                &signature(&[j], 0),
+                sub(&[j]).as_ref(),
+                s.sprt_thresholds,
+            )?;
+            tests.push(PairTest { first: j + 1, second: 0, sprt });
+        }
+        for i in 0..n {
+            for j in 0..i {
+                let idx = [i, j];
+                let sprt = Sprt::new(
+                    idx.to_vec(),
+                    &signature(&idx, i + 1),
+                    &signature(&idx, j + 1),
+                    sub(&idx).as_ref(),
+                    s.sprt_thresholds,
+                )?;
+                tests.push(PairTest { first: i + 1, second: j + 1, sprt });
+            }
+        }
+        TwoLevel::new(triggers, tests, n)
+    }
+
+    /// The second-level tests as (first, second) hypothesis pairs, in order.
+    pub fn test_pairs(&self) -> Vec<(Hypothesis, Hypothesis)> {
+        self.tests.iter().map(|t| (t.first, t.second)).collect()
     }
 }

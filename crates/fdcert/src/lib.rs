@@ -8,6 +8,7 @@
 //! |---|---|
 //! | [`gauss`] | tail-accurate Gaussian probabilities, Sidak bounds (re-export of fdcert-gauss) |
 //! | [`linsys`] | discrete state-space algebra: Lyapunov, Kalman, spectra, LFT (re-export of fdcert-linsys) |
+//! | [`detect`] | decision logic, SIMULATE, Monte Carlo with confidence intervals, seed 003 (re-export of fdcert-detect) |
 //! | [`parity`] | robust parity relations, distances, DESIGN and PARCEV, seed 003 (re-export of fdcert-parity) |
 //! | [`reliability`] | duplex failure probability per hour, seed 002 (re-export of fdcert-reliability) |
 //! | [`examples`] | the seeds' example systems: [`examples::duplex`] |
@@ -26,6 +27,7 @@ pub mod figure;
 pub mod spec;
 pub mod worst_case;
 
+pub use fdcert_detect as detect;
 pub use fdcert_faultchain as faultchain;
 pub use fdcert_gauss as gauss;
 pub use fdcert_linsys as linsys;
