@@ -18,9 +18,6 @@ use fdcert::parity::{
     BasePointEquations, BasePointError, Ensemble, KalmanFilter, Noise, SeparabilityTable, kalman_separability,
     miso_arma, residual_statistics,
 };
-use rand::SeedableRng;
-use rand_chacha::ChaCha20Rng;
-use rand_distr::{Distribution, StandardNormal};
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::sync::OnceLock;
@@ -238,8 +235,7 @@ fn kf_table(seed: u64, r_diag: &[f64], base: Option<(f64, BasePointEquations)>) 
     }
 }
 
-/// Eq. (C-17): x_Bj^ℓ = N(0, 1)·(Pe/100)·x_Bj (and u, y) for each model, from the
-/// scaled base points of Table 5-6 (Fig. C-5's XB, UB, YB).
+/// Eq. (C-17) on the scaled base points of Table 5-6 (Fig. C-5's XB, UB, YB).
 fn base_point_errors(seed: u64, percent: f64) -> Vec<BasePointError> {
     let m = model();
     let bp = &m.base_points;
@@ -248,16 +244,7 @@ fn base_point_errors(seed: u64, percent: f64) -> Vec<BasePointError> {
     let xb = scaled(&bp.x, &[1e4, 1.5e4, 1600.0, 1600.0]);
     let ub = scaled(&bp.u, &m.scale_controls);
     let yb = scaled(&bp.y, &m.scale_outputs);
-    let mut rng = ChaCha20Rng::seed_from_u64(seed ^ 0xba5e);
-    let mut draw = |v: &[f64]| -> Vec<f64> {
-        v.iter()
-            .map(|x| {
-                let z: f64 = StandardNormal.sample(&mut rng);
-                z * percent / 100.0 * x
-            })
-            .collect()
-    };
-    (0..NL).map(|_| BasePointError { state: draw(&xb), control: draw(&ub), output: draw(&yb) }).collect()
+    BasePointError::draw(&xb, &ub, &yb, percent, NL, seed ^ 0xba5e).expect("valid percentage")
 }
 
 fn ensemble_band_item(r: &mut Report, table: &str, title: &str, tables: &[SeparabilityTable], csv_name: &str) {

@@ -346,3 +346,77 @@ fn parity_bad_specs_exit_2_with_one_line_naming_the_field() {
         assert!(err.contains(needle), "{to}: {err}");
     }
 }
+
+#[test]
+fn kf_evaluate_reproduces_table_5_5_for_a_known_model() {
+    // Nominal truth (no modelling error), Table 5-2's gain: B(1±, 0) = 1.294, B(5±, 0) = 0.6828 (Table 5-5).
+    let base = std::fs::read_to_string(repo("examples/f100_kf.toml")).unwrap();
+    let spec =
+        base.replace("kind = \"perturbed\"\nsize = 10\nseed = 700549\nskip_unstable = true", "kind = \"nominal\"");
+    assert_ne!(spec, base);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("kf.toml");
+    std::fs::write(&path, spec).unwrap();
+    let out = fdcert(&["kf", "evaluate", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let b = &doc["bhattacharyya"];
+    let (b10, b50) = (b[6][5].as_f64().unwrap(), b[10][5].as_f64().unwrap());
+    assert!((b10 - 1.294).abs() < 5e-4 && (b50 - 0.6828).abs() < 5e-4, "{b10} {b50}");
+    assert_eq!(doc["continuous_eigenvalues"].as_array().unwrap().len(), 4);
+    // The perturbed example runs and reports what it skipped.
+    let out = fdcert(&["kf", "evaluate", &repo("examples/f100_kf.toml"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["ensemble"]["skipped_unstable"].as_u64(), Some(0));
+}
+
+#[test]
+fn simulate_example_isolates_sensor_1_and_is_reproducible() {
+    let run = || fdcert(&["simulate", &repo("examples/f100_simulate.toml"), "--json"]);
+    let (a, b) = (run(), run());
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert_eq!(a.stdout, b.stdout, "same seed, same output");
+    let doc: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
+    let events = doc["events"].as_array().unwrap();
+    let isolated: Vec<_> = events.iter().filter(|e| e["event"] == "isolated").collect();
+    assert_eq!(isolated.len(), 1, "{events:?}");
+    assert_eq!(isolated[0]["sensor"].as_u64(), Some(1));
+    assert!(isolated[0]["time"].as_f64().unwrap() >= 1.0);
+    assert_eq!(doc["time"].as_array().unwrap().len(), 101);
+}
+
+#[test]
+fn kf_and_simulate_bad_specs_exit_2_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let kf = std::fs::read_to_string(repo("examples/f100_kf.toml")).unwrap();
+    let sim = std::fs::read_to_string(repo("examples/f100_simulate.toml")).unwrap();
+    for (base, command, from, to, needle) in [
+        (
+            &kf,
+            "kf",
+            "bias_sizes = [5.0e-3, 3.3333333e-3, 5.4545455e-3, 2.3076923e-2, 5.0e-3]",
+            "bias_sizes = [5.0e-3]",
+            "bias failure magnitudes",
+        ),
+        (&kf, "kf", "[filter]\n", "[filter]\nprocess_inputs = [0]\nprocess_variances = [1.0]\n", "filter: give either"),
+        (&sim, "simulate", "sensor = 1\n", "sensor = 0\n", "failures[0].sensor = 0"),
+        (&sim, "simulate", "tau = 0.02\n", "tau = -0.02\n", "τ"),
+        (&sim, "simulate", "duration = 2.0", "duration = -1.0", "duration"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let path = dir.path().join(format!("{command}.toml"));
+        std::fs::write(&path, base.replace(from, to)).unwrap();
+        let out = fdcert(
+            &[command, if command == "kf" { "evaluate" } else { "--json" }, path.to_str().unwrap()]
+                .iter()
+                .copied()
+                .filter(|s| *s != "--json")
+                .collect::<Vec<_>>(),
+        );
+        assert_eq!(out.status.code(), Some(2), "{to}: {}", String::from_utf8_lossy(&out.stderr));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{to}: {err}");
+    }
+}

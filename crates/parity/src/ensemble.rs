@@ -165,6 +165,35 @@ impl Ensemble {
         Self::uniform(models)
     }
 
+    /// The ensemble without its models whose A is not Schur stable (they have
+    /// no stationary statistics), renormalised, and the indices of those
+    /// removed — for callers that choose to skip them and must report how many.
+    ///
+    /// # Errors
+    /// Every model is unstable, or an eigenvalue iteration failed.
+    pub fn without_unstable(&self) -> Result<(Ensemble, Vec<usize>), ParityError> {
+        let mut kept = Vec::new();
+        let mut weights = Vec::new();
+        let mut removed = Vec::new();
+        for (index, (m, &w)) in self.models.iter().zip(&self.weights).enumerate() {
+            let eig = m.a().eigenvalues().map_err(|_| ParityError::Model {
+                index,
+                source: fdcert_linsys::LinsysError::Decomposition { what: "A", decomposition: "eigenvalue iteration" },
+            })?;
+            if eig.iter().all(|z| z.re.hypot(z.im) < 1.0) {
+                kept.push(m.clone());
+                weights.push(w);
+            } else {
+                removed.push(index);
+            }
+        }
+        let total: f64 = weights.iter().sum();
+        if kept.is_empty() {
+            return Err(invalid("stable models in the ensemble", 0.0, "at least 1"));
+        }
+        Ok((Ensemble::new(kept, weights.iter().map(|w| w / total).collect())?, removed))
+    }
+
     /// The models.
     pub fn models(&self) -> &[StateSpace] {
         &self.models

@@ -161,6 +161,39 @@ pub struct BasePointError {
     pub output: Vec<f64>,
 }
 
+impl BasePointError {
+    /// `count` independent draws of eq. (C-17): each entry N(0, 1)·(Pe/100)
+    /// times the base point's entry (scaled units), from ChaCha20 seeded with
+    /// `seed` (KF_SEED), drawn model by model, states then controls then outputs.
+    ///
+    /// # Errors
+    /// A negative or non-finite percentage.
+    pub fn draw(
+        state: &[f64],
+        control: &[f64],
+        output: &[f64],
+        percent: f64,
+        count: usize,
+        seed: u64,
+    ) -> Result<Vec<BasePointError>, ParityError> {
+        if !(percent.is_finite() && percent >= 0.0) {
+            return Err(invalid("base-point error percentage", percent, "finite and >= 0"));
+        }
+        let mut rng = <rand_chacha::ChaCha20Rng as rand::SeedableRng>::seed_from_u64(seed);
+        let mut draw = |v: &[f64]| -> Vec<f64> {
+            v.iter()
+                .map(|x| {
+                    let z: f64 = rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut rng);
+                    z * percent / 100.0 * x
+                })
+                .collect()
+        };
+        Ok((0..count)
+            .map(|_| BasePointError { state: draw(state), control: draw(control), output: draw(output) })
+            .collect())
+    }
+}
+
 /// Which equations turn a base-point error into residual offsets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BasePointEquations {

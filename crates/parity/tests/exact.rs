@@ -198,3 +198,22 @@ fn perturbed(nominal: &StateSpace) -> StateSpace {
     d[(3, 1)] += 0.02;
     StateSpace::new(nominal.a(), nominal.b(), c.as_ref(), d.as_ref(), 0.02).unwrap()
 }
+
+#[test]
+fn unstable_models_are_skipped_only_on_request_and_counted() {
+    let nominal = f100_nominal();
+    let mut a = nominal.a().to_owned();
+    a[(0, 0)] = 1.2;
+    let unstable = StateSpace::new(a.as_ref(), nominal.b(), nominal.c(), nominal.d(), 0.02).unwrap();
+    let ens = Ensemble::uniform(vec![nominal.clone(), unstable.clone(), nominal.clone()]).unwrap();
+    let noise =
+        Noise::diagonal(&[5.343e-4, 1e-8, 1e-8, 1e-8, 1e-8], &[1.96e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.82e-6]).unwrap();
+    // Not asked: an error naming the model.
+    assert!(matches!(acf(&ens, &noise, &Window::new(0, 5, 5)), Err(ParityError::Model { index: 1, .. })));
+    // Asked: the stable part, renormalised, and the skipped indices.
+    let (stable, skipped) = ens.without_unstable().unwrap();
+    assert_eq!(skipped, vec![1]);
+    assert_eq!(stable.weights(), &[0.5, 0.5]);
+    assert!(acf(&stable, &noise, &Window::new(0, 5, 5)).is_ok());
+    assert!(Ensemble::uniform(vec![unstable]).unwrap().without_unstable().is_err());
+}

@@ -6,7 +6,10 @@
 mod analyze;
 mod duplex;
 mod false_alarm;
+mod kf;
 mod parity;
+mod simulate;
+mod spec_parts;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +38,13 @@ enum Command {
     /// of sensor-bias failures: programs DESIGN and PARCEV (seed 003).
     #[command(subcommand)]
     Parity(parity::ParityCommand),
+    /// Separability of sensor-bias failures in the residuals of a nominal
+    /// Kalman filter under model error: program KFRES (seed 003).
+    #[command(subcommand)]
+    Kf(kf::KfCommand),
+    /// Simulate the plant, parity and Kalman-filter residuals and the
+    /// WSSR/SPRT logic with bias failures: program SIMULATE (seed 003).
+    Simulate(simulate::SimulateArgs),
 }
 
 /// How a command failed.
@@ -73,6 +83,8 @@ pub fn main() -> ExitCode {
         Command::Duplex(args) => duplex::run(&args),
         Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
         Command::Parity(cmd) => parity::run(&cmd),
+        Command::Kf(cmd) => kf::run(&cmd),
+        Command::Simulate(args) => simulate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

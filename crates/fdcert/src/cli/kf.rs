@@ -1,0 +1,193 @@
+//! `fdcert kf evaluate SPEC`: seed 003's program KFRES — the separability of
+//! sensor-bias hypotheses in the residuals of a nominal Kalman filter under
+//! model error, sensor noise and (optionally) base-point errors.
+
+use super::CliError;
+use super::spec_parts::{
+    EnsembleSpec, ModelSpec, NoiseSpec, build, input, print_json, print_lower, rows_of, write_table_csv,
+};
+use crate::spec::load;
+use fdcert_linsys::faer::Mat;
+use fdcert_linsys::mat_from_rows;
+use fdcert_parity::{BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability};
+use serde::Deserialize;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// `fdcert kf …`.
+#[derive(Debug, clap::Subcommand)]
+pub enum KfCommand {
+    /// Program KFRES: Bhattacharyya distances, correlations and error bounds
+    /// between no failure and a ± bias of each sensor in the KF residuals.
+    Evaluate(KfArgs),
+}
+
+/// Arguments of `fdcert kf evaluate`.
+#[derive(Debug, clap::Args)]
+pub struct KfArgs {
+    /// The spec file (TOML, or JSON with a .json extension); see examples/f100_kf.toml.
+    spec: PathBuf,
+    /// Print a JSON document instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Write the pairwise tables as CSV into this directory.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+/// The filter: a given measurement-update gain, or one designed by Riccati.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FilterSpec {
+    /// K (NS × NO), rows.
+    #[serde(default)]
+    gain: Option<Vec<Vec<f64>>>,
+    /// Design: process noise through these columns of B (0-based) with these
+    /// variances; the sensor noise is `noise.r`.
+    #[serde(default)]
+    process_inputs: Option<Vec<usize>>,
+    #[serde(default)]
+    process_variances: Option<Vec<f64>>,
+}
+
+/// Base-point errors (eqs. (C-17), (5-32)-(5-35)).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BasePointSpec {
+    /// PER_ERR, percent.
+    percent: f64,
+    /// KF_SEED.
+    seed: u64,
+    /// "main-body" (eqs. (5-34)-(5-35), default) or "kfres" (eqs. (C-18)-(C-21) as printed).
+    #[serde(default = "main_body")]
+    equations: String,
+    /// Scaled base points XB, UB, YB.
+    x: Vec<f64>,
+    u: Vec<f64>,
+    y: Vec<f64>,
+}
+
+fn main_body() -> String {
+    "main-body".into()
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct KfSpec {
+    #[serde(default)]
+    title: String,
+    model: ModelSpec,
+    ensemble: EnsembleSpec,
+    noise: NoiseSpec,
+    filter: FilterSpec,
+    /// BFM: design bias size per sensor (scaled).
+    bias_sizes: Vec<f64>,
+    #[serde(default)]
+    base_points: Option<BasePointSpec>,
+}
+
+/// Runs `fdcert kf …`.
+pub fn run(cmd: &KfCommand) -> Result<(), CliError> {
+    match cmd {
+        KfCommand::Evaluate(a) => run_evaluate(a),
+    }
+}
+
+fn run_evaluate(a: &KfArgs) -> Result<(), CliError> {
+    let path = &a.spec;
+    let spec: KfSpec = load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let bad = |e: ParityError| input(path, e);
+    let built = build(path, &spec.model, &spec.ensemble)?;
+    let noise = Noise::diagonal(&spec.noise.q, &spec.noise.r).map_err(bad)?;
+    let filter = match (&spec.filter.gain, &spec.filter.process_inputs, &spec.filter.process_variances) {
+        (Some(rows), None, None) => {
+            let k = mat_from_rows("filter.gain", rows).map_err(|e| input(path, e))?;
+            KalmanFilter::new(&built.nominal, k.as_ref()).map_err(bad)?
+        }
+        (None, Some(cols), Some(vars)) => {
+            if cols.len() != vars.len() {
+                return Err(input(
+                    path,
+                    format!("filter.process_variances: {} values for {} process inputs", vars.len(), cols.len()),
+                ));
+            }
+            let b = built.nominal.b();
+            if let Some(&c) = cols.iter().find(|&&c| c >= b.ncols()) {
+                return Err(input(
+                    path,
+                    format!("filter.process_inputs: column {c} of B does not exist (B has {})", b.ncols()),
+                ));
+            }
+            let g = Mat::from_fn(b.nrows(), cols.len(), |i, j| b[(i, cols[j])]);
+            let q = Mat::from_fn(cols.len(), cols.len(), |i, j| if i == j { vars[i] } else { 0.0 });
+            KalmanFilter::design(&built.nominal, g.as_ref(), q.as_ref(), noise.r()).map_err(bad)?.0
+        }
+        _ => return Err(input(path, "filter: give either `gain`, or `process_inputs` with `process_variances`")),
+    };
+    let errors = match &spec.base_points {
+        None => None,
+        Some(bp) => {
+            let eq = match bp.equations.as_str() {
+                "main-body" => BasePointEquations::MainBody,
+                "kfres" => BasePointEquations::Kfres,
+                other => {
+                    return Err(input(
+                        path,
+                        format!("base_points.equations = {other:?}: must be \"main-body\" or \"kfres\""),
+                    ));
+                }
+            };
+            let n = built.ensemble.models().len();
+            Some((BasePointError::draw(&bp.x, &bp.u, &bp.y, bp.percent, n, bp.seed).map_err(bad)?, eq))
+        }
+    };
+    let table = kalman_separability(
+        &filter,
+        &built.ensemble,
+        &noise,
+        &spec.bias_sizes,
+        errors.as_ref().map(|(e, eq)| (e.as_slice(), *eq)),
+    )
+    .map_err(bad)?;
+    let eig = filter.continuous_eigenvalues().map_err(bad)?;
+    if let Some(dir) = &a.out {
+        write_table_csv(dir, &table)?;
+    }
+    if a.json {
+        return print_json(&json!({
+            "title": spec.title,
+            "ensemble": built.json,
+            "gain": rows_of(filter.gain()),
+            "continuous_eigenvalues": eig.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>(),
+            "hypotheses": table.hypotheses,
+            "means": table.densities.iter().map(|g| g.mean().to_vec()).collect::<Vec<_>>(),
+            "covariances": table.densities.iter().map(|g| rows_of(g.covariance())).collect::<Vec<_>>(),
+            "bhattacharyya": rows_of(table.distance.as_ref()),
+            "correlation": rows_of(table.correlation.as_ref()),
+            "lower_bound": rows_of(table.lower_bound.as_ref()),
+            "upper_bound": rows_of(table.upper_bound.as_ref()),
+        }));
+    }
+    if !spec.title.is_empty() {
+        println!("{}", spec.title);
+    }
+    println!(
+        "{} truth models{}",
+        built.ensemble.models().len(),
+        match built.json.get("skipped_unstable") {
+            Some(n) => format!(" ({n} unstable models skipped)"),
+            None => String::new(),
+        }
+    );
+    println!(
+        "equivalent continuous eigenvalues of A(I − K C), (λ − 1)/Δt: {}",
+        eig.iter()
+            .map(|(re, im)| if im.abs() > 0.0 { format!("{re:.3}{im:+.3}i") } else { format!("{re:.3}") })
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    print_lower("Bhattacharyya distance B_ij of the KF residuals (eq. C-15a)", &table, &table.distance);
+    print_lower("error probability upper bound ρ/2 (eq. C-15d)", &table, &table.upper_bound);
+    print_lower("error probability lower bound ½(1 − √(1 − ρ²)) (eq. C-15c)", &table, &table.lower_bound);
+    Ok(())
+}
