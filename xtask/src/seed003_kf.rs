@@ -326,17 +326,49 @@ pub fn table5_7(r: &mut Report) {
 pub fn table5_8(r: &mut Report) {
     let m = model();
     let rows = published()["table_5_8"].as_array().unwrap().clone();
+    let vector = |a: &fdcert::parity::ArmaModel| -> Vec<f64> {
+        let mut v = a.ar.clone();
+        v.extend((0..a.ma.nrows()).flat_map(|r| (0..a.ma.ncols()).map(move |j| (r, j))).map(|(r, j)| a.ma[(r, j)]));
+        v
+    };
     let draws: Vec<Vec<(f64, Vec<f64>)>> = (0..DRAWS as u64 / 4)
         .map(|i| {
             let ensemble = m.ensemble(NL_DESIGN, SEED_BASE + 7_000_000 + i, false).expect("valid");
             (0..5)
                 .map(|s| {
                     let a = miso_arma(&ensemble, s, 5).expect("valid");
-                    (a.metric, a.ar)
+                    (a.metric, vector(&a))
                 })
                 .collect()
         })
         .collect();
+    // The population model: 4000 perturbed models at once.
+    let population = m.ensemble(4_000, SEED_BASE + 6_999_999, false).expect("valid");
+    let reference: Vec<Vec<f64>> = (0..5).map(|s| vector(&miso_arma(&population, s, 5).expect("valid"))).collect();
+    // Angle up to sign (the printed models do not share one sign convention).
+    let angle = |a: &[f64], b: &[f64]| {
+        let (na, nb) = (a.iter().map(|x| x * x).sum::<f64>().sqrt(), b.iter().map(|x| x * x).sum::<f64>().sqrt());
+        (a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>().abs() / (na * nb)).min(1.0).acos()
+    };
+    for (s, row) in rows.iter().enumerate() {
+        let ar = f64s(&row["ar"]);
+        let ma: Vec<Vec<f64>> = row["ma"].as_array().unwrap().iter().map(f64s).collect();
+        let mut published_vector = ar.clone();
+        published_vector.extend(ma.iter().flatten());
+        let got = angle(&published_vector, &reference[s]);
+        let band = Band::of(draws.iter().map(|d| angle(&d[s].1, &reference[s])).collect());
+        r.check(
+            &format!(
+                "Table 5-8: ARMA coefficients of sensor {} (AR and MA, 36 numbers)",
+                row["sensor"].as_str().unwrap()
+            ),
+            &format!("angle to the population model {got:.3} rad"),
+            &format!("angles of the seeded ensembles' models: {}", band.show()),
+            "<= the 99 % point",
+            verdict(got <= band.hi),
+            "",
+        );
+    }
     let mut note = String::from("| sensor | published metric | band | percentile |\n|---|---|---|---|\n");
     for (s, row) in rows.iter().enumerate() {
         let metric = row["metric"].as_f64().unwrap();
