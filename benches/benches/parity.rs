@@ -1,6 +1,6 @@
-//! Seed 003's DESIGN and PARCEV on the F-100 engine (NL = 20), the ensemble
-//! band of `cargo xtask reproduce` (one draw), and the minimum-entropy
-//! descent: `cargo bench -p fdcert-benches --bench parity`.  The peer of the
+//! Seed 003's DESIGN, PARCEV and KFRES on the F-100 engine, one SIMULATE run
+//! with the two-level logic, and the minimum-entropy descent:
+//! `cargo bench -p fdcert-benches --bench parity`.  The peer of the
 //! Bhattacharyya distance is the naive formula with explicit inverses and LU
 //! determinants.
 
@@ -70,5 +70,45 @@ fn distances(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, programs, distances);
+fn kalman_and_simulation(c: &mut Criterion) {
+    use fdcert::detect::{BiasFailure, InputModel, Simulation, simulate};
+    use fdcert::parity::{KalmanFilter, ParityCheck, Window, kalman_separability};
+    let m = F100Model::table_4_1();
+    let sys = m.system().unwrap();
+    let gain = Mat::from_fn(4, 5, |i, j| {
+        [
+            [1.487e-1, 2.183e-1, 7.458e-2, 1.428e-1, -2.716e-1],
+            [7.242e-2, 1.064e-1, 3.635e-2, 6.955e-2, -1.323e-1],
+            [4.811e-3, 7.052e-3, 2.407e-3, 4.614e-3, -8.793e-3],
+            [5.883e-3, 8.641e-3, 2.950e-3, 5.643e-3, -1.075e-2],
+        ][i][j]
+    });
+    let filter = KalmanFilter::new(&sys, gain.as_ref()).unwrap();
+    let ensemble = m.ensemble(10, 700549, false).unwrap();
+    let noise = m.design_noise().unwrap();
+    let bfm = m.design_inputs.bias_sizes.clone();
+    c.bench_function("f100/kfres_nl10_11_hypotheses", |b| {
+        b.iter(|| kalman_separability(&filter, black_box(&ensemble), &noise, &bfm, None).unwrap())
+    });
+    let checks: Vec<ParityCheck> = (0..5)
+        .map(|j| ParityCheck {
+            window: Window::new(0, 5, 5),
+            coefficients: (0..10).map(|i| if i == j { 1.0 } else { 0.1 }).collect(),
+            metric: 0.0,
+        })
+        .collect();
+    let sim = Simulation {
+        truth: ensemble.models()[0].clone(),
+        input: InputModel::Markov { variances: vec![5.44e-4, 0.0, 0.0, 0.0, 0.0], tau: 0.1 },
+        sensor_noise: vec![0.0; 5],
+        failures: vec![BiasFailure { time: 1.0, sensor: 0, size: 5e-3 }],
+        duration: 2.0,
+        seed: 398219,
+    };
+    c.bench_function("f100/simulate_2s_parity_and_kf", |b| {
+        b.iter(|| simulate(black_box(&sim), &checks, Some(&filter)).unwrap())
+    });
+}
+
+criterion_group!(benches, programs, distances, kalman_and_simulation);
 criterion_main!(benches);
