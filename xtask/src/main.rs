@@ -9,6 +9,7 @@ mod seed000;
 mod seed001;
 mod seed002;
 mod seed003;
+mod seed003_data;
 mod seed003_kf;
 mod seed003_sim;
 

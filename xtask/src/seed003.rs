@@ -13,7 +13,8 @@
 
 use crate::band::{Band, percentile};
 use crate::report::{Report, Verdict};
-use fdcert::examples::f100::{F100Model, PlaPoint};
+use crate::seed003_data::{f64s, model, published};
+use fdcert::examples::f100::PlaPoint;
 use fdcert::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use fdcert::linsys::faer::Mat;
 use fdcert::parity::{
@@ -34,18 +35,8 @@ const NL: usize = 20;
 const SEED_BASE: u64 = 0x5eed_0003_0000_0000;
 /// Models behind the p = 1 population C₀.
 const POPULATION_DRAWS: usize = 20_000;
-const PUBLISHED: &str = include_str!("../../testdata/seed003/published.json");
 /// The independent numpy bands of testdata/gen/seed003_bands.py.
 const NUMPY_BANDS: &str = include_str!("../../testdata/seed003/bands_numpy.json");
-
-fn published() -> &'static Value {
-    static P: OnceLock<Value> = OnceLock::new();
-    P.get_or_init(|| serde_json::from_str(PUBLISHED).expect("testdata/seed003/published.json parses"))
-}
-
-fn f64s(v: &Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
 
 /// A published table's rows with the OCR readings of published.json applied.
 fn rows(table: &str) -> Vec<Value> {
@@ -71,11 +62,6 @@ struct Draw {
     detection: Vec<ParityCheck>,
     /// wᵀ ACF w of the p = 0 detection check of sensor 1 (Fig. C-7's WS_COV).
     residual_variance_1: f64,
-}
-
-fn model() -> &'static F100Model {
-    static M: OnceLock<F100Model> = OnceLock::new();
-    M.get_or_init(F100Model::table_4_1)
 }
 
 fn eigen(c0: &Mat<f64>, p: usize) -> (Vec<f64>, Mat<f64>) {

@@ -11,19 +11,16 @@
 
 use crate::band::{Band, percentile};
 use crate::report::{Report, Verdict};
-use fdcert::examples::f100::F100Model;
+use crate::seed003_data::{f64s, model, printed_gain, published};
 use fdcert::figure::write_csv;
 use fdcert::linsys::faer::Mat;
 use fdcert::parity::{
     BasePointEquations, BasePointError, Ensemble, KalmanFilter, Noise, SeparabilityTable, kalman_separability,
     miso_arma, residual_statistics,
 };
-use serde_json::Value;
 use std::fmt::Write as _;
-use std::sync::OnceLock;
 
 const DIR: &str = "seed003";
-const PUBLISHED: &str = include_str!("../../testdata/seed003/published.json");
 /// Seeded ensembles per band (1 % and 99 % points to about ±0.16 % in level).
 const DRAWS: usize = 4_000;
 /// Models per KF ensemble (Sec. 5.2.1: "(10) Gaussians").
@@ -31,25 +28,6 @@ const NL: usize = 10;
 /// Models per DESIGN ensemble for Table 5-8 (Fig. C-2's NL).
 const NL_DESIGN: usize = 20;
 const SEED_BASE: u64 = 0x5eed_0005_0000_0000;
-
-fn published() -> &'static Value {
-    static P: OnceLock<Value> = OnceLock::new();
-    P.get_or_init(|| serde_json::from_str(PUBLISHED).expect("testdata/seed003/published.json parses"))
-}
-
-fn f64s(v: &Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
-
-fn model() -> &'static F100Model {
-    static M: OnceLock<F100Model> = OnceLock::new();
-    M.get_or_init(F100Model::table_4_1)
-}
-
-fn printed_gain() -> Mat<f64> {
-    let rows: Vec<Vec<f64>> = published()["table_5_2"]["k"].as_array().unwrap().iter().map(f64s).collect();
-    Mat::from_fn(4, 5, |i, j| rows[i][j])
-}
 
 fn filter_with(gain: &Mat<f64>) -> KalmanFilter {
     KalmanFilter::new(&model().system().expect("valid"), gain.as_ref()).expect("Table 5-2's gain is stabilising")

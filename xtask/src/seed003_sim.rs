@@ -11,19 +11,17 @@
 
 use crate::band::{Band, percentile};
 use crate::report::{Report, Verdict};
+use crate::seed003_data::{f64s, model, printed_gain, published};
 use fdcert::detect::{
     BiasFailure, FdiEvent, InputModel, SensorChecks, Simulation, Trace, TwoLevel, age_weight, simulate,
 };
-use fdcert::examples::f100::F100Model;
 use fdcert::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use fdcert::linsys::faer::Mat;
 use fdcert::parity::{KalmanFilter, ParityCheck, Window, acf};
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::sync::OnceLock;
 
 const DIR: &str = "seed003";
-const PUBLISHED: &str = include_str!("../../testdata/seed003/published.json");
 /// SIM_SEED of Fig. C-7, for the run that is plotted.
 const SIM_SEED: u64 = 398_219;
 /// Seeded runs behind each event-time band.
@@ -35,20 +33,14 @@ const WSSR_THRESHOLD: f64 = 4.0;
 /// t± = ±9.2 (Sec. 5.1.4).
 const SPRT_THRESHOLDS: (f64, f64) = (9.2, -9.2);
 
-fn model() -> &'static F100Model {
-    static M: OnceLock<F100Model> = OnceLock::new();
-    M.get_or_init(F100Model::table_4_1)
-}
-
 /// Table 5-1's five checks, FTIT of check 1 read 0.4465 (Table 4-4).
 fn checks() -> Vec<ParityCheck> {
-    let doc: Value = serde_json::from_str(PUBLISHED).expect("published.json parses");
-    doc["table_5_1"]
+    published()["table_5_1"]
         .as_array()
         .unwrap()
         .iter()
         .map(|row| {
-            let mut w: Vec<f64> = row["w"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let mut w = f64s(&row["w"]);
             if row["sensor"] == 1 {
                 w[4] = 0.4465;
             }
@@ -93,7 +85,7 @@ fn input() -> InputModel {
 fn run(seed: u64, with_failure: bool) -> Trace {
     let m = model();
     let truth = m.ensemble(1, seed, false).expect("valid").models()[0].clone();
-    let filter = KalmanFilter::new(&m.system().expect("valid"), published_gain().as_ref()).expect("stabilising");
+    let filter = KalmanFilter::new(&m.system().expect("valid"), printed_gain().as_ref()).expect("stabilising");
     let sim = Simulation {
         truth,
         input: input(),
@@ -107,17 +99,6 @@ fn run(seed: u64, with_failure: bool) -> Trace {
         seed,
     };
     simulate(&sim, &checks(), Some(&filter)).expect("valid simulation")
-}
-
-fn published_gain() -> Mat<f64> {
-    let doc: Value = serde_json::from_str(PUBLISHED).expect("published.json parses");
-    let rows: Vec<Vec<f64>> = doc["table_5_2"]["k"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
-        .collect();
-    Mat::from_fn(4, 5, |i, j| rows[i][j])
 }
 
 /// The logic over a trace: events, per-step statistics, the step each test decided.

@@ -4,7 +4,7 @@
 
 use super::CliError;
 use super::spec_parts::{
-    EnsembleSpec, ModelSpec, NoiseSpec, build, input, print_json, print_lower, rows_of, write_table_csv,
+    EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, build, input, print_json, print_lower, rows_of, write_table_csv,
 };
 use crate::spec::load;
 use fdcert_linsys::faer::Mat;
@@ -12,27 +12,13 @@ use fdcert_linsys::mat_from_rows;
 use fdcert_parity::{BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability};
 use serde::Deserialize;
 use serde_json::json;
-use std::path::PathBuf;
 
 /// `fdcert kf …`.
 #[derive(Debug, clap::Subcommand)]
 pub enum KfCommand {
     /// Program KFRES: Bhattacharyya distances, correlations and error bounds
     /// between no failure and a ± bias of each sensor in the KF residuals.
-    Evaluate(KfArgs),
-}
-
-/// Arguments of `fdcert kf evaluate`.
-#[derive(Debug, clap::Args)]
-pub struct KfArgs {
-    /// The spec file (TOML, or JSON with a .json extension); see examples/f100_kf.toml.
-    spec: PathBuf,
-    /// Print a JSON document instead of tables.
-    #[arg(long)]
-    json: bool,
-    /// Write the pairwise tables as CSV into this directory.
-    #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
+    Evaluate(SpecArgs),
 }
 
 /// The filter: a given measurement-update gain, or one designed by Riccati.
@@ -93,7 +79,7 @@ pub fn run(cmd: &KfCommand) -> Result<(), CliError> {
     }
 }
 
-fn run_evaluate(a: &KfArgs) -> Result<(), CliError> {
+fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
     let spec: KfSpec = load(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: ParityError| input(path, e);

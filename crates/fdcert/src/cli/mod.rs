@@ -44,7 +44,7 @@ enum Command {
     Kf(kf::KfCommand),
     /// Simulate the plant, parity and Kalman-filter residuals and the
     /// WSSR/SPRT logic with bias failures: program SIMULATE (seed 003).
-    Simulate(simulate::SimulateArgs),
+    Simulate(spec_parts::SpecArgs),
 }
 
 /// How a command failed.

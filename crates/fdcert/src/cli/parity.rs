@@ -4,38 +4,25 @@
 
 use super::CliError;
 use super::spec_parts::{
-    Built, CheckSpec, EnsembleSpec, ModelSpec, NoiseSpec, build, given_checks, input, out_dir, print_json, print_lower,
-    rows_of, write_table_csv,
+    Built, CheckSpec, EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, build, given_checks, input, out_dir, print_json,
+    print_lower, rows_of, write_table_csv,
 };
 use crate::figure::write_csv;
 use crate::spec::load;
 use fdcert_parity::{CheckMethod, Design, DesignOptions, Ensemble, GramMethod, Noise, ParityError, design, evaluate};
 use serde::Deserialize;
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// `fdcert parity …`.
 #[derive(Debug, clap::Subcommand)]
 pub enum ParityCommand {
     /// Program DESIGN: robust parity checks (robust residual or robust
     /// detection, null-space or ACF C₀) with their S/N ratios.
-    Design(ParityArgs),
+    Design(SpecArgs),
     /// Program PARCEV: Bhattacharyya distances, correlations and error bounds
     /// between no failure and a ± bias of each sensor.
-    Evaluate(ParityArgs),
-}
-
-/// Arguments of both subcommands.
-#[derive(Debug, clap::Args)]
-pub struct ParityArgs {
-    /// The spec file (TOML, or JSON with a .json extension); see examples/f100_design.toml.
-    spec: PathBuf,
-    /// Print a JSON document instead of tables.
-    #[arg(long)]
-    json: bool,
-    /// Write the results as CSV into this directory.
-    #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
+    Evaluate(SpecArgs),
 }
 
 /// DESIGN's method settings.
@@ -120,13 +107,13 @@ pub fn run(cmd: &ParityCommand) -> Result<(), CliError> {
     }
 }
 
-fn load_spec(a: &ParityArgs) -> Result<(ParitySpec, Setup), CliError> {
+fn load_spec(a: &SpecArgs) -> Result<(ParitySpec, Setup), CliError> {
     let spec: ParitySpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let setup = setup(&a.spec, &spec)?;
     Ok((spec, setup))
 }
 
-fn run_design(a: &ParityArgs) -> Result<(), CliError> {
+fn run_design(a: &SpecArgs) -> Result<(), CliError> {
     let (spec, setup) = load_spec(a)?;
     let result = design(&setup.ensemble, &setup.options).map_err(|e| input(&a.spec, e))?;
     if let Some(dir) = &a.out {
@@ -202,7 +189,7 @@ fn write_design_csv(dir: &Path, result: &Design) -> Result<(), CliError> {
     write_csv(&dir.join("design.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))
 }
 
-fn run_evaluate(a: &ParityArgs) -> Result<(), CliError> {
+fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let (spec, setup) = load_spec(a)?;
     let checks = if spec.checks.is_empty() {
         design(&setup.ensemble, &setup.options)

@@ -4,7 +4,7 @@
 //! WSSR/SPRT logic on the parity residuals.
 
 use super::CliError;
-use super::spec_parts::{CheckSpec, ModelSpec, given_checks, input, model_of, out_dir, print_json, rows_of};
+use super::spec_parts::{CheckSpec, ModelSpec, SpecArgs, given_checks, input, model_of, out_dir, print_json, rows_of};
 use crate::figure::write_csv;
 use crate::spec::load;
 use fdcert_detect::{
@@ -16,20 +16,6 @@ use fdcert_linsys::mat_from_rows;
 use fdcert_parity::{Ensemble, KalmanFilter, Noise, ParityCheck, ParityError, Window, acf};
 use serde::Deserialize;
 use serde_json::json;
-use std::path::PathBuf;
-
-/// Arguments of `fdcert simulate`.
-#[derive(Debug, clap::Args)]
-pub struct SimulateArgs {
-    /// The spec file (TOML, or JSON with a .json extension); see examples/f100_simulate.toml.
-    spec: PathBuf,
-    /// Print a JSON document (events and the whole trace) instead of the events.
-    #[arg(long)]
-    json: bool,
-    /// Write the trace as CSV into this directory.
-    #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
-}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -122,7 +108,7 @@ struct SimulateSpec {
 }
 
 /// Runs `fdcert simulate`.
-pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
+pub fn run(a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
     let spec: SimulateSpec = load(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad_p = |e: ParityError| input(path, e);

@@ -13,14 +13,17 @@ use serde::Deserialize;
 use serde_json::json;
 use std::path::Path;
 
-/// The element standard deviations of eq. (C-2), rows.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct UncertaintySpec {
-    pub(super) a: Vec<Vec<f64>>,
-    pub(super) b: Vec<Vec<f64>>,
-    pub(super) c: Vec<Vec<f64>>,
-    pub(super) d: Vec<Vec<f64>>,
+/// The arguments of every spec-driven command.
+#[derive(Debug, clap::Args)]
+pub(super) struct SpecArgs {
+    /// The spec file (TOML, or JSON with a .json extension); see the examples/ folder.
+    pub(super) spec: std::path::PathBuf,
+    /// Print a JSON document instead of tables.
+    #[arg(long)]
+    pub(super) json: bool,
+    /// Write the results as CSV into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub(super) out: Option<std::path::PathBuf>,
 }
 
 /// The nominal model.
@@ -33,11 +36,12 @@ pub(super) enum ModelSpec {
     Lti {
         system: StateSpaceSpec,
         #[serde(default)]
-        uncertainty: Option<UncertaintySpec>,
+        uncertainty: Option<MatricesSpec>,
     },
 }
 
-/// One model of a given ensemble (same sample time as the nominal one).
+/// Four matrices A, B, C, D as rows: a model of a given ensemble (same sample
+/// time as the nominal one), or the element standard deviations of eq. (C-2).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct MatricesSpec {
