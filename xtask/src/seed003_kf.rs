@@ -83,9 +83,15 @@ pub fn table5_2(r: &mut Report) {
         ),
     ];
     let mut best = f64::INFINITY;
+    let mut per_entry: Vec<Vec<f64>> =
+        (0..20).map(|e| vec![(e / 5) as f64 + 1.0, (e % 5) as f64 + 1.0, printed[(e / 5, e % 5)]]).collect();
     for (name, rv) in &readings {
         let rm = Mat::from_fn(5, 5, |i, j| if i == j { rv[i] } else { 0.0 });
         let (designed, _) = KalmanFilter::design(&sys, g.as_ref(), q.as_ref(), rm.as_ref()).expect("detectable");
+        for (e, row) in per_entry.iter_mut().enumerate() {
+            let k = designed.gain()[(e / 5, e % 5)];
+            row.extend([k, k / printed[(e / 5, e % 5)] - 1.0]);
+        }
         let mut rel: Vec<f64> = (0..4)
             .flat_map(|i| (0..5).map(move |j| (i, j)))
             .map(|(i, j)| (designed.gain()[(i, j)] / printed[(i, j)] - 1.0).abs())
@@ -94,9 +100,25 @@ pub fn table5_2(r: &mut Report) {
         let _ = writeln!(note, "| {name} | {:.2e} | {:.2e} |", rel[19], rel[10]);
         best = best.min(rel[19]);
     }
+    write_csv(
+        &r.dir().join(DIR).join("table5_2.csv"),
+        &[
+            "row",
+            "column",
+            "printed",
+            "used_R",
+            "used_R_rel_diff",
+            "notes_R",
+            "notes_R_rel_diff",
+            "text_sigma",
+            "text_sigma_rel_diff",
+        ],
+        &per_entry,
+    )
+    .expect("writable");
     let _ = writeln!(
         note,
-        "\nThe report's gain came from LQGALPHA with unstated \"correction factors\"; no verdict is given on it. With \
+        "\nEvery entry: target/reproduce/seed003/table5_2.csv. The report's gain came from LQGALPHA with unstated \"correction factors\"; no verdict is given on it. With \
          the used R the largest entry difference is {best:.1e} (the print has 4 digits)."
     );
     let filter = filter_with(&printed);

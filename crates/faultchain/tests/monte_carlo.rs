@@ -5,6 +5,7 @@
 //! fails one of the 24 checks with probability below 2.4 % over seeds; with
 //! the fixed seed the outcome is deterministic.
 
+use fdcert_detect::Proportion;
 use fdcert_faultchain::{AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Threshold, analyze};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{Dynamics, LtvSystem};
@@ -18,14 +19,6 @@ mod common;
 
 fn system() -> LtvSystem {
     common::two_state_ltv(T, 0.7)
-}
-
-/// The Wilson score interval for x successes in n trials at normal quantile z.
-fn wilson(x: u32, n: u32, z: f64) -> (f64, f64) {
-    let (n, p) = (f64::from(n), f64::from(x) / f64::from(n));
-    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
-    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / (1.0 + z * z / n);
-    (centre - half, centre + half)
 }
 
 #[test]
@@ -95,14 +88,14 @@ fn simulated_frequencies_contain_the_analytic_metrics() {
                 .collect();
         }
     }
-    let z = 3.29; // two-sided 99.9 %
     for (ci, &k) in checks.iter().enumerate() {
         for ti in 0..eps.len() {
             let m = a.thresholds[ti].steps[ci];
             for (slot, (name, p)) in
                 [("TN", m.p_tn), ("FP", m.p_fp), ("FN", m.p_fn), ("TP", m.p_tp)].into_iter().enumerate()
             {
-                let (lo, hi) = wilson(counts[ci][ti][slot], runs, z);
+                let simulated = Proportion { successes: u64::from(counts[ci][ti][slot]), trials: u64::from(runs) };
+                let (lo, hi) = simulated.wilson(0.999).unwrap();
                 eprintln!("k = {k:2}, ε = {}: P^{name} = {p:.5}, simulated [{lo:.5}, {hi:.5}]", eps[ti]);
                 assert!(p >= lo && p <= hi, "k = {k}, ε = {}: P^{name} = {p} outside [{lo}, {hi}]", eps[ti]);
             }
