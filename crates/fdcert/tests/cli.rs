@@ -420,3 +420,18 @@ fn kf_and_simulate_bad_specs_exit_2_with_one_line() {
         assert!(err.contains(needle), "{to}: {err}");
     }
 }
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    // `fdcert … | head`: the reader goes away; the command must not print a panic.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fdcert"))
+        .args(["parity", "evaluate", &repo("examples/f100_design.toml")])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{:?}", out.status);
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
