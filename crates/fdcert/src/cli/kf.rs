@@ -4,7 +4,8 @@
 
 use super::CliError;
 use super::spec_parts::{
-    EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, build, input, print_json, print_lower, rows_of, write_table_csv,
+    EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, input, print_json, print_tables, rows_of,
+    write_table_csv,
 };
 use crate::spec::load;
 use fdcert_linsys::faer::Mat;
@@ -140,19 +141,14 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
         write_table_csv(dir, &table)?;
     }
     if a.json {
-        return print_json(&json!({
+        let mut doc = json!({
             "title": spec.title,
             "ensemble": built.json,
             "gain": rows_of(filter.gain()),
             "continuous_eigenvalues": eig.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>(),
-            "hypotheses": table.hypotheses,
-            "means": table.densities.iter().map(|g| g.mean().to_vec()).collect::<Vec<_>>(),
-            "covariances": table.densities.iter().map(|g| rows_of(g.covariance())).collect::<Vec<_>>(),
-            "bhattacharyya": rows_of(table.distance.as_ref()),
-            "correlation": rows_of(table.correlation.as_ref()),
-            "lower_bound": rows_of(table.lower_bound.as_ref()),
-            "upper_bound": rows_of(table.upper_bound.as_ref()),
-        }));
+        });
+        add_table_json(&mut doc, &table);
+        return print_json(&doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);
@@ -172,8 +168,6 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    print_lower("Bhattacharyya distance B_ij of the KF residuals (eq. C-15a)", &table, &table.distance);
-    print_lower("error probability upper bound ρ/2 (eq. C-15d)", &table, &table.upper_bound);
-    print_lower("error probability lower bound ½(1 − √(1 − ρ²)) (eq. C-15c)", &table, &table.lower_bound);
+    print_tables(" of the KF residuals", &table);
     Ok(())
 }

@@ -4,8 +4,8 @@
 
 use super::CliError;
 use super::spec_parts::{
-    Built, CheckSpec, EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, build, given_checks, input, out_dir, print_json,
-    print_lower, rows_of, write_table_csv,
+    Built, CheckSpec, EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, given_checks, input,
+    out_dir, print_json, print_tables, write_table_csv,
 };
 use crate::figure::write_csv;
 use crate::spec::load;
@@ -207,25 +207,14 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
         write_table_csv(dir, &table)?;
     }
     if a.json {
-        return print_json(&json!({
-            "title": spec.title,
-            "ensemble": setup.ensemble_json,
-            "checks": checks.len(),
-            "hypotheses": table.hypotheses,
-            "means": table.densities.iter().map(|g| g.mean().to_vec()).collect::<Vec<_>>(),
-            "covariance": rows_of(table.densities[0].covariance()),
-            "bhattacharyya": rows_of(table.distance.as_ref()),
-            "correlation": rows_of(table.correlation.as_ref()),
-            "lower_bound": rows_of(table.lower_bound.as_ref()),
-            "upper_bound": rows_of(table.upper_bound.as_ref()),
-        }));
+        let mut doc = json!({"title": spec.title, "ensemble": setup.ensemble_json, "checks": checks.len()});
+        add_table_json(&mut doc, &table);
+        return print_json(&doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);
     }
     println!("{} checks; hypotheses: 0 = no failure, ±j = ± design bias of sensor j", checks.len());
-    print_lower("Bhattacharyya distance B_ij (eq. C-15a)", &table, &table.distance);
-    print_lower("error probability upper bound ρ/2 (eq. C-15d)", &table, &table.upper_bound);
-    print_lower("error probability lower bound ½(1 − √(1 − ρ²)) (eq. C-15c)", &table, &table.lower_bound);
+    print_tables("", &table);
     Ok(())
 }

@@ -230,7 +230,26 @@ pub(super) fn label(h: i32) -> String {
     if h == 0 { "0".into() } else { format!("{h:+}") }
 }
 
-pub(super) fn print_lower(title: &str, table: &SeparabilityTable, m: &Mat<f64>) {
+/// Adds the pairwise table to a JSON document: hypotheses, per-hypothesis
+/// means and covariances, B, ρ and the error-probability bounds.
+pub(super) fn add_table_json(doc: &mut serde_json::Value, table: &SeparabilityTable) {
+    doc["hypotheses"] = json!(table.hypotheses);
+    doc["means"] = json!(table.densities.iter().map(|g| g.mean().to_vec()).collect::<Vec<_>>());
+    doc["covariances"] = json!(table.densities.iter().map(|g| rows_of(g.covariance())).collect::<Vec<_>>());
+    doc["bhattacharyya"] = json!(rows_of(table.distance.as_ref()));
+    doc["correlation"] = json!(rows_of(table.correlation.as_ref()));
+    doc["lower_bound"] = json!(rows_of(table.lower_bound.as_ref()));
+    doc["upper_bound"] = json!(rows_of(table.upper_bound.as_ref()));
+}
+
+/// Prints B and the two error-probability bounds as lower triangles; `of` names the residual.
+pub(super) fn print_tables(of: &str, table: &SeparabilityTable) {
+    print_lower(&format!("Bhattacharyya distance B_ij{of} (eq. C-15a)"), table, &table.distance);
+    print_lower("error probability upper bound ρ/2 (eq. C-15d)", table, &table.upper_bound);
+    print_lower("error probability lower bound ½(1 − √(1 − ρ²)) (eq. C-15c)", table, &table.lower_bound);
+}
+
+fn print_lower(title: &str, table: &SeparabilityTable, m: &Mat<f64>) {
     println!("\n{title}");
     print!("{:>5}", "");
     for &h in &table.hypotheses[..table.hypotheses.len() - 1] {
