@@ -13,6 +13,31 @@
 //! | accommodation estimator | [`SensorEstimator`] | 003 eqs. (B-3)-(B-6) |
 //! | simulation (SIMULATE) | [`simulate`], [`Simulation`], [`InputModel`], [`BiasFailure`], [`Trace`] | 003 eqs. (C-23)-(C-26) |
 //! | Monte Carlo with Wilson / Clopper–Pearson intervals | [`estimate_probability`], [`Proportion`], [`sample_mean`], [`trial_rng`] | all |
+//!
+//! Every random draw comes from a seeded ChaCha20 stream, so runs are
+//! bit-identical; bad parameters are typed [`DetectError`]s naming the parameter.
+//!
+//! ```
+//! use fdcert_detect::{Sprt, SprtOutcome, estimate_probability, wald_thresholds};
+//! use fdcert_linsys::faer::mat;
+//! use rand_distr::{Distribution, StandardNormal};
+//! // An SPRT of mean 1 against mean 0 in unit white noise, α = β = 1e-4 (t± = ±9.21, seed 003 Sec. 5.1.4),
+//! // and its error rate under "mean 0" by Monte Carlo with a 99.9 % Wilson interval.
+//! let t = wald_thresholds(1e-4, 1e-4).unwrap();
+//! let sprt = Sprt::new(vec![0], &[1.0], &[0.0], mat![[1.0]].as_ref(), t).unwrap();
+//! let wrong = estimate_probability(2_000, 7, |rng| {
+//!     let mut s = sprt.clone();
+//!     loop {
+//!         let z: f64 = StandardNormal.sample(rng);
+//!         match s.step(&[z]).unwrap() {
+//!             SprtOutcome::Continue => continue,
+//!             outcome => return outcome == SprtOutcome::AcceptFirst,
+//!         }
+//!     }
+//! });
+//! let (_, upper) = wrong.wilson(0.999).unwrap();
+//! assert!(upper < 0.01);
+//! ```
 
 mod accommodation;
 mod error;
