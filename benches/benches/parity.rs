@@ -8,28 +8,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use fdcert::examples::f100::F100Model;
 use fdcert::linsys::faer::Mat;
 use fdcert::linsys::faer::linalg::solvers::Solve;
-use fdcert::parity::{
-    CheckMethod, DesignOptions, EntropyOptions, Gaussian, GramMethod, bhattacharyya, design, evaluate,
-    minimum_entropy_parity,
-};
+use fdcert::parity::{EntropyOptions, Gaussian, bhattacharyya, design, evaluate, minimum_entropy_parity};
 use std::hint::black_box;
-
-fn options(m: &F100Model) -> DesignOptions {
-    DesignOptions {
-        max_order: 1,
-        all_orders: true,
-        checks: 10,
-        gram: GramMethod::NullSpace,
-        method: CheckMethod::RobustDetection,
-        noise: m.design_noise().unwrap(),
-        bias_sizes: m.design_inputs.bias_sizes.clone(),
-    }
-}
 
 fn programs(c: &mut Criterion) {
     let m = F100Model::table_4_1();
     let ensemble = m.ensemble(20, 239457, false).unwrap();
-    let opts = options(&m);
+    let opts = m.design_options(1).unwrap();
     let mut g = c.benchmark_group("f100");
     g.bench_function("draw_20_models", |b| b.iter(|| m.ensemble(20, black_box(1), false).unwrap()));
     g.bench_function("design_p0_p1_robust_detection", |b| b.iter(|| design(black_box(&ensemble), &opts).unwrap()));

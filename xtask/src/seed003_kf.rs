@@ -362,7 +362,7 @@ pub fn table5_8(r: &mut Report) {
                 "Table 5-8: ARMA coefficients of sensor {} (AR and MA, 36 numbers)",
                 row["sensor"].as_str().unwrap()
             ),
-            &format!("angle to the population model {got:.3} rad"),
+            &format!("angle to the population model {got:.2e} rad"),
             &format!("angles of the seeded ensembles' models: {}", band.show()),
             "<= the 99 % point",
             verdict(got <= band.hi),

@@ -145,12 +145,20 @@ fn series(time: &[f64], values: &[Vec<f64>], pick: &[usize], names: &[String], s
         .collect()
 }
 
-fn panel(title: &str, y: &str, range: (f64, f64), series: Vec<Series>) -> Panel {
+/// One time-series panel of the columns `pick` of `values` (scaled), with a range that fits them.
+fn panel(
+    title: &str,
+    y: &str,
+    (time, values): (&[f64], &[Vec<f64>]),
+    pick: &[usize],
+    names: &[String],
+    scale: f64,
+) -> Panel {
     Panel {
         title: title.into(),
         x: Axis { label: "time (s)".into(), range: (0.0, 2.0), scale: Scale::Linear },
-        y: Axis { label: y.into(), range, scale: Scale::Linear },
-        series,
+        y: Axis { label: y.into(), range: span(values, pick, scale), scale: Scale::Linear },
+        series: series(time, values, pick, names, scale),
         markers: vec![],
     }
 }
@@ -246,38 +254,35 @@ pub fn figs5_3_to_5_7(r: &mut Report) {
             panel(
                 "Seed 003 Fig. 5-3: the five zeroth-order detection residuals (×1000), noiseless, 50 rpm N1 bias at 1.0 s",
                 "residual ×1000 (scaled)",
-                span(&trace.parity, &five, 1e3),
-                series(t, &trace.parity, &five, &names("v"), 1e3),
+                (t, &trace.parity),
+                &five,
+                &names("v"),
+                1e3,
             ),
-            panel(
-                "Fig. 5-4: WSSR statistics (α = e⁻¹ = 0.37)",
-                "s_k",
-                span(&logged.wssr, &five, 1.0),
-                series(t, &logged.wssr, &five, &names("WSSR "), 1.0),
-            ),
+            panel("Fig. 5-4: WSSR statistics (α = e⁻¹ = 0.37)", "s_k", (t, &logged.wssr), &five, &names("WSSR "), 1.0),
             panel(
                 "Fig. 5-5: SPRTs of each sensor failure against no failure (t± = ±9.2)",
                 "s_i0",
-                span(&logged.sprt, &verify, 1.0),
-                series(t, &logged.sprt, &verify, &names("s_0 vs "), 1.0),
+                (t, &logged.sprt),
+                &verify,
+                &(1..=5).map(|i| format!("s{i}0")).collect::<Vec<_>>(),
+                1.0,
             ),
             panel(
                 "Fig. 5-6: SPRTs for sensor-1 failures (s10 and s21 … s51)",
                 "s",
-                span(&logged.sprt, &pick56, 1.0),
-                series(
-                    t,
-                    &logged.sprt,
-                    &pick56,
-                    &["s10".into(), "s21".into(), "s31".into(), "s41".into(), "s51".into()],
-                    1.0,
-                ),
+                (t, &logged.sprt),
+                &pick56,
+                &["s10".into(), "s21".into(), "s31".into(), "s41".into(), "s51".into()],
+                1.0,
             ),
             panel(
                 "Fig. 5-7: Kalman-filter residuals (×1000), same run, Table 5-2's gain",
                 "KF residual ×1000",
-                span(&trace.kalman, &five, 1e3),
-                series(t, &trace.kalman, &five, &names("v_KF "), 1e3),
+                (t, &trace.kalman),
+                &five,
+                &names("v_KF "),
+                1e3,
             ),
         ],
         panel_size: (900, 380),

@@ -266,19 +266,10 @@ fn parity_design_json_matches_the_library_bit_for_bit() {
     assert_eq!(doc["ensemble"]["seed"].as_u64(), Some(239457));
     // The same design from the library.
     use fdcert::examples::f100::F100Model;
-    use fdcert::parity::{CheckMethod, DesignOptions, GramMethod, design};
+    use fdcert::parity::design;
     let m = F100Model::table_4_1();
     let ensemble = m.ensemble(20, 239457, false).unwrap();
-    let options = DesignOptions {
-        max_order: 1,
-        all_orders: true,
-        checks: 10,
-        gram: GramMethod::NullSpace,
-        method: CheckMethod::RobustDetection,
-        noise: m.design_noise().unwrap(),
-        bias_sizes: m.design_inputs.bias_sizes.clone(),
-    };
-    let lib = design(&ensemble, &options).unwrap();
+    let lib = design(&ensemble, &m.design_options(1).unwrap()).unwrap();
     for (c, l) in checks.iter().zip(&lib.checks) {
         assert_eq!(c["metric"].as_f64(), Some(l.check.metric));
         let w: Vec<f64> = c["coefficients"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();

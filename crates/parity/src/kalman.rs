@@ -84,14 +84,19 @@ impl KalmanFilter {
         self.nominal.a() * (Mat::<f64>::identity(n, n) - &self.gain * self.nominal.c())
     }
 
-    fn error_dynamics_radius(&self) -> Result<f64, ParityError> {
+    /// The eigenvalues (re, im) of A(I − K C).
+    fn error_eigenvalues(&self) -> Result<Vec<(f64, f64)>, ParityError> {
         let eig = self.error_dynamics().eigenvalues().map_err(|_| {
             ParityError::System(LinsysError::Decomposition {
                 what: "A(I − K C)",
                 decomposition: "eigenvalue iteration",
             })
         })?;
-        Ok(eig.iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max))
+        Ok(eig.iter().map(|z| (z.re, z.im)).collect())
+    }
+
+    fn error_dynamics_radius(&self) -> Result<f64, ParityError> {
+        Ok(self.error_eigenvalues()?.iter().map(|(re, im)| re.hypot(*im)).fold(0.0, f64::max))
     }
 
     /// The "equivalent continuous-time eigenvalues" of Sec. 5.2, (λ − 1)/Δt for
@@ -103,13 +108,8 @@ impl KalmanFilter {
     /// The eigenvalue iteration failed.
     pub fn continuous_eigenvalues(&self) -> Result<Vec<(f64, f64)>, ParityError> {
         let dt = self.nominal.dt();
-        let eig = self.error_dynamics().eigenvalues().map_err(|_| {
-            ParityError::System(LinsysError::Decomposition {
-                what: "A(I − K C)",
-                decomposition: "eigenvalue iteration",
-            })
-        })?;
-        let mut out: Vec<(f64, f64)> = eig.iter().map(|z| ((z.re - 1.0) / dt, z.im / dt)).collect();
+        let mut out: Vec<(f64, f64)> =
+            self.error_eigenvalues()?.iter().map(|(re, im)| ((re - 1.0) / dt, im / dt)).collect();
         out.sort_by(|a, b| a.0.total_cmp(&b.0));
         Ok(out)
     }

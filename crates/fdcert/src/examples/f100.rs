@@ -17,7 +17,7 @@
 //! [`PlaPoint`].
 
 use fdcert_linsys::{LinsysError, StateSpace, expm, faer::Mat, mat_from_rows};
-use fdcert_parity::{Ensemble, Noise, ParityError, Perturbation};
+use fdcert_parity::{CheckMethod, DesignOptions, Ensemble, GramMethod, Noise, ParityError, Perturbation};
 use serde::Deserialize;
 
 const MODEL_JSON: &str = include_str!("../../../../testdata/f100/model.json");
@@ -152,6 +152,24 @@ impl F100Model {
     /// `size` = 0.
     pub fn ensemble(&self, size: usize, seed: u64, true_model: bool) -> Result<Ensemble, ParityError> {
         Ensemble::perturbed(&self.system()?, &self.perturbation()?, size, seed, true_model)
+    }
+
+    /// DESIGN's settings of Table 4-4: robust detection on the null-space C₀,
+    /// orders 0..=`max_order` pooled, one check per sensor and order, Fig. C-2's
+    /// noise and bias sizes (Fig. C-2 itself has `max_order` = 0: Table 5-1).
+    ///
+    /// # Errors
+    /// Never for the shipped data.
+    pub fn design_options(&self, max_order: usize) -> Result<DesignOptions, ParityError> {
+        Ok(DesignOptions {
+            max_order,
+            all_orders: true,
+            checks: (max_order + 1) * self.outputs.len(),
+            gram: GramMethod::NullSpace,
+            method: CheckMethod::RobustDetection,
+            noise: self.design_noise()?,
+            bias_sizes: self.design_inputs.bias_sizes.clone(),
+        })
     }
 
     /// DESIGN's Q and R (Fig. C-2, R as read in [`DesignInputs::r`]).
