@@ -316,6 +316,12 @@ fn walk(
     }
 }
 
+/// An upper bound on the Lebesgue constant Σ|l_i(t)| of four-point Lagrange
+/// interpolation on equispaced nodes for t in [0, 3] (its maximum, in the
+/// end intervals, is about 1.63): node errors reach an interpolated value
+/// multiplied by at most this.
+const LEBESGUE: f64 = 2.0;
+
 /// sup over x of |(x³ - 3x) φ(x)| (about 0.5507, at x ≈ 0.742), rounded up:
 /// bounds |∂⁴P/∂m⁴| by 2·this/σ⁴ for both P(|N(m, σ²)| > ε) and P(|N(m, σ²)| <= ε).
 const MAX_HE3_PDF: f64 = 0.551;
@@ -327,10 +333,12 @@ const MAX_HE3_PDF: f64 = 0.551;
 /// has failed; the combination where all others are healthy is summed
 /// directly.  Four-point Lagrange interpolation errs by at most
 /// h⁴/24·sup|S''''| with sup|S''''| <= W·2·MAX_HE3_PDF/σ⁴ (W the last
-/// component's failure mass); weighted by the other components' failure mass
-/// this is held to a quarter of the tolerance, the nodes' cutoff to another
-/// quarter, the direct sum's cutoff to half.  `None` when the grid would not
-/// be smaller than the combinations it replaces.
+/// component's failure mass).  The budget, each part weighted by the mass it
+/// applies to: the direct sum's cutoff tol/2; the interpolation tol/4; the
+/// nodes' cutoff tol/8 of node error, which reaches an interpolated value
+/// amplified by at most the Lebesgue constant 2 (so tol/4).  The charged
+/// bounds therefore add to at most tol.  `None` when the grid would not be
+/// smaller than the combinations it replaces.
 fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option<Vec<[f64; 3]>> {
     let l = d.resp.len();
     if l < 2 || d.k == 0 {
@@ -344,10 +352,11 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
     }
     let w_leaf: f64 = leaf.prefix[leaf.g.len()];
     let w_outer_failed = -d.survival[..last].iter().map(|s| s.ln()).sum::<f64>().exp_m1();
-    // Budget: the direct sum's cutoff has tol/2 (cutoff_for); the tabulated
-    // part's cutoff tol/4 over its own mass, the interpolation tol/4.
+    // Budget: the direct sum's cutoff has tol/2 (cutoff_for); the nodes'
+    // cutoff tol/8 over the tabulated mass, charged twice (LEBESGUE) in
+    // `Interpolation::add`; the interpolation tol/4.
     let tabulated_mass = w_outer_failed * w_leaf;
-    let node_cut = cutoff_for(0.5 * cut.tol, tabulated_mass);
+    let node_cut = cutoff_for(0.5 * cut.tol / LEBESGUE, tabulated_mass);
     let fourth = w_leaf * 2.0 * MAX_HE3_PDF / d.sd.powi(4);
     let budget = 0.25 * cut.tol;
     // Four-point Lagrange on equispaced nodes: |error| <= max|Π(t - i)|/24 · h⁴ · sup|S''''|,
@@ -432,7 +441,7 @@ impl Interpolation<'_> {
             }
             a[0] += w * tp.max(0.0);
             a[1] += w * fn_.max(0.0);
-            a[2] += w * (2.0 * node_err + self.unit_bound);
+            a[2] += w * (LEBESGUE * node_err + self.unit_bound);
             if healthy > 0.0 {
                 let m = d.base + o;
                 let out = prob_outside(e, m, d.sd);

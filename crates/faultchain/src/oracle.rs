@@ -160,7 +160,7 @@ pub(crate) fn restricted<D: Dynamics>(
 }
 
 /// Most sequences the general-chain enumeration will visit.
-const MAX_SEQUENCES: f64 = 6.8e7; // 4^13
+const MAX_SEQUENCES: f64 = 67_108_864.0; // 4^13
 
 /// General chain: depth-first over θ_0 = 0, θ_1, …, θ_k on the 2^ℓ modes,
 /// all transitions followed (zero-probability ones contribute zero); the
@@ -303,9 +303,9 @@ fn chain_sums<D: Dynamics>(
 ) -> Result<(Vec<Vec<StepMetrics>>, Vec<f64>), FaultChainError> {
     let m = chain.transition.len();
     let last = *steps.last().expect("non-empty");
-    if (m as f64).powi(last as i32 + 1) > 4.0 * MAX_SEQUENCES {
+    if (m as f64).powi(last as i32 + 1) > MAX_SEQUENCES {
         return Err(FaultChainError::Unsupported(format!(
-            "the general-chain enumeration would visit {m}^{} sequences (at most 4^14)",
+            "the general-chain enumeration would visit {m}^{} sequences (at most 4^13 = 6.7e7)",
             last + 1
         )));
     }
