@@ -82,8 +82,14 @@ fn check(c: &Case) -> Result<(), TestCaseError> {
     let thresholds = [Threshold::Constant(c.eps)];
     let at = [c.k / 2, c.k];
     let run = |precision| {
-        analyze(&det, &comps, &thresholds, &at, &AnalysisOptions { algorithm: Algorithm::Shift, precision, progress: None })
-            .unwrap()
+        analyze(
+            &det,
+            &comps,
+            &thresholds,
+            &at,
+            &AnalysisOptions { algorithm: Algorithm::Shift, precision, progress: None },
+        )
+        .unwrap()
     };
     let exact = run(Precision::Exact);
     let bounded = run(Precision::Bounded { tol: c.tol });

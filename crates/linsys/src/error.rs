@@ -37,12 +37,37 @@ pub enum LinsysError {
         value: f64,
     },
     /// A steady-state solve needs a Schur-stable A.
-    #[error("{what} is not Schur stable: spectral radius {spectral_radius} >= 1")]
+    #[error(
+        "{what} is not Schur stable: spectral radius {spectral_radius} is not below 1 - {margin:.1e} \
+         (1 less the eigenvalues' rounding margin; poles on the unit circle count as unstable)"
+    )]
     NotStable {
         /// Which matrix.
         what: &'static str,
         /// Its spectral radius.
         spectral_radius: f64,
+        /// How far below 1 the radius must be (the eigenvalue iteration's rounding margin).
+        margin: f64,
+    },
+    /// A matrix that must be symmetric (a covariance) is not, beyond rounding.
+    #[error("{what} must be symmetric: ‖M − Mᵀ‖₁/‖M‖₁ = {asymmetry:.3e} exceeds 100 ε")]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// ‖M − Mᵀ‖₁/‖M‖₁.
+        asymmetry: f64,
+    },
+    /// A covariance has a negative eigenvalue beyond rounding.
+    #[error("{what} must be positive {definiteness} ({why}): its smallest eigenvalue is {min_eigenvalue:e}")]
+    NotDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// "definite" or "semidefinite".
+        definiteness: &'static str,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// Why the computation needs it.
+        why: &'static str,
     },
     /// A Riccati equation has no stabilizing solution (or the iteration failed to find it).
     #[error("the {equation} has no stabilizing solution: {reason}")]

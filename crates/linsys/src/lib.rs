@@ -35,7 +35,7 @@ pub use error::LinsysError;
 pub use faer;
 pub use lft::upper_lft;
 pub use lyapunov::{dlyap, lyapunov_residual};
-pub use matrix::mat_from_rows;
+pub use matrix::{mat_from_rows, require_schur_stable};
 pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
 pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};

@@ -3,7 +3,7 @@
 //! 003 eqs. (A-2-45)-(A-2-47), (C-6)-(C-8)).
 
 use crate::error::LinsysError;
-use crate::matrix::{check, check_square, max_abs, require_stable, symmetrize};
+use crate::matrix::{check, check_square, max_abs, require_schur_stable, symmetrize};
 use faer::{Mat, MatRef};
 
 /// Most doubling steps: A^(2^k) reaches 1e-300 by k = 60 for any
@@ -22,7 +22,8 @@ const MAX_DOUBLINGS: usize = 64;
 /// # Errors
 /// [`LinsysError::NotSquare`]/[`LinsysError::DimensionMismatch`] for bad
 /// shapes, [`LinsysError::NonFinite`], [`LinsysError::NotStable`] with the
-/// spectral radius when ρ(A) >= 1.
+/// spectral radius when A is not Schur stable with the eigenvalues' rounding
+/// margin (poles on the unit circle are `NotStable`, not a huge finite X).
 ///
 /// # Accuracy
 /// Relative residual ‖X - A X Aᵀ - Q‖/‖X‖ below 1e-12 on the reference
@@ -38,7 +39,7 @@ const MAX_DOUBLINGS: usize = 64;
 pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysError> {
     let n = check_square("A", a)?;
     check("Q", q, n, n)?;
-    require_stable("A", a)?;
+    require_schur_stable("A", a)?;
     let symmetric = (0..n).all(|i| (0..i).all(|j| q[(i, j)] == q[(j, i)]));
     let mut x = q.to_owned();
     let mut ak = a.to_owned();

@@ -52,20 +52,26 @@ pub fn mat_from_rows(what: &'static str, rows: &[Vec<f64>]) -> Result<Mat<f64>, 
     Ok(Mat::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
 }
 
-/// The largest absolute entry.
+/// The larger of two values, NaN if either is NaN (`f64::max` drops a NaN,
+/// so that a matrix of NaN would read as 0 and pass a convergence test).
+pub(crate) fn max_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) }
+}
+
+/// The largest absolute entry; NaN if any entry is NaN.
 pub(crate) fn max_abs(m: MatRef<'_, f64>) -> f64 {
     let mut v = 0.0f64;
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
-            v = v.max(m[(i, j)].abs());
+            v = max_nan(v, m[(i, j)].abs());
         }
     }
     v
 }
 
-/// The induced 1-norm (largest column sum of absolute values).
+/// The induced 1-norm (largest column sum of absolute values); NaN if any entry is NaN.
 pub(crate) fn norm_1(m: MatRef<'_, f64>) -> f64 {
-    (0..m.ncols()).map(|j| (0..m.nrows()).map(|i| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    (0..m.ncols()).map(|j| (0..m.nrows()).map(|i| m[(i, j)].abs()).sum::<f64>()).fold(0.0, max_nan)
 }
 
 /// The spectral radius max |λ_i(A)|.
@@ -75,13 +81,58 @@ pub(crate) fn spectral_radius(what: &'static str, a: MatRef<'_, f64>) -> Result<
     }
     let eig =
         a.eigenvalues().map_err(|_| LinsysError::Decomposition { what, decomposition: "eigenvalue iteration" })?;
-    Ok(eig.iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max))
+    let rho = eig.iter().map(|z| z.re.hypot(z.im)).fold(0.0, max_nan);
+    if rho.is_nan() {
+        return Err(LinsysError::Decomposition { what, decomposition: "eigenvalue iteration (NaN eigenvalue)" });
+    }
+    Ok(rho)
 }
 
-/// Errors unless A is Schur stable; returns its spectral radius.
-pub(crate) fn require_stable(what: &'static str, a: MatRef<'_, f64>) -> Result<f64, LinsysError> {
+/// How far below 1 a computed spectral radius must be for A to count as
+/// Schur stable: 16·n·ε·max(1, ‖A‖₁), a multiple of the backward error of
+/// the eigenvalue iteration.  Poles on the unit circle come out of it at
+/// |λ| = 1 ± a few ε (the ZOH of 1/(s² + 1) gives 1 − 1.1e-16), so a plain
+/// ρ < 1 test would call a marginal system stable and return a finite H2
+/// norm or covariance for it.
+pub(crate) fn stability_margin(a: MatRef<'_, f64>) -> f64 {
+    16.0 * a.nrows() as f64 * f64::EPSILON * norm_1(a).max(1.0)
+}
+
+/// Errors unless A is Schur stable with the margin of [`stability_margin`];
+/// returns its spectral radius.
+///
+/// # Errors
+/// [`LinsysError::NotStable`] with ρ(A) and the margin; a failed eigenvalue
+/// iteration.
+pub fn require_schur_stable(what: &'static str, a: MatRef<'_, f64>) -> Result<f64, LinsysError> {
     let rho = spectral_radius(what, a)?;
-    if rho < 1.0 { Ok(rho) } else { Err(LinsysError::NotStable { what, spectral_radius: rho }) }
+    let margin = stability_margin(a);
+    if rho < 1.0 - margin { Ok(rho) } else { Err(LinsysError::NotStable { what, spectral_radius: rho, margin }) }
+}
+
+/// Errors unless a covariance is symmetric to rounding: ‖M − Mᵀ‖₁ at most
+/// 100 ε ‖M‖₁ (scipy's test).  Solvers that read one triangle would
+/// otherwise solve a different equation than the one the full matrix states.
+pub(crate) fn check_symmetric(what: &'static str, m: MatRef<'_, f64>) -> Result<(), LinsysError> {
+    let diff = Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] - m[(j, i)]);
+    let asym = norm_1(diff.as_ref());
+    let size = norm_1(m);
+    if asym > 100.0 * f64::EPSILON * size {
+        return Err(LinsysError::NotSymmetric { what, asymmetry: asym / size.max(f64::MIN_POSITIVE) });
+    }
+    Ok(())
+}
+
+/// The smallest eigenvalue of a symmetric matrix (lower triangle read), and
+/// the rounding level 100·n·ε·‖M‖₁ below which a negative one counts as 0.
+pub(crate) fn min_eigenvalue(what: &'static str, m: MatRef<'_, f64>) -> Result<(f64, f64), LinsysError> {
+    if m.nrows() == 0 {
+        return Ok((0.0, 0.0));
+    }
+    let eig = m
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|_| LinsysError::Decomposition { what, decomposition: "symmetric eigenvalue iteration" })?;
+    Ok((eig[0], 100.0 * m.nrows() as f64 * f64::EPSILON * norm_1(m)))
 }
 
 /// (M + Mᵀ)/2.

@@ -4,7 +4,10 @@
 //! E[G w vᵀ] = S.
 
 use crate::error::LinsysError;
-use crate::matrix::{check, check_square, max_abs, spectral_radius, symmetrize};
+use crate::lyapunov::dlyap;
+use crate::matrix::{
+    check, check_square, check_symmetric, max_abs, min_eigenvalue, spectral_radius, stability_margin, symmetrize,
+};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 
@@ -59,14 +62,27 @@ pub fn kalman_steady_state(
 /// The correlated case is reduced to the uncorrelated one (A - S R⁻¹ C,
 /// G Q_w Gᵀ - S R⁻¹ Sᵀ), then the structure-preserving doubling algorithm
 /// (Chu, Fan, Lin 2005) on the dual control equation: H_k → P
-/// quadratically.  The result is checked: its Riccati residual, and the
-/// stability of the predictor error dynamics A - L C.
+/// quadratically.  The doubling's accumulated rounding is then removed by
+/// Newton (Hewer/Kleinman) steps in defect-correction form, Δ = F Δ Fᵀ +
+/// 𝓡(P) with F = A − L C, taken while they lower the residual.  The result
+/// is checked: its Riccati residual, and the stability of the predictor
+/// error dynamics A - L C.
 ///
 /// # Errors
-/// Bad shapes or non-finite entries; R not positive definite
-/// ([`LinsysError::InvalidParameter`] naming R); no stabilizing solution
-/// ([`LinsysError::NoStabilizingSolution`]: (A, C) not detectable, or the
-/// iteration did not converge).
+/// Bad shapes or non-finite entries; Q_w or R not symmetric
+/// ([`LinsysError::NotSymmetric`]); Q_w or the joint noise covariance
+/// [[G Q_w Gᵀ, S], [Sᵀ, R]] not positive semidefinite, or R not positive
+/// definite ([`LinsysError::NotDefinite`]: the filter inverts C P Cᵀ + R,
+/// and with a singular R the filtering equation may have no stabilizing
+/// solution; scipy's `solve_discrete_are` solves the control equation, which
+/// tolerates it); no stabilizing solution ([`LinsysError::NoStabilizingSolution`]:
+/// (A, C) not detectable, a doubling step that broke down, or an iteration
+/// that did not converge).
+///
+/// # Accuracy
+/// Relative Riccati residual at rounding level (below 1e-13 on the scipy
+/// reference systems and the DAREX cases in tests/reference.rs and
+/// tests/riccati.rs, against high-precision solutions).
 pub fn kalman_steady_state_with_noise_input(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
@@ -85,52 +101,65 @@ pub fn kalman_steady_state_with_noise_input(
     if let Some(s) = s {
         check("S", s, n, p_out)?;
     }
-    let r_llt = r.llt(Side::Lower).map_err(|_| LinsysError::InvalidParameter {
-        name: "R (measurement noise covariance)",
-        value: if p_out > 0 { r[(0, 0)] } else { f64::NAN },
-        expected: "symmetric positive definite",
-    })?;
-    let r_inv = r_llt.solve(Mat::<f64>::identity(p_out, p_out));
-    let q_full = g * q_w * g.transpose();
-    let (a_eff, q_eff) = match s {
-        Some(s) => (a - s * &r_inv * c, &q_full - s * &r_inv * s.transpose()),
-        None => (a.to_owned(), q_full.clone()),
-    };
-    // SDA on X = Â X (I + Ĝ X)⁻¹ Âᵀ-dual: A₀ = Aᵀ, G₀ = Cᵀ R⁻¹ C, H₀ = Q.
-    let eye = Mat::<f64>::identity(n, n);
-    let mut ak = a_eff.transpose().to_owned();
-    let mut gk = c.transpose() * &r_inv * c;
-    let mut hk = symmetrize(&q_eff);
-    let mut converged = false;
-    for _ in 0..MAX_STEPS {
-        let w = &eye + &gk * &hk;
-        let lu = w.partial_piv_lu();
-        let w_inv_a = lu.solve(&ak);
-        let w_inv_g = lu.solve(&gk);
-        let a_next = &ak * &w_inv_a;
-        let g_next = &gk + &ak * &w_inv_g * ak.transpose();
-        let h_next = &hk + ak.transpose() * &hk * &w_inv_a;
-        let change = max_abs((&h_next - &hk).as_ref());
-        let size = max_abs(h_next.as_ref());
-        ak = a_next;
-        gk = symmetrize(&g_next);
-        hk = symmetrize(&h_next);
-        if !size.is_finite() {
-            break;
-        }
-        if change <= 4.0 * f64::EPSILON * size {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return Err(LinsysError::NoStabilizingSolution {
-            equation: "filter Riccati equation",
-            reason: "the doubling iteration did not converge ((A, C) may not be detectable)",
+    check_symmetric("Q_w (process noise covariance)", q_w)?;
+    check_symmetric("R (measurement noise covariance)", r)?;
+    let (q_min, q_level) = min_eigenvalue("Q_w", q_w)?;
+    if q_min < -q_level {
+        return Err(LinsysError::NotDefinite {
+            what: "Q_w (process noise covariance)",
+            definiteness: "semidefinite",
+            min_eigenvalue: q_min,
+            why: "it is a covariance",
         });
     }
-    let p = hk;
-    let innovation = c * &p * c.transpose() + r;
+    let r_not_definite = |min_eigenvalue| LinsysError::NotDefinite {
+        what: "R (measurement noise covariance)",
+        definiteness: "definite",
+        min_eigenvalue,
+        why: "the Kalman filter inverts C P Cᵀ + R; with a singular R the filtering Riccati equation may have \
+              no stabilizing solution",
+    };
+    let (r_min, _) = min_eigenvalue("R", r)?;
+    let r_llt = r.llt(Side::Lower).map_err(|_| r_not_definite(r_min))?;
+    if r_min <= 0.0 {
+        return Err(r_not_definite(r_min));
+    }
+    let r_inv = symmetrize(&r_llt.solve(Mat::<f64>::identity(p_out, p_out)));
+    let q_full = symmetrize(&(g * q_w * g.transpose()));
+    let (a_eff, q_eff) = match s {
+        Some(s) => (a - s * &r_inv * c, symmetrize(&(&q_full - s * &r_inv * s.transpose()))),
+        None => (a.to_owned(), q_full.clone()),
+    };
+    if s.is_some() {
+        let (m, level) = min_eigenvalue("G Q_w Gᵀ − S R⁻¹ Sᵀ", q_eff.as_ref())?;
+        if m < -level.max(100.0 * n as f64 * f64::EPSILON * max_abs(q_full.as_ref())) {
+            return Err(LinsysError::NotDefinite {
+                what: "G Q_w Gᵀ − S R⁻¹ Sᵀ (the joint noise covariance's Schur complement)",
+                definiteness: "semidefinite",
+                min_eigenvalue: m,
+                why: "[[G Q_w Gᵀ, S], [Sᵀ, R]] is a covariance",
+            });
+        }
+    }
+    let mut p = doubling(a_eff.as_ref(), c, r_inv.as_ref(), q_eff.as_ref())?;
+    // Newton steps in defect-correction form while they lower the residual.
+    let mut res = riccati_defect(a_eff.as_ref(), c, r, q_eff.as_ref(), &p)?;
+    for _ in 0..MAX_NEWTON {
+        let size = max_abs(res.defect.as_ref());
+        if size == 0.0 {
+            break;
+        }
+        let Ok(delta) = dlyap(res.closed_loop.as_ref(), res.defect.as_ref()) else { break };
+        let p_next = symmetrize(&(&p + &delta));
+        let Ok(next) = riccati_defect(a_eff.as_ref(), c, r, q_eff.as_ref(), &p_next) else { break };
+        let next_size = max_abs(next.defect.as_ref());
+        if next_size.is_nan() || next_size >= size {
+            break;
+        }
+        p = p_next;
+        res = next;
+    }
+    let innovation = symmetrize(&(c * &p * c.transpose() + r));
     let innov_inv = innovation.partial_piv_lu().solve(Mat::<f64>::identity(p_out, p_out));
     let pct = &p * c.transpose();
     let filter_gain = &pct * &innov_inv;
@@ -140,15 +169,22 @@ pub fn kalman_steady_state_with_noise_input(
     };
     let closed = a - &predictor_gain * c;
     let closed_loop_radius = spectral_radius("A - L C", closed.as_ref())?;
-    if closed_loop_radius >= 1.0 {
+    if closed_loop_radius >= 1.0 - stability_margin(closed.as_ref()) {
         return Err(LinsysError::NoStabilizingSolution {
             equation: "filter Riccati equation",
-            reason: "the solution found does not stabilize A - L C ((A, G) may not be stabilizable)",
+            reason: "the solution found does not stabilize A - L C ((A, G) may not be stabilizable, or the \
+                     closed loop has poles on the unit circle)",
         });
     }
     // Residual of P = A P Aᵀ + Q - L (C P Cᵀ + R) Lᵀ.
     let rhs = a * &p * a.transpose() + &q_full - &predictor_gain * &innovation * predictor_gain.transpose();
     let residual = max_abs((&p - &rhs).as_ref()) / max_abs(p.as_ref()).max(f64::MIN_POSITIVE);
+    if !residual.is_finite() {
+        return Err(LinsysError::NoStabilizingSolution {
+            equation: "filter Riccati equation",
+            reason: "the solution is not finite",
+        });
+    }
     Ok(KalmanSolution {
         p,
         filter_gain,
@@ -157,4 +193,78 @@ pub fn kalman_steady_state_with_noise_input(
         closed_loop_radius,
         residual,
     })
+}
+
+/// Most Newton refinement steps after the doubling (one is usually enough).
+const MAX_NEWTON: usize = 3;
+
+/// The structure-preserving doubling algorithm for the uncorrelated filter
+/// equation P = A P Aᵀ − A P Cᵀ (C P Cᵀ + R)⁻¹ C P Aᵀ + Q, on the dual
+/// control form: A₀ = Aᵀ, G₀ = Cᵀ R⁻¹ C, H₀ = Q.
+fn doubling(
+    a: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    r_inv: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> Result<Mat<f64>, LinsysError> {
+    let n = a.nrows();
+    let eye = Mat::<f64>::identity(n, n);
+    let mut ak = a.transpose().to_owned();
+    let mut gk = symmetrize(&(c.transpose() * r_inv * c));
+    let mut hk = q.to_owned();
+    for _ in 0..MAX_STEPS {
+        let w = &eye + &gk * &hk;
+        let lu = w.partial_piv_lu();
+        let w_inv_a = lu.solve(&ak);
+        let w_inv_g = lu.solve(&gk);
+        let a_next = &ak * &w_inv_a;
+        let g_next = &gk + &ak * &w_inv_g * ak.transpose();
+        let h_next = &hk + ak.transpose() * &hk * &w_inv_a;
+        // max_abs propagates NaN: a breakdown never reads as convergence.
+        let change = max_abs((&h_next - &hk).as_ref());
+        let size = max_abs(h_next.as_ref());
+        if !size.is_finite() || !change.is_finite() || !max_abs(a_next.as_ref()).is_finite() {
+            return Err(LinsysError::NoStabilizingSolution {
+                equation: "filter Riccati equation",
+                reason: "a doubling step broke down (I + G_k H_k singular or the iterates overflowed: \
+                         (A, C) may not be detectable, or the noise covariance is indefinite)",
+            });
+        }
+        ak = a_next;
+        gk = symmetrize(&g_next);
+        hk = symmetrize(&h_next);
+        if change <= 4.0 * f64::EPSILON * size {
+            return Ok(hk);
+        }
+    }
+    Err(LinsysError::NoStabilizingSolution {
+        equation: "filter Riccati equation",
+        reason: "the doubling iteration did not converge ((A, C) may not be detectable)",
+    })
+}
+
+/// The Riccati defect 𝓡(P) = A P Aᵀ + Q − A P Cᵀ (C P Cᵀ + R)⁻¹ C P Aᵀ − P of
+/// the uncorrelated filter equation and the closed loop F = A − L C at P.
+struct Defect {
+    defect: Mat<f64>,
+    closed_loop: Mat<f64>,
+}
+
+fn riccati_defect(
+    a: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    p: &Mat<f64>,
+) -> Result<Defect, LinsysError> {
+    let innovation = symmetrize(&(c * p * c.transpose() + r));
+    let llt = innovation.llt(Side::Lower).map_err(|_| LinsysError::NoStabilizingSolution {
+        equation: "filter Riccati equation",
+        reason: "the innovation covariance C P Cᵀ + R is not positive definite at the iterate",
+    })?;
+    let apct = a * p * c.transpose();
+    let gain = llt.solve(apct.transpose()).transpose().to_owned();
+    let closed_loop = a - &gain * c;
+    let defect = symmetrize(&(a * p * a.transpose() + q - &gain * apct.transpose() - p));
+    Ok(Defect { defect, closed_loop })
 }

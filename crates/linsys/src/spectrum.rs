@@ -4,7 +4,7 @@
 
 use crate::error::LinsysError;
 use crate::lyapunov::dlyap;
-use crate::matrix::spectral_radius;
+use crate::matrix::require_schur_stable;
 use crate::statespace::StateSpace;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -84,10 +84,7 @@ pub fn autocovariances_from_spectrum(
     max_lag: usize,
     points: Option<usize>,
 ) -> Result<Vec<Mat<f64>>, LinsysError> {
-    let rho = spectral_radius("A", sys.a())?;
-    if rho >= 1.0 {
-        return Err(LinsysError::NotStable { what: "A", spectral_radius: rho });
-    }
+    let rho = require_schur_stable("A", sys.a())?;
     let needed = if rho > 0.0 { (-39.0 / rho.ln()).ceil() as usize } else { 0 };
     let count = points.unwrap_or_else(|| (needed + 2 * max_lag + 2).max(64));
     let omegas: Vec<f64> = (0..count).map(|k| std::f64::consts::TAU * k as f64 / count as f64).collect();

@@ -4,7 +4,7 @@
 //! eq. (11) does.
 
 use crate::error::LinsysError;
-use crate::matrix::{block2, check, check_square};
+use crate::matrix::{block2, check, check_square, max_nan};
 use faer::{Mat, MatRef};
 use std::ops::Range;
 
@@ -374,7 +374,8 @@ pub(crate) fn invert_checked(
         return Ok(Mat::zeros(0, 0));
     }
     let sv = m.singular_values().map_err(|_| LinsysError::Decomposition { what, decomposition: "SVD" })?;
-    let (hi, lo) = (sv.iter().copied().fold(0.0, f64::max), sv.iter().copied().fold(f64::INFINITY, f64::min));
+    let (hi, lo) =
+        (sv.iter().copied().fold(0.0, max_nan), sv.iter().copied().fold(f64::INFINITY, |a, b| -max_nan(-a, -b)));
     let rcond = if hi > 0.0 { lo / hi } else { 0.0 };
     if rcond.is_nan() || rcond <= 1e-13 {
         return Err(LinsysError::IllPosed { what, loop_gain, rcond });

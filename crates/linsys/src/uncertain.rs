@@ -7,7 +7,7 @@
 
 use crate::error::LinsysError;
 use crate::lft::upper_lft;
-use crate::matrix::spectral_radius;
+use crate::matrix::require_schur_stable;
 use crate::spectrum::{autocovariances, frequency_response};
 use crate::statespace::StateSpace;
 use faer::c64;
@@ -264,10 +264,7 @@ impl UncertainSystem {
         let mut peaks = Vec::new();
         for d in [lo, 0.5 * (lo + hi), hi] {
             let sys = self.at(&[d])?;
-            let rho = spectral_radius("A of Δ ⋆ M", sys.a())?;
-            if rho >= 1.0 {
-                return Err(LinsysError::NotStable { what: "A of Δ ⋆ M", spectral_radius: rho });
-            }
+            require_schur_stable("A of Δ ⋆ M", sys.a())?;
             if sys.n_states() > 0 {
                 let eig = sys.a().eigenvalues().map_err(|_| LinsysError::Decomposition {
                     what: "A of Δ ⋆ M",

@@ -125,3 +125,22 @@ fn named_groups_select_and_append() {
     assert_eq!(two.output_range("r").unwrap(), 1..2);
     assert!(g.clone().with_inputs(&[("u", 1)]).is_err());
 }
+
+/// Poles on the unit circle: the ZOH of 1/(s² + 1) has |λ| = 1 − 1.1e-16 in
+/// floating point; every steady-state computation calls it unstable instead
+/// of returning a huge finite covariance or H2 norm.
+#[test]
+fn marginal_systems_are_not_stable() {
+    let (ad, bd) =
+        fdcert_linsys::c2d_zoh(mat![[0.0, 1.0], [-1.0, 0.0]].as_ref(), mat![[0.0], [1.0]].as_ref(), 0.1).unwrap();
+    let sys = StateSpace::new(ad.as_ref(), bd.as_ref(), mat![[1.0, 0.0]].as_ref(), mat![[0.0]].as_ref(), 0.1).unwrap();
+    let not_stable = |e: fdcert_linsys::LinsysError| matches!(e, fdcert_linsys::LinsysError::NotStable { .. });
+    assert!(not_stable(fdcert_linsys::h2_norm(&sys).unwrap_err()));
+    assert!(not_stable(fdcert_linsys::autocovariances(&sys, 3).unwrap_err()));
+    assert!(not_stable(fdcert_linsys::autocovariances_from_spectrum(&sys, 3, None).unwrap_err()));
+    let q = &bd * bd.transpose();
+    assert!(not_stable(fdcert_linsys::dlyap(ad.as_ref(), q.as_ref()).unwrap_err()));
+    // Just inside the margin is still stable.
+    let a = mat![[1.0 - 1e-9]];
+    assert!(fdcert_linsys::dlyap(a.as_ref(), mat![[1.0]].as_ref()).is_ok());
+}

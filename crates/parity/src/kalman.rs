@@ -17,7 +17,9 @@ use crate::linalg::{column, require_finite};
 use crate::statistics::Noise;
 use fdcert_linsys::faer::linalg::solvers::Solve;
 use fdcert_linsys::faer::{Mat, MatRef};
-use fdcert_linsys::{KalmanSolution, LinsysError, StateSpace, dlyap, kalman_steady_state_with_noise_input};
+use fdcert_linsys::{
+    KalmanSolution, LinsysError, StateSpace, dlyap, kalman_steady_state_with_noise_input, require_schur_stable,
+};
 
 /// A steady-state Kalman filter on the nominal model.
 #[derive(Debug, Clone)]
@@ -37,10 +39,7 @@ impl KalmanFilter {
         require_len("Kalman gain columns (outputs)", nominal.n_outputs(), gain.ncols())?;
         require_finite("Kalman gain", gain)?;
         let filter = KalmanFilter { nominal: nominal.clone(), gain: gain.to_owned() };
-        let rho = filter.error_dynamics_radius()?;
-        if rho >= 1.0 {
-            return Err(ParityError::System(LinsysError::NotStable { what: "A(I − K C)", spectral_radius: rho }));
-        }
+        filter.require_stable_error_dynamics()?;
         Ok(filter)
     }
 
@@ -95,8 +94,8 @@ impl KalmanFilter {
         Ok(eig.iter().map(|z| (z.re, z.im)).collect())
     }
 
-    fn error_dynamics_radius(&self) -> Result<f64, ParityError> {
-        Ok(self.error_eigenvalues()?.iter().map(|(re, im)| re.hypot(*im)).fold(0.0, f64::max))
+    fn require_stable_error_dynamics(&self) -> Result<f64, ParityError> {
+        Ok(require_schur_stable("A(I − K C)", self.error_dynamics().as_ref())?)
     }
 
     /// The "equivalent continuous-time eigenvalues" of Sec. 5.2, (λ − 1)/Δt for
