@@ -60,7 +60,11 @@ fn logic(diagonal_isolation: bool) -> TwoLevel {
             let a = acf(&ensemble, &m.design_noise().expect("valid"), &Window::new(0, 5, 5)).expect("stable");
             let w = Mat::from_fn(5, 10, |i, j| cks[i].coefficients[j]);
             let cov = &w * &a * w.transpose();
-            let sens: Vec<Vec<f64>> = cks.iter().map(ParityCheck::bias_sensitivities).collect();
+            let sens: Vec<Vec<f64>> = cks
+                .iter()
+                .map(ParityCheck::bias_sensitivities)
+                .collect::<Result<_, _>>()
+                .expect("checks fit their window");
             TwoLevel::for_sensor_checks(&SensorChecks {
                 sensitivities: &sens,
                 covariance: cov.as_ref(),

@@ -30,6 +30,7 @@ impl SensorEstimator {
     /// y_i(k) (the relation is not of order p in y_i), or K outside [0, 1].
     pub fn new(check: &ParityCheck, sensor: usize, blend: f64) -> Result<Self, DetectError> {
         let w = &check.window;
+        require_len("parity check coefficients (the window's length)", w.len(), check.coefficients.len())?;
         require_len("parity check controls (accommodation uses output relations)", 0, w.controls)?;
         if sensor >= w.outputs {
             return Err(DetectError::Dimension { what: "sensor index (0-based)", expected: w.outputs, found: sensor });

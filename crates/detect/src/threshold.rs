@@ -93,6 +93,9 @@ impl UpDownCounter {
         if !(0.0..=1.0).contains(&p_exceed) {
             return Err(invalid("exceedance probability", p_exceed, "in [0, 1]"));
         }
+        if !(unit > 0.0 && unit.is_finite()) {
+            return Err(invalid("lattice unit", unit, "positive and finite"));
+        }
         let floor =
             self.floor.ok_or(invalid("counter floor", f64::NAN, "set (the exact chain needs a finite lattice)"))?;
         let lattice = |x: f64, name: &'static str| -> Result<i64, DetectError> {

@@ -204,6 +204,7 @@ impl TwoLevel {
         let n = s.sensitivities.len();
         crate::error::require_len("bias sizes (one per sensor)", n, s.bias_sizes.len())?;
         crate::error::require_len("residual covariance rows", n, s.covariance.nrows())?;
+        crate::error::require_len("residual covariance columns", n, s.covariance.ncols())?;
         for row in s.sensitivities {
             crate::error::require_len("sensitivities per check (one per sensor)", n, row.len())?;
         }

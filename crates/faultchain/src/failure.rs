@@ -28,10 +28,11 @@ impl FailureLaw {
     /// A geometric law, checked.
     ///
     /// # Errors
-    /// [`FaultChainError::InvalidParameter`] unless 0 <= q <= 1.
+    /// [`FaultChainError::InvalidParameter`] unless 0 <= q < 1 (q = 1, a
+    /// failure certain at step 1, is no fault chain: use a pmf).
     pub fn geometric(q: f64) -> Result<Self, FaultChainError> {
-        if !(0.0..=1.0).contains(&q) {
-            return Err(FaultChainError::InvalidParameter { name: "q", value: q, expected: "a probability in [0, 1]" });
+        if !(0.0..1.0).contains(&q) {
+            return Err(FaultChainError::InvalidParameter { name: "q", value: q, expected: "a probability in [0, 1)" });
         }
         Ok(FailureLaw::Geometric { q })
     }

@@ -368,11 +368,13 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
         f64::INFINITY
     };
     let span = o_max - o_min;
-    let nodes = if span > 0.0 { ((span / h).ceil() as usize).max(3) + 1 } else { 4 };
+    // Counted in f64 first: span/h can exceed usize (tiny tol or σ, huge responses).
+    let nodes = if span > 0.0 { (span / h).ceil().max(3.0) + 1.0 } else { 4.0 };
     let combos = (d.k as f64).powi(last as i32);
-    if nodes as f64 > 0.25 * combos {
+    if nodes.is_nan() || nodes > 0.25 * combos {
         return None;
     }
+    let nodes = nodes as usize;
     let step = span / (nodes - 1) as f64;
     let unit_bound = lagrange * step.powi(4) * fourth;
     // The table: S at every node, per threshold, [TP, FN, cutoff bound].
@@ -564,9 +566,9 @@ pub fn analyze<D: Dynamics + Sync>(
 ) -> Result<Analysis, FaultChainError> {
     det.check(comps, thresholds)?;
     if let Precision::Bounded { tol } = options.precision
-        && (tol.is_nan() || tol <= 0.0)
+        && !(tol > 0.0 && tol < 1.0)
     {
-        return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "positive" });
+        return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "in (0, 1)" });
     }
     if comps.is_empty() {
         return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
@@ -647,6 +649,13 @@ fn fast<D: Dynamics>(
         responses.at(det, comps, k, &mut resp)?;
         if !needed {
             continue;
+        }
+        if let Some(&g) = resp.iter().flatten().find(|g| !g.is_finite()) {
+            return Err(FaultChainError::InvalidParameter {
+                name: "fault response",
+                value: g,
+                expected: "finite (the fault signal drives the residual beyond the floating-point range)",
+            });
         }
         wanted.next();
         let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();

@@ -81,18 +81,20 @@ impl Threshold {
     }
 
     fn check(&self) -> Result<(), FaultChainError> {
-        let bad = |v: f64| v.is_nan() || v <= 0.0;
+        let bad = |v: f64| !(v > 0.0 && v.is_finite());
         match self {
             Threshold::Constant(e) if bad(*e) => {
-                Err(FaultChainError::InvalidParameter { name: "threshold", value: *e, expected: "positive" })
+                Err(FaultChainError::InvalidParameter { name: "threshold", value: *e, expected: "positive and finite" })
             }
             Threshold::Sequence(v) if v.is_empty() => {
                 Err(FaultChainError::Dimension { what: "threshold sequence", expected: 1, found: 0 })
             }
             Threshold::Sequence(v) => match v.iter().find(|&&e| bad(e)) {
-                Some(&e) => {
-                    Err(FaultChainError::InvalidParameter { name: "threshold", value: e, expected: "positive" })
-                }
+                Some(&e) => Err(FaultChainError::InvalidParameter {
+                    name: "threshold",
+                    value: e,
+                    expected: "positive and finite",
+                }),
                 None => Ok(()),
             },
             Threshold::Constant(_) => Ok(()),
@@ -170,8 +172,22 @@ impl<D: Dynamics> Detector<'_, D> {
                 found: self.known_input.nrows(),
             });
         }
+        if let Some(&v) = self.x0.iter().find(|v| !v.is_finite()) {
+            return Err(FaultChainError::InvalidParameter { name: "x0", value: v, expected: "finite" });
+        }
         for c in components {
             c.law.check()?;
+            let values: Vec<f64> = match &c.signal {
+                FaultSignal::Bias(b) | FaultSignal::Ramp(b) => b.clone(),
+                FaultSignal::Samples(v) => v.concat(),
+            };
+            if let Some(&v) = values.iter().find(|v| !v.is_finite()) {
+                return Err(FaultChainError::InvalidParameter {
+                    name: "fault signal (bias, ramp or sample)",
+                    value: v,
+                    expected: "finite",
+                });
+            }
             if let FaultSignal::Samples(v) = &c.signal
                 && (v.is_empty() || v.iter().any(|x| x.len() != v[0].len()))
             {

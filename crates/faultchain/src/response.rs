@@ -39,9 +39,17 @@ pub(crate) fn nominal<D: Dynamics>(det: &Detector<'_, D>) -> Result<Nominal, Fau
         mean_inputs(det).as_ref(),
         det.noise.clone(),
     )?;
-    let mean = (0..m.output_mean.ncols()).map(|k| m.output_mean[(0, k)]).collect();
+    let mean: Vec<f64> = (0..m.output_mean.ncols()).map(|k| m.output_mean[(0, k)]).collect();
     let sd: Vec<f64> = m.output_cov.iter().map(|q| q[(0, 0)].max(0.0).sqrt()).collect();
-    if let Some(k) = sd.iter().position(|&s| s.is_nan() || s <= 0.0) {
+    if let Some(k) = (0..sd.len()).find(|&k| !(sd[k].is_finite() && mean[k].is_finite())) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "residual mean or variance",
+            value: k as f64,
+            expected: "finite at every step (the detector's state overflowed: an unstable filter or huge \
+                       inputs; the value is the first bad step)",
+        });
+    }
+    if let Some(k) = sd.iter().position(|&s| s <= 0.0) {
         return Err(FaultChainError::InvalidParameter {
             name: "residual variance Q_k",
             value: k as f64,

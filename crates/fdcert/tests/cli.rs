@@ -201,11 +201,13 @@ fn analyze_json_has_every_documented_key() {
     assert_eq!(ths.len(), 3);
     for t in ths {
         assert!(t["eps"].as_f64().is_some());
-        for key in ["k", "t_s", "p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "mean", "std"] {
+        for key in ["k", "t_s", "p_tn", "p_fp", "p_fn", "p_tp", "p_f", "mean", "std"] {
             assert_eq!(t[key].as_array().map(Vec::len), Some(3), "{key}");
         }
-        // P^D is undefined at k = 0 (no component can have failed): null, never NaN.
-        assert!(t["p_d"][0].is_null());
+        // P^D is undefined at k = 0 (no component can have failed): listed only
+        // where defined, with its steps, never null or NaN.
+        assert_eq!(t["p_d_k"], serde_json::json!([1200, 2400]));
+        assert_eq!(t["p_d"].as_array().map(Vec::len), Some(2));
         let total: f64 = ["p_tn", "p_fp", "p_fn", "p_tp"].iter().map(|k| t[*k][2].as_f64().unwrap()).sum();
         assert!((total - 1.0).abs() < 1e-12, "{total}");
     }

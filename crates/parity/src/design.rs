@@ -73,6 +73,9 @@ pub struct Design {
     pub orders: Vec<OrderSummary>,
 }
 
+/// The highest parity order [`design`] accepts.
+pub const MAX_ORDER: usize = 20;
+
 /// Runs DESIGN on `ensemble`.
 ///
 /// # Errors
@@ -83,6 +86,17 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
     let (_, nc, no) = ensemble.dims();
     if options.checks == 0 {
         return Err(invalid("number of parity checks", 0.0, "at least 1"));
+    }
+    if options.max_order > MAX_ORDER {
+        return Err(invalid(
+            "max_order",
+            options.max_order as f64,
+            "at most 20 (a window of (p+1)(outputs+inputs) signals: its Gram matrices grow as p², their \
+             decompositions as p³)",
+        ));
+    }
+    if let Some(&b) = options.bias_sizes.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
+        return Err(invalid("bias size", b, "positive and finite"));
     }
     let orders: Vec<usize> =
         if options.all_orders { (0..=options.max_order).collect() } else { vec![options.max_order] };
@@ -123,7 +137,7 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
             let snr = signal_to_noise(&check, acf.as_ref(), &options.bias_sizes)?;
             Ok(DesignedCheck {
                 residual_std: quadratic(&check.coefficients, acf.as_ref(), &check.coefficients).sqrt(),
-                sensitivities: check.bias_sensitivities(),
+                sensitivities: check.bias_sensitivities()?,
                 signal_to_noise: snr,
                 check,
             })

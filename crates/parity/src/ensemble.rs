@@ -102,6 +102,9 @@ pub struct Ensemble {
 /// How far the weights may sum from one (they are then renormalised).
 const WEIGHT_SUM_TOL: f64 = 1e-9;
 
+/// The largest ensemble drawn by [`Ensemble::perturbed`].
+pub const MAX_ENSEMBLE: usize = 1_000_000;
+
 impl Ensemble {
     /// An ensemble of given models and weights.
     ///
@@ -151,8 +154,12 @@ impl Ensemble {
         seed: u64,
         include_nominal: bool,
     ) -> Result<Self, ParityError> {
-        if size == 0 {
-            return Err(invalid("ensemble size", 0.0, "at least 1"));
+        if size == 0 || size > MAX_ENSEMBLE {
+            return Err(invalid(
+                "ensemble size",
+                size as f64,
+                "in 1..=1000000 (each model is held in memory; larger ensembles add nothing to the percentiles)",
+            ));
         }
         let mut rng = ChaCha20Rng::seed_from_u64(seed);
         let mut models = Vec::with_capacity(size);

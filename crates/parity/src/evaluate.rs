@@ -77,7 +77,7 @@ pub fn evaluate(
         return Err(invalid("bias failure magnitude", b, "finite"));
     }
     let covariance = residual_lag_covariances(checks, ensemble, noise, 0)?.remove(0);
-    let sensitivities: Vec<Vec<f64>> = checks.iter().map(ParityCheck::bias_sensitivities).collect();
+    let sensitivities: Vec<Vec<f64>> = checks.iter().map(ParityCheck::bias_sensitivities).collect::<Result<_, _>>()?;
     let no_i = no as i32;
     let hypotheses: Vec<Hypothesis> = (-no_i..=no_i).collect();
     let means: Vec<Vec<f64>> = hypotheses

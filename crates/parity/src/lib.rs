@@ -60,9 +60,9 @@ mod wssr;
 
 pub use arma::{ArPredictor, ArmaModel, miso_arma, robust_ar_predictor};
 pub use bounds::{ErrorBounds, bhattacharyya_bounds, j_divergence_lower_bound, sufficient_samples};
-pub use design::{CheckMethod, Design, DesignOptions, DesignedCheck, OrderSummary, design};
+pub use design::{CheckMethod, Design, DesignOptions, DesignedCheck, MAX_ORDER, OrderSummary, design};
 pub use distance::{Gaussian, bhattacharyya, i_divergence, j_divergence, mahalanobis};
-pub use ensemble::{Ensemble, Perturbation};
+pub use ensemble::{Ensemble, MAX_ENSEMBLE, Perturbation};
 pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entropy_parity};
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};

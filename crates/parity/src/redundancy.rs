@@ -37,8 +37,11 @@ impl ParityCheck {
     }
 
     /// The sensitivity to a unit bias of each sensor, c_j = wᵀ b_j (eq. (C-14a)).
-    pub fn bias_sensitivities(&self) -> Vec<f64> {
-        self.window.bias_sensitivities(&self.coefficients).expect("coefficients fit their window")
+    ///
+    /// # Errors
+    /// Coefficients that do not fit the window (the fields are public).
+    pub fn bias_sensitivities(&self) -> Result<Vec<f64>, ParityError> {
+        self.window.bias_sensitivities(&self.coefficients)
     }
 }
 
@@ -234,7 +237,7 @@ pub fn signal_to_noise(check: &ParityCheck, acf: MatRef<'_, f64>, bias_sizes: &[
         return Err(invalid("residual variance wᵀ ACF w", var, "positive"));
     }
     let sd = var.sqrt();
-    Ok(check.bias_sensitivities().iter().zip(bias_sizes).map(|(c, b)| c * b / sd).collect())
+    Ok(check.bias_sensitivities()?.iter().zip(bias_sizes).map(|(c, b)| c * b / sd).collect())
 }
 
 /// W = [w₁ᵀ; …; w_Nᵀ] of eq. (C-12), every check written in the window of

@@ -10,6 +10,9 @@ use serde::Serialize;
 
 /// Grid step in H/σ of the search for the optimum before refinement.
 const GRID_STEP: f64 = 0.01;
+
+/// The largest |f/σ| [`ThresholdDuplex::optimize`] searches (10⁵ grid points).
+pub const MAX_OPTIMIZED_FAULT: f64 = 1000.0;
 /// The flat interval is where P_S,N is within this factor of its minimum.
 const FLAT_FACTOR: f64 = 1.01;
 
@@ -114,9 +117,18 @@ impl ThresholdDuplex {
     /// flat interval where P_S,N <= 1.01 P* located to 1e-9 by bisection.
     ///
     /// # Errors
-    /// A non-finite fault.
+    /// A non-finite fault, or |f/σ| above [`MAX_OPTIMIZED_FAULT`] (the grid
+    /// would have |f/σ|/0.01 points).
     pub fn optimize(&self, f_over_sigma: f64) -> Result<Optimum, ReliabilityError> {
         self.evaluate(0.0, f_over_sigma)?;
+        if f_over_sigma.abs() > MAX_OPTIMIZED_FAULT {
+            return Err(ReliabilityError::InvalidParameter {
+                name: "f/σ",
+                value: f_over_sigma,
+                expected: "at most 1000 in magnitude for the threshold search (its grid grows with |f/σ|; beyond \
+                           about 40 detection is certain in double precision): give the threshold instead",
+            });
+        }
         let f = f_over_sigma;
         let top = f.abs() + 12.0;
         let steps = (top / GRID_STEP).ceil() as usize;

@@ -125,7 +125,8 @@ impl FdiPerformance {
     /// (seed 002 eqs. (4), (19)), computed as -expm1(N ln1p(-P_F)).
     pub fn false_alarm(&self) -> f64 {
         match self {
-            FdiPerformance::Iid { single, n, .. } => -(*n as f64 * (-single.p_f).ln_1p()).exp_m1(),
+            // 0 − expm1: +0 rather than −0 when nothing can happen.
+            FdiPerformance::Iid { single, n, .. } => 0.0 - (*n as f64 * (-single.p_f).ln_1p()).exp_m1(),
             FdiPerformance::Tabulated { false_alarm, .. } => *false_alarm,
         }
     }
@@ -148,7 +149,7 @@ impl FdiPerformance {
     /// directly as -expm1(…) for IID decisions.
     pub fn detected(&self, k: u64) -> f64 {
         match self {
-            FdiPerformance::Iid { single, n0, .. } => -Self::ln_missed_iid(single, *n0, k).exp_m1(),
+            FdiPerformance::Iid { single, n0, .. } => 0.0 - Self::ln_missed_iid(single, *n0, k).exp_m1(),
             FdiPerformance::Tabulated { missed, .. } => 1.0 - missed[k as usize - 1],
         }
     }

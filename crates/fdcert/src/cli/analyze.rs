@@ -151,6 +151,55 @@ fn input(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("{}: {e}", path.display()))
 }
 
+/// What an analysis will cost, estimated before it runs.
+struct Cost {
+    algorithm: Algorithm,
+    bounded: bool,
+    components: usize,
+    thresholds: usize,
+    states: usize,
+    inputs: usize,
+}
+
+impl Cost {
+    /// Normal-tail terms and state updates: Σ over the reported k of (k+1)^ℓ
+    /// terms per threshold (exact), (k+1)^(ℓ-1) outer combinations of some
+    /// 64-term leaves (bounded), times k simulated steps per tuple
+    /// (restricted); plus superposition's ℓ·K²/2 running-state updates.
+    fn work(&self, steps: &[usize]) -> f64 {
+        let l = self.components as i32;
+        let n2 = (self.states * self.states).max(1) as f64;
+        let per_step = |k: usize| {
+            let k1 = k as f64 + 1.0;
+            match self.algorithm {
+                Algorithm::Restricted => k1.powi(l) * k1 * n2,
+                Algorithm::GeneralChain => 0.0, // limited by the enumeration itself
+                _ if self.bounded => k1.powi(l - 1) * 64.0,
+                _ => k1.powi(l),
+            }
+        };
+        let sums: f64 = steps.iter().map(|&k| per_step(k)).sum::<f64>() * self.thresholds as f64;
+        let last = steps.last().map_or(0.0, |&k| k as f64 + 1.0);
+        let running = if self.algorithm == Algorithm::Superposition {
+            self.components as f64 * last * last / 2.0 * n2
+        } else {
+            0.0
+        };
+        sums + running
+    }
+
+    /// Bytes: per step k up to the horizon, the system's step (LTV), the
+    /// known input, each component's pmf and response, superposition's
+    /// running states; per reported step and threshold the metrics.
+    fn bytes(&self, horizon: usize, reported: usize) -> f64 {
+        let k1 = horizon as f64 + 1.0;
+        let system = (self.states + 1) as f64 * (self.states + self.inputs) as f64;
+        let per_component = 3.0 + if self.algorithm == Algorithm::Superposition { self.states as f64 } else { 0.0 };
+        8.0 * (k1 * (system + self.inputs as f64 + self.components as f64 * per_component)
+            + reported as f64 * (self.thresholds as f64 * 8.0 + 4.0))
+    }
+}
+
 /// Runs the command.
 pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     let spec: AnalyzeSpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
@@ -187,6 +236,8 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             Ok(FaultComponent { name: c.name.clone(), law, signal })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let reported = spec.horizon as f64 / spec.every as f64 + 2.0;
+    super::budget::check("the reported steps", reported, reported * 8.0 * (8.0 * spec.thresholds.len() as f64 + 4.0))?;
     let steps: Vec<usize> = match &a.at {
         Some(at) => at.clone(),
         None => {
@@ -208,6 +259,31 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         }
     };
     let options = AnalysisOptions { algorithm, precision, progress: Some(&report) };
+    let cost = Cost {
+        algorithm: match (algorithm, &spec.model) {
+            (Algorithm::Auto, ModelSpec::Pitot { .. }) => Algorithm::Superposition,
+            (Algorithm::Auto, _) => Algorithm::Shift,
+            (a, _) => a,
+        },
+        bounded: spec.bound.is_some(),
+        components: components.len(),
+        thresholds: thresholds.len(),
+        states: match &spec.model {
+            ModelSpec::Lti { system, .. } => system.a.len(),
+            ModelSpec::PlantFilter { plant, filter, .. } => plant.a.len() + filter.a.len(),
+            ModelSpec::Pitot { .. } => 2,
+        },
+        inputs: match &spec.model {
+            ModelSpec::Lti { system, .. } => system.b.first().map_or(0, Vec::len),
+            ModelSpec::PlantFilter { plant, .. } => plant.b.first().map_or(0, Vec::len) + plant.c.len(),
+            ModelSpec::Pitot { .. } => 6,
+        },
+    };
+    if let Some(&last) = steps.last()
+        && last <= spec.horizon
+    {
+        super::budget::check("this analysis", cost.work(&steps), cost.bytes(spec.horizon, steps.len()))?;
+    }
     let (result, dt, discretization) = match &spec.model {
         ModelSpec::Lti { system, known, noise, fault, x0, known_input } => {
             let sys = system.build().map_err(|e| bad(e.to_string()))?;
@@ -292,7 +368,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 "p_fp": s.steps.iter().map(|m| m.p_fp).collect::<Vec<_>>(),
                 "p_fn": s.steps.iter().map(|m| m.p_fn).collect::<Vec<_>>(),
                 "p_tp": s.steps.iter().map(|m| m.p_tp).collect::<Vec<_>>(),
-                "p_d": s.steps.iter().map(|m| m.p_d).collect::<Vec<_>>(),
+                // P^D is undefined while P(H_1,k) = 0: listed only where defined, with its steps.
+                "p_d": s.steps.iter().filter_map(|m| m.p_d).collect::<Vec<_>>(),
+                "p_d_k": result.k.iter().zip(&s.steps).filter(|(_, m)| m.p_d.is_some()).map(|(k, _)| k).collect::<Vec<_>>(),
                 "p_f": s.steps.iter().map(|m| m.p_f).collect::<Vec<_>>(),
                 "error_bound": s.steps.iter().map(|m| m.error_bound).collect::<Vec<_>>(),
                 "mean": result.mean,

@@ -23,7 +23,7 @@ pub struct DuplexArgs {
     #[arg(long, default_value_t = PAPER.rate_hz, value_parser = positive)]
     rate_hz: f64,
     /// Consecutive bad frames that make a system failure (N0).
-    #[arg(long, default_value_t = PAPER.n0, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = PAPER.n0, value_parser = super::count_from_1)]
     n0: u64,
     /// Length of the analysis window, hours.
     #[arg(long, default_value_t = PAPER.hours, value_parser = positive)]
@@ -59,6 +59,13 @@ pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
         hours: args.hours,
     };
     let system = example.system().map_err(input)?;
+    if system.n0 > system.n {
+        return Err(CliError::Input(format!(
+            "--n0 {}: at most the window's N = {} frames (a detection latency beyond the window's end is outside \
+             the analysis of the window; lengthen --hours)",
+            system.n0, system.n
+        )));
+    }
     let f = args.f_over_sigma;
     let (at, flat) = match args.threshold {
         Some(h) => (system.evaluate(h, f).map_err(input)?, None),

@@ -32,7 +32,7 @@ pub struct WorstCaseArgs {
     /// The spec file (TOML, or JSON with a .json extension).
     spec: PathBuf,
     /// Grid points per uncertain parameter [default: the spec's, else 101].
-    #[arg(long, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+    #[arg(long, value_parser = super::grid_count)]
     grid_points: Option<u64>,
     /// Relative change of α_N^(2) at which the frequency grid is accepted [default: the spec's, else 1e-6].
     #[arg(long, value_parser = positive)]
@@ -59,7 +59,7 @@ pub struct BoundsArgs {
     #[arg(long, value_parser = positive)]
     threshold: f64,
     /// N, the number of frames (3.6e5 is one hour at 100 Hz).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(2..))]
+    #[arg(long, value_parser = super::count_from_2)]
     frames: u64,
     /// β2, the lag-two covariance: adds the third-order bound (needs N >= 3).
     #[arg(long)]
@@ -142,6 +142,10 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The smallest envelope tolerance accepted: the envelope integrals are
+/// accurate to about 1e-12 relative, so a finer request cannot be met.
+const MIN_ENVELOPE_TOL: f64 = 1e-10;
+
 fn spec_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("{}: {e}", path.display()))
 }
@@ -156,8 +160,31 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         envelope_tol: a.envelope_tol.unwrap_or(spec.analysis.envelope_tol),
         ..Options::default()
     };
+    if !(test.threshold > 0.0 && test.threshold.is_finite()) {
+        return Err(spec_error(&a.spec, format!("threshold = {}: must be positive and finite", test.threshold)));
+    }
+    if !(2..=super::MAX_GRID_POINTS).contains(&options.grid_points) {
+        return Err(spec_error(
+            &a.spec,
+            format!("analysis.grid_points = {}: must be in 2..={}", options.grid_points, super::MAX_GRID_POINTS),
+        ));
+    }
+    if !(options.envelope_tol >= MIN_ENVELOPE_TOL && options.envelope_tol < 1.0) {
+        return Err(spec_error(
+            &a.spec,
+            format!(
+                "envelope_tol = {:e}: must be in [{MIN_ENVELOPE_TOL:e}, 1) (the envelope integrals' rounding is about 1e-12)",
+                options.envelope_tol
+            ),
+        ));
+    }
+    let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
+    super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
     let wc = worst_case(&sys, test, &options).map_err(|e| match e {
-        WorstCaseError::NotConverged { .. } => CliError::Internal(e.to_string()),
+        // The input asked for more than the frequency grid limit can give.
+        WorstCaseError::NotConverged { .. } => {
+            CliError::Input(format!("{}: {e}; raise envelope_tol", a.spec.display()))
+        }
         other => spec_error(&a.spec, other),
     })?;
     if let Some(dir) = &a.out {

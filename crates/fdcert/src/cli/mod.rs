@@ -4,6 +4,7 @@
 //! names the flag), 1 on an internal failure.
 
 mod analyze;
+mod budget;
 mod duplex;
 mod false_alarm;
 mod kf;
@@ -20,6 +21,12 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Refuse requests estimated to need more elementary operations than this.
+    #[arg(long, global = true, value_parser = count, default_value_t = budget::DEFAULT_MAX_WORK as u64)]
+    max_work: u64,
+    /// Refuse requests estimated to need more memory than this, GiB.
+    #[arg(long, global = true, value_parser = positive, default_value_t = budget::DEFAULT_MAX_MEMORY_GIB)]
+    max_memory_gib: f64,
 }
 
 #[derive(Debug, Subcommand)]
@@ -78,6 +85,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Duplex(args) => duplex::run(&args),
@@ -104,6 +112,43 @@ fn positive(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
     if v > 0.0 && v.is_finite() { Ok(v) } else { Err(format!("must be positive and finite, got {s}")) }
 }
+
+/// A clap value parser for a count: an integer, or a number in scientific
+/// notation with an integral value (`3.6e5`, as the help texts write them).
+fn count(s: &str) -> Result<u64, String> {
+    if let Ok(v) = s.parse::<u64>() {
+        return Ok(v);
+    }
+    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a count"))?;
+    if v >= 0.0 && v.fract() == 0.0 && v <= 9.007_199_254_740_992e15 {
+        Ok(v as u64)
+    } else {
+        Err(format!("'{s}' is not a whole number of at most 2^53"))
+    }
+}
+
+fn count_in(s: &str, lo: u64, hi: u64) -> Result<u64, String> {
+    let v = count(s)?;
+    if (lo..=hi).contains(&v) { Ok(v) } else { Err(format!("{v} is not in {lo}..={hi}")) }
+}
+
+/// A count of at least 1.
+fn count_from_1(s: &str) -> Result<u64, String> {
+    count_in(s, 1, u64::MAX)
+}
+
+/// A count of at least 2.
+fn count_from_2(s: &str) -> Result<u64, String> {
+    count_in(s, 2, u64::MAX)
+}
+
+/// Grid points per uncertain parameter: 2..=100000.
+fn grid_count(s: &str) -> Result<u64, String> {
+    count_in(s, 2, MAX_GRID_POINTS as u64)
+}
+
+/// The most grid points per uncertain parameter, flag or spec key alike.
+const MAX_GRID_POINTS: usize = 100_000;
 
 /// A clap value parser for a finite number >= 0.
 fn non_negative(s: &str) -> Result<f64, String> {

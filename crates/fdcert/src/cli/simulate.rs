@@ -144,9 +144,20 @@ pub fn run(a: &SpecArgs) -> Result<(), CliError> {
                     format!("failures[{i}].sensor = {}: sensors are 1..={}", f.sensor, nominal.n_outputs()),
                 ));
             }
+            for (name, v) in [("time", f.time), ("size", f.size)] {
+                if !v.is_finite() || (name == "time" && v < 0.0) {
+                    return Err(input(path, format!("failures[{i}].{name} = {v}: must be finite (a time >= 0)")));
+                }
+            }
             Ok(BiasFailure { time: f.time, sensor: f.sensor - 1, size: f.size })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    if !(spec.duration > 0.0 && spec.duration.is_finite()) {
+        return Err(input(path, format!("duration = {}: must be positive and finite", spec.duration)));
+    }
+    let frames = spec.duration / nominal.dt();
+    let signals = (nominal.n_states() + 2 * nominal.n_outputs() + nominal.n_inputs() + 3 * checks.len() + 8) as f64;
+    super::budget::check("this simulation", frames * signals * signals, frames * signals * 8.0 * 2.0)?;
     let sim = Simulation {
         truth,
         input: input_model,
@@ -266,7 +277,8 @@ fn build_logic(
         (None, Some(e)) => wald_thresholds(e, e).map_err(bad_d)?,
         _ => return Err(input(path, "logic: give `sprt_threshold` or `sprt_error`")),
     };
-    let sens: Vec<Vec<f64>> = checks.iter().map(ParityCheck::bias_sensitivities).collect();
+    let sens: Vec<Vec<f64>> =
+        checks.iter().map(ParityCheck::bias_sensitivities).collect::<Result<_, _>>().map_err(bad_p)?;
     TwoLevel::for_sensor_checks(&SensorChecks {
         sensitivities: &sens,
         covariance: covariance.as_ref(),

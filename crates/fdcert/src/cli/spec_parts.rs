@@ -209,6 +209,12 @@ pub(super) fn given_checks(
         .iter()
         .enumerate()
         .map(|(i, c)| {
+            if c.order > fdcert_parity::MAX_ORDER {
+                return Err(input(
+                    path,
+                    format!("checks[{i}].order = {}: at most {}", c.order, fdcert_parity::MAX_ORDER),
+                ));
+            }
             let window = Window::new(c.order, no, nc);
             if c.coefficients.len() != window.len() {
                 return Err(input(

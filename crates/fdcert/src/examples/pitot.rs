@@ -153,10 +153,25 @@ impl PitotExample {
     /// # Errors
     /// Non-positive Δt, washout or noise variance.
     pub fn model(&self, horizon: usize) -> Result<PitotModel, LinsysError> {
-        for (name, v) in [("dt", self.dt), ("washout", self.washout), ("noise_variance", self.noise_variance)] {
+        for (name, v) in [
+            ("dt", self.dt),
+            ("washout", self.washout),
+            ("noise_variance", self.noise_variance),
+            ("airspeed", self.airspeed),
+        ] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(LinsysError::InvalidParameter { name, value: v, expected: "positive and finite" });
             }
+        }
+        if self.gamma_deg.is_nan() || self.gamma_deg.abs() >= 90.0 {
+            return Err(LinsysError::InvalidParameter {
+                name: "gamma_deg",
+                value: self.gamma_deg,
+                expected: "a flight-path angle in (-90, 90) degrees",
+            });
+        }
+        if !self.h0.is_finite() {
+            return Err(LinsysError::InvalidParameter { name: "h0", value: self.h0, expected: "finite" });
         }
         let (a, dt) = (self.washout, self.dt);
         let (decay, gain) = match self.discretization {

@@ -1,0 +1,56 @@
+//! What a request may cost before it starts: every command that could run for
+//! hours or exhaust memory estimates its work and memory first and refuses
+//! (exit 2, with the estimate, the limit and the flag that raises it) what
+//! would not finish or not fit.
+
+use super::CliError;
+use std::sync::OnceLock;
+
+/// The limits of this run (`--max-work`, `--max-memory-gib`).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Budget {
+    /// Most elementary operations (normal-tail terms, simulated steps × states²).
+    pub(super) max_work: f64,
+    /// Most bytes held at once.
+    pub(super) max_bytes: f64,
+}
+
+/// The default work limit: about an hour at the exact sums' 70 M terms/s on two cores.
+pub(super) const DEFAULT_MAX_WORK: f64 = 2.5e11;
+/// The default memory limit, GiB.
+pub(super) const DEFAULT_MAX_MEMORY_GIB: f64 = 8.0;
+
+static BUDGET: OnceLock<Budget> = OnceLock::new();
+
+/// Sets the limits once, from the command line.
+pub(super) fn set(budget: Budget) {
+    BUDGET.set(budget).ok();
+}
+
+fn current() -> Budget {
+    *BUDGET.get_or_init(|| Budget { max_work: DEFAULT_MAX_WORK, max_bytes: DEFAULT_MAX_MEMORY_GIB * GIB })
+}
+
+const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
+/// Refuses a request whose estimated work or memory exceeds the limits.
+///
+/// # Errors
+/// [`CliError::Input`] naming the request, the estimate and the limit.
+pub(super) fn check(what: &str, work: f64, bytes: f64) -> Result<(), CliError> {
+    let b = current();
+    if work.is_nan() || work > b.max_work {
+        return Err(CliError::Input(format!(
+            "{what}: about {work:.2e} operations, above the limit {:.2e} (raise it with --max-work N)",
+            b.max_work
+        )));
+    }
+    if bytes.is_nan() || bytes > b.max_bytes {
+        return Err(CliError::Input(format!(
+            "{what}: about {:.3} GiB of memory, above the limit {:.3} GiB (raise it with --max-memory-gib G)",
+            bytes / GIB,
+            b.max_bytes / GIB
+        )));
+    }
+    Ok(())
+}
