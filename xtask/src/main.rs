@@ -97,14 +97,7 @@ fn main() -> ExitCode {
         }
     }
     let fails = report.count(Verdict::Fail);
-    println!(
-        "reproduce: {} checks, {} pass, {} fail, {} paper discrepancies; report at {}",
-        report.len(),
-        report.count(Verdict::Pass),
-        fails,
-        report.count(Verdict::PaperDiscrepancy),
-        path.display()
-    );
+    println!("reproduce: {}; report at {}", report.summary(), path.display());
     if check && fails > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
 }
 

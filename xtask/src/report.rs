@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-/// The three outcomes of a comparison with a published value.
+/// The outcomes of a comparison with a published value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
     /// Our number agrees with the published one within the tolerance.
@@ -13,8 +13,31 @@ pub enum Verdict {
     Fail,
     /// The published claim does not hold under the printed inputs, shown by
     /// an independent computation that agrees with ours (named in `evidence`).
-    #[allow(dead_code)] // first used by the seed reproductions
     PaperDiscrepancy,
+    /// The comparison could not fail: its band or tolerance admits (almost)
+    /// every possible value, so it certifies nothing (the reason in `evidence`).
+    NotJudged,
+    /// Published data against published data: the paper's internal
+    /// consistency, not a reproduction (kept out of the pass count).
+    Consistency,
+}
+
+impl Verdict {
+    /// The heading of its table in the report.
+    fn heading(self) -> &'static str {
+        match self {
+            Verdict::Pass => "Pass",
+            Verdict::Fail => "Fail",
+            Verdict::PaperDiscrepancy => "Paper discrepancy",
+            Verdict::NotJudged => "Not judged (uninformative band or tolerance)",
+            Verdict::Consistency => "The paper's internal consistency (not counted as reproductions)",
+        }
+    }
+
+    /// Pass or Fail by a comparison.
+    pub fn of(holds: bool) -> Verdict {
+        if holds { Verdict::Pass } else { Verdict::Fail }
+    }
 }
 
 /// One row of the report.
@@ -87,28 +110,36 @@ impl Report {
         self.checks.iter().filter(|c| c.verdict == v).count()
     }
 
+    /// The counts, one line: pass / fail / paper discrepancy / not judged, and
+    /// the internal-consistency checks apart.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} checks: {} pass, {} fail, {} paper discrepancies, {} not judged; {} internal-consistency checks of the \
+             papers' own data beside them",
+            self.len() - self.count(Verdict::Consistency),
+            self.count(Verdict::Pass),
+            self.count(Verdict::Fail),
+            self.count(Verdict::PaperDiscrepancy),
+            self.count(Verdict::NotJudged),
+            self.count(Verdict::Consistency)
+        )
+    }
+
     /// Write report.md and return its path.
     pub fn write(&self) -> std::io::Result<PathBuf> {
         std::fs::create_dir_all(&self.dir)?;
         let mut md = String::from("# fdcert reproduction report\n\n");
-        let _ = writeln!(
-            md,
-            "{} checks: {} pass, {} fail, {} paper discrepancies.\n",
-            self.len(),
-            self.count(Verdict::Pass),
-            self.count(Verdict::Fail),
-            self.count(Verdict::PaperDiscrepancy)
-        );
+        let _ = writeln!(md, "{}\n", self.summary());
         if self.checks.is_empty() {
             md.push_str("No seed has been reproduced yet.\n");
         }
-        let order = [Verdict::PaperDiscrepancy, Verdict::Fail, Verdict::Pass];
+        let order = [Verdict::PaperDiscrepancy, Verdict::Fail, Verdict::NotJudged, Verdict::Pass, Verdict::Consistency];
         for v in order {
             let rows: Vec<&Check> = self.checks.iter().filter(|c| c.verdict == v).collect();
             if rows.is_empty() {
                 continue;
             }
-            let _ = writeln!(md, "## {v:?}\n");
+            let _ = writeln!(md, "## {}\n", v.heading());
             md.push_str("| item | claim | published | computed | tolerance | evidence |\n|---|---|---|---|---|---|\n");
             for c in rows {
                 let _ = writeln!(

@@ -26,7 +26,7 @@ fn minutes(k: usize) -> f64 {
 }
 
 fn fact(r: &mut Report, claim: &str, published: &str, computed: String, tolerance: &str, holds: bool) {
-    r.check(claim, published, &computed, tolerance, if holds { Verdict::Pass } else { Verdict::Fail }, "");
+    r.check(claim, published, &computed, tolerance, Verdict::of(holds), "");
 }
 
 /// Mean and σ of the residual, nominal and with the fault of `channel` at 1 min, for one washout a.
@@ -275,25 +275,18 @@ pub fn fig6_7(r: &mut Report) {
     };
     let (fn_max, tp_max, fp_max) = (max_of(|m| m.p_fn), max_of(|m| m.p_tp), max_of(|m| m.p_fp));
     let bound_max = max_of(|m| m.error_bound);
-    fact(
-        r,
-        "P^FN and P^TP are essentially zero over the window (Sec. IV-C, Fig. 6)",
-        "≈ 0",
-        format!(
-            "max P^FN = {fn_max:.3e}, max P^TP = {tp_max:.3e} (P(H1) at 20 min = {:.3e})",
-            a.p_h1.last().copied().unwrap_or(0.0)
-        ),
-        "<= 1e-2",
-        fn_max <= 1e-2 && tp_max <= 1e-2,
-    );
-    fact(
-        r,
-        "every metric of Figs. 6-7 is computed with a rigorous bound",
-        &format!("bound {TOL:e}"),
-        format!("largest reported bound {bound_max:.2e} over {} steps × 3 thresholds", a.k.len()),
-        &format!("<= {TOL:e}"),
-        bound_max <= TOL,
-    );
+    // Neither is a check of a published number: P^FN, P^TP <= P(H_1) by construction,
+    // and the bound is this tool's own setting.
+    r.note(&format!(
+        "Sec. IV-C says P^FN and P^TP are essentially zero over the window (Fig. 6). That holds by \
+         construction, since both are at most P(H_1) = {:.3e} at 20 min, so it is not counted as a check: \
+         max P^FN = {fn_max:.3e}, max P^TP = {tp_max:.3e}. Figs. 6-7 are computed in bounded mode with the \
+         tool's setting {TOL:e} (not a published value); the largest bound reported over {} steps × 3 thresholds \
+         is {bound_max:.2e}. That the reported bound holds is tested by fdcert-faultchain's property test \
+         (tests/bounded.rs), not here.",
+        a.p_h1.last().copied().unwrap_or(0.0),
+        a.k.len()
+    ));
     // The claims that do not hold under the printed parameters, with the independent evidence.
     let doc = reference();
     let cases = doc["cases"].as_array().expect("cases");

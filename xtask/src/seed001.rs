@@ -23,7 +23,7 @@ fn analyse(entry: DisturbanceEntry, grid_points: usize) -> WorstCase {
 
 /// A qualitative claim of the text, decided by a computed fact.
 fn fact(r: &mut Report, claim: &str, published: &str, computed: String, tolerance: &str, holds: bool) {
-    r.check(claim, published, &computed, tolerance, if holds { Verdict::Pass } else { Verdict::Fail }, "");
+    r.check(claim, published, &computed, tolerance, Verdict::of(holds), "");
 }
 
 /// Fig. 4: the sampled Sidak and extended Sidak bounds over Δ ∈ [-1, 1] and α_N^(2).

@@ -18,19 +18,12 @@ fn system() -> ThresholdDuplex {
 fn compare(r: &mut Report, claim: &str, printed: &str, computed: f64, half_unit: f64) {
     let published: f64 = printed.parse().expect("a published number");
     let ok = (computed - published).abs() <= half_unit;
-    r.check(
-        claim,
-        printed,
-        &format!("{computed:.4e}"),
-        &format!("± {half_unit:e}"),
-        if ok { Verdict::Pass } else { Verdict::Fail },
-        "",
-    );
+    r.check(claim, printed, &format!("{computed:.4e}"), &format!("± {half_unit:e}"), Verdict::of(ok), "");
 }
 
 /// A qualitative claim of the text, decided by a computed fact.
 fn fact(r: &mut Report, claim: &str, published: &str, computed: String, holds: bool) {
-    r.check(claim, published, &computed, "as stated", if holds { Verdict::Pass } else { Verdict::Fail }, "");
+    r.check(claim, published, &computed, "as stated", Verdict::of(holds), "");
 }
 
 fn flat_line(x0: f64, x1: f64, v: f64) -> Vec<(f64, f64)> {

@@ -11,7 +11,7 @@
 //! p = 0, a 20 000-model estimate at p = 1) against the same angle for the
 //! seeded draws.
 
-use crate::band::{Band, percentile};
+use crate::band::{AngleRange, Band, angle_verdict, percentile};
 use crate::report::{Report, Verdict};
 use crate::seed003_data::{f64s, model, published};
 use fdcert::examples::f100::PlaPoint;
@@ -118,10 +118,6 @@ fn population() -> &'static Population {
     })
 }
 
-fn verdict(holds: bool) -> Verdict {
-    if holds { Verdict::Pass } else { Verdict::Fail }
-}
-
 fn unit(v: &[f64]) -> Vec<f64> {
     let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     v.iter().map(|x| x / n).collect()
@@ -176,7 +172,7 @@ pub fn table4_2(r: &mut Report) {
             &format!("{count} rows"),
             &format!("left null space of M̄_{p}: dimension {}", basis.ncols()),
             "exact",
-            verdict(basis.ncols() == count),
+            Verdict::of(basis.ncols() == count),
             "",
         );
         for (k, row) in rows("table_4_2").iter().enumerate().filter(|(_, row)| row["p"].as_u64() == Some(p as u64)) {
@@ -203,7 +199,7 @@ pub fn table4_2(r: &mut Report) {
                 "wᵀ M̄_p = 0",
                 &format!("distance to the exact null space {dist:.2e}"),
                 &format!("{tol:.2e} (4-decimal print)"),
-                verdict(dist <= tol),
+                Verdict::of(dist <= tol),
                 "",
             );
         }
@@ -246,7 +242,7 @@ pub fn table4_3(r: &mut Report) {
                 percentile(pooled_draws.iter().map(|d| d[k].0), metric)
             ),
             "inside the 1-99 % band",
-            verdict(band.contains(metric)),
+            Verdict::of(band.contains(metric)),
             "",
         );
         csv.push(vec![(k + 1) as f64, metric, band.lo, band.median, band.hi, pop_pooled[k].0]);
@@ -264,7 +260,7 @@ pub fn table4_3(r: &mut Report) {
                 pop_draw_eigen[p].0.last().unwrap()
             ),
             "inside the 1-99 % band",
-            verdict(band.contains(value)),
+            Verdict::of(band.contains(value)),
             "",
         );
     }
@@ -301,7 +297,7 @@ pub fn table4_3(r: &mut Report) {
             &format!("sin of the largest principal angle to the population's {k} smallest eigenvectors: {gap:.3}"),
             &format!("same for the seeded ensembles: {}", band.show()),
             "<= the 99 % point",
-            verdict(gap <= band.hi),
+            Verdict::of(gap <= band.hi),
             "",
         );
     }
@@ -361,19 +357,20 @@ pub fn table4_4(r: &mut Report) {
                 percentile(draws().iter().map(|d| d.detection[idx].metric), metric)
             ),
             "inside the 1-99 % band",
-            verdict(band.contains(metric)),
+            Verdict::of(band.contains(metric)),
             "",
         );
         let reference_w = &reference[idx].coefficients;
         let got = angle(&w, reference_w);
         let angles = Band::of(draws().iter().map(|d| angle(&d.detection[idx].coefficients, reference_w)).collect());
+        let (v, evidence) = angle_verdict(got, &angles, w.len(), AngleRange::Signed);
         r.check(
             &format!("Table 4-4: coefficients of the sensor-{sensor}, p = {p} check"),
             &format!("angle to the population check {got:.3} rad"),
             &format!("angles of the seeded ensembles' checks: {}", angles.show()),
             "<= the 99 % point",
-            verdict(got <= angles.hi),
-            "",
+            v,
+            &evidence,
         );
         let _ = writeln!(
             note,
@@ -444,8 +441,9 @@ pub fn table5_1(r: &mut Report) {
             &format!("metric {:.3e}", row["metric"].as_f64().unwrap()),
             &format!("largest coefficient difference {diff:.1e}, metric {:.3e}", twin["metric"].as_f64().unwrap()),
             "identical",
-            verdict(diff == 0.0 && row["metric"] == twin["metric"]),
-            "",
+            // Published data against published data: not a reproduction.
+            if diff == 0.0 && row["metric"] == twin["metric"] { Verdict::Consistency } else { Verdict::Fail },
+            "the paper's own tables compared with each other",
         );
     }
     r.note(&format!("OCR reading applied: {}.", readings_text("table_5_1")));
@@ -465,7 +463,7 @@ pub fn table5_1(r: &mut Report) {
             percentile(draws().iter().map(|d| d.residual_variance_1), ws_cov)
         ),
         "inside the 1-99 % band",
-        verdict(band.contains(ws_cov)),
+        Verdict::of(band.contains(ws_cov)),
         "",
     );
 }

@@ -9,7 +9,7 @@
 //! compared with the 1-99 % band over seeded ensembles of NL = 10 ("the
 //! weighted sum of (10) Gaussians", Sec. 5.2.1).
 
-use crate::band::{Band, percentile};
+use crate::band::{AngleRange, Band, angle_up_to_sign, angle_verdict, percentile};
 use crate::report::{Report, Verdict};
 use crate::seed003_data::{f64s, model, printed_gain, published};
 use fdcert::figure::write_csv;
@@ -37,9 +37,8 @@ fn noise(r: &[f64]) -> Noise {
     Noise::diagonal(&model().design_inputs.q, r).expect("valid noise")
 }
 
-fn verdict(holds: bool) -> Verdict {
-    if holds { Verdict::Pass } else { Verdict::Fail }
-}
+/// R(5) of Fig. C-2 as printed; the items read it 1.82e-6 (an 8/9 confusion).
+const R5_PRINTED: f64 = 1.92e-6;
 
 /// The published entries of a distance table: (row hypothesis, column hypothesis, value).
 fn entries(table: &str) -> Vec<(i32, i32, f64)> {
@@ -124,18 +123,23 @@ pub fn table5_2(r: &mut Report) {
     let filter = filter_with(&printed);
     let eig = filter.continuous_eigenvalues().expect("4×4");
     let want = f64s(&published()["table_5_2"]["continuous_eigenvalues"]);
-    let ok = eig.iter().zip(&want).all(|((re, im), w)| {
-        // "about -40, -6, -2, -.8": half a unit of the printed digit.
-        let half = if w.abs() < 1.0 { 0.05 } else { 0.5 };
-        (re - w).abs() <= half && im.abs() < 1e-9
-    });
+    // "about -40, -6, -2, -.8": half a unit of the printed digit.
+    let near = |re: f64, w: f64| (re - w).abs() <= if w.abs() < 1.0 { 0.05 } else { 0.5 };
+    let ok = eig.iter().zip(&want).all(|((re, im), w)| near(*re, *w) && im.abs() < 1e-9);
+    // The other reading of "equivalent continuous-time": ln(λ)/Δt.
+    let log_form: Vec<f64> = eig.iter().map(|(re, _)| (1.0 + re * m.dt).ln() / m.dt).collect();
+    let ok_log = log_form.iter().zip(&want).all(|(re, w)| near(*re, *w));
     r.check(
         "equivalent continuous-time eigenvalues of the filter (Sec. 5.2), (λ − 1)/Δt of A(I − K C)",
         "about −40, −6, −2, −0.8 rad/s",
         &eig.iter().map(|(re, _)| format!("{re:.2}")).collect::<Vec<_>>().join(", "),
         "half a unit of the printed digit",
-        verdict(ok),
-        "",
+        Verdict::of(ok),
+        &format!(
+            "reading chosen; under ln(λ)/Δt: {} → {}",
+            log_form.iter().map(|x| format!("{x:.2}")).collect::<Vec<_>>().join(", "),
+            if ok_log { "pass" } else { "fail" }
+        ),
     );
     let mut bias = vec![0.0; 5];
     bias[0] = m.design_inputs.bias_sizes[0];
@@ -147,7 +151,7 @@ pub fn table5_2(r: &mut Report) {
         &format!("{want:?}"),
         &format!("[{}]", got.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ")),
         "±0.05 (one printed decimal)",
-        verdict(got.iter().zip(&want).all(|(a, b)| (a - b).abs() <= 0.05)),
+        Verdict::of(got.iter().zip(&want).all(|(a, b)| (a - b).abs() <= 0.05)),
         "",
     );
     let _ = writeln!(
@@ -195,18 +199,26 @@ pub fn table5_5(r: &mut Report) {
         rp[idx] += h;
         bump(&table_of(&k, &rp), half / h);
     }
+    // R(5) as printed (1.92e-6) instead of the reading 1.82e-6.
+    let mut r_printed = rv.clone();
+    r_printed[4] = R5_PRINTED;
+    let as_printed = table_of(&k, &r_printed);
     let mut csv = Vec::new();
     for ((a, b, published_value), s) in entries.iter().zip(&spread) {
         let got = lookup(&base, *a, *b);
         let print = 0.5 * 10f64.powf(published_value.abs().log10().floor() - 3.0);
         let tol = s + print;
+        let got_printed = lookup(&as_printed, *a, *b);
         r.check(
             &format!("Table 5-5: B({}, {}) of the KF residuals, known model", label(*a), label(*b)),
             &format!("{published_value:.4}"),
             &format!("{got:.5}"),
             &format!("±{tol:.1e} (print of K, R and B)"),
-            verdict((got - published_value).abs() <= tol),
-            "",
+            Verdict::of((got - published_value).abs() <= tol),
+            &format!(
+                "R(5) read 1.82e-6; under R(5) = 1.92e-6 as printed: {got_printed:.5} → {}",
+                if (got_printed - published_value).abs() <= tol { "pass" } else { "fail" }
+            ),
         );
         csv.push(vec![f64::from(*a), f64::from(*b), *published_value, got, tol]);
     }
@@ -247,11 +259,28 @@ fn base_point_errors(seed: u64, percent: f64) -> Vec<BasePointError> {
     BasePointError::draw(&xb, &ub, &yb, percent, NL, seed ^ 0xba5e).expect("valid percentage")
 }
 
-fn ensemble_band_item(r: &mut Report, table: &str, title: &str, tables: &[SeparabilityTable], csv_name: &str) {
+/// The bands of a table's entries over seeded ensembles; `printed` gives the
+/// same draws under the printed reading the item does not use, whose verdict
+/// is shown beside each.
+fn ensemble_band_item(
+    r: &mut Report,
+    (table, title, csv_name): (&str, &str, &str),
+    tables: &[SeparabilityTable],
+    printed: Option<(&str, &[SeparabilityTable])>,
+) {
     let mut csv = Vec::new();
     for (a, b, value) in entries(table) {
         let values: Vec<f64> = tables.iter().map(|t| lookup(t, a, b)).collect();
         let band = Band::of(values.clone());
+        let evidence = printed.map_or(String::new(), |(reading, alt)| {
+            let alt_values: Vec<f64> = alt.iter().map(|t| lookup(t, a, b)).collect();
+            let alt_band = Band::of(alt_values.clone());
+            format!(
+                "under {reading}: published at {} → {}",
+                percentile(alt_values.into_iter(), value),
+                if alt_band.contains(value) { "pass" } else { "fail" }
+            )
+        });
         r.check(
             &format!("{title}: B({}, {})", label(a), label(b)),
             &format!("{value:.3e}"),
@@ -261,8 +290,8 @@ fn ensemble_band_item(r: &mut Report, table: &str, title: &str, tables: &[Separa
                 percentile(values.into_iter(), value)
             ),
             "inside the 1-99 % band",
-            verdict(band.contains(value)),
-            "",
+            Verdict::of(band.contains(value)),
+            &evidence,
         );
         csv.push(vec![f64::from(a), f64::from(b), value, band.lo, band.median, band.hi]);
     }
@@ -276,13 +305,12 @@ pub fn tables5_3_5_4(r: &mut Report) {
     let with_noise: Vec<SeparabilityTable> = (0..DRAWS as u64).map(|i| kf_table(SEED_BASE + i, &rv, None)).collect();
     ensemble_band_item(
         r,
-        "table_5_3",
-        "Table 5-3 (KF residuals, model error and sensor noise)",
+        ("table_5_3", "Table 5-3 (KF residuals, model error and sensor noise)", "table5_3.csv"),
         &with_noise,
-        "table5_3.csv",
+        None,
     );
     let without: Vec<SeparabilityTable> = (0..DRAWS as u64).map(|i| kf_table(SEED_BASE + i, &[0.0; 5], None)).collect();
-    ensemble_band_item(r, "table_5_4", "Table 5-4 (KF residuals, no sensor noise)", &without, "table5_4.csv");
+    ensemble_band_item(r, ("table_5_4", "Table 5-4 (KF residuals, no sensor noise)", "table5_4.csv"), &without, None);
     r.note(
         "Each seeded ensemble: NL = 10 models drawn by eq. (C-2), Table 5-2's printed gain, white controls of Fig. C-2, \
          each hypothesis moment-matched over the ensemble (eq. C-22), B on the lag-0 residual vector. The same seeds \
@@ -295,9 +323,14 @@ pub fn table5_7(r: &mut Report) {
     let rv = model().design_inputs.r.clone();
     let main: Vec<SeparabilityTable> =
         (0..DRAWS as u64).map(|i| kf_table(SEED_BASE + i, &rv, Some((1.0, BasePointEquations::MainBody)))).collect();
-    ensemble_band_item(r, "table_5_7", "Table 5-7 (KF, 1 % base-point errors, eqs. 5-34/5-35)", &main, "table5_7.csv");
     let kfres: Vec<SeparabilityTable> =
         (0..DRAWS as u64).map(|i| kf_table(SEED_BASE + i, &rv, Some((1.0, BasePointEquations::Kfres)))).collect();
+    ensemble_band_item(
+        r,
+        ("table_5_7", "Table 5-7 (KF, 1 % base-point errors, eqs. 5-34/5-35)", "table5_7.csv"),
+        &main,
+        Some(("the printed KFRES equations (C-18)-(C-21)", &kfres)),
+    );
     let mut note = String::from(
         "Base-point errors by eq. (C-17) with PER_ERR = 1 % of the scaled base points of Table 5-6 (Fig. C-5's XB, UB, \
          YB; YB(5) of Fig. C-5 is negative, Table 5-6's positive value is used), main-body equations (5-34)-(5-35). \
@@ -346,10 +379,7 @@ pub fn table5_8(r: &mut Report) {
     let population = m.ensemble(4_000, SEED_BASE + 6_999_999, false).expect("valid");
     let reference: Vec<Vec<f64>> = (0..5).map(|s| vector(&miso_arma(&population, s, 5).expect("valid"))).collect();
     // Angle up to sign (the printed models do not share one sign convention).
-    let angle = |a: &[f64], b: &[f64]| {
-        let (na, nb) = (a.iter().map(|x| x * x).sum::<f64>().sqrt(), b.iter().map(|x| x * x).sum::<f64>().sqrt());
-        (a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>().abs() / (na * nb)).min(1.0).acos()
-    };
+    let angle = angle_up_to_sign;
     for (s, row) in rows.iter().enumerate() {
         let ar = f64s(&row["ar"]);
         let ma: Vec<Vec<f64>> = row["ma"].as_array().unwrap().iter().map(f64s).collect();
@@ -357,6 +387,7 @@ pub fn table5_8(r: &mut Report) {
         published_vector.extend(ma.iter().flatten());
         let got = angle(&published_vector, &reference[s]);
         let band = Band::of(draws.iter().map(|d| angle(&d[s].1, &reference[s])).collect());
+        let (v, evidence) = angle_verdict(got, &band, published_vector.len(), AngleRange::UpToSign);
         r.check(
             &format!(
                 "Table 5-8: ARMA coefficients of sensor {} (AR and MA, 36 numbers)",
@@ -365,8 +396,8 @@ pub fn table5_8(r: &mut Report) {
             &format!("angle to the population model {got:.2e} rad"),
             &format!("angles of the seeded ensembles' models: {}", band.show()),
             "<= the 99 % point",
-            verdict(got <= band.hi),
-            "",
+            v,
+            &evidence,
         );
     }
     let mut note = String::from("| sensor | published metric | band | percentile |\n|---|---|---|---|\n");
@@ -380,7 +411,7 @@ pub fn table5_8(r: &mut Report) {
             &format!("{metric:.3e}"),
             &format!("{}; published at {pct} (NL = {NL_DESIGN}, {} ensembles)", band.show(), draws.len()),
             "inside the 1-99 % band",
-            verdict(band.contains(metric)),
+            Verdict::of(band.contains(metric)),
             "",
         );
         let _ = writeln!(note, "| {} | {metric:.3e} | {} | {pct} |", row["sensor"].as_str().unwrap(), band.show());

@@ -26,6 +26,8 @@ const DIR: &str = "seed003";
 const SIM_SEED: u64 = 398_219;
 /// Seeded runs behind each event-time band.
 const RUNS: u64 = 2_000;
+/// Length of every SIMULATE run, s (Figs. 5-3 to 5-7).
+const DURATION: f64 = 2.0;
 /// SEED0 of Fig. C-2, for the design ensemble behind the SPRT covariances.
 const DESIGN_SEED: u64 = 239_457;
 /// Fig. C-7's THR_WSSR (given for trigger 1; the others are elided and taken equal).
@@ -99,7 +101,7 @@ fn run(seed: u64, with_failure: bool) -> Trace {
         } else {
             vec![]
         },
-        duration: 2.0,
+        duration: DURATION,
         seed,
     };
     simulate(&sim, &checks(), Some(&filter)).expect("valid simulation")
@@ -160,7 +162,7 @@ fn panel(
 ) -> Panel {
     Panel {
         title: title.into(),
-        x: Axis { label: "time (s)".into(), range: (0.0, 2.0), scale: Scale::Linear },
+        x: Axis { label: "time (s)".into(), range: (0.0, DURATION), scale: Scale::Linear },
         y: Axis { label: y.into(), range: span(values, pick, scale), scale: Scale::Linear },
         series: series(time, values, pick, names, scale),
         markers: vec![],
@@ -176,7 +178,8 @@ fn span(values: &[Vec<f64>], pick: &[usize], scale: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Event times over `RUNS` seeded runs.
+/// Event times over `RUNS` seeded runs; +∞ where a run has no such event in
+/// the window, so that the bands are of the unconditional distribution.
 struct Events {
     trigger: Vec<f64>,
     clear_after: Vec<f64>,
@@ -204,13 +207,18 @@ fn events(diagonal_isolation: bool) -> Events {
             .events
             .iter()
             .find_map(|x| if let FdiEvent::Triggered { step, .. } = x { Some(*step) } else { None });
-        if let Some(s) = first.filter(|&s| (s as f64) * dt < 1.0) {
-            e.trigger.push(s as f64 * dt);
-            let cleared =
-                logged.events.iter().find_map(|x| if let FdiEvent::Cleared { step } = x { Some(*step) } else { None });
-            if let Some(c) = cleared.filter(|&c| (c as f64) * dt < 1.0) {
-                e.clear_after.push((c - s) as f64 * dt);
+        match first.filter(|&s| (s as f64) * dt < 1.0) {
+            Some(s) => {
+                e.trigger.push(s as f64 * dt);
+                // Among runs with a false trigger: the time to clear it, +∞ if not before the failure.
+                let cleared = logged
+                    .events
+                    .iter()
+                    .find_map(|x| if let FdiEvent::Cleared { step } = x { Some(*step) } else { None });
+                e.clear_after
+                    .push(cleared.filter(|&c| (c as f64) * dt < 1.0).map_or(f64::INFINITY, |c| (c - s) as f64 * dt));
             }
+            None => e.trigger.push(f64::INFINITY),
         }
         let isolated = logged
             .events
@@ -233,8 +241,11 @@ fn events(diagonal_isolation: bool) -> Events {
                         .collect(),
                 );
             }
-            Some(_) => e.isolated_other += 1,
-            None => {}
+            Some(_) => {
+                e.isolated_other += 1;
+                e.isolation.push(f64::INFINITY);
+            }
+            None => e.isolation.push(f64::INFINITY),
         }
     }
     e
@@ -313,45 +324,89 @@ pub fn figs5_3_to_5_7(r: &mut Report) {
     // Event times over seeded runs, under both readings of the isolate SPRTs' SP_COV.
     let used = events(true);
     let full = events(false);
-    let check_band = |r: &mut Report, claim: &str, published: f64, values: &[f64], what: &str| {
+    // Bands over every run (+∞ for a run without the event): a band that spans the
+    // whole window in which the event can happen admits every time and is not judged.
+    let check_band = |r: &mut Report,
+                      claim: &str,
+                      published: f64,
+                      (values, full_values): (&[f64], Option<&[f64]>),
+                      what: &str,
+                      window: (f64, f64)| {
         let band = Band::of(values.to_vec());
+        // The same runs with the isolate SPRTs on the full SP_COV (the printed logic's reading not used).
+        let beside = full_values.map_or(String::new(), |full_values| {
+            let full_band = Band::of(full_values.to_vec());
+            format!(
+                "isolate SPRTs on a diagonal SP_COV (reading chosen); with the full SP_COV: {} → {}",
+                full_band.show(),
+                if full_band.contains(published) { "pass" } else { "fail" }
+            )
+        });
+        let with = values.iter().filter(|v| v.is_finite()).count();
+        let (verdict, evidence) = if band.lo <= window.0 && band.hi >= window.1 {
+            (
+                Verdict::NotJudged,
+                format!(
+                    "the band covers the whole window [{}, {}] s in which the event can happen; {beside}",
+                    window.0, window.1
+                ),
+            )
+        } else {
+            (Verdict::of(band.contains(published)), beside)
+        };
         r.check(
             claim,
             &format!("{published} s"),
             &format!(
-                "{}; published at {} ({} of {RUNS} runs with {what})",
+                "{}; published at {} ({with} of {} runs with {what}, the others counted as +∞)",
                 band.show(),
                 percentile(values.iter().copied(), published),
                 values.len()
             ),
             "inside the 1-99 % band",
-            if values.len() >= 20 && band.contains(published) { Verdict::Pass } else { Verdict::Fail },
-            "",
+            verdict,
+            &evidence,
         );
     };
     check_band(
         r,
         "Sec. 5.1.4: a false trigger before the failure (WSSR thresholds set so that it came at 0.42 s)",
         0.42,
-        &used.trigger,
+        (&used.trigger, None),
         "a trigger before 1.0 s",
+        (0.0, 1.0),
     );
     check_band(
         r,
         "Sec. 5.1.4: after the false trigger all verify SPRTs accept no failure (by 0.70 s: 0.28 s later)",
         0.28,
-        &used.clear_after,
+        (&used.clear_after, None),
         "a false trigger cleared before 1.0 s",
+        (0.0, 1.0),
     );
-    check_band(r, "Sec. 5.1.4: correct isolation of sensor 1 (at 1.24 s)", 1.24, &used.isolation, "sensor 1 isolated");
+    check_band(
+        r,
+        "Sec. 5.1.4: correct isolation of sensor 1 (at 1.24 s)",
+        1.24,
+        (&used.isolation, Some(&full.isolation)),
+        "sensor 1 isolated",
+        (1.0, DURATION),
+    );
     let last = used.s51_last.iter().filter(|x| **x).count();
     r.check(
         "Sec. 5.1.4: the most difficult decision (longest SPRT delay) is between sensors 1 and 5",
         "s51 decides last",
         &format!("s51 decides last (ties included) in {last} of {} runs isolating sensor 1", used.s51_last.len()),
         "in most runs",
-        if 2 * last > used.s51_last.len() { Verdict::Pass } else { Verdict::Fail },
-        "",
+        Verdict::of(2 * last > used.s51_last.len()),
+        &{
+            let full_last = full.s51_last.iter().filter(|x| **x).count();
+            format!(
+                "isolate SPRTs on a diagonal SP_COV (reading chosen); with the full SP_COV: {full_last} of {} → {}",
+                full.s51_last.len(),
+                if 2 * full_last > full.s51_last.len() { "pass" } else { "fail" }
+            )
+        },
     );
     let mut note = String::new();
     let _ = writeln!(
@@ -376,7 +431,7 @@ pub fn figs5_3_to_5_7(r: &mut Report) {
         used.isolated_other,
         RUNS - used.isolated_1 - used.isolated_other,
         full.isolated_1,
-        Band::of(full.isolation.clone()).median,
+        Band::of(full.isolation.iter().copied().filter(|v| v.is_finite()).collect()).median,
         full.isolated_other,
         full.s51_last.iter().filter(|x| **x).count(),
         full.s51_last.len(),

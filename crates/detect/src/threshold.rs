@@ -86,6 +86,13 @@ impl UpDownCounter {
     /// the alarm state absorbing.  Needs C_up/C_down rational with a small
     /// common unit (both integers here after scaling by `unit`) and a floor.
     ///
+    /// The floor is a departure from the paper: the up-down counter's
+    /// recurrence (Wheeler, Seiler, Packard & Balas, Sec. V) has none, its
+    /// count can fall without limit and its chain has infinitely many
+    /// states.  The exact false alarm computed here is that of the floored
+    /// counter (the avionics practice); with a floor far below 0 the two agree
+    /// to within the probability that the count ever reaches the floor.
+    ///
     /// # Errors
     /// No floor, p outside [0, 1], or C_up, C_down, τ, floor not integer
     /// multiples of `unit`, or more than 1e6 lattice states.

@@ -29,7 +29,10 @@ pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
         serde_json::from_str(&text).map_err(|e| err(e.to_string()))
     } else {
         toml::from_str(&text).map_err(|e| {
-            let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+            // 1-based line of the span's start (a span at a line's first byte is on that line).
+            let line = e
+                .span()
+                .map(|s| text.as_bytes()[..s.start.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1);
             let what = e.message().lines().next().unwrap_or("invalid TOML").to_string();
             err(match line {
                 // The line itself names the key and the value.

@@ -60,6 +60,10 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
         (vec!["duplex", "--n0", "0"], "--n0"),
         (vec!["duplex", "--threshold", "5", "--optimize"], "--threshold"),
         (vec!["duplex", "--bogus"], "--bogus"),
+        // The missing arguments are named on the same line, not left for lines not shown.
+        (vec!["false-alarm", "bounds", "--beta0", "1"], "--beta1"),
+        (vec!["duplex", "--n0", "400000"], "--n0"),
+        (vec!["duplex", "--f-over-sigma", "1e7"], "f/σ"),
     ] {
         let out = fdcert(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -221,7 +225,8 @@ fn analyze_bad_specs_exit_2_with_one_line() {
         ("alg.toml", text.replace("\"superposition\"", "\"fastest\""), "algorithm"),
         ("q.toml", text.replacen("q = 1.389e-7\nbias", "q = 1.5\nbias", 1), "q = 1.5"),
         ("eps.toml", text.replace("[2.0, 3.5, 5.0]", "[2.0, -1.0]"), "threshold = -1"),
-        ("key.toml", text.replace("horizon = 24000", "horizn = 24000"), "horizn"),
+        // The quoted line is the offending one, not the line before it.
+        ("key.toml", text.replace("horizon = 24000", "horizn = 24000"), "`horizn = 24000`"),
     ] {
         let path = dir.path().join(name);
         std::fs::write(&path, body).unwrap();
@@ -231,6 +236,11 @@ fn analyze_bad_specs_exit_2_with_one_line() {
         assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
         assert!(err.contains(needle), "{name}: {err}");
     }
+    // Work beyond the limit is refused before it starts, with the estimate and the flag that raises it.
+    let out = fdcert(&["analyze", &example("pitot.toml"), "--max-work", "1e6"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("operations") && err.contains("--max-work"), "{err}");
     let out = fdcert(&["analyze", &example("pitot.toml"), "--at", "30000"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("step"));

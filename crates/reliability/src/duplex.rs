@@ -194,10 +194,12 @@ pub fn closed_form(q1: f64, q2: f64, p_f: f64, p_d: f64, n0: u64, n: u64) -> Res
 pub struct Approximation {
     /// The approximate P_S,N.
     pub p_system: f64,
-    /// The largest relative error of the approximation (17) of the missed
-    /// detection metric over the window: P̂_F for IID decisions (eq. (26)).
-    /// The third term of (21) is wrong by at most this fraction.
-    pub missed_term_relative_error: f64,
+    /// A bound on the relative error of the approximation (17) of the missed
+    /// detection metric over the window, the validity bound of eq. (26): P̂_F
+    /// for IID decisions (the largest deviation of the tabulated metric
+    /// otherwise).  The third term of (21) is wrong by at most this fraction.
+    /// It is a bound, not a measured error.
+    pub missed_term_error_bound: f64,
 }
 
 /// Evaluates the approximation (21) from the inputs of [`exact_sum`].
@@ -212,7 +214,7 @@ pub fn approximate(
     same_horizon(primary, backup, fdi)?;
     let (q1, q2) = (primary.fails_within(), backup.fails_within());
     let p_system = q1 * q2 + fdi.false_alarm() * q2 * (1.0 - q1) + fdi.missed(1) * q1 * (1.0 - q2);
-    Ok(Approximation { p_system, missed_term_relative_error: fdi.approximation_deviation() })
+    Ok(Approximation { p_system, missed_term_error_bound: fdi.approximation_deviation() })
 }
 
 /// A joint pmf of the two failure times for the correlated case of seed 002's

@@ -67,7 +67,7 @@ proptest! {
         let approx = approximate(&a, &a, &fdi).unwrap();
         // Only the missed-detection term is approximated, by at most P̂_F of itself.
         let third = fdi.missed(1) * a.fails_within() * a.survives();
-        let bound = approx.missed_term_relative_error * third + 1e-13 * exact;
+        let bound = approx.missed_term_error_bound * third + 1e-13 * exact;
         prop_assert!((approx.p_system - exact).abs() <= bound, "{:e} vs {exact:e}, bound {bound:e}", approx.p_system);
     }
 }

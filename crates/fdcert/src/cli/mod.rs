@@ -79,9 +79,7 @@ pub fn main() -> ExitCode {
                 eprint!("{e}");
                 return ExitCode::from(2);
             }
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("fdcert: {}", first.trim_start_matches("error: "));
+            eprintln!("fdcert: {}", one_line(&e.to_string()));
             return ExitCode::from(2);
         }
     };
@@ -105,6 +103,15 @@ pub fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// clap's message as one line: its first paragraph (which for a missing
+/// argument lists the arguments on the lines after the first), joined.
+fn one_line(text: &str) -> String {
+    let joined: Vec<&str> = text.lines().take_while(|l| !l.trim().is_empty()).map(str::trim).collect();
+    let line = joined.join(" ");
+    let line = line.trim_start_matches("error: ");
+    if line.is_empty() { "invalid arguments".into() } else { line.to_string() }
 }
 
 /// A clap value parser for a positive, finite number.
