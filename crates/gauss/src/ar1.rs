@@ -83,7 +83,7 @@ pub fn ar1_false_alarm(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result
             expected: "at most 38 standard deviations (the first-frame probability underflows)",
         });
     }
-    Ok(Ar1Chain::new(t, rho).false_alarm(n))
+    Ok(Ar1Chain::new(t, rho).false_alarm(n).clamp(0.0, 1.0))
 }
 
 /// The Nyström discretisation of the killed AR(1) transition on [-t, t].
@@ -166,6 +166,10 @@ impl Ar1Chain {
         let mut settled_frames = 0;
         for k in 1..n {
             let mass: f64 = f.iter().zip(&self.weights).map(|(v, w)| v * w).sum::<f64>() * scale;
+            if !(mass > 0.0) {
+                // No mass left inside (a threshold of almost no width): every path has alarmed.
+                return total.min(1.0);
+            }
             let alarm: f64 =
                 f.iter().zip(&self.weights).zip(&self.exit).map(|((v, w), e)| v * w * e).sum::<f64>() * scale;
             total += alarm;

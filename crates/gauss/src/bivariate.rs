@@ -61,12 +61,29 @@ struct Conditional {
 }
 
 impl Conditional {
+    /// g = (k − ρx)/s with k − ρx formed without cancellation near |ρ| = 1:
+    /// there k and ρx nearly cancel, and the rounding of ρx (ε|x|, divided by
+    /// a small s) would reach g.  With d = 1 ± ρ (exact for |ρ| >= 1/2),
+    /// k − ρx = (k ± x) ∓ d·x, where k ± x is exact wherever it cancels
+    /// (Sterbenz) and d·x is small.
+    #[inline]
+    fn argument(&self, x: f64) -> f64 {
+        let numerator = if self.rho <= -0.5 {
+            (self.k + x) - (1.0 + self.rho) * x
+        } else if self.rho >= 0.5 {
+            (self.k - x) + (1.0 - self.rho) * x
+        } else {
+            self.k - self.rho * x
+        };
+        numerator / self.s
+    }
+
     /// φ(x)·Q(g), g = (k - ρx)/s.  Where Q(g) = exp(-g²/2)·erfcx(g/√2)/2,
     /// the two Gaussian factors share one exponential of (x² + g²)/2, formed
     /// exactly as an unevaluated sum.
     #[inline]
     fn value(&self, x: f64) -> f64 {
-        let g = (self.k - self.rho * x) / self.s;
+        let g = self.argument(x);
         if g <= SMALL || x.abs() > UNDERFLOW || g > UNDERFLOW {
             return norm_pdf(x) * norm_sf(g);
         }
@@ -79,7 +96,7 @@ impl Conditional {
     /// First derivative of the log integrand and minus its second.
     #[inline]
     fn log_slope_curvature(&self, x: f64) -> (f64, f64) {
-        let g = (self.k - self.rho * x) / self.s;
+        let g = self.argument(x);
         let m = inv_mills(g);
         let r = self.rho / self.s;
         (-x + r * m, 1.0 + r * r * m * (m - g))
@@ -136,10 +153,13 @@ impl Conditional {
     fn integral(&self, a: f64, b: f64) -> f64 {
         let peak = self.peak(a, b);
         // Q(g(x)) turns from ~1 to a Gaussian decay where g = 0, over a width
-        // of a few s/|ρ|: a feature the peak's scale need not see.
+        // of a few s/|ρ|: a feature the peak's scale need not see.  Breaks at
+        // 2 and 8 widths either side, so that no panel of the adaptive rule
+        // holds the feature's tail unseen between its nodes (with |ρ| near 1
+        // the width is ~1e-3 and a panel ~1 long: 2.5e-8 was lost so).
         let step = self.k / self.rho;
         let width = self.s / self.rho.abs();
-        let extra = [step - 2.0 * width, step, step + 2.0 * width];
+        let extra = [step - 8.0 * width, step - 2.0 * width, step, step + 2.0 * width, step + 8.0 * width];
         let (pts, n) = peak.breakpoints(a, b, &extra);
         integrate(|x| self.value(x), &pts[..n], REL_TOL)
     }
@@ -243,9 +263,9 @@ pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
     }
     let fast = bvnu(h, k, rho);
     if fast >= FAST_PATH_FLOOR {
-        return fast;
+        return fast.clamp(0.0, 1.0);
     }
-    Conditional { k, rho, s: conditional_sd(rho) }.integral(h, f64::INFINITY)
+    Conditional { k, rho, s: conditional_sd(rho) }.integral(h, f64::INFINITY).min(1.0)
 }
 
 /// P(|X| <= t, |Y| > t): the chance that a residual inside the threshold band
@@ -280,9 +300,9 @@ pub fn box_escape(t: f64, rho: f64) -> f64 {
     }
     let fast = 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
     if fast >= 4.0 * FAST_PATH_FLOOR {
-        return fast;
+        return fast.clamp(0.0, 1.0);
     }
-    2.0 * Conditional { k: t, rho, s: conditional_sd(rho) }.integral(-t, t)
+    (2.0 * Conditional { k: t, rho, s: conditional_sd(rho) }.integral(-t, t)).min(1.0)
 }
 
 /// P(|X| <= t, |Y| <= t): both of two consecutive standardised residuals
@@ -321,7 +341,7 @@ pub fn box_stay(t: f64, rho: f64) -> f64 {
     }
     let fast = prob_inside(t, 0.0, 1.0) - 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
     if fast >= 4.0 * FAST_PATH_FLOOR {
-        return fast;
+        return fast.clamp(0.0, 1.0);
     }
     let s = conditional_sd(rho);
     // The inner probability falls from ~1 to ~0 where ρx crosses t, over a
@@ -332,7 +352,7 @@ pub fn box_stay(t: f64, rho: f64) -> f64 {
     }
     let peak = Peak { at: 0.0, scale: 1.0f64.min(t), reach_left: 0.0, reach_right: REACH };
     let (pts, n) = peak.breakpoints(0.0, t, &edges);
-    2.0 * integrate(|x| norm_pdf(x) * prob_inside(t, rho * x, s), &pts[..n], REL_TOL)
+    (2.0 * integrate(|x| norm_pdf(x) * prob_inside(t, rho * x, s), &pts[..n], REL_TOL)).min(1.0)
 }
 
 #[cfg(test)]

@@ -137,6 +137,10 @@ pub fn prob_inside(eps: f64, mean: f64, sd: f64) -> f64 {
         return 0.5 * (erf(b * FRAC_1_SQRT_2) + erf(-a * FRAC_1_SQRT_2));
     }
     let (lo, lo_l) = standardize(m, -eps, sd);
+    if lo >= 40.0 {
+        // Below Q(40) ≈ 3.7e-350: zero in double precision (and lo² may overflow).
+        return 0.0;
+    }
     let w = 2.0 * eps / sd;
     if lo * w + 0.5 * w * w < 0.7 {
         let (s, t) = square_dd(lo, lo_l);

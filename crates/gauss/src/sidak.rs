@@ -104,12 +104,16 @@ pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> R
     let t = threshold / beta0.sqrt();
     let rho = beta1 / beta0;
     let q1 = prob_inside(t, 0.0, 1.0);
+    if q1 == 0.0 {
+        // T/√β0 so small that P(|r| <= T) underflows: an alarm at the first frame is certain.
+        return Ok(1.0);
+    }
     let escape = box_escape(t, rho);
     let e = escape / q1;
     let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { (box_stay(t, rho) / q1).ln() };
     let not_q2 = prob_outside(t, 0.0, 1.0) + escape;
     let ln_q2 = if not_q2 < 0.5 { (-not_q2).ln_1p() } else { box_stay(t, rho).ln() };
-    Ok(-((n - 2) as f64 * ln_ratio + ln_q2).exp_m1())
+    Ok(bound_from_logs(n - 2, ln_ratio, ln_q2))
 }
 
 /// The third-order bound `1 - (Q3/Q2)^(n-3) Q3` of the improving sequence seed
@@ -156,12 +160,23 @@ pub fn third_order_sidak_bound(beta0: f64, beta1: f64, beta2: f64, threshold: f6
         return Ok(0.0);
     }
     let q2 = box_stay(t, rho1);
+    if q2 == 0.0 {
+        // P(two frames inside) underflows: an alarm within the first two frames is certain.
+        return Ok(1.0);
+    }
     let escape3 = box3_escape(t, rho1, rho2);
     let e = escape3 / q2;
     let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { ((q2 - escape3) / q2).ln() };
     let not_q3 = prob_outside(t, 0.0, 1.0) + box_escape(t, rho1) + escape3;
     let ln_q3 = if not_q3 < 0.5 { (-not_q3).ln_1p() } else { (q2 - escape3).ln() };
-    Ok(-((n - 3) as f64 * ln_ratio + ln_q3).exp_m1())
+    Ok(bound_from_logs(n - 3, ln_ratio, ln_q3))
+}
+
+/// 1 − exp(m·ln_ratio + ln_q) in [0, 1], with m·ln_ratio = 0 for m = 0 even
+/// when ln_ratio = −∞ (the ratio underflowed: 0·∞ would be NaN).
+fn bound_from_logs(m: u64, ln_ratio: f64, ln_q: f64) -> f64 {
+    let repeated = if m == 0 { 0.0 } else { m as f64 * ln_ratio };
+    (-(repeated + ln_q).exp_m1()).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

@@ -185,7 +185,17 @@ pub fn closed_form(q1: f64, q2: f64, p_f: f64, p_d: f64, n0: u64, n: u64) -> Res
     // Eq. (24) through (13), without cancellation.
     let block = GeometricBlock::of_length(n, a, c);
     let detected_or_early = q2_hat * (fdi.detection() * q1_hat + beta * q1 * block.weighted);
-    Ok(ExactTerms { missed_detection, false_alarm, detected_or_early })
+    Ok(ExactTerms {
+        missed_detection: probability(missed_detection),
+        false_alarm: probability(false_alarm),
+        detected_or_early: probability(detected_or_early),
+    })
+}
+
+/// A computed probability held to [0, 1] (rounding can overshoot by an ulp,
+/// e.g. q1 = 1) and +0 rather than −0 (−0 is a valid input probability).
+fn probability(p: f64) -> f64 {
+    p.clamp(0.0, 1.0) + 0.0
 }
 
 /// The approximation of seed 002 eqs. (21)/(27), valid when P̂_F << 1:
