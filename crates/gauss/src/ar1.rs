@@ -166,7 +166,7 @@ impl Ar1Chain {
         let mut settled_frames = 0;
         for k in 1..n {
             let mass: f64 = f.iter().zip(&self.weights).map(|(v, w)| v * w).sum::<f64>() * scale;
-            if !(mass > 0.0) {
+            if mass.is_nan() || mass <= 0.0 {
                 // No mass left inside (a threshold of almost no width): every path has alarmed.
                 return total.min(1.0);
             }
