@@ -108,6 +108,12 @@ pub enum LinsysError {
         /// The decomposition.
         decomposition: &'static str,
     },
+    /// A result does not fit in double precision.
+    #[error("{what} overflows the floating-point range (the system's gains or noise are too large)")]
+    Overflow {
+        /// Which result.
+        what: &'static str,
+    },
     /// A time-varying system was asked for a step beyond its horizon.
     #[error("step {step} is beyond the horizon of {horizon} steps")]
     BeyondHorizon {

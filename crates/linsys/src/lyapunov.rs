@@ -23,7 +23,8 @@ const MAX_DOUBLINGS: usize = 64;
 /// [`LinsysError::NotSquare`]/[`LinsysError::DimensionMismatch`] for bad
 /// shapes, [`LinsysError::NonFinite`], [`LinsysError::NotStable`] with the
 /// spectral radius when A is not Schur stable with the eigenvalues' rounding
-/// margin (poles on the unit circle are `NotStable`, not a huge finite X).
+/// margin (poles on the unit circle are `NotStable`, not a huge finite X);
+/// [`LinsysError::Overflow`] when X does not fit in double precision.
 ///
 /// # Accuracy
 /// Relative residual ‖X - A X Aᵀ - Q‖/‖X‖ below 1e-12 on the reference
@@ -51,6 +52,9 @@ pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysE
             break;
         }
         ak = &ak * &ak;
+    }
+    if !max_abs(x.as_ref()).is_finite() {
+        return Err(LinsysError::Overflow { what: "the Lyapunov solution X" });
     }
     Ok(if symmetric { symmetrize(&x) } else { x })
 }

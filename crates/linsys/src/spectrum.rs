@@ -4,7 +4,7 @@
 
 use crate::error::LinsysError;
 use crate::lyapunov::dlyap;
-use crate::matrix::require_schur_stable;
+use crate::matrix::{max_abs, require_schur_stable};
 use crate::statespace::StateSpace;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -67,6 +67,9 @@ pub fn autocovariances(sys: &StateSpace, max_lag: usize) -> Result<Vec<Mat<f64>>
     for _ in 0..max_lag {
         out.push(sys.c() * &g);
         g = sys.a() * &g;
+    }
+    if out.iter().any(|m| !max_abs(m.as_ref()).is_finite()) {
+        return Err(LinsysError::Overflow { what: "the output autocovariance" });
     }
     Ok(out)
 }
