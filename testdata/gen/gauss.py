@@ -253,6 +253,14 @@ def gen_bvn(rng):
         else:
             rho = rng.choice([-1, 1]) * (1 - 10 ** rng.uniform(-6, -1))
         fixed.append((h, k, rho))
+    # h and k of opposite signs with rho near -1: the conditional argument k - rho x
+    # cancels, and Q's transition from 1 to 0 is ~1e-3 wide (the cases a review found).
+    near = random.Random(SEED + 100)
+    for _ in range(60):
+        h = near.uniform(2, 27)
+        k = -h - 10 ** near.uniform(-3, 0.5)
+        rho = -(1 - 10 ** near.uniform(-6, -1))
+        fixed.append((k, h, rho) if near.random() < 0.5 else (h, k, rho))
     cases = []
     with multiprocessing.Pool() as pool:
         values = pool.starmap(bvn_upper, fixed)

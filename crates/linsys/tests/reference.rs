@@ -2,10 +2,10 @@
 //! testdata/gen/linsys.py): 40 random systems of order 1..12 with spectral
 //! radius up to 0.999.  Each test prints its worst relative difference.
 
-use fdcert_linsys::faer::{Mat, MatRef};
+use fdcert_linsys::faer::MatRef;
 use fdcert_linsys::{
     StateSpace, autocovariances, autocovariances_from_spectrum, dlyap, expm, h2_norm, kalman_steady_state,
-    lyapunov_residual, mat_from_rows,
+    lyapunov_residual,
 };
 use serde_json::Value;
 
@@ -15,15 +15,8 @@ fn systems() -> Vec<Value> {
     doc["systems"].as_array().unwrap().clone()
 }
 
-fn mat(v: &Value) -> Mat<f64> {
-    let rows: Vec<Vec<f64>> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
-        .collect();
-    mat_from_rows("reference", &rows).unwrap()
-}
+mod common;
+use common::mat;
 
 /// max |a - b| / max |b|.
 fn rel(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> f64 {

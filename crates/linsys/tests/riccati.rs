@@ -4,19 +4,12 @@
 //! and its refusals on the inputs peers reject: a non-symmetric R or Q, an
 //! indefinite joint noise covariance, a singular R.
 
-use fdcert_linsys::faer::{Mat, mat};
-use fdcert_linsys::{LinsysError, kalman_steady_state, kalman_steady_state_with_noise_input, mat_from_rows};
+use fdcert_linsys::faer::mat;
+use fdcert_linsys::{LinsysError, kalman_steady_state, kalman_steady_state_with_noise_input};
 use serde_json::Value;
 
-fn mat_of(v: &Value) -> Mat<f64> {
-    let rows: Vec<Vec<f64>> = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
-        .collect();
-    mat_from_rows("reference", &rows).unwrap()
-}
+mod common;
+use common::mat as mat_of;
 
 #[test]
 fn matches_high_precision_solutions() {
