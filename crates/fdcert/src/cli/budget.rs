@@ -4,6 +4,7 @@
 //! would not finish or not fit.
 
 use super::CliError;
+use std::io::IsTerminal;
 use std::sync::OnceLock;
 
 /// The limits of this run (`--max-work`, `--max-memory-gib`).
@@ -52,5 +53,14 @@ pub(super) fn check(what: &str, work: f64, bytes: f64) -> Result<(), CliError> {
             b.max_bytes / GIB
         )));
     }
+    if work > LONG_WORK && std::io::stderr().is_terminal() {
+        eprintln!(
+            "fdcert: {what}: about {work:.1e} operations, some {:.0} minutes at the exact sums' 7e7/s",
+            work / 7e7 / 60.0
+        );
+    }
     Ok(())
 }
+
+/// Above this many operations (a few minutes) the estimate is shown on a terminal before the run.
+const LONG_WORK: f64 = 1e10;
