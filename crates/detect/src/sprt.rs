@@ -33,7 +33,8 @@ pub fn wald_thresholds(alpha: f64, beta: f64) -> Result<(f64, f64), DetectError>
     if alpha + beta >= 1.0 {
         return Err(invalid("SPRT α + β", alpha + beta, "below 1"));
     }
-    Ok((((1.0 - beta) / alpha).ln(), (beta / (1.0 - alpha)).ln()))
+    // As differences of logarithms: (1 − β)/α overflows for subnormal α.
+    Ok(((-beta).ln_1p() - alpha.ln(), beta.ln() - (-alpha).ln_1p()))
 }
 
 /// One SPRT on selected residuals.

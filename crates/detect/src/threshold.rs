@@ -94,8 +94,9 @@ impl UpDownCounter {
     /// to within the probability that the count ever reaches the floor.
     ///
     /// # Errors
-    /// No floor, p outside [0, 1], or C_up, C_down, τ, floor not integer
-    /// multiples of `unit`, or more than 1e6 lattice states.
+    /// No floor, p outside [0, 1], a unit that is not positive and finite,
+    /// C_up, C_down, τ, floor not integer multiples of `unit`, more than 1e6
+    /// lattice states, or steps from 1e8 on (or steps × states above 1e11).
     pub fn first_alarm_probabilities(&self, p_exceed: f64, steps: usize, unit: f64) -> Result<Vec<f64>, DetectError> {
         if !(0.0..=1.0).contains(&p_exceed) {
             return Err(invalid("exceedance probability", p_exceed, "in [0, 1]"));
@@ -120,6 +121,14 @@ impl UpDownCounter {
         );
         // Live states: lo ..= tau (c > tau means alarm: absorbed).
         let size = (tau - lo + 1) as usize;
+        // The result holds steps + 1 values and the propagation costs steps × states.
+        if steps >= 100_000_000 || steps as f64 * size as f64 > 1e11 {
+            return Err(invalid(
+                "steps",
+                steps as f64,
+                "below 1e8, with steps × lattice states at most 1e11 (the exact chain's cost)",
+            ));
+        }
         let mut prob = vec![0.0; size];
         prob[(-lo) as usize] = 1.0;
         let mut alarmed = 0.0;
