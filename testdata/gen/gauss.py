@@ -255,6 +255,10 @@ def gen_bvn(rng):
         fixed.append((h, k, rho))
     # h and k of opposite signs with rho near -1: the conditional argument k - rho x
     # cancels, and Q's transition from 1 to 0 is ~1e-3 wide (the cases a review found).
+    # Three where fdcert-gauss once lost up to 2.5e-8 (the transition's tail hidden in one panel).
+    fixed += [(-13.39637768866968, 12.612979728562848, -0.9999984832612362),
+              (15.886046872006172, -16.4418918212968, -0.9999987877231995),
+              (20.346303086924046, -21.042554684989177, -0.9999981541693418)]
     near = random.Random(SEED + 100)
     for _ in range(60):
         h = near.uniform(2, 27)
