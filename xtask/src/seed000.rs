@@ -275,17 +275,14 @@ pub fn fig6_7(r: &mut Report) {
     };
     let (fn_max, tp_max, fp_max) = (max_of(|m| m.p_fn), max_of(|m| m.p_tp), max_of(|m| m.p_fp));
     let bound_max = max_of(|m| m.error_bound);
-    // Neither is a check of a published number: P^FN, P^TP <= P(H_1) by construction,
-    // and the bound is this tool's own setting.
+    // Not a check of a published number: P^FN, P^TP <= P(H_1) by construction. (The bound
+    // of bounded mode is the tool's own setting; the parameters note below gives it.)
     r.note(&format!(
         "Sec. IV-C says P^FN and P^TP are essentially zero over the window (Fig. 6). That holds by \
          construction, since both are at most P(H_1) = {:.3e} at 20 min, so it is not counted as a check: \
-         max P^FN = {fn_max:.3e}, max P^TP = {tp_max:.3e}. Figs. 6-7 are computed in bounded mode with the \
-         tool's setting {TOL:e} (not a published value); the largest bound reported over {} steps × 3 thresholds \
-         is {bound_max:.2e}. That the reported bound holds is tested by fdcert-faultchain's property test \
-         (tests/bounded.rs), not here.",
+         max P^FN = {fn_max:.3e}, max P^TP = {tp_max:.3e}. That bounded mode's reported bound holds is \
+         tested by fdcert-faultchain's property test (tests/bounded.rs), not here.",
         a.p_h1.last().copied().unwrap_or(0.0),
-        a.k.len()
     ));
     // The claims that do not hold under the printed parameters, with the independent evidence.
     let doc = reference();
@@ -376,7 +373,7 @@ pub fn fig6_7(r: &mut Report) {
     );
     r.note(&format!(
         "Parameters as printed (q = 1.389e-7 per step although the text calls it an MTTF of 1000 h, which at Δt = 0.05 s is \
-         q = 1.389e-8; NOTES-000 item 1), discretisation: {} (the --json output of `fdcert analyze` records it). Figs. 6-7 are \
+         q = 1.389e-8; docs/seed000.md, readings), discretisation: {} (the --json output of `fdcert analyze` records it). Figs. 6-7 are \
          sampled every second, in bounded mode with a bound of {TOL:e} on every metric (largest bound \
          incurred {bound_max:.2e}). With σ ≈ 0.046 m the thresholds are 43-108 σ: the false-alarm curves underflow to 0 and the \
          detection probability is set by which failure times put the mean beyond ε, which decreases after the first minute as \

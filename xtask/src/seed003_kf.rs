@@ -378,15 +378,14 @@ pub fn table5_8(r: &mut Report) {
     // The population model: 4000 perturbed models at once.
     let population = m.ensemble(4_000, SEED_BASE + 6_999_999, false).expect("valid");
     let reference: Vec<Vec<f64>> = (0..5).map(|s| vector(&miso_arma(&population, s, 5).expect("valid"))).collect();
-    // Angle up to sign (the printed models do not share one sign convention).
-    let angle = angle_up_to_sign;
     for (s, row) in rows.iter().enumerate() {
         let ar = f64s(&row["ar"]);
         let ma: Vec<Vec<f64>> = row["ma"].as_array().unwrap().iter().map(f64s).collect();
         let mut published_vector = ar.clone();
         published_vector.extend(ma.iter().flatten());
-        let got = angle(&published_vector, &reference[s]);
-        let band = Band::of(draws.iter().map(|d| angle(&d[s].1, &reference[s])).collect());
+        // Up to sign: the printed models do not share one sign convention.
+        let got = angle_up_to_sign(&published_vector, &reference[s]);
+        let band = Band::of(draws.iter().map(|d| angle_up_to_sign(&d[s].1, &reference[s])).collect());
         let (v, evidence) = angle_verdict(got, &band, published_vector.len(), AngleRange::UpToSign);
         r.check(
             &format!(

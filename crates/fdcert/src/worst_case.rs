@@ -162,13 +162,20 @@ pub struct WorstCase {
     pub envelope: Option<EnvelopeBound>,
 }
 
+/// The most grid points per uncertain parameter.
+pub const MAX_GRID_POINTS: usize = 100_000;
+
+/// The smallest envelope tolerance accepted: the envelope integrals are
+/// accurate to about 1e-12 relative, so a finer request cannot be met.
+pub const MIN_ENVELOPE_TOL: f64 = 1e-10;
+
 fn check_options(o: &Options) -> Result<(), WorstCaseError> {
     let bad = |name, value: f64, expected| Err(WorstCaseError::InvalidOption { name, value, expected });
-    if o.grid_points < 2 {
-        return bad("grid_points", o.grid_points as f64, "at least 2");
+    if !(2..=MAX_GRID_POINTS).contains(&o.grid_points) {
+        return bad("grid_points", o.grid_points as f64, "in 2..=100000");
     }
-    if o.envelope_tol.is_nan() || o.envelope_tol <= 0.0 {
-        return bad("envelope_tol", o.envelope_tol, "positive");
+    if !(o.envelope_tol >= MIN_ENVELOPE_TOL && o.envelope_tol < 1.0) {
+        return bad("envelope_tol", o.envelope_tol, "in [1e-10, 1) (the envelope integrals' rounding is about 1e-12)");
     }
     if o.envelope_panels < 2 {
         return bad("envelope_panels", o.envelope_panels as f64, "at least 2");

@@ -123,16 +123,32 @@ pub(crate) fn check_symmetric(what: &'static str, m: MatRef<'_, f64>) -> Result<
     Ok(())
 }
 
-/// The smallest eigenvalue of a symmetric matrix (lower triangle read), and
-/// the rounding level 100·n·ε·‖M‖₁ below which a negative one counts as 0.
-pub(crate) fn min_eigenvalue(what: &'static str, m: MatRef<'_, f64>) -> Result<(f64, f64), LinsysError> {
+/// The smallest eigenvalue of a symmetric matrix (lower triangle read); +∞
+/// for an empty one.
+pub(crate) fn min_eigenvalue(what: &'static str, m: MatRef<'_, f64>) -> Result<f64, LinsysError> {
     if m.nrows() == 0 {
-        return Ok((0.0, 0.0));
+        return Ok(f64::INFINITY);
     }
     let eig = m
         .self_adjoint_eigenvalues(faer::Side::Lower)
         .map_err(|_| LinsysError::Decomposition { what, decomposition: "symmetric eigenvalue iteration" })?;
-    Ok((eig[0], 100.0 * m.nrows() as f64 * f64::EPSILON * norm_1(m)))
+    Ok(eig[0])
+}
+
+/// Errors unless a symmetric covariance is positive semidefinite to within
+/// rounding: no eigenvalue below −100·n·ε·`scale` (`scale` the size of what
+/// it was formed from, ‖M‖₁ when formed directly).
+pub(crate) fn require_semidefinite(
+    what: &'static str,
+    m: MatRef<'_, f64>,
+    scale: f64,
+    why: &'static str,
+) -> Result<(), LinsysError> {
+    let min_eigenvalue = min_eigenvalue(what, m)?;
+    if min_eigenvalue < -100.0 * m.nrows() as f64 * f64::EPSILON * scale {
+        return Err(LinsysError::NotDefinite { what, definiteness: "semidefinite", min_eigenvalue, why });
+    }
+    Ok(())
 }
 
 /// (M + Mᵀ)/2.

@@ -6,7 +6,8 @@
 use crate::error::LinsysError;
 use crate::lyapunov::dlyap;
 use crate::matrix::{
-    check, check_square, check_symmetric, max_abs, min_eigenvalue, spectral_radius, stability_margin, symmetrize,
+    check, check_square, check_symmetric, max_abs, min_eigenvalue, norm_1, require_semidefinite, spectral_radius,
+    stability_margin, symmetrize,
 };
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
@@ -103,15 +104,7 @@ pub fn kalman_steady_state_with_noise_input(
     }
     check_symmetric("Q_w (process noise covariance)", q_w)?;
     check_symmetric("R (measurement noise covariance)", r)?;
-    let (q_min, q_level) = min_eigenvalue("Q_w", q_w)?;
-    if q_min < -q_level {
-        return Err(LinsysError::NotDefinite {
-            what: "Q_w (process noise covariance)",
-            definiteness: "semidefinite",
-            min_eigenvalue: q_min,
-            why: "it is a covariance",
-        });
-    }
+    require_semidefinite("Q_w (process noise covariance)", q_w, norm_1(q_w), "it is a covariance")?;
     let r_not_definite = |min_eigenvalue| LinsysError::NotDefinite {
         what: "R (measurement noise covariance)",
         definiteness: "definite",
@@ -119,11 +112,11 @@ pub fn kalman_steady_state_with_noise_input(
         why: "the Kalman filter inverts C P Cᵀ + R; with a singular R the filtering Riccati equation may have \
               no stabilizing solution",
     };
-    let (r_min, _) = min_eigenvalue("R", r)?;
-    let r_llt = r.llt(Side::Lower).map_err(|_| r_not_definite(r_min))?;
+    let r_min = min_eigenvalue("R", r)?;
     if r_min <= 0.0 {
         return Err(r_not_definite(r_min));
     }
+    let r_llt = r.llt(Side::Lower).map_err(|_| r_not_definite(r_min))?;
     let r_inv = symmetrize(&r_llt.solve(Mat::<f64>::identity(p_out, p_out)));
     let q_full = symmetrize(&(g * q_w * g.transpose()));
     let (a_eff, q_eff) = match s {
@@ -131,15 +124,13 @@ pub fn kalman_steady_state_with_noise_input(
         None => (a.to_owned(), q_full.clone()),
     };
     if s.is_some() {
-        let (m, level) = min_eigenvalue("G Q_w Gᵀ − S R⁻¹ Sᵀ", q_eff.as_ref())?;
-        if m < -level.max(100.0 * n as f64 * f64::EPSILON * max_abs(q_full.as_ref())) {
-            return Err(LinsysError::NotDefinite {
-                what: "G Q_w Gᵀ − S R⁻¹ Sᵀ (the joint noise covariance's Schur complement)",
-                definiteness: "semidefinite",
-                min_eigenvalue: m,
-                why: "[[G Q_w Gᵀ, S], [Sᵀ, R]] is a covariance",
-            });
-        }
+        // Rounding on the scale of what it was formed from: G Q_w Gᵀ, not the difference.
+        require_semidefinite(
+            "G Q_w Gᵀ − S R⁻¹ Sᵀ (the joint noise covariance's Schur complement)",
+            q_eff.as_ref(),
+            norm_1(q_full.as_ref()).max(norm_1(q_eff.as_ref())),
+            "[[G Q_w Gᵀ, S], [Sᵀ, R]] is a covariance",
+        )?;
     }
     let mut p = doubling(a_eff.as_ref(), c, r_inv.as_ref(), q_eff.as_ref())?;
     // Newton steps in defect-correction form while they lower the residual.

@@ -236,8 +236,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             Ok(FaultComponent { name: c.name.clone(), law, signal })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // The list of reported steps itself, before it is built (the analysis is estimated below).
     let reported = spec.horizon as f64 / spec.every as f64 + 2.0;
-    super::budget::check("the reported steps", reported, reported * 8.0 * (8.0 * spec.thresholds.len() as f64 + 4.0))?;
+    super::budget::check("the reported steps", 0.0, 8.0 * reported)?;
     let steps: Vec<usize> = match &a.at {
         Some(at) => at.clone(),
         None => {
@@ -273,9 +274,10 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             ModelSpec::PlantFilter { plant, filter, .. } => plant.a.len() + filter.a.len(),
             ModelSpec::Pitot { .. } => 2,
         },
+        // Inputs of the combined system: [u, v, f] (the filter's y is internal).
         inputs: match &spec.model {
             ModelSpec::Lti { system, .. } => system.b.first().map_or(0, Vec::len),
-            ModelSpec::PlantFilter { plant, .. } => plant.b.first().map_or(0, Vec::len) + plant.c.len(),
+            ModelSpec::PlantFilter { plant, .. } => plant.b.first().map_or(0, Vec::len),
             ModelSpec::Pitot { .. } => 6,
         },
     };

@@ -142,10 +142,6 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The smallest envelope tolerance accepted: the envelope integrals are
-/// accurate to about 1e-12 relative, so a finer request cannot be met.
-const MIN_ENVELOPE_TOL: f64 = 1e-10;
-
 fn spec_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("{}: {e}", path.display()))
 }
@@ -162,21 +158,6 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     };
     if !(test.threshold > 0.0 && test.threshold.is_finite()) {
         return Err(spec_error(&a.spec, format!("threshold = {}: must be positive and finite", test.threshold)));
-    }
-    if !(2..=super::MAX_GRID_POINTS).contains(&options.grid_points) {
-        return Err(spec_error(
-            &a.spec,
-            format!("analysis.grid_points = {}: must be in 2..={}", options.grid_points, super::MAX_GRID_POINTS),
-        ));
-    }
-    if !(options.envelope_tol >= MIN_ENVELOPE_TOL && options.envelope_tol < 1.0) {
-        return Err(spec_error(
-            &a.spec,
-            format!(
-                "envelope_tol = {:e}: must be in [{MIN_ENVELOPE_TOL:e}, 1) (the envelope integrals' rounding is about 1e-12)",
-                options.envelope_tol
-            ),
-        ));
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
     super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;

@@ -149,13 +149,10 @@ fn count_from_2(s: &str) -> Result<u64, String> {
     count_in(s, 2, u64::MAX)
 }
 
-/// Grid points per uncertain parameter: 2..=100000.
+/// Grid points per uncertain parameter: 2..=100000, as the spec key.
 fn grid_count(s: &str) -> Result<u64, String> {
-    count_in(s, 2, MAX_GRID_POINTS as u64)
+    count_in(s, 2, crate::worst_case::MAX_GRID_POINTS as u64)
 }
-
-/// The most grid points per uncertain parameter, flag or spec key alike.
-const MAX_GRID_POINTS: usize = 100_000;
 
 /// A clap value parser for a finite number >= 0.
 fn non_negative(s: &str) -> Result<f64, String> {
