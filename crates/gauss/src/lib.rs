@@ -12,6 +12,7 @@
 //! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. [9] |
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
 //! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
+//! | exact missed detection of an AR(1) residual after each failure frame | [`ar1_detection`] | 002 Sec. 2.2, 4.2 (first-order method) |
 //!
 //! Every function documents its domain and accuracy; `tests/reference.rs`
 //! measures the accuracy against mpmath reference values (testdata/gauss/),
@@ -43,7 +44,7 @@ mod quad;
 mod sidak;
 mod trivariate;
 
-pub use ar1::ar1_false_alarm;
+pub use ar1::{Ar1Detection, ar1_detection, ar1_false_alarm};
 pub use bivariate::{box_escape, box_stay, bvn_upper};
 pub use erf::{erf, erfc};
 pub use error::GaussError;

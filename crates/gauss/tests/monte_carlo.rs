@@ -47,3 +47,40 @@ fn extended_sidak_bounds_a_simulated_ar1_false_alarm_rate() {
     }
     assert!(exact <= third && third <= bound && bound <= sidak, "{exact} {third} {bound} {sidak}");
 }
+
+#[test]
+fn ar1_missed_detection_lies_inside_a_simulated_interval() {
+    // A fault adds means 2.5, 2.0, 3.0 in the three frames from frame k on; the missed detection is
+    // P(no alarm in frames 1..k+2).  k = 400 lies past the healthy recursion's settling (about 160 frames).
+    let (rho, threshold) = (0.8f64, 2.6f64);
+    let means = [2.5, 2.0, 3.0];
+    let n = 400u64;
+    let exact = fdcert_gauss::ar1_detection(1.0, rho, threshold, &means, n).unwrap();
+    let innovation = (1.0 - rho * rho).sqrt();
+    let mut rng = ChaCha20Rng::seed_from_u64(0x5eed_0002);
+    for k in [1usize, 37, 400] {
+        let runs = 100_000u32;
+        let mut stayed = 0u32;
+        for _ in 0..runs {
+            let mut r: f64 = StandardNormal.sample(&mut rng);
+            let mut inside = true;
+            for frame in 1..k + means.len() - 1 {
+                let mean = if frame >= k { means[frame - k] } else { 0.0 };
+                inside &= (r + mean).abs() <= threshold;
+                if !inside {
+                    break;
+                }
+                let w: f64 = StandardNormal.sample(&mut rng);
+                r = rho * r + innovation * w;
+            }
+            let last = k + means.len() - 1;
+            stayed += u32::from(inside && (r + means[last - k]).abs() <= threshold);
+        }
+        let p = f64::from(stayed) / f64::from(runs);
+        let se = (p * (1.0 - p) / f64::from(runs)).sqrt();
+        let m = exact.missed[k - 1];
+        eprintln!("k = {k}: simulated {p:.5} ± {se:.5}, exact {m:.5}");
+        // 4.5 standard errors: a false failure about once in 1.5e5 runs of each of the three checks.
+        assert!((m - p).abs() <= 4.5 * se, "k = {k}: exact {m} outside {p} ± 4.5·{se}");
+    }
+}
