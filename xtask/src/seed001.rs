@@ -36,7 +36,7 @@ pub fn fig4(r: &mut Report) {
     write_csv(&out.join("fig4.csv"), &header, &wc.grid_rows()).expect("writable");
     write_csv(&out.join("fig4_envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &env.boundary_rows())
         .expect("writable");
-    wc.figure("Seed 001 Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)")
+    fdcert::plots::worst_case_figure(&wc, "Seed 001 Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)")
         .write(&out, "fig4")
         .expect("writable");
 

@@ -11,8 +11,10 @@
 //! | [`detect`] | decision logic, SIMULATE, Monte Carlo with confidence intervals, seed 003 (re-export of fdcert-detect) |
 //! | [`parity`] | robust parity relations, distances, DESIGN and PARCEV, seed 003 (re-export of fdcert-parity) |
 //! | [`reliability`] | duplex failure probability per hour, seed 002 (re-export of fdcert-reliability) |
+//! | [`certify`] | the whole chain for a user's residual: false alarm, missed detection, P_S,N, verdict (re-export of fdcert-certify); [`worst_case`] is its worst-case false alarm module |
 //! | [`examples`] | the seeds' example systems: [`examples::duplex`] |
 //! | [`figure`] | SVG/PNG figures with a bundled font, CSV tables |
+//! | [`plots`] | the figures of analysis results |
 //! | [`cli`] | the `fdcert` command line |
 //!
 //! ```
@@ -24,9 +26,11 @@
 pub mod cli;
 pub mod examples;
 pub mod figure;
+pub mod plots;
 pub mod spec;
-pub mod worst_case;
 
+pub use fdcert_certify as certify;
+pub use fdcert_certify::worst_case;
 pub use fdcert_detect as detect;
 pub use fdcert_faultchain as faultchain;
 pub use fdcert_gauss as gauss;

@@ -278,7 +278,7 @@ fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase)
     if wc.worst.delta.len() == 1 {
         let title =
             if spec.title.is_empty() { "Worst-case false alarm bounds".to_string() } else { spec.title.clone() };
-        wc.figure(&title).write(dir, "worst_case_bounds").map_err(out)?;
+        crate::plots::worst_case_figure(wc, &title).write(dir, "worst_case_bounds").map_err(out)?;
     }
     Ok(())
 }

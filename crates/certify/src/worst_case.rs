@@ -6,7 +6,6 @@
 //! It stands on both ground-floor crates: the systems from fdcert-linsys
 //! ([`UncertainSystem`]), the probabilities from fdcert-gauss.
 
-use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke};
 use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound};
 use fdcert_linsys::{BoundaryOperator, BoundaryPoint, LinsysError, UncertainSystem};
 
@@ -169,7 +168,11 @@ pub const MAX_GRID_POINTS: usize = 100_000;
 /// accurate to about 1e-12 relative, so a finer request cannot be met.
 pub const MIN_ENVELOPE_TOL: f64 = 1e-10;
 
-fn check_options(o: &Options) -> Result<(), WorstCaseError> {
+/// Checks the options against their documented ranges (the CLI flags and spec keys are these).
+///
+/// # Errors
+/// [`WorstCaseError::InvalidOption`] naming the option.
+pub fn check_options(o: &Options) -> Result<(), WorstCaseError> {
     let bad = |name, value: f64, expected| Err(WorstCaseError::InvalidOption { name, value, expected });
     if !(2..=MAX_GRID_POINTS).contains(&o.grid_points) {
         return bad("grid_points", o.grid_points as f64, "in 2..=100000");
@@ -187,7 +190,7 @@ fn check_options(o: &Options) -> Result<(), WorstCaseError> {
 }
 
 /// The grid of Δ: the product of `points` equally spaced values per parameter.
-fn delta_grid(ranges: &[(f64, f64)], points: usize) -> Vec<Vec<f64>> {
+pub(crate) fn delta_grid(ranges: &[(f64, f64)], points: usize) -> Vec<Vec<f64>> {
     let axis = |&(lo, hi): &(f64, f64)| -> Vec<f64> {
         (0..points)
             .map(|i| if i + 1 == points { hi } else { (lo + (hi - lo) * i as f64 / (points - 1) as f64).min(hi) })
@@ -307,60 +310,6 @@ pub fn envelope_bound(sys: &UncertainSystem, test: Test, options: &Options) -> R
 }
 
 impl WorstCase {
-    /// Seed 001 Fig. 4 for this system: the sampled Sidak and extended Sidak
-    /// bounds over the first uncertain parameter and the α_N^(2) line.
-    pub fn figure(&self, title: &str) -> Figure {
-        let pts = |f: fn(&BoundsAtDelta) -> f64| -> Vec<(f64, f64)> {
-            self.grid.iter().filter(|g| f(g) > 0.0).map(|g| (g.delta[0], f(g))).collect()
-        };
-        let sidak = pts(|g| g.sidak);
-        let extended = pts(|g| g.extended_sidak);
-        let (x0, x1) = self
-            .grid
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), g| (a.min(g.delta[0]), b.max(g.delta[0])));
-        let mut series = vec![
-            Series {
-                name: "Sidak bound 1 - γ_N^(1)(Δ)".into(),
-                points: sidak.clone(),
-                color: 1,
-                stroke: Stroke::Dashed,
-            },
-            Series {
-                name: "extended Sidak bound 1 - γ_N^(2)(Δ)".into(),
-                points: extended.clone(),
-                color: 0,
-                stroke: Stroke::Solid,
-            },
-        ];
-        let mut values: Vec<f64> = sidak.iter().chain(&extended).map(|p| p.1).collect();
-        if let Some(env) = &self.envelope {
-            series.push(Series {
-                name: "α_N^(2), spectral envelope".into(),
-                points: vec![(x0, env.alpha_n2), (x1, env.alpha_n2)],
-                color: 2,
-                stroke: Stroke::Solid,
-            });
-            values.push(env.alpha_n2);
-        }
-        let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
-        let lo = if lo.is_finite() { lo / 2.0 } else { 1e-300 };
-        Figure {
-            panels: vec![Panel {
-                title: title.to_string(),
-                x: Axis { label: "Δ".into(), range: (x0, x1), scale: Scale::Linear },
-                y: Axis { label: "bound on P_N(Δ)".into(), range: (lo, (hi * 2.0).max(lo * 10.0)), scale: Scale::Log },
-                series,
-                markers: vec![Marker {
-                    name: "refined worst case".into(),
-                    at: (self.worst.delta[0], self.worst.extended_sidak),
-                    color: 3,
-                }],
-            }],
-            panel_size: (900, 560),
-        }
-    }
-
     /// The CSV header of [`WorstCase::grid_rows`]: `delta` (or `delta1`, `delta2`, …), then the statistics.
     pub fn grid_header(&self) -> Vec<String> {
         let k = self.worst.delta.len();
@@ -386,7 +335,8 @@ impl WorstCase {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::examples::aileron::{PAPER, PAPER_READING};
+    use fdcert_linsys::StateSpace;
+    use fdcert_linsys::faer::mat;
 
     #[test]
     fn grid_covers_the_corners() {
@@ -398,8 +348,17 @@ mod tests {
 
     #[test]
     fn bad_options_are_named() {
-        let sys = PAPER.system(PAPER_READING).unwrap();
-        let test = Test { threshold: PAPER.threshold, frames: PAPER.frames };
+        // x⁺ = 0.9 x + 0.1 w_δ + n, z = x, r = x: one uncertainty channel, one noise input.
+        let m = StateSpace::new(
+            mat![[0.9]].as_ref(),
+            mat![[0.1, 1.0]].as_ref(),
+            mat![[1.0], [1.0]].as_ref(),
+            mat![[0.0, 0.0], [0.0, 0.0]].as_ref(),
+            0.01,
+        )
+        .unwrap();
+        let sys = UncertainSystem::new(m, &[(-1.0, 1.0)]).unwrap();
+        let test = Test { threshold: 10.0, frames: 1000 };
         let o = Options { grid_points: 1, ..Options::default() };
         let e = worst_case(&sys, test, &o).unwrap_err();
         assert!(e.to_string().contains("grid_points = 1"), "{e}");

@@ -1,0 +1,37 @@
+//! # fdcert-certify
+//!
+//! The whole chain for a user's system, from a residual generator and a
+//! decision rule to the failure probability per flight hour of the redundant
+//! architecture the FDI logic switches, with every number labelled
+//! [`Kind::Exact`], [`Kind::UpperBound`] or [`Kind::Estimate`].
+//!
+//! | step | items | source |
+//! |---|---|---|
+//! | the residual: noise statistics, fault response, its class | [`Residual`], [`ResidualModel`] | Hu & Seiler 2015 eq. (28) generalised; Wheeler et al. 2011 (fault responses) |
+//! | N-step false alarm, worst case over Δ | [`worst_case`], [`FdiMetrics`] | Hu & Seiler (worst-case false alarm) eqs. (17)-(20), Sec. IV |
+//! | missed detection after each failure frame | [`FdiMetrics`], [`halfspace_miss_bound`] | Hu & Seiler 2015 Sec. 2.2 item 3, Sec. 4.2 |
+//! | P_S,N of the duplex architecture | [`Certification`] | Hu & Seiler 2015 eqs. (14), (16) |
+//! | threshold design | [`Problem::optimize`] | Hu & Seiler 2015 Sec. 5.3 |
+//! | requirement verdict | [`Verdict`] | |
+//! | rare-event validation | [`validate`] | Hu & Seiler 2015 Sec. 4.2 (importance sampling) |
+//! | the spec file | [`spec::CertifySpec`] | |
+//!
+//! docs/certify.md derives every bound used and states where each method is exact.
+
+mod error;
+mod metrics;
+mod miss_bound;
+mod problem;
+mod residual;
+pub mod spec;
+mod validation;
+mod verdict;
+pub mod worst_case;
+
+pub use error::CertifyError;
+pub use metrics::{FdiMetrics, Kind, Metric};
+pub use miss_bound::{MissBound, halfspace_miss_bound};
+pub use problem::{Actuator, Certification, Design, Problem, Timing};
+pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
+pub use validation::{Estimate, Validation, ValidationOptions, validate};
+pub use verdict::Verdict;

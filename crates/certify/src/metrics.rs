@@ -1,0 +1,266 @@
+//! The two FDI metrics Hu & Seiler 2015 (Sec. 2.2) need, from the residual's
+//! own dynamics, each labelled with what it is: the N-step false alarm
+//! P[T_S <= N | T_1 = N+1] and the missed detection P[T_S >= k+N0 | T_1 = k]
+//! for every failure frame k, for the threshold test |r| > H.
+//!
+//! | residual | false alarm | missed detection |
+//! |---|---|---|
+//! | independent frames | exact, eq. (4) | exact, eq. (5) with a time-varying P_D |
+//! | first order (AR(1)) | exact, [`fdcert_gauss::ar1_false_alarm`] | exact, [`fdcert_gauss::ar1_detection`] |
+//! | general | upper bound: min of the extended Sidak (eq. (20)) and third-order bounds | upper bound: [`halfspace_miss_bound`] |
+//! | uncertain, one parameter | upper bound over Δ: the spectral envelope α_N^(2) | estimate: worst of the bounds on the Δ grid |
+//! | uncertain, several | estimate: worst extended Sidak bound on the Δ grid | estimate: as above |
+
+use crate::error::CertifyError;
+use crate::miss_bound::halfspace_miss_bound;
+use crate::residual::ResidualClass;
+use crate::worst_case::{EnvelopeBound, Test};
+use fdcert_gauss::{
+    ar1_detection, box_escape, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
+};
+use fdcert_reliability::{FdiPerformance, SingleFrame};
+use serde::Serialize;
+
+/// What a number is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Kind {
+    /// The value itself, to the stated relative accuracy.
+    #[serde(rename = "exact")]
+    Exact,
+    /// A rigorous upper bound on the value (evaluated to the stated accuracy).
+    #[serde(rename = "upper bound")]
+    UpperBound,
+    /// Neither: a statistical estimate or the worst case over a finite grid.
+    #[serde(rename = "estimate")]
+    Estimate,
+}
+
+impl Kind {
+    /// The weaker of two kinds (exact < upper bound < estimate): what a
+    /// quantity monotone in both is.
+    pub fn weakest(self, other: Kind) -> Kind {
+        self.max(other)
+    }
+
+    /// "exact", "upper bound" or "estimate".
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Exact => "exact",
+            Kind::UpperBound => "upper bound",
+            Kind::Estimate => "estimate",
+        }
+    }
+}
+
+/// A number with its kind, the method that gave it, and its relative accuracy.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metric {
+    /// The value.
+    pub value: f64,
+    /// Exact, upper bound or estimate.
+    pub kind: Kind,
+    /// How it was computed, in words.
+    pub method: String,
+    /// The documented relative accuracy of the computation (for a bound: of
+    /// evaluating the bound); an estimate over a grid has none (NaN).
+    pub rel_error: f64,
+}
+
+/// The missed-detection table M(k), k = 1..=N.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Missed {
+    /// Independent frames with a constant P_D (a bias): seed 002 eq. (5) itself.
+    Iid(SingleFrame),
+    /// One value per failure frame.
+    Table(Vec<f64>),
+    /// One value for every failure frame (a bound that holds for all k).
+    Constant(f64),
+}
+
+/// Both metrics at one threshold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FdiMetrics {
+    /// P[T_S <= N | T_1 = N + 1].
+    pub false_alarm: Metric,
+    /// max_k P[T_S >= k+N0 | T_1 = k] (= the value at k = 1: M is non-increasing in k).
+    pub missed_detection: Metric,
+    /// The whole table.
+    pub missed: Missed,
+    /// The Δ where the missed detection's worst case was found (uncertain residuals).
+    pub worst_missed_delta: Option<Vec<f64>>,
+    /// The Δ of the gridded false-alarm worst case (uncertain residuals).
+    pub worst_false_alarm_delta: Option<Vec<f64>>,
+    /// The gridded false-alarm worst case, beside a rigorous envelope bound.
+    pub gridded_false_alarm: Option<f64>,
+}
+
+impl FdiMetrics {
+    /// The metrics in the form the duplex analysis takes.
+    ///
+    /// # Errors
+    /// Tables that are not probabilities (never, for computed metrics).
+    pub fn performance(&self, n0: u64, n: u64) -> Result<FdiPerformance, CertifyError> {
+        Ok(match &self.missed {
+            Missed::Iid(single) => FdiPerformance::iid(*single, n0, n)?,
+            Missed::Table(t) => FdiPerformance::tabulated(self.false_alarm.value, t.clone())?,
+            Missed::Constant(c) => FdiPerformance::tabulated(self.false_alarm.value, vec![*c; n as usize])?,
+        })
+    }
+}
+
+/// The statistics of the residual at one Δ that the metrics need; none depends on the threshold.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PointData {
+    pub delta: Vec<f64>,
+    pub class: ResidualClass,
+    /// β_0 … β_max(N0-1, 2).
+    pub beta: Vec<f64>,
+    /// The fault's residual means in frames k … k+N0-1.
+    pub means: Vec<f64>,
+}
+
+/// The documented accuracies used in [`Metric::rel_error`].
+const IID_ACCURACY: f64 = 1e-13;
+const AR1_ACCURACY: f64 = 1e-10;
+const BOUND_ACCURACY: f64 = 1e-10;
+
+fn metric(value: f64, kind: Kind, method: &str, rel_error: f64) -> Metric {
+    Metric { value, kind, method: method.to_string(), rel_error }
+}
+
+/// The false alarm of one residual (no uncertainty).
+fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, CertifyError> {
+    let sd = p.beta[0].sqrt();
+    let p1 = prob_outside(threshold, 0.0, sd);
+    Ok(match p.class {
+        ResidualClass::Independent => {
+            metric(sidak_bound(p1, n)?, Kind::Exact, "independent frames: 1 - (1 - P_F)^N (Hu & Seiler 2015 eq. (4))", IID_ACCURACY)
+        }
+        ResidualClass::FirstOrder => unreachable!("first-order residuals take both metrics from ar1_detection"),
+        ResidualClass::General if n == 1 => metric(p1, Kind::Exact, "one frame: P(|r| > H)", IID_ACCURACY),
+        ResidualClass::General if n == 2 => metric(
+            p1 + box_escape(threshold / sd, p.beta[1] / p.beta[0]),
+            Kind::Exact,
+            "two frames: P(|r_1| > H) + P(|r_1| <= H < |r_2|)",
+            BOUND_ACCURACY,
+        ),
+        ResidualClass::General => {
+            let ext = extended_sidak_bound(p.beta[0], p.beta[1], threshold, n)?;
+            let third = third_order_sidak_bound(p.beta[0], p.beta[1], p.beta[2], threshold, n)?;
+            if third <= ext {
+                metric(third, Kind::UpperBound, "third-order Sidak-type bound 1 - (Q3/Q2)^(N-3) Q3", BOUND_ACCURACY)
+            } else {
+                metric(ext, Kind::UpperBound, "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))", BOUND_ACCURACY)
+            }
+        }
+    })
+}
+
+/// Both metrics of one residual (no uncertainty).
+pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMetrics, CertifyError> {
+    let sd = p.beta[0].sqrt();
+    let with = |false_alarm: Metric, missed_detection: Metric, missed: Missed| FdiMetrics {
+        false_alarm,
+        missed_detection,
+        missed,
+        worst_missed_delta: None,
+        worst_false_alarm_delta: None,
+        gridded_false_alarm: None,
+    };
+    match p.class {
+        ResidualClass::Independent => {
+            let false_alarm = false_alarm_at(p, threshold, n)?;
+            let p_f = prob_outside(threshold, 0.0, sd);
+            let method = "independent frames: (1 - P_F)^(k-1) Π_i (1 - P_D,i) (Hu & Seiler 2015 eq. (5))";
+            if p.means.iter().all(|&m| m == p.means[0]) {
+                let single = SingleFrame { p_f, p_d: prob_outside(threshold, p.means[0], sd) };
+                let m1 = FdiPerformance::iid(single, p.means.len() as u64, n)?.missed(1);
+                return Ok(with(false_alarm, metric(m1, Kind::Exact, method, IID_ACCURACY), Missed::Iid(single)));
+            }
+            let ln_fault: f64 = p.means.iter().map(|&m| (-prob_outside(threshold, m, sd)).ln_1p()).sum();
+            let ln_keep = (-p_f).ln_1p();
+            let table: Vec<f64> = (0..n).map(|k| (k as f64 * ln_keep + ln_fault).exp()).collect();
+            Ok(with(false_alarm, metric(table[0], Kind::Exact, method, IID_ACCURACY), Missed::Table(table)))
+        }
+        ResidualClass::FirstOrder => {
+            let d = ar1_detection(p.beta[0], p.beta[1], threshold, &p.means, n)?;
+            let false_alarm =
+                metric(d.false_alarm, Kind::Exact, "first-order residual: Nyström recursion of the alarm-free density", AR1_ACCURACY);
+            let missed_detection = metric(
+                d.missed[0],
+                Kind::Exact,
+                "first-order residual: alarm-free density times the backward fault functional",
+                AR1_ACCURACY,
+            );
+            Ok(with(false_alarm, missed_detection, Missed::Table(d.missed)))
+        }
+        ResidualClass::General => {
+            let false_alarm = false_alarm_at(p, threshold, n)?;
+            let b = halfspace_miss_bound(&p.beta, &p.means, threshold)?;
+            let method = if b.halfspace < b.single_frame {
+                "half-space bound Φ̄(c(v)/√(vᵀΣv)) at the dominating point of the N0 faulty frames"
+            } else {
+                "single-frame bound min_i P(|r_i| <= H)"
+            };
+            Ok(with(false_alarm, metric(b.value, Kind::UpperBound, method, BOUND_ACCURACY), Missed::Constant(b.value)))
+        }
+    }
+}
+
+/// Both metrics worst case over an uncertainty grid: the missed detection
+/// from the per-Δ bounds, the false alarm from the envelope (one parameter)
+/// or the grid.
+pub(crate) fn metrics_over(
+    grid: &[PointData],
+    envelope: Option<&EnvelopeBound>,
+    threshold: f64,
+    n: u64,
+) -> Result<FdiMetrics, CertifyError> {
+    let mut worst_missed: Option<(f64, &PointData)> = None;
+    let mut worst_fa: Option<(f64, &PointData)> = None;
+    for p in grid {
+        let b = halfspace_miss_bound(&p.beta, &p.means, threshold)?;
+        if worst_missed.is_none_or(|(v, _)| b.value > v) {
+            worst_missed = Some((b.value, p));
+        }
+        let fa = if n >= 2 {
+            extended_sidak_bound(p.beta[0], p.beta[1], threshold, n)?
+        } else {
+            prob_outside(threshold, 0.0, p.beta[0].sqrt())
+        };
+        if worst_fa.is_none_or(|(v, _)| fa > v) {
+            worst_fa = Some((fa, p));
+        }
+    }
+    let (missed, at_missed) = worst_missed.expect("a grid has points");
+    let (gridded, at_fa) = worst_fa.expect("a grid has points");
+    let false_alarm = match envelope {
+        Some(env) => {
+            let test = Test { threshold, frames: n };
+            let mut alpha = 0.0f64;
+            for q in &env.boundary {
+                alpha = alpha.max(extended_sidak_bound(q.beta0, q.beta1, test.threshold, test.frames)?);
+            }
+            metric(
+                alpha,
+                Kind::UpperBound,
+                "spectral-envelope bound α_N^(2) over every Δ in the range (Hu & Seiler, worst-case false alarm, Sec. IV-B)",
+                BOUND_ACCURACY.max(env.last_change),
+            )
+        }
+        None => metric(gridded, Kind::Estimate, "worst extended Sidak bound on the Δ grid (a grid is not a bound over Δ)", f64::NAN),
+    };
+    Ok(FdiMetrics {
+        false_alarm,
+        missed_detection: metric(
+            missed,
+            Kind::Estimate,
+            "worst of the per-Δ missed-detection upper bounds on the Δ grid (a grid is not a bound over Δ)",
+            f64::NAN,
+        ),
+        missed: Missed::Constant(missed),
+        worst_missed_delta: Some(at_missed.delta.clone()),
+        worst_false_alarm_delta: Some(at_fa.delta.clone()),
+        gridded_false_alarm: Some(gridded),
+    })
+}

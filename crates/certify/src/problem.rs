@@ -1,0 +1,429 @@
+//! One certification problem: a residual generator with its fault, a
+//! threshold test, the timing of the window, and the duplex architecture of
+//! Hu & Seiler 2015 whose primary actuator the test monitors.  It yields
+//! P_S,N (eq. (16)) from the FDI metrics of [`crate::metrics`], its kind, the
+//! requirement verdict, and the threshold that minimises it.
+//!
+//! # Bounds stay bounds
+//! Eq. (16) is `P_S,N = P[T1<=N]P[T2<=N] + P̂_F P[T1=N+1] P[T2<=N]
+//! + Σ_k M(k) P[T1=k] P[T2=N+1]`: every coefficient of P̂_F and of each M(k)
+//! is a probability, so P_S,N is non-decreasing in each metric.  Upper bounds
+//! on the metrics therefore give an upper bound on P_S,N, and its kind is the
+//! weakest of the metrics' kinds (tests/chain.rs checks the monotonicity over
+//! random inputs).
+
+use crate::error::{CertifyError, require};
+use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
+use crate::residual::{FaultSignal, ResidualClass, ResidualModel, check_fault};
+use crate::verdict::Verdict;
+use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
+use fdcert_reliability::{FailureTime, RegroupedTerms, closed_form, regrouped};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The most frames a window may have when the missed detection is tabulated
+/// (8 bytes each); the closed form for independent frames has no such limit.
+pub const MAX_TABLE_FRAMES: u64 = 100_000_000;
+
+/// The sample rate, the window and the tolerated run of bad frames.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timing {
+    /// Frames per second.
+    pub rate_hz: f64,
+    /// The window, hours (1: the per-hour probability of the requirement).
+    pub hours: f64,
+    /// N0: consecutive bad frames that make a system failure.
+    pub n0: u64,
+}
+
+impl Timing {
+    /// N = hours × 3600 × rate, rounded, as `fdcert duplex` takes it.
+    ///
+    /// # Errors
+    /// A window below one frame or above 1e15 frames, a bad rate.
+    pub fn frames(&self) -> Result<u64, CertifyError> {
+        require(self.rate_hz > 0.0 && self.rate_hz.is_finite(), "timing.rate_hz", self.rate_hz, "positive and finite")?;
+        require(self.hours > 0.0 && self.hours.is_finite(), "timing.hours", self.hours, "positive and finite")?;
+        let n = self.hours * 3600.0 * self.rate_hz;
+        require((0.5..=1e15).contains(&n), "timing.hours × 3600 × rate_hz", n, "a window of 1 to 1e15 frames")?;
+        Ok(n.round() as u64)
+    }
+}
+
+/// One actuator's failure law.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Actuator {
+    /// Mean time between failures, hours.
+    pub mtbf_hours: f64,
+    /// The shape β of a discrete Weibull law P[T > k] = (1-q)^(k^β) (β > 1:
+    /// wear-out); `None` for the geometric law of an exponential lifetime.
+    pub weibull_beta: Option<f64>,
+}
+
+impl Actuator {
+    /// q = 1 - exp(-Δt/MTBF) per frame (Hu & Seiler 2015 Sec. 2.2).
+    fn q(&self, rate_hz: f64) -> f64 {
+        -(-1.0 / (rate_hz * self.mtbf_hours * 3600.0)).exp_m1()
+    }
+
+    fn failure_time(&self, name: &'static str, rate_hz: f64, n: u64) -> Result<FailureTime, CertifyError> {
+        let m = self.mtbf_hours;
+        require(m > 0.0 && m.is_finite(), name, m, "a positive, finite MTBF in hours")?;
+        Ok(match self.weibull_beta {
+            None => FailureTime::geometric(self.q(rate_hz), n)?,
+            Some(beta) => FailureTime::discrete_weibull(self.q(rate_hz), beta, n)?,
+        })
+    }
+}
+
+/// Everything one threshold yields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certification {
+    /// H of |r| > H, in the residual's units.
+    pub threshold: f64,
+    /// N, frames in the window.
+    pub frames: u64,
+    /// The class of the (nominal) residual.
+    pub class: ResidualClass,
+    /// The two FDI metrics.
+    pub metrics: FdiMetrics,
+    /// The three terms of eq. (16).
+    pub terms: RegroupedTerms,
+    /// P_S,N over the window.
+    pub p_system: Metric,
+    /// P_S,N / hours: the per-hour probability the requirement is stated in.
+    pub p_per_hour: Metric,
+    /// P[T_i <= N] of the primary and the backup.
+    pub q_hat: (f64, f64),
+    /// The verdict, when a requirement is given.
+    pub verdict: Option<Verdict>,
+}
+
+/// The threshold that minimises P_S,N (or its bound).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// The certification at H*.
+    pub at: Certification,
+    /// Where P_S,N <= 1.01 P*: where it is wide, the argmin alone means little.
+    pub flat_interval: (f64, f64),
+    /// The searched interval of H.
+    pub searched: (f64, f64),
+    /// P_S,N (window) on the search grid: (H, value).
+    pub curve: Vec<(f64, f64)>,
+}
+
+/// A certification problem (see the module doc).
+#[derive(Debug, Clone)]
+pub struct Problem {
+    model: ResidualModel,
+    fault: FaultSignal,
+    timing: Timing,
+    primary: Actuator,
+    backup: Actuator,
+    requirement_per_hour: Option<f64>,
+    options: Options,
+    frames: u64,
+    nominal: PointData,
+    grid: Vec<PointData>,
+}
+
+/// The flat interval is where P_S,N is within this factor of its minimum.
+const FLAT_FACTOR: f64 = 1.01;
+/// Grid step of the threshold search, in nominal residual standard deviations.
+const SEARCH_STEP: f64 = 0.25;
+/// The search's upper end, in nominal standard deviations above the largest fault mean.
+const SEARCH_MARGIN: f64 = 12.0;
+/// No threshold beyond this many nominal standard deviations is searched
+/// (the first-order method's domain ends at 38).
+const SEARCH_LIMIT: f64 = 30.0;
+
+impl Problem {
+    /// Validates the inputs and prepares the residual statistics (the
+    /// autocovariances and the fault response, at every Δ of the grid).
+    ///
+    /// # Errors
+    /// A residual sampled at another rate than `timing.rate_hz`, bad timing,
+    /// failure laws, fault, requirement or options; an unstable residual
+    /// anywhere on the Δ grid; a tabulated window above [`MAX_TABLE_FRAMES`].
+    pub fn new(
+        model: ResidualModel,
+        fault: FaultSignal,
+        timing: Timing,
+        primary: Actuator,
+        backup: Actuator,
+        requirement_per_hour: Option<f64>,
+        options: Options,
+    ) -> Result<Self, CertifyError> {
+        check_fault(&fault)?;
+        let frames = timing.frames()?;
+        require(timing.n0 >= 1, "timing.n0", timing.n0 as f64, "at least 1 frame")?;
+        require(timing.n0 <= 100_000, "timing.n0", timing.n0 as f64, "at most 100000 frames")?;
+        require(timing.n0 <= frames, "timing.n0", timing.n0 as f64, "at most the window's N frames")?;
+        let nominal_sys = model.at(&model.nominal_delta())?;
+        let dt = nominal_sys.system().dt();
+        require(
+            (dt * timing.rate_hz - 1.0).abs() <= 1e-9,
+            "residual.dt",
+            dt,
+            "the frame period 1 / timing.rate_hz (the residual runs once per frame)",
+        )?;
+        primary.failure_time("architecture.primary_mtbf_hours", timing.rate_hz, 1)?;
+        backup.failure_time("architecture.backup_mtbf_hours", timing.rate_hz, 1)?;
+        if let Some(r) = requirement_per_hour {
+            require(r > 0.0 && r <= 1.0, "architecture.requirement_per_hour", r, "a probability in (0, 1]")?;
+        }
+        if !model.ranges().is_empty() {
+            check_options(&options)?;
+        }
+        let mut problem = Problem {
+            model,
+            fault,
+            timing,
+            primary,
+            backup,
+            requirement_per_hour,
+            options,
+            frames,
+            nominal: PointData { delta: vec![], class: ResidualClass::General, beta: vec![], means: vec![] },
+            grid: Vec::new(),
+        };
+        problem.nominal = problem.point(&problem.model.nominal_delta())?;
+        let tabulated = !(problem.nominal.class == ResidualClass::Independent
+            && matches!(fault, FaultSignal::Bias { .. })
+            && problem.model.ranges().is_empty());
+        if tabulated && frames > MAX_TABLE_FRAMES {
+            return Err(CertifyError::InvalidParameter {
+                name: "timing.hours × 3600 × rate_hz",
+                value: frames as f64,
+                expected: "at most 1e8 frames when the missed detection is tabulated per failure frame",
+            });
+        }
+        if !problem.model.ranges().is_empty() {
+            let deltas = delta_grid(problem.model.ranges(), problem.options.grid_points);
+            problem.grid = deltas.par_iter().map(|d| problem.point(d)).collect::<Result<Vec<_>, _>>()?;
+        }
+        Ok(problem)
+    }
+
+    fn point(&self, delta: &[f64]) -> Result<PointData, CertifyError> {
+        let r = self.model.at(delta)?;
+        let n0 = self.timing.n0 as usize;
+        let beta = r.autocovariances(n0.max(3))?;
+        if !(beta[0] > 0.0) {
+            return Err(CertifyError::InvalidParameter {
+                name: "residual noise variance",
+                value: beta[0],
+                expected: "positive (the noise inputs must reach the residual)",
+            });
+        }
+        Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, means: r.fault_means(&self.fault, n0) })
+    }
+
+    /// N, frames in the window.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// The timing.
+    pub fn timing(&self) -> &Timing {
+        &self.timing
+    }
+
+    /// The residual model.
+    pub fn model(&self) -> &ResidualModel {
+        &self.model
+    }
+
+    /// The fault.
+    pub fn fault(&self) -> &FaultSignal {
+        &self.fault
+    }
+
+    /// The nominal residual's standard deviation √β0.
+    pub fn nominal_sd(&self) -> f64 {
+        self.nominal.beta[0].sqrt()
+    }
+
+    /// The nominal residual's autocovariances β_0 … (at least N0 and 3 lags) and fault means.
+    pub fn nominal_statistics(&self) -> (&[f64], &[f64]) {
+        (&self.nominal.beta, &self.nominal.means)
+    }
+
+    /// The primary's and backup's failure laws over the window.
+    ///
+    /// # Errors
+    /// Invalid laws (checked by [`Problem::new`]).
+    pub fn failure_times(&self) -> Result<(FailureTime, FailureTime), CertifyError> {
+        let (rate, n) = (self.timing.rate_hz, self.frames);
+        Ok((
+            self.primary.failure_time("architecture.primary_mtbf_hours", rate, n)?,
+            self.backup.failure_time("architecture.backup_mtbf_hours", rate, n)?,
+        ))
+    }
+
+    /// The envelope bound at a threshold (one uncertain parameter only).
+    fn envelope(&self, threshold: f64) -> Result<Option<EnvelopeBound>, CertifyError> {
+        match self.model.uncertain_noise() {
+            Some(sys) if sys.ranges().len() == 1 => {
+                let test = Test { threshold, frames: self.frames };
+                Ok(Some(envelope_bound(&sys, test, &self.options)?))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// The analysis at threshold H (residual units).
+    ///
+    /// # Errors
+    /// A threshold that is not positive and finite; a kernel's domain (e.g.
+    /// H above 38 residual standard deviations for a first-order residual).
+    pub fn certify(&self, threshold: f64) -> Result<Certification, CertifyError> {
+        require(threshold > 0.0 && threshold.is_finite(), "decision.threshold", threshold, "positive and finite")?;
+        let envelope = self.envelope(threshold)?;
+        self.certify_with(threshold, envelope.as_ref())
+    }
+
+    fn certify_with(&self, threshold: f64, envelope: Option<&EnvelopeBound>) -> Result<Certification, CertifyError> {
+        let n = self.frames;
+        let metrics = if self.grid.is_empty() {
+            metrics_at(&self.nominal, threshold, n)?
+        } else {
+            metrics_over(&self.grid, envelope, threshold, n)?
+        };
+        let (primary, backup) = self.failure_times()?;
+        let (q1_hat, q2_hat) = (primary.fails_within(), backup.fails_within());
+        let terms = match (&metrics.missed, primary.per_frame_q(), backup.per_frame_q()) {
+            // Independent frames, a bias, geometric failures: the closed form of
+            // eqs. (22)-(24), as `fdcert duplex` evaluates it.
+            (Missed::Iid(single), Some(q1), Some(q2))
+                if self.primary.weibull_beta.is_none() && self.backup.weibull_beta.is_none() =>
+            {
+                let t = closed_form(q1, q2, single.p_f, single.p_d, self.timing.n0, n)?;
+                RegroupedTerms {
+                    both_fail: q1_hat * q2_hat,
+                    false_alarm_backup_fails: t.false_alarm,
+                    missed_backup_healthy: t.missed_detection * backup.survives(),
+                }
+            }
+            _ => regrouped(&primary, &backup, &metrics.performance(self.timing.n0, n)?)?,
+        };
+        let kind = metrics.false_alarm.kind.weakest(metrics.missed_detection.kind);
+        let rel_error = metrics.false_alarm.rel_error.max(metrics.missed_detection.rel_error) + 1e-13;
+        let method = "Hu & Seiler 2015 eq. (16) with the FDI metrics above (non-decreasing in each)";
+        let p_system = Metric { value: terms.p_system(), kind, method: method.into(), rel_error };
+        let p_per_hour = Metric { value: p_system.value / self.timing.hours, ..p_system.clone() };
+        let verdict = self.requirement_per_hour.map(|r| Verdict::of(&p_per_hour, r));
+        Ok(Certification {
+            threshold,
+            frames: n,
+            class: self.nominal.class,
+            metrics,
+            terms,
+            p_system,
+            p_per_hour,
+            q_hat: (q1_hat, q2_hat),
+            verdict,
+        })
+    }
+
+    /// The requirement per hour, if any.
+    pub fn requirement_per_hour(&self) -> Option<f64> {
+        self.requirement_per_hour
+    }
+
+    /// The threshold H* that minimises P_S,N (its bound, or its estimate, as
+    /// the metrics are): a grid of 0.25 nominal standard deviations σ on
+    /// [0.5σ, min(max|μ| + 12σ, 30σ)], golden sections on ln P_S,N to 1e-6 σ
+    /// around the grid minimum, and the flat interval where P_S,N <= 1.01 P*
+    /// located to 1e-4 σ.  For one uncertain parameter the envelope's
+    /// frequency grid is fixed at the search's first threshold and the bound
+    /// recomputed with its own convergence test at H*.
+    ///
+    /// # Errors
+    /// Those of [`Problem::certify`].
+    pub fn optimize(&self) -> Result<Design, CertifyError> {
+        let sd = self.nominal_sd();
+        let top_mean = self.nominal.means.iter().fold(0.0f64, |a, m| a.max(m.abs())) / sd;
+        let (lo, hi) = (0.5 * sd, (top_mean + SEARCH_MARGIN).min(SEARCH_LIMIT) * sd);
+        let steps = ((hi - lo) / (SEARCH_STEP * sd)).ceil().max(2.0) as usize;
+        let grid: Vec<f64> = (0..=steps).map(|i| lo + (hi - lo) * i as f64 / steps as f64).collect();
+        let envelope = self.envelope(grid[steps / 2])?;
+        let env = envelope.as_ref();
+        let value = |h: f64| self.certify_with(h, env).map(|c| c.p_system.value);
+        let values = grid.par_iter().map(|&h| value(h)).collect::<Result<Vec<_>, _>>()?;
+        let best = (0..values.len()).fold(0, |b, i| if values[i] < values[b] { i } else { b });
+        let (a, b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(steps)]);
+        let h_star = golden_min(|h| value(h).map(|v| v.max(f64::MIN_POSITIVE).ln()), a, b, 1e-6 * sd)?;
+        let at = self.certify(h_star)?;
+        let limit = FLAT_FACTOR * at.p_system.value;
+        let inside = |h: f64| value(h).map(|v| v <= limit);
+        let mut left = best;
+        while left > 0 && values[left - 1] <= limit {
+            left -= 1;
+        }
+        let mut right = best;
+        while right < steps && values[right + 1] <= limit {
+            right += 1;
+        }
+        let tol = 1e-4 * sd;
+        let flat_lo = if left == 0 { grid[0] } else { bisect(&inside, grid[left - 1], grid[left], tol)? };
+        let flat_hi = if right == steps { grid[steps] } else { bisect(&inside, grid[right + 1], grid[right], tol)? };
+        Ok(Design {
+            at,
+            flat_interval: (flat_lo.min(h_star), flat_hi.max(h_star)),
+            searched: (lo, hi),
+            curve: grid.into_iter().zip(values).collect(),
+        })
+    }
+
+    /// The kind P_S,N has for this problem (the same at every threshold).
+    pub fn kind(&self) -> Kind {
+        match (self.grid.is_empty(), self.nominal.class, self.model.ranges().len()) {
+            (true, ResidualClass::General, _) => Kind::UpperBound,
+            (true, _, _) => Kind::Exact,
+            (false, _, _) => Kind::Estimate,
+        }
+    }
+}
+
+/// Golden-section minimum of `f` on [a, b] to `tol`.
+fn golden_min(
+    f: impl Fn(f64) -> Result<f64, CertifyError>,
+    mut a: f64,
+    mut b: f64,
+    tol: f64,
+) -> Result<f64, CertifyError> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let (mut x1, mut x2) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
+    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
+    while b - a > tol {
+        if f1 <= f2 {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - INV_PHI * (b - a);
+            f1 = f(x1)?;
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + INV_PHI * (b - a);
+            f2 = f(x2)?;
+        }
+    }
+    Ok(if f1 <= f2 { x1 } else { x2 })
+}
+
+/// The edge between `outside` (predicate false) and `inside` (true), to `tol`.
+fn bisect(
+    pred: &impl Fn(f64) -> Result<bool, CertifyError>,
+    mut outside: f64,
+    mut inside: f64,
+    tol: f64,
+) -> Result<f64, CertifyError> {
+    while (inside - outside).abs() > tol {
+        let m = 0.5 * (outside + inside);
+        if pred(m)? {
+            inside = m;
+        } else {
+            outside = m;
+        }
+    }
+    Ok(inside)
+}

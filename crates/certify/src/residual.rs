@@ -1,0 +1,290 @@
+//! The residual generator of a certification: a discrete state-space system
+//! whose inputs are unit white noise channels followed by one fault channel
+//! and whose single output is the residual,
+//! `x⁺ = A x + B [w; f]`, `r = C x + D [w; f]`, optionally inside an
+//! uncertain interconnection Δ ⋆ M (the convention of Hu & Seiler's
+//! worst-case false alarm analysis, with the fault channel added last).
+//!
+//! Frames are numbered 1..=N as in Hu & Seiler 2015; at frame 1 the state is
+//! at its stationary distribution with no fault (the system has been running),
+//! so the noise part of r is a zero-mean stationary Gaussian process.  A
+//! failure at frame k adds the deterministic fault response from frame k on
+//! (superposition: Wheeler et al. 2011), which depends only on the frames
+//! since the failure.
+
+use crate::error::{CertifyError, require};
+use fdcert_linsys::faer::{Mat, MatRef};
+use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, autocovariances, require_schur_stable, upper_lft};
+use serde::Serialize;
+
+/// The fault signal on the fault channel, in frames since the failure
+/// (i = 0 at the failure frame k).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum FaultSignal {
+    /// f = size from the failure frame on.
+    Bias {
+        /// The bias.
+        size: f64,
+    },
+    /// f = slope·(i + 1) at the i-th frame after the failure (slope per frame,
+    /// the ramp convention of fdcert-faultchain).
+    Ramp {
+        /// Increase per frame.
+        slope: f64,
+    },
+}
+
+impl FaultSignal {
+    /// The fault at `i` frames after the failure.
+    pub fn at(&self, i: usize) -> f64 {
+        match *self {
+            FaultSignal::Bias { size } => size,
+            FaultSignal::Ramp { slope } => slope * (i as f64 + 1.0),
+        }
+    }
+
+    fn check(&self) -> Result<(), CertifyError> {
+        let (name, v) = match *self {
+            FaultSignal::Bias { size } => ("fault.size", size),
+            FaultSignal::Ramp { slope } => ("fault.slope", slope),
+        };
+        require(v.is_finite(), name, v, "finite")
+    }
+}
+
+/// How the noise part of the residual is structured: it decides which method
+/// gives the FDI metrics exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ResidualClass {
+    /// Independent frames: every Markov parameter C A^l B_w is zero, so the
+    /// noise reaches r only through D_w (Hu & Seiler 2015 eq. (28)).
+    Independent,
+    /// First order: one state and no direct noise feedthrough (D_w = 0), so
+    /// r is a Gauss-Markov AR(1) process.
+    FirstOrder,
+    /// Anything else: the metrics are bounded.
+    General,
+}
+
+/// A residual generator at one value of the uncertainty (or without any).
+#[derive(Debug, Clone)]
+pub struct Residual {
+    sys: StateSpace,
+}
+
+fn columns(m: MatRef<'_, f64>, start: usize, count: usize) -> Mat<f64> {
+    m.subcols(start, count).to_owned()
+}
+
+impl Residual {
+    /// Checks the shape (one output; at least one noise input and the fault
+    /// input last) and Schur stability (the stationary start needs it).
+    ///
+    /// # Errors
+    /// [`CertifyError::System`] for a wrong shape or an unstable A.
+    pub fn new(sys: StateSpace) -> Result<Self, CertifyError> {
+        if sys.n_outputs() != 1 {
+            return Err(LinsysError::Signals(format!(
+                "the residual generator has {} outputs; it must have exactly one, the residual",
+                sys.n_outputs()
+            ))
+            .into());
+        }
+        if sys.n_inputs() < 2 {
+            return Err(LinsysError::Signals(format!(
+                "the residual generator has {} input(s); it needs at least one unit white noise input followed by the fault input",
+                sys.n_inputs()
+            ))
+            .into());
+        }
+        require_schur_stable("residual A", sys.a())?;
+        Ok(Residual { sys })
+    }
+
+    /// The system, noise inputs first and the fault input last.
+    pub fn system(&self) -> &StateSpace {
+        &self.sys
+    }
+
+    fn noise_inputs(&self) -> usize {
+        self.sys.n_inputs() - 1
+    }
+
+    /// The noise part alone, w → r.
+    fn noise_system(&self) -> StateSpace {
+        let m = self.noise_inputs();
+        let s = &self.sys;
+        StateSpace::new(s.a(), columns(s.b(), 0, m).as_ref(), s.c(), columns(s.d(), 0, m).as_ref(), s.dt())
+            .expect("a column selection of a valid system")
+    }
+
+    /// The class of the noise part (see [`ResidualClass`]): exact zero tests on
+    /// the Markov parameters, so a class is never assumed from rounding.
+    pub fn class(&self) -> ResidualClass {
+        let m = self.noise_inputs();
+        let (a, c) = (self.sys.a(), self.sys.c());
+        let b_w = columns(self.sys.b(), 0, m);
+        let mut markov = c.to_owned();
+        let mut independent = true;
+        for _ in 0..a.nrows() {
+            let h = &markov * &b_w;
+            if (0..m).any(|j| h[(0, j)] != 0.0) {
+                independent = false;
+                break;
+            }
+            markov = &markov * a;
+        }
+        if independent {
+            return ResidualClass::Independent;
+        }
+        let d_w_zero = (0..m).all(|j| self.sys.d()[(0, j)] == 0.0);
+        if a.nrows() == 1 && d_w_zero { ResidualClass::FirstOrder } else { ResidualClass::General }
+    }
+
+    /// β_l = E[r_j r_{j+l}] of the stationary noise part, l = 0..=max_lag.
+    ///
+    /// # Errors
+    /// [`CertifyError::System`] if the covariances overflow.
+    pub fn autocovariances(&self, max_lag: usize) -> Result<Vec<f64>, CertifyError> {
+        Ok(autocovariances(&self.noise_system(), max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
+    }
+
+    /// The residual's mean in the `frames` frames from the failure on: the
+    /// response of r to the fault channel from the zero state (superposition
+    /// on the stationary noise part).
+    pub fn fault_means(&self, fault: &FaultSignal, frames: usize) -> Vec<f64> {
+        let s = &self.sys;
+        let f_col = s.n_inputs() - 1;
+        let n = s.n_states();
+        let mut x = vec![0.0; n];
+        let mut out = Vec::with_capacity(frames);
+        for i in 0..frames {
+            let f = fault.at(i);
+            let r: f64 = (0..n).map(|j| s.c()[(0, j)] * x[j]).sum::<f64>() + s.d()[(0, f_col)] * f;
+            out.push(r);
+            x = (0..n).map(|row| (0..n).map(|j| s.a()[(row, j)] * x[j]).sum::<f64>() + s.b()[(row, f_col)] * f).collect();
+        }
+        out
+    }
+}
+
+/// The residual generator with its optional real uncertain parameters: M's
+/// first inputs and outputs are the uncertainty channels (one per parameter,
+/// Δ = diag(δ_i)), then the noise inputs, the fault input last; the residual
+/// is M's last output.
+#[derive(Debug, Clone)]
+pub struct ResidualModel {
+    m: StateSpace,
+    ranges: Vec<(f64, f64)>,
+}
+
+impl ResidualModel {
+    /// Checks the partition and the nominal residual (at Δ = 0 when 0 is in
+    /// every range, else at the ranges' midpoints).
+    ///
+    /// # Errors
+    /// Bad ranges, a wrong partition, an unstable residual.
+    pub fn new(m: StateSpace, ranges: &[(f64, f64)]) -> Result<Self, CertifyError> {
+        let model = ResidualModel { m, ranges: ranges.to_vec() };
+        if !ranges.is_empty() {
+            // The partition and the ranges, as the worst-case analysis checks them.
+            model.noise_only()?;
+        }
+        model.at(&model.nominal_delta())?;
+        fault_column_check(&model.m, ranges.len())?;
+        Ok(model)
+    }
+
+    /// The real uncertain parameters' ranges (empty without uncertainty).
+    pub fn ranges(&self) -> &[(f64, f64)] {
+        &self.ranges
+    }
+
+    /// Δ = 0 where every range contains it, otherwise each range's midpoint.
+    pub fn nominal_delta(&self) -> Vec<f64> {
+        self.ranges.iter().map(|&(lo, hi)| if lo <= 0.0 && 0.0 <= hi { 0.0 } else { 0.5 * (lo + hi) }).collect()
+    }
+
+    /// The residual generator at Δ (seed 001 eq. (3), the fault channel kept).
+    ///
+    /// # Errors
+    /// A Δ outside its range, an ill-posed or unstable interconnection.
+    pub fn at(&self, delta: &[f64]) -> Result<Residual, CertifyError> {
+        if self.ranges.is_empty() {
+            return Residual::new(self.m.clone());
+        }
+        // The ranges are checked by the noise-only system.
+        self.noise_only()?.at(delta)?;
+        Residual::new(upper_lft(&self.m, delta)?)
+    }
+
+    /// The uncertain noise-to-residual system Δ ⋆ M without the fault channel,
+    /// for the worst-case false alarm analysis; `None` without uncertainty.
+    pub fn uncertain_noise(&self) -> Option<UncertainSystem> {
+        if self.ranges.is_empty() { None } else { self.noise_only().ok() }
+    }
+
+    fn noise_only(&self) -> Result<UncertainSystem, CertifyError> {
+        let s = &self.m;
+        let inputs = s.n_inputs() - 1;
+        let noise = StateSpace::new(s.a(), columns(s.b(), 0, inputs).as_ref(), s.c(), columns(s.d(), 0, inputs).as_ref(), s.dt())?;
+        Ok(UncertainSystem::new(noise, &self.ranges)?)
+    }
+}
+
+/// The fault input must exist beside the uncertainty channels and at least one noise input.
+fn fault_column_check(m: &StateSpace, channels: usize) -> Result<(), CertifyError> {
+    if m.n_inputs() < channels + 2 {
+        return Err(LinsysError::Signals(format!(
+            "the residual generator has {} inputs: {channels} uncertainty channel(s), at least one noise input and the fault input need {}",
+            m.n_inputs(),
+            channels + 2
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+/// The fault signal's check, for the problem's constructor.
+pub(crate) fn check_fault(fault: &FaultSignal) -> Result<(), CertifyError> {
+    fault.check()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fdcert_linsys::faer::mat;
+
+    fn sys(a: f64, b: [f64; 2], c: f64, d: [f64; 2]) -> StateSpace {
+        StateSpace::new(mat![[a]].as_ref(), mat![[b[0], b[1]]].as_ref(), mat![[c]].as_ref(), mat![[d[0], d[1]]].as_ref(), 0.01)
+            .unwrap()
+    }
+
+    #[test]
+    fn classes_follow_the_structure() {
+        assert_eq!(Residual::new(sys(0.0, [0.0, 0.0], 0.0, [2.0, 1.0])).unwrap().class(), ResidualClass::Independent);
+        assert_eq!(Residual::new(sys(0.9, [0.3, 0.0], 1.0, [0.0, 1.0])).unwrap().class(), ResidualClass::FirstOrder);
+        assert_eq!(Residual::new(sys(0.9, [0.3, 0.0], 1.0, [0.5, 1.0])).unwrap().class(), ResidualClass::General);
+    }
+
+    #[test]
+    fn fault_means_are_the_fault_response() {
+        // r = x + f, x⁺ = 0.5 x + f: bias 2 gives 2, 2 + 2, 2 + 2 + 1, …
+        let r = Residual::new(sys(0.5, [1.0, 1.0], 1.0, [0.0, 1.0])).unwrap();
+        let m = r.fault_means(&FaultSignal::Bias { size: 2.0 }, 4);
+        assert_eq!(m, vec![2.0, 4.0, 5.0, 5.5]);
+        let ramp = r.fault_means(&FaultSignal::Ramp { slope: 1.0 }, 3);
+        assert_eq!(ramp, vec![1.0, 3.0, 4.5]);
+    }
+
+    #[test]
+    fn bad_shapes_are_named() {
+        let two_out = StateSpace::new(mat![[0.5]].as_ref(), mat![[1.0, 0.0]].as_ref(), mat![[1.0], [1.0]].as_ref(), mat![[0.0, 0.0], [0.0, 0.0]].as_ref(), 0.01).unwrap();
+        let e = Residual::new(two_out).unwrap_err();
+        assert!(e.to_string().contains("exactly one"), "{e}");
+        let unstable = sys(1.0, [1.0, 0.0], 1.0, [0.0, 1.0]);
+        assert!(matches!(Residual::new(unstable), Err(CertifyError::System(LinsysError::NotStable { .. }))));
+    }
+}

@@ -1,0 +1,375 @@
+//! Rare-event validation of a certification: statistical estimates of the
+//! false alarm, the missed detection and P_S,N by importance sampling, with
+//! confidence intervals and the estimators' diagnostics, from a seed (Hu &
+//! Seiler 2015 Sec. 4.2 names importance sampling for time-correlated
+//! residuals; plain Monte Carlo cannot see 1e-7 in a minute).
+//!
+//! # Estimators (docs/certify.md, "validation")
+//! Both work on windows of the stationary Gaussian noise process, sampled from
+//! its Toeplitz covariance; L is the lag beyond which |β_l| <= 1e-8 β_0.
+//! - **False alarm** P(∪_j A_j), A_j = {|r_j| > H}, j = 1..N: the union
+//!   estimator of Adler, Blanchet & Liu (2008): draw J uniformly in 1..N, draw
+//!   r_J from the stationary law conditioned on A_J (a truncated normal), the
+//!   frames J-L … J+L from their law given r_J, and count the alarms C >= 1
+//!   among them; N·P(A_1)/C is unbiased for the union when C counts every
+//!   frame, and counting only the window drops alarms more than L frames away,
+//!   which raises the estimate by at most about N·P(A_1)·P̂_F (relative P̂_F
+//!   times the clump size).  Its relative error stays bounded as H grows.
+//! - **Missed detection** Σ_k M(k) P[T1=k] = q̂1 E[M(K)], K drawn from the
+//!   primary's failure law given T1 <= N: the frames K-L … K+N0-1, with the
+//!   N0 faulty frames shifted to the dominating point x* of the miss event
+//!   (the point of the stay box nearest the origin in the metric Σ⁻¹, see
+//!   [`crate::halfspace_miss_bound`]) and the prefix to its conditional mean:
+//!   the weight is the indicator of no alarm times the likelihood ratio
+//!   exp(-aᵀu - |a|²/2).  Ignoring the healthy frames before K-L raises M(K)
+//!   by at most the probability of an alarm there, about P̂_F M(K).
+//!   M(1) (the largest M(k)) is estimated the same way with K = 1.
+//! - **P_S,N**: eq. (16) with the two estimates; the hardware terms are exact.
+//!
+//! Samples are drawn in batches of [`BATCH`] from ChaCha20 streams numbered
+//! by estimator and batch, so the result is the same bit for bit whatever the
+//! thread count.  Intervals are 95 % normal intervals (z = 1.96).
+
+use crate::error::CertifyError;
+use crate::miss_bound::{cholesky, halfspace_miss_bound, toeplitz};
+use crate::problem::Problem;
+use fdcert_gauss::prob_outside;
+use fdcert_reliability::FailureTime;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+use rand_distr::{Distribution, Exp1, StandardNormal};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Samples per batch (and per random stream).
+pub const BATCH: u64 = 1000;
+/// The largest correlation window L accepted (the window covariance is dense).
+pub const MAX_WINDOW: usize = 1000;
+/// |β_l| <= this fraction of β_0 beyond the window.
+const WINDOW_CORRELATION: f64 = 1e-8;
+/// The 97.5 % standard normal quantile.
+const Z: f64 = 1.959_963_984_540_054;
+/// Batches per round of the relative-error stopping rule.
+const ROUND: u64 = 8;
+
+/// How to validate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ValidationOptions {
+    /// Most samples per estimator (rounded up to whole batches).
+    pub samples: u64,
+    /// The seed of every stream.
+    pub seed: u64,
+    /// Stop an estimator once its interval's half-width is at most this
+    /// fraction of its value (checked after every round of 8 batches).
+    pub rel_target: Option<f64>,
+}
+
+/// One importance-sampling estimate with its diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    /// The estimate (the mean weight).
+    pub value: f64,
+    /// The 95 % interval.
+    pub ci_low: f64,
+    /// The 95 % interval.
+    pub ci_high: f64,
+    /// Samples used.
+    pub samples: u64,
+    /// Coefficient of variation of the weights, sd/mean.
+    pub cv: f64,
+    /// Effective sample size (Σw)²/Σw².
+    pub ess: f64,
+    /// The largest weight's share of the sum.
+    pub max_weight_share: f64,
+}
+
+/// The estimates of a validation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Validation {
+    /// The N-step false alarm probability.
+    pub false_alarm: Estimate,
+    /// M(1), the largest missed-detection probability.
+    pub missed_detection: Estimate,
+    /// E[M(K)] for K from the primary's failure law within the window.
+    pub missed_average: Estimate,
+    /// P_S,N over the window.
+    pub p_system: Estimate,
+    /// The correlation window L, frames.
+    pub window: usize,
+    /// The seed.
+    pub seed: u64,
+}
+
+/// Running sums of weights.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    n: u64,
+    sum: f64,
+    sum_sq: f64,
+    max: f64,
+}
+
+impl Sums {
+    fn add(&mut self, w: f64) {
+        self.n += 1;
+        self.sum += w;
+        self.sum_sq += w * w;
+        self.max = self.max.max(w);
+    }
+
+    fn merge(self, o: Sums) -> Sums {
+        Sums { n: self.n + o.n, sum: self.sum + o.sum, sum_sq: self.sum_sq + o.sum_sq, max: self.max.max(o.max) }
+    }
+
+    fn estimate(&self) -> Estimate {
+        let n = self.n as f64;
+        let mean = self.sum / n;
+        let var = ((self.sum_sq / n - mean * mean) * n / (n - 1.0)).max(0.0);
+        let half = Z * (var / n).sqrt();
+        Estimate {
+            value: mean,
+            ci_low: (mean - half).max(0.0),
+            ci_high: mean + half,
+            samples: self.n,
+            cv: if mean > 0.0 { var.sqrt() / mean } else { f64::NAN },
+            ess: if self.sum_sq > 0.0 { self.sum * self.sum / self.sum_sq } else { 0.0 },
+            max_weight_share: if self.sum > 0.0 { self.max / self.sum } else { 0.0 },
+        }
+    }
+}
+
+/// Runs batches of one estimator until the sample budget or the relative target.
+fn run(
+    options: &ValidationOptions,
+    estimator: u64,
+    sample: &(impl Fn(&mut ChaCha20Rng) -> f64 + Sync),
+) -> Estimate {
+    let batches = options.samples.div_ceil(BATCH).max(2);
+    let mut total = Sums::default();
+    let mut next = 0;
+    while next < batches {
+        let end = (next + ROUND).min(batches);
+        let parts: Vec<Sums> = (next..end)
+            .into_par_iter()
+            .map(|b| {
+                let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
+                rng.set_stream((estimator << 40) | b);
+                let mut s = Sums::default();
+                for _ in 0..BATCH {
+                    s.add(sample(&mut rng));
+                }
+                s
+            })
+            .collect();
+        total = parts.into_iter().fold(total, Sums::merge);
+        next = end;
+        if let Some(rel) = options.rel_target {
+            let e = total.estimate();
+            if e.value > 0.0 && (e.ci_high - e.value) <= rel * e.value {
+                break;
+            }
+        }
+    }
+    total.estimate()
+}
+
+/// |Z| conditioned on |Z| > a, a >= 0 (Robert 1995: exponential proposals beyond 1).
+fn tail_normal(rng: &mut ChaCha20Rng, a: f64) -> f64 {
+    if a < 1.0 {
+        loop {
+            let z: f64 = StandardNormal.sample(rng);
+            if z.abs() > a {
+                return z.abs();
+            }
+        }
+    }
+    let lambda = 0.5 * (a + (a * a + 4.0).sqrt());
+    loop {
+        let e: f64 = Exp1.sample(rng);
+        let x = a + e / lambda;
+        let u: f64 = rng.random();
+        if u <= (-0.5 * (x - lambda) * (x - lambda)).exp() {
+            return x;
+        }
+    }
+}
+
+/// L y for the lower-triangular L.
+fn lower_times(l: &[Vec<f64>], u: &[f64]) -> Vec<f64> {
+    l.iter().enumerate().map(|(i, row)| (0..=i).map(|k| row[k] * u[k]).sum()).collect()
+}
+
+/// The window L: the last lag with |β_l| > 1e-8 β_0 (checked up to MAX_WINDOW + 1).
+fn correlation_window(problem: &Problem) -> Result<(usize, Vec<f64>), CertifyError> {
+    let r = problem.model().at(&problem.model().nominal_delta())?;
+    let max = MAX_WINDOW + problem.timing().n0 as usize + 1;
+    let beta = r.autocovariances(max)?;
+    let cut = WINDOW_CORRELATION * beta[0];
+    let last = (0..=MAX_WINDOW + 1).rev().find(|&l| beta[l].abs() > cut).unwrap_or(0);
+    if last > MAX_WINDOW {
+        return Err(CertifyError::Validation(format!(
+            "the residual's correlation lasts more than {MAX_WINDOW} frames (|β_l/β_0| > 1e-8 at lag {last}); \
+             the window estimators would need dense covariances of that size"
+        )));
+    }
+    Ok((last, beta))
+}
+
+fn standard_normals(rng: &mut ChaCha20Rng, n: usize) -> Vec<f64> {
+    (0..n).map(|_| StandardNormal.sample(rng)).collect()
+}
+
+/// The false alarm estimator (see the module doc).
+fn false_alarm(problem: &Problem, beta: &[f64], window: usize, threshold: f64, o: &ValidationOptions) -> Result<Estimate, CertifyError> {
+    let n = problem.frames();
+    let sd = beta[0].sqrt();
+    let t = threshold / sd;
+    let p1 = prob_outside(threshold, 0.0, sd);
+    let d = 2 * window + 1;
+    // The others given r_J (J at index `window`): mean (β_|i-J|/β0) r_J, covariance Σ_oo - Σ_oJ Σ_Jo / β0.
+    let others: Vec<usize> = (0..d).filter(|&i| i != window).collect();
+    let cov: Vec<Vec<f64>> = others
+        .iter()
+        .map(|&i| {
+            others.iter().map(|&j| beta[i.abs_diff(j)] - beta[i.abs_diff(window)] * beta[j.abs_diff(window)] / beta[0]).collect()
+        })
+        .collect();
+    let l = if others.is_empty() { Vec::new() } else {
+        cholesky(&cov).ok_or_else(|| CertifyError::Validation("the window covariance given an alarm is singular".into()))?
+    };
+    let gain: Vec<f64> = others.iter().map(|&i| beta[i.abs_diff(window)] / beta[0]).collect();
+    let sample = |rng: &mut ChaCha20Rng| -> f64 {
+        let j = rng.random_range(1..=n) as i64;
+        let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
+        let r_j = sign * sd * tail_normal(rng, t);
+        let noise = lower_times(&l, &standard_normals(rng, others.len()));
+        let mut count = 1u32;
+        for (idx, &i) in others.iter().enumerate() {
+            let frame = j + i as i64 - window as i64;
+            if frame >= 1 && frame <= n as i64 && (gain[idx] * r_j + noise[idx]).abs() > threshold {
+                count += 1;
+            }
+        }
+        n as f64 * p1 / f64::from(count)
+    };
+    Ok(run(o, 1, &sample))
+}
+
+/// A failure frame from the primary's law given T1 <= N (inverse CDF).
+struct FailureFrames {
+    cdf: Vec<f64>,
+}
+
+impl FailureFrames {
+    fn new(primary: &FailureTime, n: u64) -> Self {
+        let mut acc = 0.0;
+        let cdf = (1..=n)
+            .map(|k| {
+                acc += primary.pmf(k);
+                acc
+            })
+            .collect();
+        FailureFrames { cdf }
+    }
+
+    fn draw(&self, rng: &mut ChaCha20Rng) -> u64 {
+        let total = *self.cdf.last().expect("N >= 1");
+        let u: f64 = rng.random::<f64>() * total;
+        (self.cdf.partition_point(|&c| c < u) as u64 + 1).min(self.cdf.len() as u64)
+    }
+}
+
+/// The missed-detection estimator for K from `frames` (None: K = 1).
+fn missed(
+    problem: &Problem,
+    beta: &[f64],
+    window: usize,
+    threshold: f64,
+    frames: Option<&FailureFrames>,
+    o: &ValidationOptions,
+    estimator: u64,
+) -> Result<Estimate, CertifyError> {
+    let (_, means) = problem.nominal_statistics();
+    let n0 = means.len();
+    let prefix = if frames.is_some() { window } else { 0 };
+    let d = prefix + n0;
+    let l = cholesky(&toeplitz(beta, d))
+        .ok_or_else(|| CertifyError::Validation("the residual's window covariance is singular".into()))?;
+    // The shift: x* on the faulty frames, the conditional mean Σ_PF Σ_FF⁻¹ x* on the prefix.
+    let x_star = halfspace_miss_bound(beta, means, threshold)?.dominating_point;
+    let l_ff = cholesky(&toeplitz(beta, n0)).ok_or_else(|| CertifyError::Validation("singular fault window".into()))?;
+    let y = crate::miss_bound::cholesky_solve(&l_ff, &x_star);
+    let shift: Vec<f64> = (0..d)
+        .map(|i| if i >= prefix { x_star[i - prefix] } else { (0..n0).map(|f| beta[(prefix + f) - i] * y[f]).sum() })
+        .collect();
+    // a = L⁻¹ shift.
+    let mut a = vec![0.0; d];
+    for i in 0..d {
+        a[i] = (shift[i] - (0..i).map(|k| l[i][k] * a[k]).sum::<f64>()) / l[i][i];
+    }
+    let half_a2: f64 = 0.5 * a.iter().map(|v| v * v).sum::<f64>();
+    let sample = |rng: &mut ChaCha20Rng| -> f64 {
+        let k = frames.map_or(1, |f| f.draw(rng)) as i64;
+        let u = standard_normals(rng, d);
+        let z = lower_times(&l, &u);
+        for i in 0..d {
+            let value = z[i] + shift[i];
+            let inside = if i >= prefix {
+                (value + means[i - prefix]).abs() <= threshold
+            } else {
+                // Prefix index i is frame k - prefix + i; frames before 1 do not exist.
+                k - ((prefix - i) as i64) < 1 || value.abs() <= threshold
+            };
+            if !inside {
+                return 0.0;
+            }
+        }
+        let au: f64 = a.iter().zip(&u).map(|(x, y)| x * y).sum();
+        (-au - half_a2).exp()
+    };
+    Ok(run(o, estimator, &sample))
+}
+
+/// Validates the certification at `threshold` by importance sampling (see the module doc).
+///
+/// # Errors
+/// An uncertain residual (validate one Δ at a time: the estimate is for a
+/// fixed system), a correlation window above [`MAX_WINDOW`], a singular
+/// window covariance, fewer than 2 batches' worth of samples requested is
+/// rounded up, a bad threshold.
+pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) -> Result<Validation, CertifyError> {
+    if !problem.model().ranges().is_empty() {
+        return Err(CertifyError::Validation(
+            "the residual has uncertain parameters; validation estimates one fixed system (drop [uncertainty] or fix Δ)".into(),
+        ));
+    }
+    crate::error::require(threshold > 0.0 && threshold.is_finite(), "decision.threshold", threshold, "positive and finite")?;
+    crate::error::require(options.samples >= 1, "validation samples", options.samples as f64, "at least 1")?;
+    if let Some(r) = options.rel_target {
+        crate::error::require(r > 0.0 && r < 1.0, "validation relative error", r, "in (0, 1)")?;
+    }
+    let (window, beta) = correlation_window(problem)?;
+    let n = problem.frames();
+    let (primary, backup) = problem.failure_times()?;
+    let frames = FailureFrames::new(&primary, n);
+    let fa = false_alarm(problem, &beta, window, threshold, options)?;
+    let m1 = missed(problem, &beta, window, threshold, None, options, 2)?;
+    let avg = missed(problem, &beta, window, threshold, Some(&frames), options, 3)?;
+    // Eq. (16): exact hardware terms, the estimated metrics with their (independent) variances.
+    let (q1, q2) = (primary.fails_within(), backup.fails_within());
+    let (s1, s2) = (primary.survives(), backup.survives());
+    let (c_fa, c_m) = (s1 * q2, q1 * s2);
+    let value = q1 * q2 + c_fa * fa.value + c_m * avg.value;
+    let se = |e: &Estimate| (e.ci_high - e.value) / Z;
+    let half = Z * ((c_fa * se(&fa)).powi(2) + (c_m * se(&avg)).powi(2)).sqrt();
+    let p_system = Estimate {
+        value,
+        ci_low: (value - half).max(q1 * q2),
+        ci_high: value + half,
+        samples: fa.samples + avg.samples,
+        cv: f64::NAN,
+        ess: f64::NAN,
+        max_weight_share: fa.max_weight_share.max(avg.max_weight_share),
+    };
+    Ok(Validation { false_alarm: fa, missed_detection: m1, missed_average: avg, p_system, window, seed: options.seed })
+}
