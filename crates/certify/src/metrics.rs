@@ -133,9 +133,12 @@ fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, Certi
     let sd = p.beta[0].sqrt();
     let p1 = prob_outside(threshold, 0.0, sd);
     Ok(match p.class {
-        ResidualClass::Independent => {
-            metric(sidak_bound(p1, n)?, Kind::Exact, "independent frames: 1 - (1 - P_F)^N (Hu & Seiler 2015 eq. (4))", IID_ACCURACY)
-        }
+        ResidualClass::Independent => metric(
+            sidak_bound(p1, n)?,
+            Kind::Exact,
+            "independent frames: 1 - (1 - P_F)^N (Hu & Seiler 2015 eq. (4))",
+            IID_ACCURACY,
+        ),
         ResidualClass::FirstOrder => unreachable!("first-order residuals take both metrics from ar1_detection"),
         ResidualClass::General if n == 1 => metric(p1, Kind::Exact, "one frame: P(|r| > H)", IID_ACCURACY),
         ResidualClass::General if n == 2 => metric(
@@ -150,7 +153,12 @@ fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, Certi
             if third <= ext {
                 metric(third, Kind::UpperBound, "third-order Sidak-type bound 1 - (Q3/Q2)^(N-3) Q3", BOUND_ACCURACY)
             } else {
-                metric(ext, Kind::UpperBound, "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))", BOUND_ACCURACY)
+                metric(
+                    ext,
+                    Kind::UpperBound,
+                    "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))",
+                    BOUND_ACCURACY,
+                )
             }
         }
     })
@@ -184,8 +192,12 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
         }
         ResidualClass::FirstOrder => {
             let d = ar1_detection(p.beta[0], p.beta[1], threshold, &p.means, n)?;
-            let false_alarm =
-                metric(d.false_alarm, Kind::Exact, "first-order residual: Nyström recursion of the alarm-free density", AR1_ACCURACY);
+            let false_alarm = metric(
+                d.false_alarm,
+                Kind::Exact,
+                "first-order residual: Nyström recursion of the alarm-free density",
+                AR1_ACCURACY,
+            );
             let missed_detection = metric(
                 d.missed[0],
                 Kind::Exact,
@@ -248,7 +260,12 @@ pub(crate) fn metrics_over(
                 BOUND_ACCURACY.max(env.last_change),
             )
         }
-        None => metric(gridded, Kind::Estimate, "worst extended Sidak bound on the Δ grid (a grid is not a bound over Δ)", f64::NAN),
+        None => metric(
+            gridded,
+            Kind::Estimate,
+            "worst extended Sidak bound on the Δ grid (a grid is not a bound over Δ)",
+            f64::NAN,
+        ),
     };
     Ok(FdiMetrics {
         false_alarm,

@@ -164,7 +164,9 @@ impl Residual {
             let f = fault.at(i);
             let r: f64 = (0..n).map(|j| s.c()[(0, j)] * x[j]).sum::<f64>() + s.d()[(0, f_col)] * f;
             out.push(r);
-            x = (0..n).map(|row| (0..n).map(|j| s.a()[(row, j)] * x[j]).sum::<f64>() + s.b()[(row, f_col)] * f).collect();
+            x = (0..n)
+                .map(|row| (0..n).map(|j| s.a()[(row, j)] * x[j]).sum::<f64>() + s.b()[(row, f_col)] * f)
+                .collect();
         }
         out
     }
@@ -229,7 +231,13 @@ impl ResidualModel {
     fn noise_only(&self) -> Result<UncertainSystem, CertifyError> {
         let s = &self.m;
         let inputs = s.n_inputs() - 1;
-        let noise = StateSpace::new(s.a(), columns(s.b(), 0, inputs).as_ref(), s.c(), columns(s.d(), 0, inputs).as_ref(), s.dt())?;
+        let noise = StateSpace::new(
+            s.a(),
+            columns(s.b(), 0, inputs).as_ref(),
+            s.c(),
+            columns(s.d(), 0, inputs).as_ref(),
+            s.dt(),
+        )?;
         Ok(UncertainSystem::new(noise, &self.ranges)?)
     }
 }
@@ -258,8 +266,14 @@ mod tests {
     use fdcert_linsys::faer::mat;
 
     fn sys(a: f64, b: [f64; 2], c: f64, d: [f64; 2]) -> StateSpace {
-        StateSpace::new(mat![[a]].as_ref(), mat![[b[0], b[1]]].as_ref(), mat![[c]].as_ref(), mat![[d[0], d[1]]].as_ref(), 0.01)
-            .unwrap()
+        StateSpace::new(
+            mat![[a]].as_ref(),
+            mat![[b[0], b[1]]].as_ref(),
+            mat![[c]].as_ref(),
+            mat![[d[0], d[1]]].as_ref(),
+            0.01,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -281,7 +295,14 @@ mod tests {
 
     #[test]
     fn bad_shapes_are_named() {
-        let two_out = StateSpace::new(mat![[0.5]].as_ref(), mat![[1.0, 0.0]].as_ref(), mat![[1.0], [1.0]].as_ref(), mat![[0.0, 0.0], [0.0, 0.0]].as_ref(), 0.01).unwrap();
+        let two_out = StateSpace::new(
+            mat![[0.5]].as_ref(),
+            mat![[1.0, 0.0]].as_ref(),
+            mat![[1.0], [1.0]].as_ref(),
+            mat![[0.0, 0.0], [0.0, 0.0]].as_ref(),
+            0.01,
+        )
+        .unwrap();
         let e = Residual::new(two_out).unwrap_err();
         assert!(e.to_string().contains("exactly one"), "{e}");
         let unstable = sys(1.0, [1.0, 0.0], 1.0, [0.0, 1.0]);

@@ -132,7 +132,6 @@ impl WorstCaseSpec {
     }
 }
 
-
 /// The spec of `fdcert certify`: the residual generator, its fault, the
 /// decision rule, the timing and the architecture (docs/certify.md).
 #[derive(Debug, Clone, Deserialize)]

@@ -139,11 +139,7 @@ impl Sums {
 }
 
 /// Runs batches of one estimator until the sample budget or the relative target.
-fn run(
-    options: &ValidationOptions,
-    estimator: u64,
-    sample: &(impl Fn(&mut ChaCha20Rng) -> f64 + Sync),
-) -> Estimate {
+fn run(options: &ValidationOptions, estimator: u64, sample: &(impl Fn(&mut ChaCha20Rng) -> f64 + Sync)) -> Estimate {
     let batches = options.samples.div_ceil(BATCH).max(2);
     let mut total = Sums::default();
     let mut next = 0;
@@ -220,7 +216,13 @@ fn standard_normals(rng: &mut ChaCha20Rng, n: usize) -> Vec<f64> {
 }
 
 /// The false alarm estimator (see the module doc).
-fn false_alarm(problem: &Problem, beta: &[f64], window: usize, threshold: f64, o: &ValidationOptions) -> Result<Estimate, CertifyError> {
+fn false_alarm(
+    problem: &Problem,
+    beta: &[f64],
+    window: usize,
+    threshold: f64,
+    o: &ValidationOptions,
+) -> Result<Estimate, CertifyError> {
     let n = problem.frames();
     let sd = beta[0].sqrt();
     let t = threshold / sd;
@@ -231,11 +233,17 @@ fn false_alarm(problem: &Problem, beta: &[f64], window: usize, threshold: f64, o
     let cov: Vec<Vec<f64>> = others
         .iter()
         .map(|&i| {
-            others.iter().map(|&j| beta[i.abs_diff(j)] - beta[i.abs_diff(window)] * beta[j.abs_diff(window)] / beta[0]).collect()
+            others
+                .iter()
+                .map(|&j| beta[i.abs_diff(j)] - beta[i.abs_diff(window)] * beta[j.abs_diff(window)] / beta[0])
+                .collect()
         })
         .collect();
-    let l = if others.is_empty() { Vec::new() } else {
-        cholesky(&cov).ok_or_else(|| CertifyError::Validation("the window covariance given an alarm is singular".into()))?
+    let l = if others.is_empty() {
+        Vec::new()
+    } else {
+        cholesky(&cov)
+            .ok_or_else(|| CertifyError::Validation("the window covariance given an alarm is singular".into()))?
     };
     let gain: Vec<f64> = others.iter().map(|&i| beta[i.abs_diff(window)] / beta[0]).collect();
     let sample = |rng: &mut ChaCha20Rng| -> f64 {
@@ -343,7 +351,12 @@ pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) 
             "the residual has uncertain parameters; validation estimates one fixed system (drop [uncertainty] or fix Δ)".into(),
         ));
     }
-    crate::error::require(threshold > 0.0 && threshold.is_finite(), "decision.threshold", threshold, "positive and finite")?;
+    crate::error::require(
+        threshold > 0.0 && threshold.is_finite(),
+        "decision.threshold",
+        threshold,
+        "positive and finite",
+    )?;
     crate::error::require(options.samples >= 1, "validation samples", options.samples as f64, "at least 1")?;
     if let Some(r) = options.rel_target {
         crate::error::require(r > 0.0 && r < 1.0, "validation relative error", r, "in (0, 1)")?;

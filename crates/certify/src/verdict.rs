@@ -45,7 +45,11 @@ impl Verdict {
             Kind::Estimate => Verdict::EstimateOnly { factor: requirement / v },
             Kind::Exact if v * (1.0 - e) > requirement => Verdict::Fails { factor: v / requirement },
             Kind::UpperBound if v * (1.0 + e) > requirement => {
-                if v * (1.0 - e) > requirement { Verdict::NotShown { factor: v / requirement } } else { Verdict::Undecided }
+                if v * (1.0 - e) > requirement {
+                    Verdict::NotShown { factor: v / requirement }
+                } else {
+                    Verdict::Undecided
+                }
             }
             _ if v * (1.0 + e) <= requirement => Verdict::Meets { factor: requirement / v },
             _ => Verdict::Undecided,
@@ -64,7 +68,9 @@ impl Verdict {
             Verdict::Fails { factor } => format!("fails the requirement (a factor {factor:.3} above it)"),
             Verdict::Undecided => "no verdict: the requirement lies inside the number's error band".into(),
             Verdict::NotShown { factor } => {
-                format!("not shown: the upper bound is a factor {factor:.3} above the requirement (the truth may meet it)")
+                format!(
+                    "not shown: the upper bound is a factor {factor:.3} above the requirement (the truth may meet it)"
+                )
             }
             Verdict::EstimateOnly { factor } => format!(
                 "no verdict from an estimate (it is a factor {factor:.3} below the requirement, but an estimate is not a bound)"

@@ -5,6 +5,8 @@
 
 mod analyze;
 mod budget;
+mod certify;
+mod certify_report;
 mod duplex;
 mod false_alarm;
 mod kf;
@@ -31,6 +33,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// From a residual generator, its fault, a threshold test and a duplex
+    /// architecture to the failure probability per hour, every number labelled
+    /// exact, upper bound or estimate (Hu & Seiler 2015, with the worst-case
+    /// false alarm analysis and first-order and bound methods for the metrics).
+    Certify(certify::CertifyArgs),
     /// Time-varying detection metrics of a threshold detector under a Markov
     /// chain of fail-permanent components (seed 000).
     Analyze(analyze::AnalyzeArgs),
@@ -86,6 +93,7 @@ pub fn main() -> ExitCode {
     budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
     let result = match cli.command {
         Command::Analyze(args) => analyze::run(&args),
+        Command::Certify(args) => certify::run(&args),
         Command::Duplex(args) => duplex::run(&args),
         Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
         Command::Parity(cmd) => parity::run(&cmd),

@@ -1,0 +1,302 @@
+//! `fdcert certify SPEC`: from a residual generator, its fault, a threshold
+//! test, the timing and a duplex architecture to P_S,N per hour, with every
+//! number labelled exact, upper bound or estimate, a requirement verdict, and
+//! optionally a rare-event validation.
+
+use super::CliError;
+use crate::spec::{CertifySpec, load};
+use fdcert_certify::{
+    Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation, ValidationOptions,
+    Verdict, validate,
+};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `fdcert certify`.
+#[derive(Debug, clap::Args)]
+pub struct CertifyArgs {
+    /// The spec file (TOML, or JSON with a .json extension); see examples/certify_*.toml.
+    pub(super) spec: PathBuf,
+    /// Print a JSON document instead of a table.
+    #[arg(long)]
+    pub(super) json: bool,
+    /// Write report.md, report.html, CSV tables and SVG/PNG figures into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub(super) out: Option<PathBuf>,
+    /// Validate by importance sampling with at most this many samples per estimator (e.g. 2e4).
+    #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
+    pub(super) validate: Option<u64>,
+    /// The validation's seed.
+    #[arg(long, default_value_t = 1, value_parser = super::count)]
+    pub(super) seed: u64,
+    /// Stop each validation estimator once its 95 % half-width is at most this fraction of it.
+    #[arg(long, value_name = "REL", value_parser = super::positive, requires = "validate")]
+    pub(super) validate_rel: Option<f64>,
+}
+
+/// What a certify run produced, for the table, the JSON and the report.
+pub(super) struct Outcome {
+    pub(super) spec: CertifySpec,
+    pub(super) problem: Problem,
+    pub(super) at: Certification,
+    pub(super) design: Option<Design>,
+    pub(super) validation: Option<Validation>,
+}
+
+fn input(path: &Path, e: CertifyError) -> CliError {
+    CliError::Input(format!("{}: {e}", path.display()))
+}
+
+/// Runs the command.
+pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
+    let spec: CertifySpec = load(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let problem = spec.problem().map_err(|e| input(&args.spec, e))?;
+    let frames = problem.frames() as f64;
+    super::budget::check("the certification", frames * 2e3, frames * 16.0)?;
+    let (at, design) = match (spec.decision.threshold, spec.decision.optimize) {
+        (Some(_), true) => {
+            return Err(CliError::Input(format!(
+                "{}: [decision] has both threshold and optimize = true: give one",
+                args.spec.display()
+            )));
+        }
+        (Some(h), false) => (problem.certify(h).map_err(|e| input(&args.spec, e))?, None),
+        (None, true) => {
+            let d = problem.optimize().map_err(|e| input(&args.spec, e))?;
+            (d.at.clone(), Some(d))
+        }
+        (None, false) => {
+            return Err(CliError::Input(format!(
+                "{}: [decision] needs threshold = H or optimize = true",
+                args.spec.display()
+            )));
+        }
+    };
+    let validation = match args.validate {
+        None => None,
+        Some(samples) => {
+            let options = ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel };
+            super::budget::check("the validation", samples as f64 * 3.0 * 1e6, 1e9)?;
+            Some(validate(&problem, at.threshold, &options).map_err(|e| input(&args.spec, e))?)
+        }
+    };
+    let outcome = Outcome { spec, problem, at, design, validation };
+    if let Some(dir) = &args.out {
+        super::certify_report::write(dir, &outcome)?;
+    }
+    if args.json {
+        let doc = document(&outcome);
+        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+    } else {
+        print!("{}", table(&outcome));
+    }
+    Ok(())
+}
+
+pub(super) fn class_name(c: ResidualClass) -> &'static str {
+    match c {
+        ResidualClass::Independent => "independent frames",
+        ResidualClass::FirstOrder => "first order (AR(1))",
+        ResidualClass::General => "general (bounds)",
+    }
+}
+
+/// A number, with its error band where it has one.
+pub(super) fn with_band(m: &Metric) -> String {
+    if m.rel_error.is_finite() && m.rel_error > 0.0 {
+        format!("{:.6e} (± {:.0e} rel.)", m.value, m.rel_error)
+    } else {
+        format!("{:.6e}", m.value)
+    }
+}
+
+fn metric_json(m: &Metric) -> Value {
+    json!({ "value": m.value, "kind": m.kind.name(), "method": m.method,
+            "rel_error": if m.rel_error.is_finite() { json!(m.rel_error) } else { Value::Null } })
+}
+
+fn estimate_json(e: &Estimate) -> Value {
+    json!({ "value": e.value, "ci_low": e.ci_low, "ci_high": e.ci_high, "samples": e.samples,
+            "cv": e.cv, "ess": e.ess, "max_weight_share": e.max_weight_share })
+}
+
+/// Whether the validation agrees with a computed metric: an exact value inside
+/// the interval, a bound at or above its lower end; an estimate is not judged.
+pub(super) fn agrees(m: &Metric, e: &Estimate) -> Option<bool> {
+    match m.kind {
+        Kind::Exact => Some(e.ci_low <= m.value && m.value <= e.ci_high),
+        Kind::UpperBound => Some(m.value >= e.ci_low),
+        Kind::Estimate => None,
+    }
+}
+
+fn verdict_json(v: &Verdict) -> Value {
+    serde_json::to_value(v).unwrap_or(Value::Null)
+}
+
+/// The `--json` document.
+pub(super) fn document(o: &Outcome) -> Value {
+    let at = &o.at;
+    let timing = o.problem.timing();
+    let m = &at.metrics;
+    let mut doc = json!({
+        "reference": "Hu & Seiler (2015), A probabilistic method for certification of analytically redundant systems; \
+                      Hu & Seiler, worst-case false alarm analysis of fault detection systems",
+        "title": o.spec.title,
+        "assumption": "at frame 1 the residual's state is at its stationary distribution with no fault",
+        "residual_class": class_name(at.class),
+        "fault": o.problem.fault(),
+        "threshold": at.threshold,
+        "threshold_over_sigma": at.threshold / o.problem.nominal_sd(),
+        "sigma": o.problem.nominal_sd(),
+        "frames": at.frames,
+        "n0": timing.n0,
+        "rate_hz": timing.rate_hz,
+        "hours": timing.hours,
+        "q_hat_primary": at.q_hat.0,
+        "q_hat_backup": at.q_hat.1,
+        "false_alarm": metric_json(&m.false_alarm),
+        "missed_detection": {
+            "max": m.missed_detection.value,
+            "kind": m.missed_detection.kind.name(),
+            "method": m.missed_detection.method,
+            "rel_error": if m.missed_detection.rel_error.is_finite() { json!(m.missed_detection.rel_error) } else { Value::Null },
+            "at_failure_frame": 1,
+        },
+        "terms": {
+            "both_fail": at.terms.both_fail,
+            "false_alarm_backup_fails": at.terms.false_alarm_backup_fails,
+            "missed_backup_healthy": at.terms.missed_backup_healthy,
+        },
+        "p_system": at.p_system.value,
+        "p_system_kind": at.p_system.kind.name(),
+        "p_system_rel_error": at.p_system.rel_error,
+        "p_per_hour": at.p_per_hour.value,
+        "requirement_per_hour": o.problem.requirement_per_hour(),
+        "meets_requirement": at.verdict.is_some_and(|v| v.meets()),
+        "verdict": at.verdict.as_ref().map(verdict_json),
+        "optimized": o.design.is_some(),
+    });
+    if let Some(d) = &m.worst_missed_delta {
+        doc["missed_detection"]["worst_delta"] = json!(d);
+    }
+    if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
+        doc["false_alarm"]["gridded_worst"] = json!({ "value": g, "kind": "estimate", "delta": d });
+    }
+    if let Some(d) = &o.design {
+        doc["threshold_flat_interval"] = json!([d.flat_interval.0, d.flat_interval.1]);
+        doc["threshold_searched"] = json!([d.searched.0, d.searched.1]);
+    }
+    if let Some(v) = &o.validation {
+        doc["validation"] = json!({
+            "method": "importance sampling: union estimator for the false alarm, dominating-point shift for the missed detection",
+            "seed": v.seed,
+            "window": v.window,
+            "p_system": v.p_system.value,
+            "ci_low": v.p_system.ci_low,
+            "ci_high": v.p_system.ci_high,
+            "samples": v.p_system.samples,
+            "false_alarm": estimate_json(&v.false_alarm),
+            "missed_detection": estimate_json(&v.missed_detection),
+            "missed_average": estimate_json(&v.missed_average),
+            "agrees": {
+                "false_alarm": agrees(&m.false_alarm, &v.false_alarm),
+                "missed_detection": agrees(&m.missed_detection, &v.missed_detection),
+                "p_system": agrees(&at.p_system, &v.p_system),
+            },
+        });
+    }
+    doc
+}
+
+/// The human-readable table.
+pub(super) fn table(o: &Outcome) -> String {
+    use std::fmt::Write;
+    let at = &o.at;
+    let t = o.problem.timing();
+    let m = &at.metrics;
+    let sd = o.problem.nominal_sd();
+    let mut s = String::new();
+    if !o.spec.title.is_empty() {
+        let _ = writeln!(s, "{}", o.spec.title);
+    }
+    let fault = match *o.problem.fault() {
+        fdcert_certify::FaultSignal::Bias { size } => format!("bias {size}"),
+        fdcert_certify::FaultSignal::Ramp { slope } => format!("ramp {slope} per frame"),
+    };
+    let _ = writeln!(
+        s,
+        "certification (Hu & Seiler 2015 duplex analysis): residual {}, σ = {:.6}; fault {fault}; threshold H = {:.6} ({:.4} σ){}",
+        class_name(at.class),
+        sd,
+        at.threshold,
+        at.threshold / sd,
+        if o.design.is_some() { ", optimised" } else { "" }
+    );
+    let _ = writeln!(
+        s,
+        "  window N = {} frames ({} h at {} Hz), N0 = {}; the residual is stationary at frame 1 (no fault before the failure frame)",
+        at.frames, t.hours, t.rate_hz, t.n0
+    );
+    let row = |s: &mut String, name: &str, m: &Metric| {
+        let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", name, with_band(m), m.kind.name(), m.method);
+    };
+    let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", "quantity", "value", "kind", "method");
+    row(&mut s, "N-step false alarm P[T_S <= N | T1 = N+1]", &m.false_alarm);
+    row(&mut s, "missed detection max_k P[T_S >= k+N0 | T1 = k]", &m.missed_detection);
+    if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
+        let _ = writeln!(
+            s,
+            "  {:<44} {:<30} {:<12} at Δ = {:?}",
+            "  (false alarm, worst on the Δ grid)",
+            format!("{g:.6e}"),
+            "estimate",
+            d
+        );
+    }
+    if let Some(d) = &m.worst_missed_delta {
+        let _ = writeln!(s, "  {:<44} at Δ = {:?}", "  (missed detection's worst grid point)", d);
+    }
+    let _ = writeln!(s, "  {:<44} {:.6e}, {:.6e}", "P[T1 <= N], P[T2 <= N]", at.q_hat.0, at.q_hat.1);
+    let _ = writeln!(s, "  {:<44} {:.6e}", "both fail (eq. (16), term 1)", at.terms.both_fail);
+    let _ = writeln!(s, "  {:<44} {:.6e}", "false alarm, backup fails (term 2)", at.terms.false_alarm_backup_fails);
+    let _ = writeln!(s, "  {:<44} {:.6e}", "missed detection, backup healthy (term 3)", at.terms.missed_backup_healthy);
+    row(&mut s, "P_S,N over the window", &at.p_system);
+    if t.hours != 1.0 {
+        row(&mut s, "P_S,N per hour (window / hours)", &at.p_per_hour);
+    }
+    if let (Some(r), Some(v)) = (o.problem.requirement_per_hour(), &at.verdict) {
+        let _ = writeln!(s, "  requirement {r:e} per hour: {}", v.describe());
+    }
+    if let Some(d) = &o.design {
+        let _ = writeln!(
+            s,
+            "  threshold search on [{:.4}, {:.4}]: P_S,N within 1.01 of its minimum for H in [{:.4}, {:.4}]",
+            d.searched.0, d.searched.1, d.flat_interval.0, d.flat_interval.1
+        );
+    }
+    if let Some(v) = &o.validation {
+        let _ = writeln!(
+            s,
+            "  validation by importance sampling (seed {}, window L = {} frames, 95 % intervals):",
+            v.seed, v.window
+        );
+        let est = |s: &mut String, name: &str, e: &Estimate, against: Option<&Metric>| {
+            let verdict = match against.and_then(|m| agrees(m, e)) {
+                Some(true) => "agrees",
+                Some(false) => "DISAGREES",
+                None => "",
+            };
+            let _ = writeln!(
+                s,
+                "    {:<40} {:.4e} [{:.4e}, {:.4e}]  n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum  {}",
+                name, e.value, e.ci_low, e.ci_high, e.samples, e.cv, e.ess, e.max_weight_share, verdict
+            );
+        };
+        est(&mut s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm));
+        est(&mut s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection));
+        est(&mut s, "E[M(K)], K from the failure law", &v.missed_average, None);
+        est(&mut s, "P_S,N over the window", &v.p_system, Some(&at.p_system));
+    }
+    s
+}
