@@ -23,6 +23,7 @@ mod metrics;
 mod miss_bound;
 mod problem;
 mod residual;
+mod robust_miss;
 pub mod spec;
 mod validation;
 mod verdict;

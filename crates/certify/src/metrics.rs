@@ -8,12 +8,13 @@
 //! | independent frames | exact, eq. (4) | exact, eq. (5) with a time-varying P_D |
 //! | first order (AR(1)) | exact, [`fdcert_gauss::ar1_false_alarm`] | exact, [`fdcert_gauss::ar1_detection`] |
 //! | general | upper bound: min of the extended Sidak (eq. (20)) and third-order bounds | upper bound: [`halfspace_miss_bound`] |
-//! | uncertain, one parameter | upper bound over Δ: the spectral envelope α_N^(2) | estimate: worst of the bounds on the Δ grid |
+//! | uncertain, one parameter | upper bound over Δ: the spectral envelope α_N^(2) | upper bound over Δ: [`crate::robust_miss`] |
 //! | uncertain, several | estimate: worst extended Sidak bound on the Δ grid | estimate: as above |
 
 use crate::error::CertifyError;
-use crate::miss_bound::halfspace_miss_bound;
+use crate::miss_bound::{MissBound, halfspace_miss_bound};
 use crate::residual::ResidualClass;
+use crate::robust_miss::RobustMissBound;
 use crate::worst_case::{EnvelopeBound, Test};
 use fdcert_gauss::{
     ar1_detection, box_escape, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
@@ -86,8 +87,11 @@ pub struct FdiMetrics {
     pub missed_detection: Metric,
     /// The whole table.
     pub missed: Missed,
-    /// The Δ where the missed detection's worst case was found (uncertain residuals).
+    /// The Δ where the missed detection's worst case was found (uncertain
+    /// residuals): a grid point, or the ends of the Δ cell of a bound over the range.
     pub worst_missed_delta: Option<Vec<f64>>,
+    /// The worst per-Δ missed-detection bound on the grid, beside a bound over the range.
+    pub gridded_missed: Option<f64>,
     /// The Δ of the gridded false-alarm worst case (uncertain residuals).
     pub worst_false_alarm_delta: Option<Vec<f64>>,
     /// The gridded false-alarm worst case, beside a rigorous envelope bound.
@@ -172,6 +176,7 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
         missed_detection,
         missed,
         worst_missed_delta: None,
+        gridded_missed: None,
         worst_false_alarm_delta: None,
         gridded_false_alarm: None,
     };
@@ -224,14 +229,15 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
 /// or the grid.
 pub(crate) fn metrics_over(
     grid: &[PointData],
+    bounds: &[MissBound],
     envelope: Option<&EnvelopeBound>,
+    robust_missed: Option<&RobustMissBound>,
     threshold: f64,
     n: u64,
 ) -> Result<FdiMetrics, CertifyError> {
     let mut worst_missed: Option<(f64, &PointData)> = None;
     let mut worst_fa: Option<(f64, &PointData)> = None;
-    for p in grid {
-        let b = halfspace_miss_bound(&p.beta, &p.means, threshold)?;
+    for (p, b) in grid.iter().zip(bounds) {
         if worst_missed.is_none_or(|(v, _)| b.value > v) {
             worst_missed = Some((b.value, p));
         }
@@ -267,16 +273,32 @@ pub(crate) fn metrics_over(
             f64::NAN,
         ),
     };
+    let (missed_detection, worst_missed_delta) = match robust_missed {
+        Some(r) => (
+            metric(
+                r.value.max(missed),
+                Kind::UpperBound,
+                "half-space bound over every Δ in the range: interval fault response on Δ cells, envelope variance",
+                BOUND_ACCURACY,
+            ),
+            vec![r.cell.0, r.cell.1],
+        ),
+        None => (
+            metric(
+                missed,
+                Kind::Estimate,
+                "worst of the per-Δ missed-detection upper bounds on the Δ grid (a grid is not a bound over Δ)",
+                f64::NAN,
+            ),
+            at_missed.delta.clone(),
+        ),
+    };
     Ok(FdiMetrics {
         false_alarm,
-        missed_detection: metric(
-            missed,
-            Kind::Estimate,
-            "worst of the per-Δ missed-detection upper bounds on the Δ grid (a grid is not a bound over Δ)",
-            f64::NAN,
-        ),
-        missed: Missed::Constant(missed),
-        worst_missed_delta: Some(at_missed.delta.clone()),
+        missed: Missed::Constant(missed_detection.value),
+        missed_detection,
+        gridded_missed: Some(missed),
+        worst_missed_delta: Some(worst_missed_delta),
         worst_false_alarm_delta: Some(at_fa.delta.clone()),
         gridded_false_alarm: Some(gridded),
     })

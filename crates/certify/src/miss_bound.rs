@@ -15,7 +15,7 @@
 //!   `P(n ∈ C) <= Φ̄(c(v) / √(vᵀΣv))` whenever c(v) > 0.
 //!   The bound holds for every v; the best is v = Σ⁻¹x* with x* the point of C
 //!   nearest the origin in the metric Σ⁻¹ (the dominating point of the rare
-//!   event), found here by coordinate descent.  How well x* is found changes
+//!   event), found here by a primal active-set method.  How well x* is found changes
 //!   only how tight the bound is, never whether it holds.
 //!
 //! Rounding: c(v) is lowered and vᵀΣv raised by 4·N0·ε relative to the sizes
@@ -49,7 +49,7 @@ pub(crate) fn cholesky(a: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
         for j in 0..=i {
             let s: f64 = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
             if i == j {
-                if !(s > 1e-13 * scale) {
+                if s.is_nan() || s <= 1e-13 * scale {
                     return None;
                 }
                 l[i][i] = s.sqrt();
@@ -80,15 +80,18 @@ pub(crate) fn cholesky_solve(l: &[Vec<f64>], x: &[f64]) -> Vec<f64> {
     y
 }
 
-/// Most coordinate-descent sweeps for the dominating point.
-const SWEEPS: usize = 2000;
+/// Most active-set iterations for the dominating point (each fixes or frees coordinates).
+const ACTIVE_SET_ITERATIONS: usize = 200;
 
-/// The dominating point: argmin xᵀΣ⁻¹x over the box [lo, hi], by coordinate
-/// descent on the precision matrix Q = Σ⁻¹ (a strictly convex quadratic on a
-/// box: every sweep lowers it, and it converges to the minimiser).
+/// The dominating point: argmin xᵀΣ⁻¹x over the box [lo, hi] (a strictly
+/// convex quadratic on a box), by the primal active-set method: with the
+/// coordinates at a bound fixed, the free ones solve Q_FF x_F = -Q_FA x_A
+/// (Q = Σ⁻¹); a step that would leave the box stops at the first bound and
+/// fixes it; a fixed coordinate whose gradient points into the box is freed.
+/// Every step lowers the objective, so the method ends (at the minimiser) in
+/// finitely many iterations; the iteration cap only guards against rounding.
 fn dominating_point(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<f64> {
     let n = lo.len();
-    // Q column by column from the factor.
     let q: Vec<Vec<f64>> = (0..n)
         .map(|j| {
             let mut e = vec![0.0; n];
@@ -96,23 +99,61 @@ fn dominating_point(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<f64> {
             cholesky_solve(l, &e)
         })
         .collect();
+    let grad = |x: &[f64]| -> Vec<f64> { (0..n).map(|i| (0..n).map(|j| q[i][j] * x[j]).sum()).collect() };
     let mut x: Vec<f64> = (0..n).map(|i| 0.0f64.clamp(lo[i], hi[i])).collect();
-    let mut qx: Vec<f64> = (0..n).map(|i| (0..n).map(|j| q[j][i] * x[j]).sum()).collect();
-    for _ in 0..SWEEPS {
-        let mut moved = 0.0f64;
-        for i in 0..n {
-            let new = (x[i] - qx[i] / q[i][i]).clamp(lo[i], hi[i]);
-            let step = new - x[i];
-            if step != 0.0 {
-                for (k, v) in qx.iter_mut().enumerate() {
-                    *v += q[i][k] * step;
-                }
-                x[i] = new;
-                moved = moved.max(step.abs() / (1.0 + new.abs()));
+    // Coordinates not containing 0 in their range start at their bound nearest 0.
+    let mut fixed: Vec<bool> = (0..n).map(|i| x[i] != 0.0).collect();
+    for _ in 0..ACTIVE_SET_ITERATIONS {
+        let free: Vec<usize> = (0..n).filter(|&i| !fixed[i]).collect();
+        // The minimiser with the fixed coordinates held.
+        let target: Vec<f64> = if free.is_empty() {
+            x.clone()
+        } else {
+            let sub: Vec<Vec<f64>> = free.iter().map(|&i| free.iter().map(|&j| q[i][j]).collect()).collect();
+            let rhs: Vec<f64> =
+                free.iter().map(|&i| -(0..n).filter(|&j| fixed[j]).map(|j| q[i][j] * x[j]).sum::<f64>()).collect();
+            let Some(lf) = cholesky(&sub) else { break };
+            let y = cholesky_solve(&lf, &rhs);
+            let mut t = x.clone();
+            for (k, &i) in free.iter().enumerate() {
+                t[i] = y[k];
+            }
+            t
+        };
+        // Step toward it, stopping at the first bound crossed.
+        let mut step = 1.0f64;
+        let mut blocking = None;
+        for &i in &free {
+            let d = target[i] - x[i];
+            let room = if d > 0.0 {
+                hi[i] - x[i]
+            } else if d < 0.0 {
+                lo[i] - x[i]
+            } else {
+                continue;
+            };
+            let s = (room / d).max(0.0);
+            if s < step {
+                step = s;
+                blocking = Some(i);
             }
         }
-        if moved < 1e-13 {
-            break;
+        for &i in &free {
+            x[i] = (x[i] + step * (target[i] - x[i])).clamp(lo[i], hi[i]);
+        }
+        if let Some(i) = blocking {
+            x[i] = if target[i] > x[i] { hi[i] } else { lo[i] };
+            fixed[i] = true;
+            continue;
+        }
+        // At the subproblem's minimiser: free the fixed coordinate whose gradient points most into the box.
+        let g = grad(&x);
+        let release = (0..n)
+            .filter(|&i| fixed[i] && ((x[i] == lo[i] && g[i] < 0.0) || (x[i] == hi[i] && g[i] > 0.0)))
+            .max_by(|&a, &b| g[a].abs().total_cmp(&g[b].abs()));
+        match release {
+            Some(i) => fixed[i] = false,
+            None => break,
         }
     }
     x

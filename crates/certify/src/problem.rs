@@ -5,8 +5,8 @@
 //! requirement verdict, and the threshold that minimises it.
 //!
 //! # Bounds stay bounds
-//! Eq. (16) is `P_S,N = P[T1<=N]P[T2<=N] + P̂_F P[T1=N+1] P[T2<=N]
-//! + Σ_k M(k) P[T1=k] P[T2=N+1]`: every coefficient of P̂_F and of each M(k)
+//! Eq. (16) is `P_S,N = P[T1<=N]P[T2<=N] + P̂_F P[T1=N+1] P[T2<=N] +
+//! Σ_k M(k) P[T1=k] P[T2=N+1]`: every coefficient of P̂_F and of each M(k)
 //! is a probability, so P_S,N is non-decreasing in each metric.  Upper bounds
 //! on the metrics therefore give an upper bound on P_S,N, and its kind is the
 //! weakest of the metrics' kinds (tests/chain.rs checks the monotonicity over
@@ -14,7 +14,9 @@
 
 use crate::error::{CertifyError, require};
 use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
+use crate::miss_bound::halfspace_miss_bound;
 use crate::residual::{FaultSignal, ResidualClass, ResidualModel, check_fault};
+use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
 use fdcert_reliability::{FailureTime, RegroupedTerms, closed_form, regrouped};
@@ -125,6 +127,7 @@ pub struct Problem {
     frames: u64,
     nominal: PointData,
     grid: Vec<PointData>,
+    robust: Option<RobustMiss>,
 }
 
 /// The flat interval is where P_S,N is within this factor of its minimum.
@@ -186,6 +189,7 @@ impl Problem {
             frames,
             nominal: PointData { delta: vec![], class: ResidualClass::General, beta: vec![], means: vec![] },
             grid: Vec::new(),
+            robust: None,
         };
         problem.nominal = problem.point(&problem.model.nominal_delta())?;
         let tabulated = !(problem.nominal.class == ResidualClass::Independent
@@ -201,6 +205,15 @@ impl Problem {
         if !problem.model.ranges().is_empty() {
             let deltas = delta_grid(problem.model.ranges(), problem.options.grid_points);
             problem.grid = deltas.par_iter().map(|d| problem.point(d)).collect::<Result<Vec<_>, _>>()?;
+            if problem.model.ranges().len() == 1 {
+                let axis: Vec<f64> = problem.grid.iter().map(|p| p.delta[0]).collect();
+                problem.robust = match RobustMiss::new(&problem.model, &fault, timing.n0 as usize, &axis) {
+                    Ok(r) => Some(r),
+                    // The interval recursion overflowed: the missed detection stays a grid estimate.
+                    Err(CertifyError::InvalidParameter { name: "fault response interval", .. }) => None,
+                    Err(e) => return Err(e),
+                };
+            }
         }
         Ok(problem)
     }
@@ -209,7 +222,7 @@ impl Problem {
         let r = self.model.at(delta)?;
         let n0 = self.timing.n0 as usize;
         let beta = r.autocovariances(n0.max(3))?;
-        if !(beta[0] > 0.0) {
+        if beta[0].is_nan() || beta[0] <= 0.0 {
             return Err(CertifyError::InvalidParameter {
                 name: "residual noise variance",
                 value: beta[0],
@@ -288,7 +301,16 @@ impl Problem {
         let metrics = if self.grid.is_empty() {
             metrics_at(&self.nominal, threshold, n)?
         } else {
-            metrics_over(&self.grid, envelope, threshold, n)?
+            let bounds = self
+                .grid
+                .par_iter()
+                .map(|p| halfspace_miss_bound(&p.beta, &p.means, threshold))
+                .collect::<Result<Vec<_>, _>>()?;
+            let robust = match &self.robust {
+                Some(r) => Some(r.bound(&self.grid, &bounds, threshold)),
+                None => None,
+            };
+            metrics_over(&self.grid, &bounds, envelope, robust.as_ref(), threshold, n)?
         };
         let (primary, backup) = self.failure_times()?;
         let (q1_hat, q2_hat) = (primary.fails_within(), backup.fails_within());
@@ -378,10 +400,11 @@ impl Problem {
 
     /// The kind P_S,N has for this problem (the same at every threshold).
     pub fn kind(&self) -> Kind {
-        match (self.grid.is_empty(), self.nominal.class, self.model.ranges().len()) {
-            (true, ResidualClass::General, _) => Kind::UpperBound,
-            (true, _, _) => Kind::Exact,
-            (false, _, _) => Kind::Estimate,
+        match (self.grid.is_empty(), self.nominal.class) {
+            (true, ResidualClass::General) => Kind::UpperBound,
+            (true, _) => Kind::Exact,
+            (false, _) if self.robust.is_some() => Kind::UpperBound,
+            (false, _) => Kind::Estimate,
         }
     }
 }

@@ -199,6 +199,11 @@ impl ResidualModel {
         Ok(model)
     }
 
+    /// The interconnection M (without uncertainty: the residual generator itself).
+    pub fn m(&self) -> &StateSpace {
+        &self.m
+    }
+
     /// The real uncertain parameters' ranges (empty without uncertainty).
     pub fn ranges(&self) -> &[(f64, f64)] {
         &self.ranges
@@ -290,7 +295,7 @@ mod tests {
         let m = r.fault_means(&FaultSignal::Bias { size: 2.0 }, 4);
         assert_eq!(m, vec![2.0, 4.0, 5.0, 5.5]);
         let ramp = r.fault_means(&FaultSignal::Ramp { slope: 1.0 }, 3);
-        assert_eq!(ramp, vec![1.0, 3.0, 4.5]);
+        assert_eq!(ramp, vec![1.0, 3.0, 5.5]);
     }
 
     #[test]

@@ -338,6 +338,29 @@ fn graded_mesh(peaks: &[(f64, f64)], panels: usize) -> Vec<f64> {
 }
 
 impl SpectralEnvelope {
+    /// Γ_l = (1/π) ∫_0^π φ2(ω) cos(lω) dω, l = 0..=max_lag: the cosine moments
+    /// of the upper envelope, on this grid's quadrature.  For any real v,
+    /// vᵀΣ(δ)v = (1/π) ∫ |V(e^{jω})|² Φ_R(ω, δ) dω <= Σ_l c_l Γ_l with
+    /// c_0 = Σ v_i², c_l = 2 Σ_i v_i v_{i+l}, for every δ in the range (|V|² >= 0 and
+    /// Φ_R <= φ2 at every ω), up to the quadrature error: the variance of any
+    /// linear functional of the residual, bounded over the uncertainty.
+    pub fn upper_autocovariances(&self, max_lag: usize) -> Vec<f64> {
+        let mut out = vec![0.0; max_lag + 1];
+        let mut nodes = self.nodes.iter();
+        for w in self.breaks.windows(2) {
+            let h = 0.5 * (w[1] - w[0]);
+            for &(_, wt) in &GL8 {
+                for _ in 0..2 {
+                    let r = nodes.next().expect("8 nodes per panel");
+                    for (l, o) in out.iter_mut().enumerate() {
+                        *o += wt * h * r.upper * (l as f64 * r.omega).cos();
+                    }
+                }
+            }
+        }
+        out.iter().map(|v| v / PI).collect()
+    }
+
     /// [β0_min, β0_max] = [(1/π) ∫ φ1, (1/π) ∫ φ2] (seed 001 eq. (30)).  The
     /// upper end bounds the worst-case variance β0* of eq. (14) from above
     /// (every Φ_R(·, δ) lies below φ2), up to the quadrature error.
@@ -415,6 +438,30 @@ mod tests {
             let d = -0.2 + 0.05 * f64::from(i);
             let beta = sys.residual_autocovariances(&[d], 1).unwrap();
             assert!(beta[0] <= b0_hi * (1.0 + 1e-10) && beta[0] >= b0_lo * (1.0 - 1e-10), "δ={d}: {beta:?}");
+        }
+    }
+
+    #[test]
+    fn upper_autocovariances_bound_every_quadratic_form() {
+        // For random v and every sampled δ: vᵀΣ(δ)v <= Σ_l c_l Γ_l (Γ_0 is β0_max).
+        let sys = first_order();
+        let env = sys.spectral_envelope(256).unwrap();
+        let gamma = env.upper_autocovariances(5);
+        assert!((gamma[0] - env.beta0_range().1).abs() < 1e-13 * gamma[0]);
+        let vs = [[1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [1.0, -1.0, 0.5, 0.2, -0.3, 0.1], [0.3, 0.3, 0.3, 0.3, 0.3, 0.3]];
+        for v in vs {
+            let bound: f64 = (0..6)
+                .map(|l| {
+                    let c: f64 = (0..6 - l).map(|i| v[i] * v[i + l]).sum();
+                    (if l == 0 { c } else { 2.0 * c }) * gamma[l]
+                })
+                .sum();
+            for i in 0..=20 {
+                let d = -0.2 + 0.025 * f64::from(i);
+                let beta = sys.residual_autocovariances(&[d], 5).unwrap();
+                let form: f64 = (0..6).map(|a| (0..6).map(|b| v[a] * beta[a.abs_diff(b)] * v[b]).sum::<f64>()).sum();
+                assert!(form <= bound * (1.0 + 1e-10), "δ={d}, v={v:?}: {form} > {bound}");
+            }
         }
     }
 

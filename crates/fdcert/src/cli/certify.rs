@@ -241,7 +241,7 @@ pub(super) fn table(o: &Outcome) -> String {
     let row = |s: &mut String, name: &str, m: &Metric| {
         let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", name, with_band(m), m.kind.name(), m.method);
     };
-    let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", "quantity", "value", "kind", "method");
+    let _ = writeln!(s, "  {:<44} {:<30} {:<12} method", "quantity", "value", "kind");
     row(&mut s, "N-step false alarm P[T_S <= N | T1 = N+1]", &m.false_alarm);
     row(&mut s, "missed detection max_k P[T_S >= k+N0 | T1 = k]", &m.missed_detection);
     if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
