@@ -306,10 +306,7 @@ impl Problem {
                 .par_iter()
                 .map(|p| halfspace_miss_bound(&p.beta, &p.means, threshold))
                 .collect::<Result<Vec<_>, _>>()?;
-            let robust = match &self.robust {
-                Some(r) => Some(r.bound(&self.grid, &bounds, threshold)),
-                None => None,
-            };
+            let robust = self.robust.as_ref().map(|r| r.bound(&self.grid, &bounds, threshold));
             metrics_over(&self.grid, &bounds, envelope, robust.as_ref(), threshold, n)?
         };
         let (primary, backup) = self.failure_times()?;
