@@ -13,8 +13,11 @@
 //!   frames J-L … J+L from their law given r_J, and count the alarms C >= 1
 //!   among them; N·P(A_1)/C is unbiased for the union when C counts every
 //!   frame, and counting only the window drops alarms more than L frames away,
-//!   which raises the estimate by at most about N·P(A_1)·P̂_F (relative P̂_F
-//!   times the clump size).  Its relative error stays bounded as H grows.
+//!   which raises the estimate by at most about Np1·E[alarms outside | A_J] ≈
+//!   (N p1)², p1 = P(A_1) (the correlation beyond L being below 1e-8): the
+//!   interval's lower end is lowered by that allowance, negligible for rare
+//!   alarms and large when N p1 is not small.  Its relative error stays
+//!   bounded as H grows.
 //! - **Missed detection** Σ_k M(k) P[T1=k] = q̂1 E[M(K)], K drawn from the
 //!   primary's failure law given T1 <= N: the frames K-L … K+N0-1, with the
 //!   N0 faulty frames shifted to the dominating point x* of the miss event
@@ -22,7 +25,8 @@
 //!   [`crate::halfspace_miss_bound`]) and the prefix to its conditional mean:
 //!   the weight is the indicator of no alarm times the likelihood ratio
 //!   exp(-aᵀu - |a|²/2).  Ignoring the healthy frames before K-L raises M(K)
-//!   by at most the probability of an alarm there, about P̂_F M(K).
+//!   by about P(alarm there) M(K) <= N p1 M(K) (asymptotic independence), the
+//!   allowance taken off the interval's lower end.
 //!   M(1) (the largest M(k)) is estimated the same way with K = 1.
 //! - **P_S,N**: eq. (16) with the two estimates; the hardware terms are exact.
 //!
@@ -81,6 +85,9 @@ pub struct Estimate {
     pub ess: f64,
     /// The largest weight's share of the sum.
     pub max_weight_share: f64,
+    /// How much the window's truncation can raise the estimate (see the
+    /// module doc); `ci_low` is lowered by it.
+    pub bias_allowance: f64,
 }
 
 /// The estimates of a validation.
@@ -134,6 +141,7 @@ impl Sums {
             cv: if mean > 0.0 { var.sqrt() / mean } else { f64::NAN },
             ess: if self.sum_sq > 0.0 { self.sum * self.sum / self.sum_sq } else { 0.0 },
             max_weight_share: if self.sum > 0.0 { self.max / self.sum } else { 0.0 },
+            bias_allowance: 0.0,
         }
     }
 }
@@ -260,7 +268,11 @@ fn false_alarm(
         }
         n as f64 * p1 / f64::from(count)
     };
-    Ok(run(o, 1, &sample))
+    let mut e = run(o, 1, &sample);
+    // Alarms beyond the window are missed in C: E[C - C_W | A_J] <= about (N - |W|) p1.
+    e.bias_allowance = (n as f64 * p1).powi(2).min(e.value);
+    e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
+    Ok(e)
 }
 
 /// A failure frame from the primary's law given T1 <= N (inverse CDF).
@@ -335,7 +347,14 @@ fn missed(
         let au: f64 = a.iter().zip(&u).map(|(x, y)| x * y).sum();
         (-au - half_a2).exp()
     };
-    Ok(run(o, estimator, &sample))
+    let mut e = run(o, estimator, &sample);
+    if frames.is_some() {
+        // Healthy frames before K - L are not tested: at most P(alarm there) <= N p1 of M(K) more.
+        let p1 = prob_outside(threshold, 0.0, beta[0].sqrt());
+        e.bias_allowance = (e.value * problem.frames() as f64 * p1).min(e.value);
+        e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
+    }
+    Ok(e)
 }
 
 /// Validates the certification at `threshold` by importance sampling (see the module doc).
@@ -383,6 +402,8 @@ pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) 
         cv: f64::NAN,
         ess: f64::NAN,
         max_weight_share: fa.max_weight_share.max(avg.max_weight_share),
+        bias_allowance: c_fa * fa.bias_allowance + c_m * avg.bias_allowance,
     };
+    let p_system = Estimate { ci_low: (p_system.ci_low - p_system.bias_allowance).max(q1 * q2), ..p_system };
     Ok(Validation { false_alarm: fa, missed_detection: m1, missed_average: avg, p_system, window, seed: options.seed })
 }

@@ -117,7 +117,8 @@ fn metric_json(m: &Metric) -> Value {
 
 fn estimate_json(e: &Estimate) -> Value {
     json!({ "value": e.value, "ci_low": e.ci_low, "ci_high": e.ci_high, "samples": e.samples,
-            "cv": e.cv, "ess": e.ess, "max_weight_share": e.max_weight_share })
+            "cv": e.cv, "ess": e.ess, "max_weight_share": e.max_weight_share,
+            "bias_allowance": e.bias_allowance })
 }
 
 /// Whether the validation agrees with a computed metric: an exact value inside

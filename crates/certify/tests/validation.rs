@@ -1,0 +1,82 @@
+//! Rare-event validation (importance sampling) against the exact first-order
+//! metrics, with a fixed seed: the exact values lie inside the 95 %
+//! intervals (each check fails falsely about once in 20 seeds, so the seed is
+//! fixed and the test is a regression of the estimator, not a lottery), the
+//! bounds of a general residual lie above the intervals' lower ends, and the
+//! result does not depend on the thread count.
+
+use fdcert_certify::{
+    Actuator, FaultSignal, Kind, Problem, ResidualModel, Timing, ValidationOptions, validate, worst_case::Options,
+};
+use fdcert_linsys::StateSpace;
+use fdcert_linsys::faer::{Mat, mat};
+
+fn problem(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, size: f64) -> Problem {
+    let sys = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), 0.01).unwrap();
+    Problem::new(
+        ResidualModel::new(sys, &[]).unwrap(),
+        FaultSignal::Bias { size },
+        Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
+        Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+        Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+        Some(1e-5),
+        Options::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn exact_first_order_metrics_lie_inside_the_validation_intervals() {
+    // examples/certify_ar1.toml.
+    let p = problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 3.5);
+    let c = p.certify(5.0).unwrap();
+    assert_eq!(c.p_system.kind, Kind::Exact);
+    let v = validate(&p, 5.0, &ValidationOptions { samples: 20_000, seed: 7, rel_target: None }).unwrap();
+    let inside = |x: f64, e: &fdcert_certify::Estimate| e.ci_low <= x && x <= e.ci_high;
+    eprintln!(
+        "{v:#?}\nexact: fa {}, m1 {}, p {}",
+        c.metrics.false_alarm.value, c.metrics.missed_detection.value, c.p_system.value
+    );
+    assert!(inside(c.metrics.false_alarm.value, &v.false_alarm));
+    assert!(inside(c.metrics.missed_detection.value, &v.missed_detection));
+    assert!(inside(c.p_system.value, &v.p_system));
+    // Rare events seen with a bounded relative error: P̂_F ≈ 1.2e-7 to about 1 % from 2e4 samples.
+    assert!(v.false_alarm.ci_high / v.false_alarm.value - 1.0 < 0.02);
+}
+
+#[test]
+fn bounds_of_a_general_residual_lie_above_the_intervals() {
+    // A second-order residual with direct noise feedthrough: the metrics are bounds.  At 5 σ the
+    // false alarm is not rare (the window allowance is large); at 6.5 σ with a larger fault both
+    // metrics are rare and the half-space bound is the active one.
+    for (t_over_sd, size) in [(5.0, 2.0), (6.5, 6.0)] {
+        let p = problem(
+            mat![[0.6, 0.3], [-0.2, 0.5]],
+            mat![[0.4, 0.0, 0.2], [0.1, 0.3, 0.0]],
+            mat![[1.0, 0.5]],
+            mat![[0.2, 0.1, 1.0]],
+            size,
+        );
+        let h = t_over_sd * p.nominal_sd();
+        let c = p.certify(h).unwrap();
+        assert_eq!(c.p_system.kind, Kind::UpperBound);
+        let v = validate(&p, h, &ValidationOptions { samples: 8_000, seed: 3, rel_target: None }).unwrap();
+        eprintln!("{v:#?}\nbounds: fa {}, m1 {}", c.metrics.false_alarm.value, c.metrics.missed_detection.value);
+        assert!(c.metrics.false_alarm.value >= v.false_alarm.ci_low);
+        assert!(c.metrics.missed_detection.value >= v.missed_detection.ci_low);
+        assert!(c.p_system.value >= v.p_system.ci_low);
+    }
+}
+
+#[test]
+fn validation_is_bit_identical_across_thread_counts_and_stops_at_its_target() {
+    let p = problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 3.5);
+    let o = ValidationOptions { samples: 4_000, seed: 11, rel_target: None };
+    let many = validate(&p, 5.0, &o).unwrap();
+    let one =
+        rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| validate(&p, 5.0, &o).unwrap());
+    assert_eq!(format!("{many:?}"), format!("{one:?}"));
+    let early = validate(&p, 5.0, &ValidationOptions { samples: 200_000, seed: 11, rel_target: Some(0.05) }).unwrap();
+    assert!(early.false_alarm.samples < 200_000);
+    assert!(early.false_alarm.ci_high - early.false_alarm.value <= 0.05 * early.false_alarm.value);
+}

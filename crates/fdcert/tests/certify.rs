@@ -1,0 +1,107 @@
+//! `fdcert certify` as a user runs it, on the three example specs.
+
+use std::path::Path;
+use std::process::Command;
+
+fn fdcert(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fdcert")).args(args).output().expect("the binary runs")
+}
+
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name).display().to_string()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = fdcert(args);
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn the_iid_example_equals_fdcert_duplex() {
+    let c = json(&["certify", &example("certify_iid.toml"), "--json"]);
+    // σ = 2, f = 7, H = 10.06: f/σ = 3.5, H/σ = 5.03.
+    let d = json(&["duplex", "--f-over-sigma", "3.5", "--threshold", "5.03", "--json"]);
+    let (pc, pd) = (c["p_system"].as_f64().unwrap(), d["p_system"].as_f64().unwrap());
+    assert!((pc / pd - 1.0).abs() <= 1e-12, "certify {pc} vs duplex {pd}");
+    assert_eq!(c["p_system_kind"], "exact");
+    assert_eq!(c["false_alarm"]["kind"], "exact");
+    assert_eq!(c["missed_detection"]["kind"], "exact");
+    assert!((c["false_alarm"]["value"].as_f64().unwrap() / d["p_f_hat"].as_f64().unwrap() - 1.0).abs() <= 1e-12);
+}
+
+#[test]
+fn every_number_in_the_json_carries_its_kind() {
+    let c = json(&["certify", &example("certify_ar1.toml"), "--json", "--validate", "4000", "--seed", "5"]);
+    for key in ["p_system", "p_system_kind", "threshold", "requirement_per_hour", "meets_requirement"] {
+        assert!(c.get(key).is_some(), "missing {key}");
+    }
+    for (metric, value) in [("false_alarm", "value"), ("missed_detection", "max")] {
+        assert!(c[metric][value].as_f64().is_some(), "{metric}.{value}");
+        assert!(c[metric]["kind"].is_string() && c[metric]["method"].is_string(), "{metric}");
+    }
+    assert_eq!(c["p_system_kind"], "exact");
+    let v = &c["validation"];
+    for key in ["p_system", "ci_low", "ci_high", "samples"] {
+        assert!(v.get(key).is_some(), "validation.{key}");
+    }
+    let p = c["p_system"].as_f64().unwrap();
+    assert!(v["ci_low"].as_f64().unwrap() <= p && p <= v["ci_high"].as_f64().unwrap(), "{p} outside {v}");
+    assert_eq!(c["meets_requirement"], true);
+}
+
+#[test]
+fn the_aileron_example_gives_a_bound_over_delta_and_an_optimised_threshold() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().display().to_string();
+    let c = json(&["certify", &example("certify_aileron_duplex.toml"), "--json", "--out", &out]);
+    assert_eq!(c["p_system_kind"], "upper bound");
+    assert_eq!(c["false_alarm"]["kind"], "upper bound");
+    assert_eq!(c["missed_detection"]["kind"], "upper bound");
+    assert_eq!(c["optimized"], true);
+    let flat = c["threshold_flat_interval"].as_array().unwrap();
+    let h = c["threshold"].as_f64().unwrap();
+    assert!(flat[0].as_f64().unwrap() <= h && h <= flat[1].as_f64().unwrap());
+    // The envelope bound is at least the gridded worst case it bounds.
+    assert!(
+        c["false_alarm"]["value"].as_f64().unwrap() >= c["false_alarm"]["gridded_worst"]["value"].as_f64().unwrap()
+    );
+    for file in [
+        "report.md",
+        "report.html",
+        "certify.json",
+        "missed_detection.csv",
+        "missed_detection.svg",
+        "missed_detection.png",
+        "threshold_sweep.csv",
+        "threshold_sweep.svg",
+        "threshold_sweep.png",
+    ] {
+        assert!(dir.path().join(file).exists(), "missing {file}");
+    }
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    assert!(html.contains("<svg") && html.contains("upper bound"));
+}
+
+#[test]
+fn bad_specs_exit_2_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(example("certify_ar1.toml")).unwrap();
+    for (edit, expect) in [
+        (("threshold = 5.0", "threshold = 5.0\noptimize = true"), "give one"),
+        (("dt = 0.01", "dt = 0.02"), "residual.dt"),
+        (("n0 = 20", "n0 = 0"), "timing.n0"),
+        (("a = [[0.9]]", "a = [[1.5]]"), "stable"),
+        (("size = 3.5", "size = nan"), "fault.size"),
+        (("kind = \"bias\"", "kind = \"step\""), "line"),
+        (("requirement_per_hour = 1e-5", "requirement_per_hour = -1"), "requirement_per_hour"),
+    ] {
+        let path = dir.path().join("spec.toml");
+        std::fs::write(&path, base.replace(edit.0, edit.1)).unwrap();
+        let out = fdcert(&["certify", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{edit:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{edit:?}: {err}");
+        assert!(err.contains(expect), "{edit:?}: {err}");
+    }
+}
