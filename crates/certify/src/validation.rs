@@ -357,6 +357,20 @@ fn missed(
     Ok(e)
 }
 
+/// The elementary operations [`validate`] will take for `samples` samples per
+/// estimator: the window covariances' factorisations and one dense
+/// triangular product per sample and estimator.
+///
+/// # Errors
+/// Those of [`validate`] about the window.
+pub fn validation_work(problem: &Problem, samples: u64) -> Result<f64, CertifyError> {
+    let (window, _) = correlation_window(problem)?;
+    let n0 = problem.timing().n0 as f64;
+    let (w, s) = (window as f64, samples.div_ceil(BATCH).max(2) as f64 * BATCH as f64);
+    let per_sample = (2.0 * w + 1.0).powi(2) / 2.0 + (w + n0).powi(2) + n0 * n0;
+    Ok((2.0 * w).powi(3) / 3.0 + 2.0 * (w + n0).powi(3) / 3.0 + s * per_sample)
+}
+
 /// Validates the certification at `threshold` by importance sampling (see the module doc).
 ///
 /// # Errors

@@ -47,6 +47,12 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
     user["ensemble"]["size"] = Value::Integer(4);
     let mut kf = example("f100_kf.toml");
     kf["ensemble"]["size"] = Value::Integer(3);
+    let certify_iid = example("certify_iid.toml");
+    let mut certify_ar1 = example("certify_ar1.toml");
+    certify_ar1["timing"]["hours"] = Value::Float(0.01);
+    let mut certify_aileron = example("certify_aileron_duplex.toml");
+    certify_aileron["timing"]["hours"] = Value::Float(0.01);
+    certify_aileron["analysis"]["grid_points"] = Value::Integer(11);
     let mut sim = example("f100_simulate.toml");
     sim["duration"] = Value::Float(0.2);
     sim["logic"]["design_ensemble"]["size"] = Value::Integer(4);
@@ -59,6 +65,9 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
         ("parity_user_model", vec!["parity", "design"], user),
         ("f100_kf", vec!["kf", "evaluate"], kf),
         ("f100_simulate", vec!["simulate"], sim),
+        ("certify_iid", vec!["certify"], certify_iid),
+        ("certify_ar1", vec!["certify"], certify_ar1),
+        ("certify_aileron", vec!["certify"], certify_aileron),
     ]
 }
 
@@ -166,12 +175,13 @@ fn mutations(v: &Value) -> Vec<(String, Value)> {
 }
 
 /// The choices of the specs' string options.
-const ALTERNATIVES: [&[&str]; 5] = [
+const ALTERNATIVES: [&[&str]; 6] = [
     &["auto", "superposition", "shift", "restricted", "general-chain"],
     &["zero-order-hold", "forward-euler"],
     &["null-space", "acf"],
     &["robust-detection", "robust-residual"],
     &["white", "markov"],
+    &["bias", "ramp"],
 ];
 
 /// The rows of an array of equal-length arrays.
@@ -310,6 +320,7 @@ fn spec_cases(dir: &Path) -> Vec<(String, Vec<String>)> {
         let flags: &[&str] = match command[0] {
             "analyze" => &["--at"],
             "false-alarm" => &["--grid-points", "--envelope-tol"],
+            "certify" => &["--validate", "--seed", "--validate-rel"],
             _ => &[],
         };
         for flag in flags {

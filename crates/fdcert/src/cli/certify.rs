@@ -7,7 +7,7 @@ use super::CliError;
 use crate::spec::{CertifySpec, load};
 use fdcert_certify::{
     Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation, ValidationOptions,
-    Verdict, validate,
+    Verdict, validate, validation_work,
 };
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -76,7 +76,8 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
         None => None,
         Some(samples) => {
             let options = ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel };
-            super::budget::check("the validation", samples as f64 * 3.0 * 1e6, 1e9)?;
+            let work = validation_work(&problem, samples).map_err(|e| input(&args.spec, e))?;
+            super::budget::check("the validation", work, 64.0 * 4e6)?;
             Some(validate(&problem, at.threshold, &options).map_err(|e| input(&args.spec, e))?)
         }
     };
@@ -110,15 +111,30 @@ pub(super) fn with_band(m: &Metric) -> String {
     }
 }
 
+/// An object of the finite entries (a number that does not exist is left out, never null or NaN).
+fn finite_entries(entries: &[(&str, f64)]) -> Value {
+    Value::Object(entries.iter().filter(|(_, v)| v.is_finite()).map(|(k, v)| (k.to_string(), json!(v))).collect())
+}
+
 fn metric_json(m: &Metric) -> Value {
-    json!({ "value": m.value, "kind": m.kind.name(), "method": m.method,
-            "rel_error": if m.rel_error.is_finite() { json!(m.rel_error) } else { Value::Null } })
+    let mut v = finite_entries(&[("value", m.value), ("rel_error", m.rel_error)]);
+    v["kind"] = json!(m.kind.name());
+    v["method"] = json!(m.method);
+    v
 }
 
 fn estimate_json(e: &Estimate) -> Value {
-    json!({ "value": e.value, "ci_low": e.ci_low, "ci_high": e.ci_high, "samples": e.samples,
-            "cv": e.cv, "ess": e.ess, "max_weight_share": e.max_weight_share,
-            "bias_allowance": e.bias_allowance })
+    let mut v = finite_entries(&[
+        ("value", e.value),
+        ("ci_low", e.ci_low),
+        ("ci_high", e.ci_high),
+        ("cv", e.cv),
+        ("ess", e.ess),
+        ("max_weight_share", e.max_weight_share),
+        ("bias_allowance", e.bias_allowance),
+    ]);
+    v["samples"] = json!(e.samples);
+    v
 }
 
 /// Whether the validation agrees with a computed metric: an exact value inside
@@ -161,7 +177,6 @@ pub(super) fn document(o: &Outcome) -> Value {
             "max": m.missed_detection.value,
             "kind": m.missed_detection.kind.name(),
             "method": m.missed_detection.method,
-            "rel_error": if m.missed_detection.rel_error.is_finite() { json!(m.missed_detection.rel_error) } else { Value::Null },
             "at_failure_frame": 1,
         },
         "terms": {
@@ -173,11 +188,16 @@ pub(super) fn document(o: &Outcome) -> Value {
         "p_system_kind": at.p_system.kind.name(),
         "p_system_rel_error": at.p_system.rel_error,
         "p_per_hour": at.p_per_hour.value,
-        "requirement_per_hour": o.problem.requirement_per_hour(),
         "meets_requirement": at.verdict.is_some_and(|v| v.meets()),
-        "verdict": at.verdict.as_ref().map(verdict_json),
         "optimized": o.design.is_some(),
     });
+    if m.missed_detection.rel_error.is_finite() {
+        doc["missed_detection"]["rel_error"] = json!(m.missed_detection.rel_error);
+    }
+    if let (Some(r), Some(v)) = (o.problem.requirement_per_hour(), &at.verdict) {
+        doc["requirement_per_hour"] = json!(r);
+        doc["verdict"] = verdict_json(v);
+    }
     if let Some(d) = &m.worst_missed_delta {
         doc["missed_detection"]["worst_delta"] = json!(d);
     }
@@ -200,12 +220,16 @@ pub(super) fn document(o: &Outcome) -> Value {
             "false_alarm": estimate_json(&v.false_alarm),
             "missed_detection": estimate_json(&v.missed_detection),
             "missed_average": estimate_json(&v.missed_average),
-            "agrees": {
-                "false_alarm": agrees(&m.false_alarm, &v.false_alarm),
-                "missed_detection": agrees(&m.missed_detection, &v.missed_detection),
-                "p_system": agrees(&at.p_system, &v.p_system),
-            },
         });
+        let agreement: serde_json::Map<String, Value> = [
+            ("false_alarm", agrees(&m.false_alarm, &v.false_alarm)),
+            ("missed_detection", agrees(&m.missed_detection, &v.missed_detection)),
+            ("p_system", agrees(&at.p_system, &v.p_system)),
+        ]
+        .into_iter()
+        .filter_map(|(k, a)| a.map(|a| (k.to_string(), json!(a))))
+        .collect();
+        doc["validation"]["agrees"] = Value::Object(agreement);
     }
     doc
 }
