@@ -78,6 +78,23 @@ impl Actuator {
     }
 }
 
+/// The duplex architecture of Hu & Seiler 2015: a primary actuator monitored
+/// by the FDI test and a backup switched in on an alarm, with an optional
+/// common-cause shock that fails both at once.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Duplex {
+    /// The primary's independent failure law.
+    pub primary: Actuator,
+    /// The backup's independent failure law.
+    pub backup: Actuator,
+    /// MTBF, hours, of a shock that fails both actuators in the same frame
+    /// (T_i = min(A_i, C), Marshall-Olkin): the correlated failures of the
+    /// appendix's eq. (A2) in a form with O(N) terms.
+    pub common_cause_mtbf_hours: Option<f64>,
+    /// The requirement on P_S,N per hour.
+    pub requirement_per_hour: Option<f64>,
+}
+
 /// Everything one threshold yields.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Certification {
@@ -95,8 +112,10 @@ pub struct Certification {
     pub p_system: Metric,
     /// P_S,N / hours: the per-hour probability the requirement is stated in.
     pub p_per_hour: Metric,
-    /// P[T_i <= N] of the primary and the backup.
+    /// P[A_i <= N] of the primary's and the backup's independent failure modes.
     pub q_hat: (f64, f64),
+    /// P[C <= N] of the common-cause shock (0 without one).
+    pub common_cause_hat: f64,
     /// The verdict, when a requirement is given.
     pub verdict: Option<Verdict>,
 }
@@ -120,9 +139,7 @@ pub struct Problem {
     model: ResidualModel,
     fault: FaultSignal,
     timing: Timing,
-    primary: Actuator,
-    backup: Actuator,
-    requirement_per_hour: Option<f64>,
+    duplex: Duplex,
     options: Options,
     frames: u64,
     nominal: PointData,
@@ -152,9 +169,7 @@ impl Problem {
         model: ResidualModel,
         fault: FaultSignal,
         timing: Timing,
-        primary: Actuator,
-        backup: Actuator,
-        requirement_per_hour: Option<f64>,
+        duplex: Duplex,
         options: Options,
     ) -> Result<Self, CertifyError> {
         check_fault(&fault)?;
@@ -170,9 +185,17 @@ impl Problem {
             dt,
             "the frame period 1 / timing.rate_hz (the residual runs once per frame)",
         )?;
-        primary.failure_time("architecture.primary_mtbf_hours", timing.rate_hz, 1)?;
-        backup.failure_time("architecture.backup_mtbf_hours", timing.rate_hz, 1)?;
-        if let Some(r) = requirement_per_hour {
+        duplex.primary.failure_time("architecture.primary_mtbf_hours", timing.rate_hz, 1)?;
+        duplex.backup.failure_time("architecture.backup_mtbf_hours", timing.rate_hz, 1)?;
+        if let Some(m) = duplex.common_cause_mtbf_hours {
+            require(
+                m > 0.0 && m.is_finite(),
+                "architecture.common_cause_mtbf_hours",
+                m,
+                "a positive, finite MTBF in hours",
+            )?;
+        }
+        if let Some(r) = duplex.requirement_per_hour {
             require(r > 0.0 && r <= 1.0, "architecture.requirement_per_hour", r, "a probability in (0, 1]")?;
         }
         if !model.ranges().is_empty() {
@@ -182,9 +205,7 @@ impl Problem {
             model,
             fault,
             timing,
-            primary,
-            backup,
-            requirement_per_hour,
+            duplex,
             options,
             frames,
             nominal: PointData { delta: vec![], class: ResidualClass::General, beta: vec![], means: vec![] },
@@ -269,8 +290,8 @@ impl Problem {
     pub fn failure_times(&self) -> Result<(FailureTime, FailureTime), CertifyError> {
         let (rate, n) = (self.timing.rate_hz, self.frames);
         Ok((
-            self.primary.failure_time("architecture.primary_mtbf_hours", rate, n)?,
-            self.backup.failure_time("architecture.backup_mtbf_hours", rate, n)?,
+            self.duplex.primary.failure_time("architecture.primary_mtbf_hours", rate, n)?,
+            self.duplex.backup.failure_time("architecture.backup_mtbf_hours", rate, n)?,
         ))
     }
 
@@ -315,7 +336,7 @@ impl Problem {
             // Independent frames, a bias, geometric failures: the closed form of
             // eqs. (22)-(24), as `fdcert duplex` evaluates it.
             (Missed::Iid(single), Some(q1), Some(q2))
-                if self.primary.weibull_beta.is_none() && self.backup.weibull_beta.is_none() =>
+                if self.duplex.primary.weibull_beta.is_none() && self.duplex.backup.weibull_beta.is_none() =>
             {
                 let t = closed_form(q1, q2, single.p_f, single.p_d, self.timing.n0, n)?;
                 RegroupedTerms {
@@ -326,12 +347,20 @@ impl Problem {
             }
             _ => regrouped(&primary, &backup, &metrics.performance(self.timing.n0, n)?)?,
         };
+        // Eq. (A2) with T_i = min(A_i, C): P_S,N = P[C <= N] + P[C > N] × (eq. (16) for A_1, A_2).
+        let common_cause_hat = self.common_cause_hat();
+        let survive = 1.0 - common_cause_hat;
+        let terms = RegroupedTerms {
+            both_fail: common_cause_hat + survive * terms.both_fail,
+            false_alarm_backup_fails: survive * terms.false_alarm_backup_fails,
+            missed_backup_healthy: survive * terms.missed_backup_healthy,
+        };
         let kind = metrics.false_alarm.kind.weakest(metrics.missed_detection.kind);
         let rel_error = metrics.false_alarm.rel_error.max(metrics.missed_detection.rel_error) + 1e-13;
         let method = "Hu & Seiler 2015 eq. (16) with the FDI metrics above (non-decreasing in each)";
         let p_system = Metric { value: terms.p_system(), kind, method: method.into(), rel_error };
         let p_per_hour = Metric { value: p_system.value / self.timing.hours, ..p_system.clone() };
-        let verdict = self.requirement_per_hour.map(|r| Verdict::of(&p_per_hour, r));
+        let verdict = self.duplex.requirement_per_hour.map(|r| Verdict::of(&p_per_hour, r));
         Ok(Certification {
             threshold,
             frames: n,
@@ -341,13 +370,27 @@ impl Problem {
             p_system,
             p_per_hour,
             q_hat: (q1_hat, q2_hat),
+            common_cause_hat,
             verdict,
         })
     }
 
     /// The requirement per hour, if any.
     pub fn requirement_per_hour(&self) -> Option<f64> {
-        self.requirement_per_hour
+        self.duplex.requirement_per_hour
+    }
+
+    /// The architecture.
+    pub fn duplex(&self) -> &Duplex {
+        &self.duplex
+    }
+
+    /// P[C <= N] = 1 - (1 - q_c)^N of the common-cause shock, computed on its small side.
+    fn common_cause_hat(&self) -> f64 {
+        self.duplex.common_cause_mtbf_hours.map_or(0.0, |m| {
+            let q = Actuator { mtbf_hours: m, weibull_beta: None }.q(self.timing.rate_hz);
+            0.0 - (self.frames as f64 * (-q).ln_1p()).exp_m1()
+        })
     }
 
     /// The threshold H* that minimises P_S,N (its bound, or its estimate, as

@@ -5,7 +5,7 @@
 //! facade's `fdcert::spec::load`.)
 
 use crate::error::CertifyError;
-use crate::problem::{Actuator, Problem, Timing};
+use crate::problem::{Actuator, Duplex, Problem, Timing};
 use crate::residual::{FaultSignal, ResidualModel};
 use crate::worst_case::Options;
 use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, mat_from_rows};
@@ -215,6 +215,9 @@ pub enum ArchitectureSpec {
         /// The shape of a discrete Weibull law for the backup (default: geometric).
         #[serde(default)]
         backup_weibull_beta: Option<f64>,
+        /// MTBF, hours, of a common-cause shock that fails both at once.
+        #[serde(default)]
+        common_cause_mtbf_hours: Option<f64>,
         /// The requirement on P_S,N per hour.
         #[serde(default)]
         requirement_per_hour: Option<f64>,
@@ -241,6 +244,7 @@ impl CertifySpec {
             backup_mtbf_hours,
             primary_weibull_beta,
             backup_weibull_beta,
+            common_cause_mtbf_hours,
             requirement_per_hour,
         } = self.architecture;
         let options = Options {
@@ -253,9 +257,12 @@ impl CertifySpec {
             model,
             fault,
             timing,
-            Actuator { mtbf_hours: primary_mtbf_hours, weibull_beta: primary_weibull_beta },
-            Actuator { mtbf_hours: backup_mtbf_hours, weibull_beta: backup_weibull_beta },
-            requirement_per_hour,
+            Duplex {
+                primary: Actuator { mtbf_hours: primary_mtbf_hours, weibull_beta: primary_weibull_beta },
+                backup: Actuator { mtbf_hours: backup_mtbf_hours, weibull_beta: backup_weibull_beta },
+                common_cause_mtbf_hours,
+                requirement_per_hour,
+            },
             options,
         )
     }

@@ -5,7 +5,7 @@
 //! monotonicity in the metrics.
 
 use fdcert_certify::{
-    Actuator, FaultSignal, Kind, Problem, ResidualModel, Timing, halfspace_miss_bound, worst_case::Options,
+    Actuator, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, halfspace_miss_bound, worst_case::Options,
 };
 use fdcert_gauss::{ar1_detection, ar1_false_alarm, extended_sidak_bound, third_order_sidak_bound};
 use fdcert_linsys::StateSpace;
@@ -30,9 +30,12 @@ fn problem(model: ResidualModel, fault: FaultSignal, n0: u64, hours: f64, mtbf: 
         model,
         fault,
         Timing { rate_hz: 100.0, hours, n0 },
-        Actuator { mtbf_hours: mtbf.0, weibull_beta: None },
-        Actuator { mtbf_hours: mtbf.1, weibull_beta: None },
-        Some(1e-6),
+        Duplex {
+            primary: Actuator { mtbf_hours: mtbf.0, weibull_beta: None },
+            backup: Actuator { mtbf_hours: mtbf.1, weibull_beta: None },
+            common_cause_mtbf_hours: None,
+            requirement_per_hour: Some(1e-6),
+        },
         Options::default(),
     )
     .unwrap()
@@ -138,10 +141,8 @@ proptest! {
             model.clone(),
             FaultSignal::Bias { size },
             Timing { rate_hz: 100.0, hours: 0.01, n0 },
-            Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-            Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-            None,
-            options,
+            Duplex { primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, common_cause_mtbf_hours: None, requirement_per_hour: None },
+        options,
         ).unwrap();
         let threshold = t_over_sd * p.nominal_sd();
         let c = p.certify(threshold).unwrap();
@@ -191,9 +192,12 @@ fn bad_inputs_are_named() {
             model.clone(),
             fault,
             timing,
-            Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-            Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-            req,
+            Duplex {
+                primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+                backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+                common_cause_mtbf_hours: None,
+                requirement_per_hour: req,
+            },
             Options::default(),
         )
         .map(|_| ())
@@ -208,4 +212,49 @@ fn bad_inputs_are_named() {
     assert!(mk(ok, bias, Some(2.0)).contains("requirement_per_hour"));
     let p = problem(static_residual(1.0), bias, 20, 1.0, (1000.0, 1000.0));
     assert!(p.certify(-1.0).unwrap_err().to_string().contains("decision.threshold"));
+}
+
+/// The common-cause shock against the appendix's general correlated form
+/// (A2) evaluated on the full joint table of T_i = min(A_i, C).
+#[test]
+fn common_cause_matches_the_correlated_analysis_on_its_joint_table() {
+    use fdcert_reliability::{JointFailureTimes, correlated_regrouped};
+    let duplex = Duplex {
+        primary: Actuator { mtbf_hours: 0.05, weibull_beta: None },
+        backup: Actuator { mtbf_hours: 0.08, weibull_beta: None },
+        common_cause_mtbf_hours: Some(0.2),
+        requirement_per_hour: None,
+    };
+    let p = Problem::new(
+        static_residual(1.0),
+        FaultSignal::Ramp { slope: 0.3 },
+        Timing { rate_hz: 100.0, hours: 0.001, n0: 5 },
+        duplex,
+        Options::default(),
+    )
+    .unwrap();
+    let n = p.frames();
+    let c = p.certify(3.0).unwrap();
+    let q = |m: f64| -(-1.0 / (100.0 * m * 3600.0)).exp_m1();
+    let (q1, q2, qc) = (q(0.05), q(0.08), q(0.2));
+    // pmf of a geometric time on 1..=N+1 (N+1: beyond the window).
+    let geo = |q: f64, k: u64| if k <= n { (1.0 - q).powi(k as i32 - 1) * q } else { (1.0 - q).powi(n as i32) };
+    let side = n as usize + 1;
+    let mut joint = vec![0.0; side * side];
+    for a1 in 1..=n + 1 {
+        for a2 in 1..=n + 1 {
+            for cc in 1..=n + 1 {
+                let (t1, t2) = (a1.min(cc), a2.min(cc));
+                joint[(t1 as usize - 1) * side + (t2 as usize - 1)] += geo(q1, a1) * geo(q2, a2) * geo(qc, cc);
+            }
+        }
+    }
+    let joint = JointFailureTimes::new(joint).unwrap();
+    let reference = correlated_regrouped(&joint, &c.metrics.performance(5, n).unwrap()).unwrap();
+    assert!(
+        (c.p_system.value / reference.p_system() - 1.0).abs() < 1e-10,
+        "{} vs {}",
+        c.p_system.value,
+        reference.p_system()
+    );
 }

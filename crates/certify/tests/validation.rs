@@ -6,7 +6,8 @@
 //! result does not depend on the thread count.
 
 use fdcert_certify::{
-    Actuator, FaultSignal, Kind, Problem, ResidualModel, Timing, ValidationOptions, validate, worst_case::Options,
+    Actuator, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, ValidationOptions, validate,
+    worst_case::Options,
 };
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::{Mat, mat};
@@ -17,9 +18,12 @@ fn problem(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, size: f64) -> Pro
         ResidualModel::new(sys, &[]).unwrap(),
         FaultSignal::Bias { size },
         Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
-        Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-        Actuator { mtbf_hours: 1000.0, weibull_beta: None },
-        Some(1e-5),
+        Duplex {
+            primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+            backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
+            common_cause_mtbf_hours: None,
+            requirement_per_hour: Some(1e-5),
+        },
         Options::default(),
     )
     .unwrap()

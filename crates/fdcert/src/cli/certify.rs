@@ -191,6 +191,9 @@ pub(super) fn document(o: &Outcome) -> Value {
         "meets_requirement": at.verdict.is_some_and(|v| v.meets()),
         "optimized": o.design.is_some(),
     });
+    if at.common_cause_hat > 0.0 {
+        doc["q_hat_common_cause"] = json!(at.common_cause_hat);
+    }
     if m.missed_detection.rel_error.is_finite() {
         doc["missed_detection"]["rel_error"] = json!(m.missed_detection.rel_error);
     }
@@ -282,7 +285,11 @@ pub(super) fn table(o: &Outcome) -> String {
     if let Some(d) = &m.worst_missed_delta {
         let _ = writeln!(s, "  {:<44} at Δ = {:?}", "  (missed detection's worst grid point)", d);
     }
-    let _ = writeln!(s, "  {:<44} {:.6e}, {:.6e}", "P[T1 <= N], P[T2 <= N]", at.q_hat.0, at.q_hat.1);
+    let _ =
+        writeln!(s, "  {:<44} {:.6e}, {:.6e}", "P[A1 <= N], P[A2 <= N] (independent modes)", at.q_hat.0, at.q_hat.1);
+    if at.common_cause_hat > 0.0 {
+        let _ = writeln!(s, "  {:<44} {:.6e}", "P[C <= N], common-cause shock (eq. (A2))", at.common_cause_hat);
+    }
     let _ = writeln!(s, "  {:<44} {:.6e}", "both fail (eq. (16), term 1)", at.terms.both_fail);
     let _ = writeln!(s, "  {:<44} {:.6e}", "false alarm, backup fails (term 2)", at.terms.false_alarm_backup_fails);
     let _ = writeln!(s, "  {:<44} {:.6e}", "missed detection, backup healthy (term 3)", at.terms.missed_backup_healthy);
