@@ -319,10 +319,18 @@ pub(super) fn table(o: &Outcome) -> String {
                 Some(false) => "DISAGREES",
                 None => "",
             };
+            let diagnostics = if e.cv.is_finite() {
+                format!(
+                    "n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum",
+                    e.samples, e.cv, e.ess, e.max_weight_share
+                )
+            } else {
+                format!("n = {} (both estimators), allowance {:.1e}", e.samples, e.bias_allowance)
+            };
             let _ = writeln!(
                 s,
-                "    {:<40} {:.4e} [{:.4e}, {:.4e}]  n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum  {}",
-                name, e.value, e.ci_low, e.ci_high, e.samples, e.cv, e.ess, e.max_weight_share, verdict
+                "    {:<40} {:.4e} [{:.4e}, {:.4e}]  {diagnostics}  {verdict}",
+                name, e.value, e.ci_low, e.ci_high
             );
         };
         est(&mut s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm));
