@@ -5,6 +5,7 @@
 
 mod band;
 mod report;
+mod certify;
 mod seed000;
 mod seed001;
 mod seed002;
@@ -44,6 +45,7 @@ const ITEMS: &[Item] = &[
     ("seed003-table5-7", seed003_kf::table5_7),
     ("seed003-table5-8", seed003_kf::table5_8),
     ("seed003-figs5-3-to-5-7", seed003_sim::figs5_3_to_5_7),
+    ("certify-examples", certify::examples),
 ];
 
 fn usage() -> ExitCode {

@@ -1,0 +1,26 @@
+//! The certify chain: `cargo bench -p fdcert-benches --bench certify`.  The
+//! exact first-order case at N = 3.6e5 (examples/certify_ar1.toml) and the
+//! aileron duplex design, worst case over δ with the threshold optimised
+//! (examples/certify_aileron_duplex.toml).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fdcert::certify::spec::CertifySpec;
+use std::hint::black_box;
+use std::path::Path;
+
+fn spec(name: &str) -> CertifySpec {
+    fdcert::spec::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples").join(name)).unwrap()
+}
+
+fn certify(c: &mut Criterion) {
+    let ar1 = spec("certify_ar1.toml").problem().unwrap();
+    let aileron = spec("certify_aileron_duplex.toml").problem().unwrap();
+    let mut g = c.benchmark_group("certify");
+    g.sample_size(10);
+    g.bench_function("first_order_exact_n_3.6e5", |b| b.iter(|| ar1.certify(black_box(5.0)).unwrap()));
+    g.bench_function("aileron_worst_case_optimised_n_3.6e5", |b| b.iter(|| aileron.optimize().unwrap()));
+    g.finish();
+}
+
+criterion_group!(benches, certify);
+criterion_main!(benches);
