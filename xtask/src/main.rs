@@ -4,8 +4,8 @@
 //! (`seed002-fig3`, …); with none named, all run.
 
 mod band;
-mod report;
 mod certify;
+mod report;
 mod seed000;
 mod seed001;
 mod seed002;

@@ -19,7 +19,7 @@ use crate::residual::{FaultSignal, ResidualClass, ResidualModel, check_fault};
 use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
-use fdcert_reliability::{FailureTime, RegroupedTerms, closed_form, regrouped};
+use fdcert_reliability::{FailureTime, RegroupedTerms, closed_form, minimize_threshold, regrouped};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -151,6 +151,8 @@ pub struct Problem {
 const FLAT_FACTOR: f64 = 1.01;
 /// Grid step of the threshold search, in nominal residual standard deviations.
 const SEARCH_STEP: f64 = 0.25;
+/// Golden sections and the flat interval's ends, in nominal standard deviations.
+const SEARCH_TOL: f64 = 1e-6;
 /// The search's upper end, in nominal standard deviations above the largest fault mean.
 const SEARCH_MARGIN: f64 = 12.0;
 /// No threshold beyond this many nominal standard deviations is searched
@@ -395,9 +397,8 @@ impl Problem {
 
     /// The threshold H* that minimises P_S,N (its bound, or its estimate, as
     /// the metrics are): a grid of 0.25 nominal standard deviations σ on
-    /// [0.5σ, min(max|μ| + 12σ, 30σ)], golden sections on ln P_S,N to 1e-6 σ
-    /// around the grid minimum, and the flat interval where P_S,N <= 1.01 P*
-    /// located to 1e-4 σ.  For one uncertain parameter the envelope's
+    /// [0.5σ, min(max|μ| + 12σ, 30σ)], then [`minimize_threshold`] (golden
+    /// sections on ln P_S,N and the flat interval where P_S,N <= 1.01 P*, to 1e-6 σ).  For one uncertain parameter the envelope's
     /// frequency grid is fixed at the search's first threshold and the bound
     /// recomputed with its own convergence test at H*.
     ///
@@ -413,26 +414,10 @@ impl Problem {
         let env = envelope.as_ref();
         let value = |h: f64| self.certify_with(h, env).map(|c| c.p_system.value);
         let values = grid.par_iter().map(|&h| value(h)).collect::<Result<Vec<_>, _>>()?;
-        let best = (0..values.len()).fold(0, |b, i| if values[i] < values[b] { i } else { b });
-        let (a, b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(steps)]);
-        let h_star = golden_min(|h| value(h).map(|v| v.max(f64::MIN_POSITIVE).ln()), a, b, 1e-6 * sd)?;
-        let at = self.certify(h_star)?;
-        let limit = FLAT_FACTOR * at.p_system.value;
-        let inside = |h: f64| value(h).map(|v| v <= limit);
-        let mut left = best;
-        while left > 0 && values[left - 1] <= limit {
-            left -= 1;
-        }
-        let mut right = best;
-        while right < steps && values[right + 1] <= limit {
-            right += 1;
-        }
-        let tol = 1e-4 * sd;
-        let flat_lo = if left == 0 { grid[0] } else { bisect(&inside, grid[left - 1], grid[left], tol)? };
-        let flat_hi = if right == steps { grid[steps] } else { bisect(&inside, grid[right + 1], grid[right], tol)? };
+        let found = minimize_threshold(&grid, &values, value, SEARCH_TOL * sd, FLAT_FACTOR)?;
         Ok(Design {
-            at,
-            flat_interval: (flat_lo.min(h_star), flat_hi.max(h_star)),
+            at: self.certify(found.h_star)?,
+            flat_interval: found.flat_interval,
             searched: (lo, hi),
             curve: grid.into_iter().zip(values).collect(),
         })
@@ -447,46 +432,4 @@ impl Problem {
             (false, _) => Kind::Estimate,
         }
     }
-}
-
-/// Golden-section minimum of `f` on [a, b] to `tol`.
-fn golden_min(
-    f: impl Fn(f64) -> Result<f64, CertifyError>,
-    mut a: f64,
-    mut b: f64,
-    tol: f64,
-) -> Result<f64, CertifyError> {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let (mut x1, mut x2) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
-    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
-    while b - a > tol {
-        if f1 <= f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - INV_PHI * (b - a);
-            f1 = f(x1)?;
-        } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + INV_PHI * (b - a);
-            f2 = f(x2)?;
-        }
-    }
-    Ok(if f1 <= f2 { x1 } else { x2 })
-}
-
-/// The edge between `outside` (predicate false) and `inside` (true), to `tol`.
-fn bisect(
-    pred: &impl Fn(f64) -> Result<bool, CertifyError>,
-    mut outside: f64,
-    mut inside: f64,
-    tol: f64,
-) -> Result<f64, CertifyError> {
-    while (inside - outside).abs() > tol {
-        let m = 0.5 * (outside + inside);
-        if pred(m)? {
-            inside = m;
-        } else {
-            outside = m;
-        }
-    }
-    Ok(inside)
 }

@@ -15,6 +15,8 @@ const GRID_STEP: f64 = 0.01;
 pub const MAX_OPTIMIZED_FAULT: f64 = 1000.0;
 /// The flat interval is where P_S,N is within this factor of its minimum.
 const FLAT_FACTOR: f64 = 1.01;
+/// Golden sections and the flat interval's ends, in H/σ.
+const SEARCH_TOL: f64 = 1e-9;
 
 /// A duplex system with geometric actuator failures and IID threshold
 /// decisions: everything of seed 002 Sec. 5 but the threshold and the fault.
@@ -134,23 +136,9 @@ impl ThresholdDuplex {
         let steps = (top / GRID_STEP).ceil() as usize;
         let grid: Vec<f64> = (0..=steps).map(|i| i as f64 * GRID_STEP).collect();
         let values: Vec<f64> = grid.iter().map(|&h| self.p_system(h, f)).collect();
-        let best = (0..values.len()).fold(0, |b, i| if values[i] < values[b] { i } else { b });
-        let (lo, hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(steps)]);
-        let h_star = golden_min(|h| self.p_system(h, f).ln(), lo, hi);
-        let at = self.evaluate(h_star, f)?;
-        let limit = FLAT_FACTOR * at.p_system;
-        let inside = |h: f64| self.p_system(h, f) <= limit;
-        let mut left = best;
-        while left > 0 && values[left - 1] <= limit {
-            left -= 1;
-        }
-        let mut right = best;
-        while right < steps && values[right + 1] <= limit {
-            right += 1;
-        }
-        let flat_lo = if left == 0 { 0.0 } else { bisect(inside, grid[left - 1], grid[left]) };
-        let flat_hi = if right == steps { top } else { bisect(inside, grid[right + 1], grid[right]) };
-        Ok(Optimum { at, flat_interval: (flat_lo.min(h_star), flat_hi.max(h_star)) })
+        let found = minimize_threshold(&grid, &values, |h| Ok(self.p_system(h, f)), SEARCH_TOL, FLAT_FACTOR)?;
+        let at = self.evaluate(found.h_star, f)?;
+        Ok(Optimum { at, flat_interval: found.flat_interval })
     }
 
     /// Single-frame and N-step ROC points at the given thresholds.
@@ -174,41 +162,87 @@ impl ThresholdDuplex {
     }
 }
 
-/// Golden-section minimum of `g` on [a, b], to 1e-9.
-fn golden_min(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+/// Where P_S,N is least on a threshold grid, refined: see [`minimize_threshold`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ThresholdMinimum {
+    /// The minimising threshold.
+    pub h_star: f64,
+    /// P_S,N there.
+    pub value: f64,
+    /// Where P_S,N <= `flat_factor` × its minimum (grid ends where it reaches them).
+    pub flat_interval: (f64, f64),
+}
+
+/// The threshold design of seed 002 Sec. 5.3 for any P_S,N(H): the grid
+/// minimum of `values` (P_S,N sampled at `grid`, ascending), refined by
+/// golden sections on ln P_S,N between its grid neighbours to `tol`, and the
+/// interval where P_S,N <= `flat_factor` P* located to `tol` by bisection
+/// from the grid.  `f` evaluates P_S,N off the grid; its error stops the search.
+///
+/// # Errors
+/// Those of `f`.
+pub fn minimize_threshold<E>(
+    grid: &[f64],
+    values: &[f64],
+    f: impl Fn(f64) -> Result<f64, E>,
+    tol: f64,
+    flat_factor: f64,
+) -> Result<ThresholdMinimum, E> {
+    let steps = grid.len() - 1;
+    let best = (0..values.len()).fold(0, |b, i| if values[i] < values[b] { i } else { b });
+    let (a, b) = (grid[best.saturating_sub(1)], grid[(best + 1).min(steps)]);
+    let h_star = golden_min(|h| Ok(f(h)?.max(f64::MIN_POSITIVE).ln()), a, b, tol)?;
+    let value = f(h_star)?;
+    let limit = flat_factor * value;
+    let inside = |h: f64| Ok(f(h)? <= limit);
+    let mut left = best;
+    while left > 0 && values[left - 1] <= limit {
+        left -= 1;
+    }
+    let mut right = best;
+    while right < steps && values[right + 1] <= limit {
+        right += 1;
+    }
+    let flat_lo = if left == 0 { grid[0] } else { bisect(&inside, grid[left - 1], grid[left], tol)? };
+    let flat_hi = if right == steps { grid[steps] } else { bisect(&inside, grid[right + 1], grid[right], tol)? };
+    Ok(ThresholdMinimum { h_star, value, flat_interval: (flat_lo.min(h_star), flat_hi.max(h_star)) })
+}
+
+/// Golden-section minimum of `g` on [a, b], to `tol`.
+fn golden_min<E>(g: impl Fn(f64) -> Result<f64, E>, mut a: f64, mut b: f64, tol: f64) -> Result<f64, E> {
     const R: f64 = 0.618_033_988_749_894_8;
     let mut c = b - R * (b - a);
     let mut d = a + R * (b - a);
-    let (mut gc, mut gd) = (g(c), g(d));
-    while b - a > 1e-9 {
+    let (mut gc, mut gd) = (g(c)?, g(d)?);
+    while b - a > tol {
         if gc <= gd {
             b = d;
             d = c;
             gd = gc;
             c = b - R * (b - a);
-            gc = g(c);
+            gc = g(c)?;
         } else {
             a = c;
             c = d;
             gc = gd;
             d = a + R * (b - a);
-            gd = g(d);
+            gd = g(d)?;
         }
     }
-    0.5 * (a + b)
+    Ok(0.5 * (a + b))
 }
 
-/// The boundary between `outside` (predicate false) and `inside` (true), to 1e-9.
-fn bisect(pred: impl Fn(f64) -> bool, mut outside: f64, mut inside: f64) -> f64 {
-    while (inside - outside).abs() > 1e-9 {
+/// The boundary between `outside` (predicate false) and `inside` (true), to `tol`.
+fn bisect<E>(pred: &impl Fn(f64) -> Result<bool, E>, mut outside: f64, mut inside: f64, tol: f64) -> Result<f64, E> {
+    while (inside - outside).abs() > tol {
         let m = 0.5 * (inside + outside);
-        if pred(m) {
+        if pred(m)? {
             inside = m;
         } else {
             outside = m;
         }
     }
-    inside
+    Ok(inside)
 }
 
 #[cfg(test)]

@@ -35,7 +35,9 @@ mod error;
 mod failure;
 mod fdi;
 
-pub use design::{MAX_OPTIMIZED_FAULT, Optimum, RocPoint, ThresholdDuplex, ThresholdEvaluation};
+pub use design::{
+    MAX_OPTIMIZED_FAULT, Optimum, RocPoint, ThresholdDuplex, ThresholdEvaluation, ThresholdMinimum, minimize_threshold,
+};
 pub use duplex::{
     Approximation, ExactTerms, JointFailureTimes, RegroupedTerms, approximate, closed_form, correlated_exact,
     correlated_regrouped, exact_sum, regrouped, single_actuator, triplex,
