@@ -258,3 +258,36 @@ fn common_cause_matches_the_correlated_analysis_on_its_joint_table() {
         reference.p_system()
     );
 }
+
+/// A discrete Weibull law with β = 1 is the geometric law: the two paths agree.
+#[test]
+fn weibull_with_shape_one_is_the_geometric_law() {
+    let run = |beta: Option<f64>| {
+        let ar1 = StateSpace::new(
+            mat![[0.8]].as_ref(),
+            mat![[0.5, 0.0]].as_ref(),
+            mat![[1.0]].as_ref(),
+            mat![[0.0, 1.0]].as_ref(),
+            0.01,
+        )
+        .unwrap();
+        let duplex = Duplex {
+            primary: Actuator { mtbf_hours: 0.5, weibull_beta: beta },
+            backup: Actuator { mtbf_hours: 0.7, weibull_beta: beta },
+            common_cause_mtbf_hours: None,
+            requirement_per_hour: None,
+        };
+        let p = Problem::new(
+            ResidualModel::new(ar1, &[]).unwrap(),
+            FaultSignal::Bias { size: 4.0 },
+            Timing { rate_hz: 100.0, hours: 0.1, n0: 10 },
+            duplex,
+            Options::default(),
+        )
+        .unwrap();
+        p.certify(3.0).unwrap().p_system.value
+    };
+    let (geometric, weibull1, wear_out) = (run(None), run(Some(1.0)), run(Some(1.5)));
+    assert!((weibull1 / geometric - 1.0).abs() < 1e-12, "{weibull1} vs {geometric}");
+    assert!(wear_out != geometric);
+}

@@ -400,6 +400,7 @@ mod tests {
         let stay: f64 = means.iter().map(|&m| prob_inside(t, m, 1.0)).product();
         for k in [1usize, 2, 17, 50] {
             let closed = (1.0 - p_f).powi(k as i32 - 1) * stay;
+            eprintln!("ρ = 0, k = {k}: rel. error {:.1e}", (d.missed[k - 1] / closed - 1.0).abs());
             assert!((d.missed[k - 1] / closed - 1.0).abs() < 1e-12, "k={k}: {} vs {closed}", d.missed[k - 1]);
         }
         assert!((d.false_alarm / ar1_false_alarm(1.0, 0.0, t, 50).unwrap() - 1.0).abs() < 1e-15);
@@ -432,6 +433,11 @@ mod tests {
                 )
             };
             let m2_direct = crate::quad::integrate(|x| norm_pdf(x) * after(x), &[-t, 0.0, t], 1e-13);
+            eprintln!(
+                "t = {t}, ρ = {rho}: M(1) rel. error {:.1e}, M(2) {:.1e}",
+                (d.missed[0] / m1_direct - 1.0).abs(),
+                (d.missed[1] / m2_direct - 1.0).abs()
+            );
             assert!((d.missed[1] / m2_direct - 1.0).abs() < 1e-10, "M(2) {} vs {m2_direct}", d.missed[1]);
         }
     }
