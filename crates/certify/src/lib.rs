@@ -34,5 +34,5 @@ pub use metrics::{FdiMetrics, Kind, Metric};
 pub use miss_bound::{MissBound, halfspace_miss_bound};
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
-pub use validation::{Estimate, Validation, ValidationOptions, validate, validation_work};
+pub use validation::{BATCH, Estimate, MAX_WINDOW, Validation, ValidationOptions, validate, validation_work};
 pub use verdict::Verdict;

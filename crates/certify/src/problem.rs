@@ -57,7 +57,7 @@ impl Timing {
 pub struct Actuator {
     /// Mean time between failures, hours.
     pub mtbf_hours: f64,
-    /// The shape β of a discrete Weibull law P[T > k] = (1-q)^(k^β) (β > 1:
+    /// The shape β of a discrete Weibull law `P[T > k] = (1-q)^(k^β)` (β > 1:
     /// wear-out); `None` for the geometric law of an exponential lifetime.
     pub weibull_beta: Option<f64>,
 }

@@ -72,7 +72,7 @@ pub struct BoundsAtDelta {
 
 impl BoundsAtDelta {
     /// The third-order bound 1 - (Q3/Q2)^(N-3) Q3 at this Δ (beyond the paper:
-    /// its ref. [9]; a trivariate computation, about 2 ms).
+    /// its ref. \[9\]; a trivariate computation, about 2 ms).
     ///
     /// # Errors
     /// Those of [`third_order_sidak_bound`] (N < 3 among them).
