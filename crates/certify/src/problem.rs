@@ -358,7 +358,12 @@ impl Problem {
             missed_backup_healthy: survive * terms.missed_backup_healthy,
         };
         let kind = metrics.false_alarm.kind.weakest(metrics.missed_detection.kind);
-        let rel_error = metrics.false_alarm.rel_error.max(metrics.missed_detection.rel_error) + 1e-13;
+        // An estimate has no error band; otherwise the worse of the two, and the sum's rounding.
+        let rel_error = if kind == Kind::Estimate {
+            f64::NAN
+        } else {
+            metrics.false_alarm.rel_error.max(metrics.missed_detection.rel_error) + 1e-13
+        };
         let method = "Hu & Seiler 2015 eq. (16) with the FDI metrics above (non-decreasing in each)";
         let p_system = Metric { value: terms.p_system(), kind, method: method.into(), rel_error };
         let p_per_hour = Metric { value: p_system.value / self.timing.hours, ..p_system.clone() };

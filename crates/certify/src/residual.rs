@@ -61,8 +61,8 @@ pub enum ResidualClass {
     /// Independent frames: every Markov parameter C A^l B_w is zero, so the
     /// noise reaches r only through D_w (Hu & Seiler 2015 eq. (28)).
     Independent,
-    /// First order: one state and no direct noise feedthrough (D_w = 0), so
-    /// r is a Gauss-Markov AR(1) process.
+    /// First order: one state with |A| <= 0.999 and no direct noise
+    /// feedthrough (D_w = 0), so r is a Gauss-Markov AR(1) process.
     FirstOrder,
     /// Anything else: the metrics are bounded.
     General,
@@ -140,7 +140,12 @@ impl Residual {
             return ResidualClass::Independent;
         }
         let d_w_zero = (0..m).all(|j| self.sys.d()[(0, j)] == 0.0);
-        if a.nrows() == 1 && d_w_zero { ResidualClass::FirstOrder } else { ResidualClass::General }
+        // The first-order method's domain is |ρ| <= 0.999; beyond it the bounds apply.
+        if a.nrows() == 1 && d_w_zero && a[(0, 0)].abs() <= 0.999 {
+            ResidualClass::FirstOrder
+        } else {
+            ResidualClass::General
+        }
     }
 
     /// β_l = E[r_j r_{j+l}] of the stationary noise part, l = 0..=max_lag.

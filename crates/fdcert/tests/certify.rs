@@ -105,3 +105,48 @@ fn bad_specs_exit_2_with_one_line() {
         assert!(err.contains(expect), "{edit:?}: {err}");
     }
 }
+
+#[test]
+fn several_uncertain_parameters_give_estimates_and_no_verdict() {
+    // x⁺ = 0.5 x + w1 + w2 + n + f, z1 = z2 = r = x: two gain perturbations of the pole.
+    let spec = r#"
+[residual]
+a = [[0.5]]
+b = [[1.0, 1.0, 1.0, 1.0]]
+c = [[1.0], [1.0], [1.0]]
+d = [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]
+dt = 0.01
+[uncertainty]
+ranges = [[-0.1, 0.1], [-0.1, 0.1]]
+[analysis]
+grid_points = 5
+[fault]
+kind = "ramp"
+slope = 0.5
+[decision]
+threshold = 6.0
+[timing]
+rate_hz = 100.0
+hours = 0.01
+n0 = 10
+[architecture]
+kind = "duplex"
+primary_mtbf_hours = 1000.0
+backup_mtbf_hours = 1000.0
+requirement_per_hour = 1e-2
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("two.toml");
+    std::fs::write(&path, spec).unwrap();
+    let out = fdcert(&["certify", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("null") && !text.contains("NaN"), "{text}");
+    let c: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(c["p_system_kind"], "estimate");
+    assert_eq!(c["meets_requirement"], false);
+    assert_eq!(c["verdict"]["verdict"], "estimate-only");
+    // Validation is for one fixed system.
+    let v = fdcert(&["certify", path.to_str().unwrap(), "--validate", "1000"]);
+    assert_eq!(v.status.code(), Some(2));
+}

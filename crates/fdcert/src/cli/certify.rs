@@ -186,11 +186,13 @@ pub(super) fn document(o: &Outcome) -> Value {
         },
         "p_system": at.p_system.value,
         "p_system_kind": at.p_system.kind.name(),
-        "p_system_rel_error": at.p_system.rel_error,
         "p_per_hour": at.p_per_hour.value,
         "meets_requirement": at.verdict.is_some_and(|v| v.meets()),
         "optimized": o.design.is_some(),
     });
+    if at.p_system.rel_error.is_finite() {
+        doc["p_system_rel_error"] = json!(at.p_system.rel_error);
+    }
     if at.common_cause_hat > 0.0 {
         doc["q_hat_common_cause"] = json!(at.common_cause_hat);
     }
