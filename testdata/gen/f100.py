@@ -2,14 +2,16 @@
 """The F-100 engine model of seed 003 (NASA CR-174797), Table 4-1, extracted from
 the seed text into testdata/f100/model.json.
 
-Usage:  python3 testdata/gen/f100.py [path/to/003_507e26eca991e210.txt]
-(default: ../shared/seeds/ relative to the repository root).
+Usage:  python3 testdata/gen/f100.py PATH
+where PATH is the text of NASA CR-174797 (Weiss, Pattipati, Willsky, Eterno &
+Crawford 1985; docs/papers.md), extracted from the scanned report with its
+Table 4-1 as printed; the committed testdata/f100/*.json are the source of truth.
 
 The nominal matrices A (4x4), B (4x5), C (5x4), D (5x5) and the element standard
 deviations DEL_A ... DEL_D are read between the "--- X (..) ---" markers of Table 4-1
 (seed text lines 254-318). Table 4-1 is the canonical copy: Fig. C-2 (DESIGN's
 input echo) differs in 17 entries by OCR digit confusions, and the p = 0 parity
-vector of Table 4-2 matches only with Table 4-1's D (shared/seeds/NOTES-003.md, 4.2).
+vector of Table 4-2 matches only with Table 4-1's D (docs/papers/seed003.md R19).
 D(1,2) is printed "0.0000000E-00" and read as 0.
 """
 import json
@@ -19,7 +21,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SEED = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "seeds", "003_507e26eca991e210.txt")
+if len(sys.argv) != 2:
+    sys.exit(__doc__)
+SEED = sys.argv[1]
 SHAPES = {"A": (4, 4), "B": (4, 5), "C": (5, 4), "D": (5, 5),
           "DEL A": (4, 4), "DEL B": (4, 5), "DEL C": (5, 4), "DEL D": (5, 5)}
 
@@ -48,7 +52,7 @@ def main():
             "lines": {k: first_line[k] for k in SHAPES},
             "generator": "testdata/gen/f100.py",
             "readings": [
-                "Table 4-1 is canonical; Fig. C-2 differs by OCR digit confusions in 17 entries (NOTES-003 4.2)",
+                "Table 4-1 is canonical; Fig. C-2 differs by OCR digit confusions in 17 entries (docs/papers/seed003.md R19)",
                 "D(1,2) printed 0.0000000E-00, read as 0",
             ],
         },
@@ -64,7 +68,7 @@ def main():
         "scale_controls": [1.5e4, 5.0, 50.0, 10.0, 1.0],
         # Fig. C-2 (DESIGN's sample input, seed lines 3301-3306).  R is read
         # [1.96E-06, 6.49E-07, 1.5E-06, 4.86E-07, 1.82E-06]: R(1) printed 1.94E-04 is its
-        # annotation "14 RPM", (14/1E4)^2 = 1.96E-06 (NOTES-003 item 1 reads 1.94E-06), and
+        # annotation "14 RPM", (14/1E4)^2 = 1.96E-06 (13.93 RPM gives 1.94E-06; docs/papers/seed003.md R1), and
         # R(5) printed 1.92E-06 is read 1.82E-06 (an 8/9 OCR confusion): with these two,
         # Table 5-5 (no random part) reproduces to 0.04 % and the Riccati gain of Table 5-2
         # to 0.2 %, against 2.3 % and 3.4 % with 1.94E-06 and 1.92E-06 (cargo xtask
@@ -97,7 +101,7 @@ def main():
 def write_pla(lines):
     """Table A-2-1 (seed lines 1769-1777): continuous-time A (4x4) and C (5x4) of the
     F-100 at PLA 60/65/70 deg.  Each tab-separated group is a COLUMN (Fortran
-    column-major print; NOTES-003 1.7); "-4,827" is read -4.827."""
+    column-major print; docs/papers/seed003.md R20); "-4,827" is read -4.827."""
     start = next(i for i, l in enumerate(lines) if l.startswith("TABLE A-2-1."))
     rows = [l for l in lines[start:start + 10] if re.match(r"^(\d\d\S*)?\t", l)]
     assert len(rows) == 6, rows
@@ -116,7 +120,7 @@ def write_pla(lines):
             "source": "seed 003 Appendix A, Table A-2-1 (Example 2.3)",
             "generator": "testdata/gen/f100.py",
             "readings": [
-                "each printed group is a column (column-major): (A-I)/0.02 of Table 4-1 matches this reading (NOTES-003 1.7)",
+                "each printed group is a column (column-major): (A-I)/0.02 of Table 4-1 matches this reading (docs/papers/seed003.md R20)",
                 "continuous-time matrices (eigenvalues in rad/s); no sample time is given in Appendix A",
                 "A65(1,1) printed -4,827, read -4.827",
                 "the text says PLA 60/65/75, the table 60/65/70; the table is used",

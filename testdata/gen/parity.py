@@ -26,7 +26,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 MODEL = json.load(open(os.path.join(ROOT, "testdata", "f100", "model.json")))
 NS, NC, NO = 4, 5, 5
-# DESIGN's Fig. C-2 noise with R(1) read as 1.94E-06 (NOTES-003 item 1), and BFM.
+# DESIGN's Fig. C-2 noise with R(1) read as 1.94E-06 (docs/papers/seed003.md R1), and BFM.
 Q = [5.343e-4, 1e-8, 1e-8, 1e-8, 1e-8]
 R = [1.94e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6]
 BFM = [5.0e-3, 3.3333333e-3, 5.4545455e-3, 2.3076923e-2, 5.0e-3]
@@ -143,7 +143,7 @@ def main():
             "numpy": np.__version__,
             "scipy": __import__("scipy").__version__,
             "model": "testdata/f100/model.json (seed 003 Table 4-1)",
-            "noise": "Fig. C-2 Q, R with R(1) = 1.94E-06 (NOTES-003 item 1), BFM of Fig. C-2",
+            "noise": "Fig. C-2 Q, R with R(1) = 1.94E-06 (docs/papers/seed003.md R1), BFM of Fig. C-2",
             "ensemble": f"{L} models drawn by numpy default_rng({SEED}) from eq. (C-2); committed below",
         },
         "q": Q, "r": R, "bfm": BFM,

@@ -3,7 +3,10 @@
 seed text into testdata/seed003/published.json, each vector in fdcert's window
 ordering [y(k-p) .. y(k), u(k-p) .. u(k)] with the line numbers it came from.
 
-Usage:  python3 testdata/gen/seed003_tables.py [path/to/003_507e26eca991e210.txt]
+Usage:  python3 testdata/gen/seed003_tables.py PATH
+where PATH is the text of NASA CR-174797 (Weiss, Pattipati, Willsky, Eterno &
+Crawford 1985; docs/papers.md) extracted from the scanned report; the committed
+testdata/seed003/published.json is the source of truth.
 
 Tables: 4-2 (left null space of M_p, p = 0, 1), 4-3 (robust redundancy, the 10
 smallest eigenvalues of C0 over p = 0, 1), 4-4 (robust detection, p = 0, 1),
@@ -22,7 +25,9 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-SEED = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "seeds", "003_507e26eca991e210.txt")
+if len(sys.argv) != 2:
+    sys.exit(__doc__)
+SEED = sys.argv[1]
 NO = NC = 5
 
 

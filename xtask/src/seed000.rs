@@ -373,7 +373,7 @@ pub fn fig6_7(r: &mut Report) {
     );
     r.note(&format!(
         "Parameters as printed (q = 1.389e-7 per step although the text calls it an MTTF of 1000 h, which at Δt = 0.05 s is \
-         q = 1.389e-8; docs/seed000.md, readings), discretisation: {} (the --json output of `fdcert analyze` records it). Figs. 6-7 are \
+         q = 1.389e-8; docs/papers/seed000.md, readings), discretisation: {} (the --json output of `fdcert analyze` records it). Figs. 6-7 are \
          sampled every second, in bounded mode with a bound of {TOL:e} on every metric (largest bound \
          incurred {bound_max:.2e}). With σ ≈ 0.046 m the thresholds are 43-108 σ: the false-alarm curves underflow to 0 and the \
          detection probability is set by which failure times put the mean beyond ε, which decreases after the first minute as \

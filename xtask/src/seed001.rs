@@ -71,7 +71,7 @@ pub fn fig4(r: &mut Report) {
         "|Δ - 1| <= 1e-9",
         (wc.worst.delta[0] - 1.0).abs() <= 1e-9,
     );
-    // Φ̃ contains Φ_R(·, 1): true by construction (NOTES-001 item 5); what
+    // Φ̃ contains Φ_R(·, 1): true by construction (docs/papers/seed001.md R5); what
     // is computed is how close the envelope's upper edge is to it.
     let sys = PAPER.system(PAPER_READING).expect("valid");
     let en = sys.spectral_envelope(env.panels).expect("valid");
@@ -219,7 +219,7 @@ pub fn cancellation(r: &mut Report) {
     fact(
         r,
         "computed as the paper did (generic bivariate CDF, Q2/Q1 in double precision), the bound loses its digits as it shrinks",
-        "(NOTES-001 item 8)",
+        "(docs/papers/seed001.md R8)",
         format!("relative error {:.1e} at T = 40 … {last:.1e} at T = 60 (table in the notes)", generic_errors[0]),
         "error >= 1e-2 at T = 60",
         last >= 1e-2,

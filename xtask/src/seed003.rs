@@ -3,7 +3,7 @@
 //! from `fdcert::parity` and `fdcert::examples::f100`.
 //!
 //! The published ensembles came from the authors' own draws (NL = 20, a VAX
-//! generator that cannot be replayed; NOTES-003 item 12), so a published
+//! generator that cannot be replayed; docs/papers/seed003.md R8), so a published
 //! metric is compared with the distribution of the same statistic over
 //! `DRAWS` seeded ensembles of NL = 20: it passes inside the 1-99 % band.
 //! Coefficient vectors are compared by their angle (subspaces: their largest
@@ -530,7 +530,7 @@ pub fn fig_a2_3(r: &mut Report) {
         "\nReading (declared, not the report's, which gives no sample time): A_d = expm(A Δt), Δt = 0.02 s, Σ_ℓ = I, \
          R_ℓ = 0, no controls, Ĉ_ℓ = M_pℓ M_pℓᵀ, equal weights. Table A-2-2 is shown beside the computed five \
          relations of order 2 (tableA_2_2.csv, printed row then computed row) without a verdict: it has not been \
-         reproduced under any reading tried (NOTES-003 item 2). Sine of the largest principal angle between the \
+         reproduced under any reading tried (docs/papers/seed003.md R21). Sine of the largest principal angle between the \
          printed and computed five-dimensional spans: {gap:.3}. Smallest eigenvalues at p = 2: {}.",
         ours.iter().map(|c| format!("{:.2e}", c.metric)).collect::<Vec<_>>().join(", ")
     );

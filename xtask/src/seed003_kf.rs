@@ -75,7 +75,7 @@ pub fn table5_2(r: &mut Report) {
     );
     let readings: [(&str, Vec<f64>); 3] = [
         ("[1.96, 0.649, 1.5, 0.486, 1.82]e-6 (used)", m.design_inputs.r.clone()),
-        ("Fig. C-2 with R(1) = 1.94e-6 (NOTES-003)", vec![1.94e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6]),
+        ("Fig. C-2 with R(1) = 1.94e-6 (docs/papers/seed003.md R1)", vec![1.94e-6, 6.49e-7, 1.5e-6, 4.86e-7, 1.92e-6]),
         (
             "the text's σ (13.9 rpm, 12.1 rpm, 0.67, 0.09 PSI, 2.2 °F)",
             [13.9 / 1e4, 12.1 / 1.5e4, 0.67 / 550.0, 0.09 / 130.0, 2.2 / 1600.0].iter().map(|s: &f64| s * s).collect(),
@@ -314,7 +314,7 @@ pub fn tables5_3_5_4(r: &mut Report) {
     r.note(
         "Each seeded ensemble: NL = 10 models drawn by eq. (C-2), Table 5-2's printed gain, white controls of Fig. C-2, \
          each hypothesis moment-matched over the ensemble (eq. C-22), B on the lag-0 residual vector. The same seeds \
-         serve both tables (the report probably drew them separately; NOTES-003 addendum).",
+         serve both tables (the report probably drew them separately).",
     );
 }
 
@@ -350,7 +350,7 @@ pub fn table5_7(r: &mut Report) {
     note.push_str(
         "\nThe table's ± asymmetry (B(1+, 0) ≠ B(1−, 0)) cannot come from one base-point offset common to both signs \
          when the negative failure is simulated with −b; it does if the negative mean is taken as minus the positive \
-         one, offset included (PARCEV's eq. C-14 convention; NOTES-003 addendum).",
+         one, offset included (PARCEV's eq. C-14 convention).",
     );
     r.note(&note);
 }

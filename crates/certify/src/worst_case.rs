@@ -62,7 +62,7 @@ pub struct BoundsAtDelta {
     pub beta1: f64,
     /// β2(Δ), the lag-two covariance (for the third-order bound).
     pub beta2: f64,
-    /// P1(Δ) = P(|r| > T), eq. (7) with β0 read as a variance (NOTES-001 item 1).
+    /// P1(Δ) = P(|r| > T), eq. (7) with β0 read as a variance (docs/papers/seed001.md R1).
     pub p1: f64,
     /// Sidak's bound 1 - Q1^N, eq. (17).
     pub sidak: f64,

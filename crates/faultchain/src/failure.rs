@@ -1,6 +1,6 @@
 //! Failure-time laws of fail-permanent components.
 //!
-//! Convention (seed 000 Sec. III-A with NOTES-000 item 4): the chain starts
+//! Convention (seed 000 Sec. III-A with docs/papers/seed000.md R4): the chain starts
 //! nominal, θ_0 = 0, and a component's failure time τ is in {1, 2, …}; the
 //! component is failed at step k when τ <= k, so P(failed by k) = P(τ <= k)
 //! (for the geometric law 1 - (1 - q)^k).

@@ -16,7 +16,7 @@
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
-//! component's failure time τ is in {1, 2, …} (NOTES-000 item 4).  Memory
+//! component's failure time τ is in {1, 2, …} (docs/papers/seed000.md R4).  Memory
 //! grows with ℓ·k, not with the k^ℓ failure-time tuples, which are streamed;
 //! the sums run in parallel (rayon) in fixed chunks combined in a fixed
 //! order, so results are bit-identical whatever the thread count.

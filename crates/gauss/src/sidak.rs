@@ -61,7 +61,7 @@ pub fn sidak_bound(p1: f64, n: u64) -> Result<f64, GaussError> {
 ///
 /// `Q1 = P(|r_k| <= T)` and `Q2 = P(|r_k| <= T, |r_{k+1}| <= T)`.  Note that
 /// `beta0` is a variance (seed 001 writes eqs. (7)-(10) as if it were a
-/// standard deviation; see shared/seeds/NOTES-001.md item 1).
+/// standard deviation; see docs/papers/seed001.md R1).
 ///
 /// # Formula
 /// With `t = T/√β0`, `ρ = β1/β0`, `e = 1 - Q2/Q1 = box_escape(t, ρ)/Q1` and

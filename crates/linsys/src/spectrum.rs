@@ -110,7 +110,7 @@ pub fn autocovariances_from_spectrum(
 }
 
 /// The H2 norm sqrt(trace(C X Cᵀ + D Dᵀ)), X = A X Aᵀ + B Bᵀ.  Its square is β0
-/// of seed 001 eqs. (13)-(14) (NOTES-001 item 1).
+/// of seed 001 eqs. (13)-(14) (docs/papers/seed001.md R1).
 ///
 /// # Errors
 /// [`LinsysError::NotStable`] if A is not Schur stable.

@@ -46,7 +46,7 @@ pub enum BoundaryOperator {
     /// M⁻ of seed 001 eqs. (28)-(29): φ1 on [0, c], φ2 on [c, π]; the lower edge (least β1 for its β0).
     Lower,
     /// M⁺ (seed 001, after eq. (29), with cos(ω) dω read for "cos(w) ω dω",
-    /// NOTES-001 item 4): φ2 on [0, c], φ1 on [c, π]; the upper edge.
+    /// docs/papers/seed001.md R4): φ2 on [0, c], φ1 on [c, π]; the upper edge.
     Upper,
 }
 
@@ -430,7 +430,7 @@ mod tests {
         let env = sys.spectral_envelope(64).unwrap();
         let (b0_lo, b0_hi) = env.beta0_range();
         let pts = env.boundary();
-        // M⁻(0) integrates φ2 everywhere, M⁻(π) φ1 (NOTES-001 item 3).
+        // M⁻(0) integrates φ2 everywhere, M⁻(π) φ1 (docs/papers/seed001.md R3).
         assert!((pts[0].beta0 - b0_hi).abs() < 1e-14 * b0_hi);
         assert!((pts[pts.len() - 2].beta0 - b0_lo).abs() < 1e-14 * b0_hi);
         // Every sampled (β0(δ), β1(δ)) lies between the two edges.

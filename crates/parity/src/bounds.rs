@@ -43,7 +43,7 @@ pub fn bhattacharyya_bounds(b: f64, prior_failure: f64) -> Result<ErrorBounds, P
 /// A lower bound from the J-divergence: P_e >= δ_N δ_F e^{−J/2}.  It follows
 /// from ρ >= e^{−J/4} (Jensen) and eq. (A-3-28).  It replaces the printed
 /// ½ min(δ_N, δ_F) e^{−J/8} of eq. (A-3-29), which is false (two unit-variance
-/// Gaussians at distance 4, J = 16: P_e = 0.0228 < 0.0338; NOTES-003 item 6).
+/// Gaussians at distance 4, J = 16: P_e = 0.0228 < 0.0338; docs/papers/seed003.md R4).
 ///
 /// # Errors
 /// J < 0 or NaN, or a prior outside (0, 1).

@@ -2,7 +2,7 @@
 //! I-divergence (Kullback–Leibler, eq. (A-3-17)), J-divergence (eqs. (4-19),
 //! (A-3-18b)), Bhattacharyya distance in the determinant form of eq. (C-15a)
 //! (the square-root forms printed as (4-20), (A-3-25) are wrong for
-//! non-commuting covariances, NOTES-003 item 4), the Mahalanobis case, and the
+//! non-commuting covariances, docs/papers/seed003.md R2), the Mahalanobis case, and the
 //! moment-matched Gaussian of a weighted sum of Gaussians (eqs. (4-17)-(4-18)).
 //!
 //! Accuracy: the log-determinants come from Cholesky factors and the
@@ -116,7 +116,7 @@ fn require_same_dim(a: &Gaussian, b: &Gaussian) -> Result<Vec<f64>, ParityError>
     Ok(a.mean.iter().zip(&b.mean).map(|(x, y)| x - y).collect())
 }
 
-/// The I-divergence I_FN = ∫ p_F ln(p_F / p_N) (eq. (A-3-17), corrected as NOTES-003 2.3):
+/// The I-divergence I_FN = ∫ p_F ln(p_F / p_N) (eq. (A-3-17), corrected as docs/papers/seed003.md R18):
 /// ½[ln det Σ_N − ln det Σ_F + tr(Σ_N⁻¹ Σ_F) − t + Δᵀ Σ_N⁻¹ Δ], Δ = m_F − m_N.
 ///
 /// # Errors

@@ -5,7 +5,7 @@
 //!
 //! The printed successive substitution G ← Σ p_ℓ Ĉ_ℓ G (Gᵀ Ĉ_ℓ G)⁻¹
 //! (eq. (A-2-35)) is repelled by the minimum (it climbs to the maximum-entropy
-//! direction on Example 2.2; NOTES-003 item 3).  This module descends instead:
+//! direction on Example 2.2; docs/papers/seed003.md R5).  This module descends instead:
 //! Riemannian gradient steps on the Stiefel manifold with a QR retraction,
 //! Barzilai–Borwein trial steps and Armijo backtracking, so every accepted step strictly decreases H; it
 //! starts from the Gaussian-sum solution (the t smallest eigenvectors of

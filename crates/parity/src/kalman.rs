@@ -4,7 +4,7 @@
 //!
 //! The filter is built on the nominal model (A, B, C, D) with the
 //! measurement-update gain K (Table 5-2 is in this form; the predictor gain is
-//! A K, NOTES-003 item 10):  x̄(k) = A x̂(k−1) + B u(k−1),  v(k) = y(k) − C x̄(k) − D u(k),
+//! A K, docs/papers/seed003.md R9):  x̄(k) = A x̂(k−1) + B u(k−1),  v(k) = y(k) − C x̄(k) − D u(k),
 //! x̂(k) = x̄(k) + K v(k).  Driven by a truth model ℓ with white controls u ~
 //! (0, Q) and sensor noise n ~ (0, R), the augmented state x_a = [x; x̄] obeys
 //! eqs. (5-22)-(5-28): x_a⁺ = F x_a + G u + K̄ (n + b), v = H x_a + M u + n + b.
@@ -101,7 +101,7 @@ impl KalmanFilter {
     /// The "equivalent continuous-time eigenvalues" of Sec. 5.2, (λ − 1)/Δt for
     /// the eigenvalues λ of A(I − K C) (real part, imaginary part), sorted by
     /// real part.  This Euler map gives the text's −40, −6, −2, −0.8 rad/s for
-    /// Table 5-2's gain; ln(λ)/Δt would give −79 for the fastest (NOTES-003 item 10).
+    /// Table 5-2's gain; ln(λ)/Δt would give −79 for the fastest (docs/papers/seed003.md R9).
     ///
     /// # Errors
     /// The eigenvalue iteration failed.
@@ -202,7 +202,7 @@ pub enum BasePointEquations {
     MainBody,
     /// Program KFRES as printed, eqs. (C-18)-(C-21): the nominal B, C, D in the
     /// deviations, the truth A_ℓ (reading C-18a's "A_P" as A_ℓ) and the mean
-    /// control u_Bℓ driving G and D̄ (NOTES-003 item 8).
+    /// control u_Bℓ driving G and D̄ (docs/papers/seed003.md R12).
     Kfres,
 }
 
@@ -213,7 +213,7 @@ pub struct ResidualStatistics {
     /// v̄ (eqs. (5-29), (C-21a)).
     pub mean: Vec<f64>,
     /// Lags 0..=max_lag (eq. (C-21b), with Fⁱ — the print's F^{i−1} in the
-    /// first term is an OCR slip, NOTES-003 4.4).
+    /// first term is an OCR slip, docs/papers/seed003.md R10).
     pub lag_covariances: Vec<Mat<f64>>,
 }
 

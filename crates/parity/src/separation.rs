@@ -10,7 +10,7 @@ use fdcert_linsys::faer::{Mat, MatRef};
 /// The optimal single relation for a mean change Δ under a common covariance
 /// C (eq. (4-21), Theorem 3.1): w ∝ C⁻¹ Δ, scaled to unit length, with the
 /// distances it achieves, I = ½ d², J = d², B = d²/8, d² = Δᵀ C⁻¹ Δ (the
-/// printed "M = ½J = B" should read I = ½J = 4B, NOTES-003 §0).
+/// printed "M = ½J = B" should read I = ½J = 4B, docs/papers/seed003.md R17).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeanSeparation {
     /// w = C⁻¹Δ / ‖C⁻¹Δ‖.
@@ -56,7 +56,7 @@ pub enum Divergence {
     /// least separating directions.
     JOrBhattacharyya,
     /// I-divergence I_FN: the largest λ − ln λ (the paper's "largest λ" misses
-    /// λ → 0, where λ − ln λ − 1 is large too; NOTES-003 item 5).
+    /// λ → 0, where λ − ln λ − 1 is large too; docs/papers/seed003.md R3).
     I,
 }
 

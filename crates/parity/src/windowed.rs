@@ -19,7 +19,7 @@ pub struct WindowedStatistic {
     pub variance: f64,
     /// B₁₀ = ⅛ E(λ)² / var(λ) = ⅛ (q + 1)² v̄ᵀ S⁻¹ v̄.  The printed eq. (5-17)
     /// has (q + 1) where substituting eqs. (5-15)-(5-16) gives (q + 1)²
-    /// (NOTES-003 §0); for white residuals both read ⅛ (q + 1) v̄ᵀ C⁰⁻¹ v̄.
+    /// (docs/papers/seed003.md R6); for white residuals both read ⅛ (q + 1) v̄ᵀ C⁰⁻¹ v̄.
     pub bhattacharyya: f64,
 }
 

@@ -5,7 +5,7 @@
 //!
 //! The printed variance (5-38) is wrong whenever the residual has a mean or is
 //! correlated (for white residuals it gives 2N tr(W⁻¹C⁰)² − N(N−1) tr²(W⁻¹C⁰),
-//! negative for N > 3; NOTES-003 item 7).  This module uses the Gaussian
+//! negative for N > 3; docs/papers/seed003.md R13).  This module uses the Gaussian
 //! identity E[x₁ᵀAx₁ x₂ᵀBx₂] − E[x₁ᵀAx₁]E[x₂ᵀBx₂] = 2 tr(A P₁₂ B P₂₁) + 4 m₁ᵀ A P₁₂ B m₂,
 //! proved by Monte Carlo in tests/wssr.rs.
 

@@ -60,7 +60,7 @@ fn example_2_2_gaussian_sum_and_minimum_entropy() {
     }
     assert!((c_hat[(1, 1)] - 1.126_666_666_666_667).abs() < 1e-15);
     let best = robust_residual(c_hat.as_ref(), &window, 1).unwrap().remove(0);
-    // Closed form of the 2×2 eigenvalue: 0.11324445 (NOTES-003 prints 0.1132445, ".12" in the report).
+    // Closed form of the 2×2 eigenvalue: 0.11324445 (the report prints ".12").
     let (a, b, d) = (c_hat[(0, 0)], c_hat[(0, 1)], c_hat[(1, 1)]);
     let lambda_min = 0.5 * (a + d) - (0.25 * (a - d).powi(2) + b * b).sqrt();
     assert!((best.metric - lambda_min).abs() < 1e-14, "{} vs {lambda_min}", best.metric);
@@ -99,7 +99,7 @@ fn example_2_2_gaussian_sum_and_minimum_entropy() {
 #[test]
 fn the_printed_successive_substitution_climbs_away_from_the_minimum() {
     // Eq. (A-2-35): G ← Σ p_ℓ Ĉ_ℓ G (Gᵀ Ĉ_ℓ G)⁻¹, normalised.  From the Gaussian-sum
-    // start it increases the entropy (NOTES-003 item 3) — why fdcert descends instead.
+    // start it increases the entropy (docs/papers/seed003.md R5) — why fdcert descends instead.
     let covs = example_2_2();
     let start = minimum_entropy_parity(&covs, 1, &EntropyOptions { gradient_tol: 1.0, max_iterations: 0 }).unwrap();
     let mut g = start.g.clone();
@@ -121,7 +121,7 @@ fn the_printed_successive_substitution_climbs_away_from_the_minimum() {
 #[test]
 fn parcev_worked_numbers_for_parity_1_sensor_1() {
     // Fig. C-2 / Table 5-1: w₁₁ = 0.6828, BFM₁ = 5e-3, WS_COV = 1.7877e-6 (Fig. C-7):
-    // S/N = 2.553, B = 0.815, ρ = 0.443, LB = 0.0516, UB = 0.221 (NOTES-003 4.3).
+    // S/N = 2.553, B = 0.815, ρ = 0.443, LB = 0.0516, UB = 0.221 (recomputed independently with numpy).
     let cov = mat![[1.7877e-6]];
     let failed = Gaussian::new(vec![0.6828 * 5e-3], cov.as_ref()).unwrap();
     let normal = Gaussian::new(vec![0.0], cov.as_ref()).unwrap();

@@ -3,7 +3,7 @@
 //! at the input (W_u = 0.1, δ ∈ [-1, 1]), proportional control u = K(h - y)
 //! with K = -5 and h = 0, sensor noise v ~ N(0, 1), a gust disturbance
 //! w = 0.5/(z - 0.995) e with e ~ N(0, 1.3) (1.3 read as a variance,
-//! NOTES-001 item 7), and the parity residual r = y - G0 u, thresholded at
+//! docs/papers/seed001.md R7), and the parity residual r = y - G0 u, thresholded at
 //! T = 45 over N = 3.6e5 frames (one hour).
 //!
 //! # Where the disturbance enters

@@ -5,7 +5,7 @@
 //!
 //! The data are testdata/f100/model.json, extracted from the seed text by
 //! testdata/gen/f100.py (which names the lines); Table 4-1 is the canonical
-//! copy (NOTES-003 4.2: Fig. C-2 differs in 17 entries by OCR digit
+//! copy (docs/papers/seed003.md R19: Fig. C-2 differs in 17 entries by OCR digit
 //! confusions, and only Table 4-1's D reproduces the p = 0 parity check of
 //! Table 4-2 — tested below).  The file also carries the scale factors of
 //! Table 5-1, DESIGN's sample noise and bias sizes (Fig. C-2, R read as
@@ -30,7 +30,7 @@ pub struct DesignInputs {
     pub q: Vec<f64>,
     /// Diagonal of the sensor-noise covariance R, read [1.96E-06, 6.49E-07, 1.5E-06,
     /// 4.86E-07, 1.82E-06]: R(1), printed 1.94E-04, is its annotation "14 RPM" squared
-    /// (NOTES-003 item 1 reads 1.94E-06); R(5), printed 1.92E-06, is read 1.82E-06 (an
+    /// (13.93 RPM would give 1.94E-06; docs/papers/seed003.md R1); R(5), printed 1.92E-06, is read 1.82E-06 (an
     /// 8/9 OCR confusion).  With these Table 5-5 reproduces to 0.04 % and Table 5-2's
     /// gain to 0.2 % (`cargo xtask reproduce seed003-table5-5 seed003-table5-2`).
     pub r: Vec<f64>,
@@ -42,7 +42,7 @@ pub struct DesignInputs {
     pub ensemble_size: usize,
     /// TRUE_MODEL.
     pub true_model: bool,
-    /// SEED0 of the VAX generator (not reproducible: NOTES-003 item 12).
+    /// SEED0 of the VAX generator (not reproducible: docs/papers/seed003.md R8).
     pub seed0_vax: u64,
 }
 
@@ -207,7 +207,7 @@ impl PlaPoint {
     }
 
     /// The published parity matrix of Table A-2-2 (rows over [Y(k−2); Y(k−1); Y(k)]).
-    /// It has not been reproduced under any reading (NOTES-003 item 2).
+    /// It has not been reproduced under any reading (docs/papers/seed003.md R21).
     pub fn table_a_2_2() -> Vec<Vec<f64>> {
         serde_json::from_str::<PlaFile>(PLA_JSON).expect("testdata/f100/pla.json parses (tested)").table_a_2_2
     }
@@ -244,7 +244,7 @@ mod tests {
         assert_eq!(m.controls, ["WF", "AJ", "FGV", "SVA", "BLC"]);
         let (da, _, dc, _) = m.uncertainty().unwrap();
         assert_eq!((da.nrows(), dc.nrows()), (4, 5));
-        // The entries NOTES-003 4.2 lists as differing in Fig. C-2 have Table 4-1's values.
+        // The entries docs/papers/seed003.md R19 counts as differing in Fig. C-2 have Table 4-1's values.
         let (a, b, _, d) = m.nominal().unwrap();
         assert_eq!(a[(0, 2)], -7.6181483e-3);
         assert_eq!(b[(2, 2)], -7.8124125e-5);

@@ -3,7 +3,7 @@
 //! comparison of the derived altitude with the integral of V sin γ, and
 //! bias faults of the two pressure channels.
 //!
-//! # Readings (NOTES-000)
+//! # Readings (docs/papers/seed000.md)
 //! - q_t = q_s = 1.389e-7 per step as printed; the paper calls this an MTTF of
 //!   1000 h, but at Δt = 0.05 s 1 - exp(-Δt/1000 h) = 1.389e-8 (1.389e-7 is 100 h).
 //!   The printed q is used; [`PitotExample::q_from_mttf`] gives the other.
@@ -14,7 +14,7 @@
 //!   variance).
 //! - Discretisation of the per-step system: zero-order hold of the held inputs
 //!   (exact for them; the default) or forward Euler; they differ in P^D by up
-//!   to ~1e-2 at 20 min (NOTES-000 item 5), so every output records which.
+//!   to ~1e-2 at 20 min (docs/papers/seed000.md R5), so every output records which.
 
 use fdcert_faultchain::{Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal};
 use fdcert_linsys::{LinsysError, LtvSystem, faer::Mat};
