@@ -130,8 +130,13 @@ impl Report {
         std::fs::create_dir_all(&self.dir)?;
         let mut md = String::from("# fdcert reproduction report\n\n");
         let _ = writeln!(md, "{}\n", self.summary());
+        md.push_str("Items are named by the short id of their paper (docs/papers.md):\n\n");
+        for p in fdcert::papers::ALL {
+            let _ = writeln!(md, "- `{}`: {}", p.id, p.citation());
+        }
+        md.push_str("- `certify`: the certify chain (docs/certify.md) on its examples\n\n");
         if self.checks.is_empty() {
-            md.push_str("No seed has been reproduced yet.\n");
+            md.push_str("No paper has been reproduced yet.\n");
         }
         let order = [Verdict::PaperDiscrepancy, Verdict::Fail, Verdict::NotJudged, Verdict::Pass, Verdict::Consistency];
         for v in order {

@@ -1,4 +1,4 @@
-//! Seed 000 (Wheeler, Seiler, Packard, Balas: LTV fault detection under
+//! Wheeler et al. (Wheeler, Seiler, Packard, Balas: LTV fault detection under
 //! Markov fault chains): Figs. 4-7 of the pitot-static example and the
 //! claims of Sec. IV-C, from `fdcert::examples::pitot` and fdcert-faultchain.
 
@@ -80,7 +80,7 @@ fn fault_figure(r: &mut Report, channel: usize, fig: &str) -> [(Vec<f64>, Vec<f6
     let name = if channel == 0 { "total pressure (f_t = -40 Pa)" } else { "static pressure (f_s = 50 Pa)" };
     let figure = Figure {
         panels: vec![Panel {
-            title: format!("Seed 000 {fig}: residual with a {name} fault at 1 min (mean, ±3σ)"),
+            title: format!("Wheeler et al. {fig}: residual with a {name} fault at 1 min (mean, ±3σ)"),
             x: Axis { label: "time, min".into(), range: (0.0, 20.0), scale: Scale::Linear },
             y: Axis { label: "residual r, m".into(), range: (lo - 0.3, hi + 0.3), scale: Scale::Linear },
             series,
@@ -255,7 +255,7 @@ pub fn fig6_7(r: &mut Report) {
         r,
         &a,
         "fig6",
-        "Seed 000 Fig. 6: P^TN (solid) and P^FP (dashed), a = 0.003",
+        "Wheeler et al. Fig. 6: P^TN (solid) and P^FP (dashed), a = 0.003",
         [|m| m.p_tn, |m| m.p_fp],
         ["P^TN", "P^FP"],
         true,
@@ -264,7 +264,7 @@ pub fn fig6_7(r: &mut Report) {
         r,
         &a,
         "fig7",
-        "Seed 000 Fig. 7: P^D (solid) and P^F (dashed), a = 0.003",
+        "Wheeler et al. Fig. 7: P^D (solid) and P^F (dashed), a = 0.003",
         [|m| m.p_d.unwrap_or(0.0), |m| m.p_f],
         ["P^D", "P^F"],
         false,
@@ -429,7 +429,8 @@ pub fn sensitivity(r: &mut Report) {
     }
     let fig = Figure {
         panels: vec![Panel {
-            title: "Seed 000 sensitivity: P^D (solid) and P^F (dashed) at ε = 2 m vs the sensor noise variance".into(),
+            title: "Wheeler et al. sensitivity: P^D (solid) and P^F (dashed) at ε = 2 m vs the sensor noise variance"
+                .into(),
             x: Axis { label: "time, min".into(), range: (0.0, 8.0), scale: Scale::Linear },
             y: Axis { label: "probability".into(), range: (0.0, 1.0), scale: Scale::Linear },
             series,
@@ -543,7 +544,7 @@ pub fn table1(r: &mut Report) {
                 The horizons are chosen in the asymptotic regime: at T <= 24 the restricted enumeration for ℓ = 3 \
                 still grows as T^3 (the per-tuple overhead, not the O(T) simulation, dominates). Small timings are \
                 noisy: the fits move by a few tenths between runs.";
-    std::fs::write(&path, format!("# Seed 000 Table I, measured\n\n{text}\n\n{table}")).expect("writable");
+    std::fs::write(&path, format!("# Wheeler et al. Table I, measured\n\n{text}\n\n{table}")).expect("writable");
     r.note(
         "Table I is measured, not checked (timings are not tests): target/reproduce/seed000/table1.md has the wall \
          times' fitted growth next to the paper's complexity, table1.csv the times; `cargo bench -p fdcert-benches \

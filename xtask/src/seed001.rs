@@ -1,4 +1,4 @@
-//! Seed 001 (Hu & Seiler, worst-case false alarm analysis): Fig. 4 of the
+//! Hu & Seiler (worst-case false alarm) (Hu & Seiler, worst-case false alarm analysis): Fig. 4 of the
 //! aileron example and the claims of Sec. V, from `fdcert::examples::aileron`
 //! and `fdcert::worst_case`.
 
@@ -38,7 +38,7 @@ pub fn fig4(r: &mut Report) {
         .expect("writable");
     fdcert::plots::worst_case_figure(
         &wc,
-        "Seed 001 Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)",
+        "Hu & Seiler (worst-case false alarm) Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)",
     )
     .write(&out, "fig4")
     .expect("writable");

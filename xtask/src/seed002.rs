@@ -1,4 +1,4 @@
-//! Seed 002 (Hu & Seiler, duplex actuator certification): Figs. 3-5 and the
+//! Hu & Seiler 2015 (Hu & Seiler, duplex actuator certification): Figs. 3-5 and the
 //! numbers stated in Sections 5.1-5.4, from `fdcert::examples::duplex`.
 
 use crate::report::{Report, Verdict};
@@ -98,7 +98,7 @@ pub fn fig3(r: &mut Report) {
     });
     let fig = Figure {
         panels: vec![Panel {
-            title: "Seed 002 Fig. 3: P_S,N vs H/σ (MTBF 1000 h, 100 Hz, N0 = 20, 1 h)".into(),
+            title: "Hu & Seiler 2015 Fig. 3: P_S,N vs H/σ (MTBF 1000 h, 100 Hz, N0 = 20, 1 h)".into(),
             x: Axis { label: "threshold H/σ".into(), range: (0.0, 16.0), scale: Scale::Linear },
             y: Axis { label: "P_S,N per hour".into(), range: (3e-7, 3e-3), scale: Scale::Log },
             series,
@@ -168,7 +168,7 @@ pub fn fig4(r: &mut Report) {
     let fig = Figure {
         panels: vec![
             Panel {
-                title: "Seed 002 Fig. 4 (top): optimal P*_S,N vs f/σ".into(),
+                title: "Hu & Seiler 2015 Fig. 4 (top): optimal P*_S,N vs f/σ".into(),
                 x: Axis { label: "fault level f/σ".into(), range: (0.0, 10.0), scale: Scale::Linear },
                 y: Axis { label: "P*_S,N per hour".into(), range: (5e-7, 2e-3), scale: Scale::Log },
                 series: vec![
@@ -183,7 +183,7 @@ pub fn fig4(r: &mut Report) {
                 markers: vec![],
             },
             Panel {
-                title: "Seed 002 Fig. 4 (bottom): optimal threshold H* vs f/σ".into(),
+                title: "Hu & Seiler 2015 Fig. 4 (bottom): optimal threshold H* vs f/σ".into(),
                 x: Axis { label: "fault level f/σ".into(), range: (0.0, 10.0), scale: Scale::Linear },
                 y: Axis { label: "threshold H*/σ".into(), range: (0.0, 12.0), scale: Scale::Linear },
                 series: vec![
@@ -225,7 +225,7 @@ pub fn fig5(r: &mut Report) {
     let multi: Vec<(f64, f64)> = roc.iter().filter(|p| keep(p.p_f_hat)).map(|p| (p.p_f_hat, p.p_d_hat)).collect();
     let fig = Figure {
         panels: vec![Panel {
-            title: "Seed 002 Fig. 5: ROC curves at f/σ = 3.5".into(),
+            title: "Hu & Seiler 2015 Fig. 5: ROC curves at f/σ = 3.5".into(),
             x: Axis {
                 label: "false alarm probability (single frame, or over N frames)".into(),
                 range: (1e-12, 1.0),

@@ -1,4 +1,4 @@
-//! Seed 003 (NASA CR-174797), Section 4 and Appendix A-2: the parity tables
+//! Weiss et al. 1985 (NASA CR-174797), Section 4 and Appendix A-2: the parity tables
 //! 4-2, 4-3, 4-4 and 5-1 of the F-100 engine, and Fig. A-2-3 / Table A-2-2,
 //! from `fdcert::parity` and `fdcert::examples::f100`.
 //!
@@ -504,7 +504,7 @@ pub fn fig_a2_3(r: &mut Report) {
     write_csv(&out.join("figA_2_3.csv"), &["p", "t", "J_star"], &csv).expect("writable");
     Figure {
         panels: vec![Panel {
-            title: "Seed 003 Fig. A-2-3: robust redundancy J*(p, t), F-100 at PLA 60/65/70 (expm, Δt = 0.02 s, Σ = I, R = 0)".into(),
+            title: "Weiss et al. 1985 Fig. A-2-3: robust redundancy J*(p, t), F-100 at PLA 60/65/70 (expm, Δt = 0.02 s, Σ = I, R = 0)".into(),
             x: Axis { label: "number of parity relations t".into(), range: (1.0, 12.0), scale: Scale::Linear },
             y: Axis { label: "J*(p, t)".into(), range: (1e-12, 1e2), scale: Scale::Log },
             series,

@@ -267,7 +267,7 @@ pub fn figs5_3_to_5_7(r: &mut Report) {
     let fig = Figure {
         panels: vec![
             panel(
-                "Seed 003 Fig. 5-3: the five zeroth-order detection residuals (×1000), noiseless, 50 rpm N1 bias at 1.0 s",
+                "Weiss et al. 1985 Fig. 5-3: the five zeroth-order detection residuals (×1000), noiseless, 50 rpm N1 bias at 1.0 s",
                 "residual ×1000 (scaled)",
                 (t, &trace.parity),
                 &five,

@@ -15,6 +15,7 @@
 //! | [`examples`] | the seeds' example systems: [`examples::duplex`] |
 //! | [`figure`] | SVG/PNG figures with a bundled font, CSV tables |
 //! | [`plots`] | the figures of analysis results |
+//! | [`papers`] | the papers implemented, their ids and citations |
 //! | [`cli`] | the `fdcert` command line |
 //!
 //! ```
@@ -26,6 +27,7 @@
 pub mod cli;
 pub mod examples;
 pub mod figure;
+pub mod papers;
 pub mod plots;
 pub mod spec;
 

@@ -438,3 +438,33 @@ fn a_closed_stdout_ends_quietly() {
     assert!(out.status.success(), "{:?}", out.status);
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn json_documents_cite_their_paper() {
+    for (args, id) in [
+        (vec!["duplex", "--threshold", "5.0", "--json"], "seed002"),
+        (
+            vec![
+                "false-alarm",
+                "bounds",
+                "--beta0",
+                "1",
+                "--beta1",
+                "0.5",
+                "--threshold",
+                "4",
+                "--frames",
+                "100",
+                "--json",
+            ],
+            "seed001",
+        ),
+    ] {
+        let out = fdcert(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(doc["reference"]["id"], id);
+        assert!(doc["reference"]["citation"].as_str().unwrap().contains("Seiler"));
+        assert!(doc.get("seed").is_none());
+    }
+}

@@ -65,7 +65,7 @@ enum ModelSpec {
         #[serde(default)]
         known_input: Vec<f64>,
     },
-    /// Seed 000 Sec. IV.
+    /// The pitot-static probe of Wheeler et al., Sec. IV.
     Pitot {
         #[serde(default = "pitot_dt")]
         dt: f64,
@@ -357,7 +357,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     }
     if a.json {
         let doc = json!({
-            "seed": "000",
+            "reference": crate::papers::WHEELER.json(),
             "title": spec.title,
             "algorithm": format!("{:?}", result.algorithm),
             "discretization": discretization,
@@ -386,7 +386,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             println!("{}", spec.title);
         }
         println!(
-            "seed 000 metrics: {:?}, {discretization}, {} components, {} steps",
+            "metrics of Wheeler et al.: {:?}, {discretization}, {} components, {} steps",
             result.algorithm,
             components.len(),
             result.k.len()

@@ -157,8 +157,7 @@ pub(super) fn document(o: &Outcome) -> Value {
     let timing = o.problem.timing();
     let m = &at.metrics;
     let mut doc = json!({
-        "reference": "Hu & Seiler (2015), A probabilistic method for certification of analytically redundant systems; \
-                      Hu & Seiler, worst-case false alarm analysis of fault detection systems",
+        "reference": [crate::papers::HU_SEILER_2015.json(), crate::papers::HU_SEILER_WORST_CASE.json(), crate::papers::WHEELER.json()],
         "title": o.spec.title,
         "assumption": "at frame 1 the residual's state is at its stationary distribution with no fault",
         "residual_class": class_name(at.class),

@@ -9,7 +9,7 @@ use fdcert_reliability::{
 use serde_json::json;
 use std::path::PathBuf;
 
-/// Arguments of `fdcert duplex` (defaults: the example of seed 002 Sec. 5).
+/// Arguments of `fdcert duplex` (defaults: the example of Hu & Seiler 2015 Sec. 5).
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct DuplexArgs {
@@ -86,7 +86,7 @@ pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
     }
     if args.json {
         let mut doc = json!({
-            "seed": "002",
+            "reference": crate::papers::HU_SEILER_2015.json(),
             "inputs": example,
             "f_over_sigma": f,
             "n": system.n,
@@ -135,7 +135,7 @@ fn print_table(
     triplex: f64,
 ) {
     println!(
-        "duplex actuator system (seed 002): MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames ({} h)",
+        "duplex actuator system (Hu & Seiler 2015): MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames ({} h)",
         ex.mtbf_hours, ex.backup_mtbf_hours, ex.rate_hz, system.n0, system.n, ex.hours
     );
     match flat {

@@ -49,7 +49,7 @@ pub struct WorstCaseArgs {
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct BoundsArgs {
-    /// β0, the residual variance (seed 001 writes it as if it were a standard deviation).
+    /// β0, the residual variance (Hu & Seiler write it as if it were a standard deviation).
     #[arg(long, value_parser = positive)]
     beta0: f64,
     /// β1, the lag-one covariance, |β1| < β0.
@@ -102,7 +102,7 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
         if a.ar1 { Some(ar1_false_alarm(a.beta0, a.beta1, a.threshold, a.frames).map_err(flag_error)?) } else { None };
     if a.json {
         let mut doc = json!({
-            "seed": "001",
+            "reference": crate::papers::HU_SEILER_WORST_CASE.json(),
             "beta0": a.beta0,
             "beta1": a.beta1,
             "threshold": a.threshold,
@@ -129,7 +129,7 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
             a.threshold / a.beta0.sqrt(),
             a.frames
         );
-        println!("  {:<48} {:>12.4e}", "P1, per-frame false alarm (seed 001 eq. (7))", p1);
+        println!("  {:<48} {:>12.4e}", "P1, per-frame false alarm (Hu & Seiler eq. (7))", p1);
         println!("  {:<48} {:>12.4e}", "Sidak bound 1 - (1 - P1)^N (eq. (19))", sidak);
         println!("  {:<48} {:>12.4e}", "extended Sidak bound (eq. (20))", extended);
         if let Some(t) = third {
@@ -180,7 +180,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             })
         };
         let mut doc = json!({
-            "seed": "001",
+            "reference": crate::papers::HU_SEILER_WORST_CASE.json(),
             "title": spec.title,
             "threshold": spec.threshold,
             "frames": spec.frames,
@@ -222,7 +222,7 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
         println!("{}", spec.title);
     }
     println!(
-        "worst-case false alarm (seed 001): threshold T = {}, N = {} frames, {} grid points per parameter",
+        "worst-case false alarm (Hu & Seiler): threshold T = {}, N = {} frames, {} grid points per parameter",
         spec.threshold, spec.frames, options.grid_points
     );
     println!("  {:>10} {:>12} {:>12} {:>12} {:>12} {:>12}", "delta", "beta0", "beta1", "P1", "Sidak", "ext. Sidak");

@@ -39,25 +39,25 @@ enum Command {
     /// false alarm analysis and first-order and bound methods for the metrics).
     Certify(certify::CertifyArgs),
     /// Time-varying detection metrics of a threshold detector under a Markov
-    /// chain of fail-permanent components (seed 000).
+    /// chain of fail-permanent components (Wheeler, Seiler, Packard & Balas).
     Analyze(analyze::AnalyzeArgs),
     /// Failure probability per window of a duplex actuator system switched by
-    /// a threshold FDI test (seed 002).
+    /// a threshold FDI test (Hu & Seiler 2015).
     Duplex(duplex::DuplexArgs),
     /// N-frame false alarm bounds of a threshold test on a stationary Gaussian
-    /// residual (seed 001).
+    /// residual (Hu & Seiler, worst-case false alarm analysis).
     #[command(subcommand)]
     FalseAlarm(false_alarm::FalseAlarmCommand),
     /// Robust parity relations of an uncertain model and their separability
-    /// of sensor-bias failures: programs DESIGN and PARCEV (seed 003).
+    /// of sensor-bias failures: programs DESIGN and PARCEV (Weiss et al. 1985).
     #[command(subcommand)]
     Parity(parity::ParityCommand),
     /// Separability of sensor-bias failures in the residuals of a nominal
-    /// Kalman filter under model error: program KFRES (seed 003).
+    /// Kalman filter under model error: program KFRES (Weiss et al. 1985).
     #[command(subcommand)]
     Kf(kf::KfCommand),
     /// Simulate the plant, parity and Kalman-filter residuals and the
-    /// WSSR/SPRT logic with bias failures: program SIMULATE (seed 003).
+    /// WSSR/SPRT logic with bias failures: program SIMULATE (Weiss et al. 1985).
     Simulate(spec_parts::SpecArgs),
 }
 

@@ -30,7 +30,7 @@ pub(super) struct SpecArgs {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub(super) enum ModelSpec {
-    /// Seed 003 Table 4-1 with its element standard deviations.
+    /// The F-100 engine of Weiss et al. 1985, Table 4-1, with its element standard deviations.
     F100,
     /// A user model x⁺ = A x + B u, y = C x + D u with optional element standard deviations.
     Lti {
