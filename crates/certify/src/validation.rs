@@ -19,14 +19,19 @@
 //!   alarms and large when N p1 is not small.  Its relative error stays
 //!   bounded as H grows.
 //! - **Missed detection** Σ_k M(k) P[T1=k] = q̂1 E[M(K)], K drawn from the
-//!   primary's failure law given T1 <= N: the frames K-L … K+N0-1, with the
-//!   N0 faulty frames shifted to the dominating point x* of the miss event
-//!   (the point of the stay box nearest the origin in the metric Σ⁻¹, see
-//!   [`crate::halfspace_miss_bound`]) and the prefix to its conditional mean:
-//!   the weight is the indicator of no alarm times the likelihood ratio
-//!   exp(-aᵀu - |a|²/2).  Ignoring the healthy frames before K-L raises M(K)
-//!   by about P(alarm there) M(K) <= N p1 M(K) (asymptotic independence), the
-//!   allowance taken off the interval's lower end.
+//!   primary's failure law given T1 <= N: the frames K-L … K+N0-1 by
+//!   sequential conditional sampling (the Geweke–Hajivassiliou–Keane
+//!   estimator): with the window's Cholesky factor, each frame's standard
+//!   normal, tilted to the dominating point of the miss event (the point of
+//!   the stay box nearest the origin in the metric Σ⁻¹, see
+//!   [`crate::halfspace_miss_bound`], as in Botev's minimax tilting), is drawn
+//!   truncated to where the frame stays inside its band given the frames
+//!   before; the weight is the product of those conditional probabilities
+//!   and the tilt's likelihood ratio.  The tilt (none, which is exact for
+//!   independent frames; half; or the full dominating point) is the one with
+//!   the smallest coefficient of variation on a pilot batch of its own stream.  Ignoring the healthy frames before K-L raises
+//!   M(K) by about P(alarm there) M(K) <= N p1 M(K) (asymptotic
+//!   independence), the allowance taken off the interval's lower end.
 //!   M(1) (the largest M(k)) is estimated the same way with K = 1.
 //! - **P_S,N**: eq. (16) with the two estimates; the hardware terms are exact.
 //!
@@ -35,7 +40,7 @@
 //! thread count.  Intervals are 95 % normal intervals (z = 1.96).
 
 use crate::error::CertifyError;
-use crate::miss_bound::{cholesky, halfspace_miss_bound, toeplitz};
+use crate::miss_bound::{cholesky, cholesky_solve, halfspace_miss_bound, toeplitz};
 use crate::problem::Problem;
 use fdcert_gauss::prob_outside;
 use fdcert_reliability::FailureTime;
@@ -275,6 +280,65 @@ fn false_alarm(
     Ok(e)
 }
 
+/// P(a <= Z <= b) for a standard normal, tail-accurate (infinite ends allowed).
+fn standard_interval(a: f64, b: f64) -> f64 {
+    match (a.is_finite(), b.is_finite()) {
+        (false, false) => 1.0,
+        (true, false) => fdcert_gauss::norm_sf(a),
+        (false, true) => fdcert_gauss::norm_sf(-b),
+        (true, true) => fdcert_gauss::prob_inside(0.5 * (b - a), 0.5 * (a + b), 1.0),
+    }
+}
+
+/// Z conditioned on a <= Z <= b (a < b): rejection from the normal in the body, from a
+/// translated exponential in a tail (Robert 1995), from a uniform on a narrow interval.
+fn truncated_normal(rng: &mut ChaCha20Rng, a: f64, b: f64) -> f64 {
+    if a > 0.0 || b < 0.0 {
+        // Mirror a left-tail interval onto the right.
+        let (lo, hi, sign) = if a > 0.0 { (a, b, 1.0) } else { (-b, -a, -1.0) };
+        if hi - lo < 1.0 / lo.max(1.0) {
+            // Narrow: uniform proposals, accepted with φ(x)/φ(lo).
+            loop {
+                let x = lo + (hi - lo) * rng.random::<f64>();
+                if rng.random::<f64>() <= (-0.5 * (x - lo) * (x + lo)).exp() {
+                    return sign * x;
+                }
+            }
+        }
+        if lo < 0.5 {
+            loop {
+                let z: f64 = StandardNormal.sample(rng);
+                if z >= lo && z <= hi {
+                    return sign * z;
+                }
+            }
+        }
+        let lambda = 0.5 * (lo + (lo * lo + 4.0).sqrt());
+        loop {
+            let e: f64 = Exp1.sample(rng);
+            let x = lo + e / lambda;
+            if x <= hi && rng.random::<f64>() <= (-0.5 * (x - lambda) * (x - lambda)).exp() {
+                return sign * x;
+            }
+        }
+    }
+    // The interval holds 0: normal proposals if it holds enough mass, else uniform ones.
+    if standard_interval(a, b) > 0.3 {
+        loop {
+            let z: f64 = StandardNormal.sample(rng);
+            if z >= a && z <= b {
+                return z;
+            }
+        }
+    }
+    loop {
+        let x = a + (b - a) * rng.random::<f64>();
+        if rng.random::<f64>() <= (-0.5 * x * x).exp() {
+            return x;
+        }
+    }
+}
+
 /// A failure frame from the primary's law given T1 <= N (inverse CDF).
 struct FailureFrames {
     cdf: Vec<f64>,
@@ -315,38 +379,62 @@ fn missed(
     let d = prefix + n0;
     let l = cholesky(&toeplitz(beta, d))
         .ok_or_else(|| CertifyError::Validation("the residual's window covariance is singular".into()))?;
-    // The shift: x* on the faulty frames, the conditional mean Σ_PF Σ_FF⁻¹ x* on the prefix.
+    // The tilt μ = L⁻¹m, m the dominating point x* of the faulty frames (see halfspace_miss_bound) with
+    // the prefix at its conditional mean Σ_PF Σ_FF⁻¹ x*.
     let x_star = halfspace_miss_bound(beta, means, threshold)?.dominating_point;
     let l_ff = cholesky(&toeplitz(beta, n0)).ok_or_else(|| CertifyError::Validation("singular fault window".into()))?;
-    let y = crate::miss_bound::cholesky_solve(&l_ff, &x_star);
+    let y = cholesky_solve(&l_ff, &x_star);
     let shift: Vec<f64> = (0..d)
         .map(|i| if i >= prefix { x_star[i - prefix] } else { (0..n0).map(|f| beta[(prefix + f) - i] * y[f]).sum() })
         .collect();
-    // a = L⁻¹ shift.
-    let mut a = vec![0.0; d];
+    let mut full = vec![0.0; d];
     for i in 0..d {
-        a[i] = (shift[i] - (0..i).map(|k| l[i][k] * a[k]).sum::<f64>()) / l[i][i];
+        full[i] = (shift[i] - (0..i).map(|k| l[i][k] * full[k]).sum::<f64>()) / l[i][i];
     }
-    let half_a2: f64 = 0.5 * a.iter().map(|v| v * v).sum::<f64>();
-    let sample = |rng: &mut ChaCha20Rng| -> f64 {
+    // Sequential conditional sampling with a tilt μ (Geweke-Hajivassiliou-Keane, tilted as in Botev's
+    // minimax method): z = L u, u_i ~ N(μ_i, 1) truncated to where z_i stays inside its frame's band
+    // given z_0 … z_{i-1}; the weight is Π P(band | before) · exp(μ_i²/2 - μ_i u_i).
+    let sample_with = |mu: &[f64], rng: &mut ChaCha20Rng| -> f64 {
         let k = frames.map_or(1, |f| f.draw(rng)) as i64;
-        let u = standard_normals(rng, d);
-        let z = lower_times(&l, &u);
+        let mut u = vec![0.0; d];
+        let mut log_weight = 0.0;
         for i in 0..d {
-            let value = z[i] + shift[i];
-            let inside = if i >= prefix {
-                (value + means[i - prefix]).abs() <= threshold
+            let c: f64 = (0..i).map(|j| l[i][j] * u[j]).sum();
+            let (lo, hi) = if i >= prefix {
+                (-threshold - means[i - prefix], threshold - means[i - prefix])
+            } else if k - ((prefix - i) as i64) < 1 {
+                // Prefix index i is frame k - prefix + i; frames before 1 are not tested.
+                (f64::NEG_INFINITY, f64::INFINITY)
             } else {
-                // Prefix index i is frame k - prefix + i; frames before 1 do not exist.
-                k - ((prefix - i) as i64) < 1 || value.abs() <= threshold
+                (-threshold, threshold)
             };
-            if !inside {
+            let (a, b) = ((lo - c) / l[i][i] - mu[i], (hi - c) / l[i][i] - mu[i]);
+            let p = standard_interval(a, b);
+            if p <= 0.0 {
                 return 0.0;
             }
+            u[i] = mu[i] + truncated_normal(rng, a, b);
+            log_weight += p.ln() + mu[i] * (0.5 * mu[i] - u[i]);
         }
-        let au: f64 = a.iter().zip(&u).map(|(x, y)| x * y).sum();
-        (-au - half_a2).exp()
+        log_weight.exp()
     };
+    // The tilt: none (plain GHK, exact for independent frames), the full dominating-point tilt, or half
+    // of it, whichever has the smallest coefficient of variation on a pilot batch of its own stream.
+    let candidates: [Vec<f64>; 3] = [vec![0.0; d], full.iter().map(|v| 0.5 * v).collect(), full];
+    let pilot_cv = |c: usize| -> f64 {
+        let mut rng = ChaCha20Rng::seed_from_u64(o.seed);
+        rng.set_stream((estimator << 40) | (1 << 39) | c as u64);
+        let mut s = Sums::default();
+        for _ in 0..BATCH {
+            s.add(sample_with(&candidates[c], &mut rng));
+        }
+        let e = s.estimate();
+        if e.value > 0.0 { e.cv } else { f64::INFINITY }
+    };
+    let cvs: Vec<f64> = (0..3).map(pilot_cv).collect();
+    let best = (0..3).fold(0, |b, c| if cvs[c] < cvs[b] { c } else { b });
+    let mu = &candidates[best];
+    let sample = |rng: &mut ChaCha20Rng| sample_with(mu, rng);
     let mut e = run(o, estimator, &sample);
     if frames.is_some() {
         // Healthy frames before K - L are not tested: at most P(alarm there) <= N p1 of M(K) more.

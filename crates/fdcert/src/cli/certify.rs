@@ -314,13 +314,13 @@ pub(super) fn table(o: &Outcome) -> String {
             "  validation by importance sampling (seed {}, window L = {} frames, 95 % intervals):",
             v.seed, v.window
         );
-        let est = |s: &mut String, name: &str, e: &Estimate, against: Option<&Metric>| {
+        let est = |s: &mut String, name: &str, e: &Estimate, against: Option<&Metric>, combined: bool| {
             let verdict = match against.and_then(|m| agrees(m, e)) {
                 Some(true) => "agrees",
                 Some(false) => "DISAGREES",
                 None => "",
             };
-            let diagnostics = if e.cv.is_finite() {
+            let diagnostics = if !combined {
                 format!(
                     "n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum",
                     e.samples, e.cv, e.ess, e.max_weight_share
@@ -334,10 +334,10 @@ pub(super) fn table(o: &Outcome) -> String {
                 name, e.value, e.ci_low, e.ci_high
             );
         };
-        est(&mut s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm));
-        est(&mut s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection));
-        est(&mut s, "E[M(K)], K from the failure law", &v.missed_average, None);
-        est(&mut s, "P_S,N over the window", &v.p_system, Some(&at.p_system));
+        est(&mut s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm), false);
+        est(&mut s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection), false);
+        est(&mut s, "E[M(K)], K from the failure law", &v.missed_average, None, false);
+        est(&mut s, "P_S,N over the window", &v.p_system, Some(&at.p_system), true);
     }
     s
 }
