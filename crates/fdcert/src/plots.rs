@@ -92,6 +92,8 @@ pub fn threshold_figure(
     title: &str,
 ) -> Figure {
     let (x0, x1) = sweep.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    // Three decades below the smallest P_S,N (or the requirement): the false alarm's far tail is cut there.
+    let floor = sweep.iter().map(|p| p.2).chain(requirement).filter(|v| *v > 0.0).fold(f64::INFINITY, f64::min) / 1e3;
     let mut series = vec![
         Series {
             name: format!("P_S,N ({})", kinds.1),
@@ -101,7 +103,7 @@ pub fn threshold_figure(
         },
         Series {
             name: format!("N-step false alarm ({})", kinds.0),
-            points: sweep.iter().filter(|p| p.1 > 0.0).map(|p| (p.0, p.1)).collect(),
+            points: sweep.iter().filter(|p| p.1 > 0.0 && p.1 >= floor).map(|p| (p.0, p.1)).collect(),
             color: 1,
             stroke: Stroke::Dashed,
         },
@@ -114,7 +116,7 @@ pub fn threshold_figure(
             stroke: Stroke::Solid,
         });
     }
-    let values = sweep.iter().flat_map(|p| [p.1, p.2]).chain(requirement);
+    let values = sweep.iter().flat_map(|p| [p.1, p.2]).filter(|v| *v >= floor).chain(requirement);
     Figure {
         panels: vec![Panel {
             title: title.to_string(),

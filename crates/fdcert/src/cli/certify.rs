@@ -165,6 +165,7 @@ pub(super) fn document(o: &Outcome) -> Value {
         "threshold": at.threshold,
         "threshold_over_sigma": at.threshold / o.problem.nominal_sd(),
         "sigma": o.problem.nominal_sd(),
+        "beta": &o.problem.nominal_statistics().0[..3],
         "frames": at.frames,
         "n0": timing.n0,
         "rate_hz": timing.rate_hz,
@@ -266,6 +267,27 @@ pub(super) fn table(o: &Outcome) -> String {
         s,
         "  window N = {} frames ({} h at {} Hz), N0 = {}; the residual is stationary at frame 1 (no fault before the failure frame)",
         at.frames, t.hours, t.rate_hz, t.n0
+    );
+    let beta = o.problem.nominal_statistics().0;
+    let _ = writeln!(
+        s,
+        "  residual autocovariances{} β0, β1, β2 = {:.6e}, {:.6e}, {:.6e}",
+        if o.problem.model().ranges().is_empty() { "" } else { " at the nominal Δ" },
+        beta[0],
+        beta[1],
+        beta[2]
+    );
+    let means = o.problem.nominal_statistics().1;
+    let last = means[means.len() - 1];
+    let peak = means.iter().fold(0.0f64, |a, m| if m.abs() > a.abs() { *m } else { a });
+    let _ = writeln!(
+        s,
+        "  fault response over the N0 frames from the failure: {:.6} at the first, {:.6} ({:.3} σ) at the last, largest {:.6} ({:.3} σ)",
+        means[0],
+        last,
+        last / sd,
+        peak,
+        peak / sd
     );
     let row = |s: &mut String, name: &str, m: &Metric| {
         let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", name, with_band(m), m.kind.name(), m.method);

@@ -12,7 +12,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 /// Thresholds of the report's sweep.
-const SWEEP_POINTS: usize = 33;
+const SWEEP_POINTS: usize = 65;
 
 fn out(e: OutputError) -> CliError {
     CliError::Input(e.to_string())
@@ -48,7 +48,7 @@ pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
     )
     .map_err(out)?;
     let kind = at.metrics.missed_detection.kind.name();
-    missed_detection_figure(&missed, kind, &format!("{title}: missed detection after a failure at frame k"))
+    missed_detection_figure(&missed, kind, "Missed detection after a failure at frame k")
         .write(dir, "missed_detection")
         .map_err(out)?;
     // False alarm and P_S,N against the threshold, around the chosen one.
@@ -74,7 +74,7 @@ pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
         (at.metrics.false_alarm.kind.name(), at.p_system.kind.name()),
         window_requirement,
         (at.threshold, at.p_system.value),
-        &format!("{title}: N-step false alarm and P_S,N against the threshold"),
+        "N-step false alarm and P_S,N over the window against the threshold",
     )
     .write(dir, "threshold_sweep")
     .map_err(out)?;
