@@ -58,11 +58,13 @@ pub struct Report {
     section: String,
     checks: Vec<Check>,
     notes: Vec<(String, String)>,
+    /// (section, SVG path) of every figure an item wrote.
+    figures: Vec<(String, PathBuf)>,
 }
 
 impl Report {
     pub fn new(dir: PathBuf) -> Self {
-        Report { dir, section: String::new(), checks: Vec::new(), notes: Vec::new() }
+        Report { dir, section: String::new(), checks: Vec::new(), notes: Vec::new(), figures: Vec::new() }
     }
 
     /// Start the section of one reproduction item.
@@ -93,6 +95,12 @@ impl Report {
 
     /// Record a paragraph (a table of computed values, a reading that was
     /// chosen) shown under the current item after the verdict tables.
+    /// Writes `dir/stem.svg` and `.png` and shows the SVG in report.html beside the item's checks.
+    pub fn figure(&mut self, figure: &fdcert::figure::Figure, dir: &std::path::Path, stem: &str) {
+        let [svg, _png] = figure.write(dir, stem).expect("the reproduction folder is writable");
+        self.figures.push((self.section.clone(), svg));
+    }
+
     pub fn note(&mut self, text: &str) {
         self.notes.push((self.section.clone(), text.to_string()));
     }
@@ -163,6 +171,66 @@ impl Report {
         }
         let path = self.dir.join("report.md");
         std::fs::write(&path, md)?;
+        std::fs::write(self.dir.join("report.html"), self.html())?;
         Ok(path)
+    }
+}
+
+fn escape(t: &str) -> String {
+    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+impl Report {
+    /// report.html: the summary, then each item with its checks, its figures inline and its notes.
+    fn html(&self) -> String {
+        let mut h = String::from(
+            "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>fdcert reproduction report</title>\n<style>\
+             body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse;margin:1em 0}\
+             td,th{border:1px solid #bbb;padding:3px 6px;text-align:left;vertical-align:top}\
+             .Pass{background:#e8f5e9}.Fail{background:#ffebee}.Paper{background:#fff8e1}.Not{background:#eceff1}\
+             </style></head><body>\n<h1>fdcert reproduction report</h1>\n",
+        );
+        let _ = writeln!(h, "<p>{}</p>\n<ul>", escape(&self.summary()));
+        for p in fdcert::papers::ALL {
+            let _ = writeln!(h, "<li><code>{}</code>: {}</li>", p.id, escape(&p.citation()));
+        }
+        h.push_str("</ul>\n");
+        let mut sections: Vec<&str> = Vec::new();
+        for s in self.checks.iter().map(|c| c.section.as_str()).chain(self.figures.iter().map(|f| f.0.as_str())) {
+            if !sections.contains(&s) {
+                sections.push(s);
+            }
+        }
+        for section in sections {
+            let _ = writeln!(h, "<h2 id=\"{0}\">{0}</h2>", escape(section));
+            let rows: Vec<&Check> = self.checks.iter().filter(|c| c.section == section).collect();
+            if !rows.is_empty() {
+                h.push_str("<table><tr><th>verdict</th><th>claim</th><th>published</th><th>computed</th><th>tolerance</th><th>evidence</th></tr>\n");
+                for c in rows {
+                    let class = c.verdict.heading().split_whitespace().next().unwrap_or("");
+                    let _ = writeln!(
+                        h,
+                        "<tr class=\"{class}\"><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                        escape(c.verdict.heading()),
+                        escape(&c.claim),
+                        escape(&c.published),
+                        escape(&c.computed),
+                        escape(&c.tolerance),
+                        escape(&c.evidence)
+                    );
+                }
+                h.push_str("</table>\n");
+            }
+            for (_, svg) in self.figures.iter().filter(|f| f.0 == section) {
+                if let Ok(text) = std::fs::read_to_string(svg) {
+                    let _ = writeln!(h, "<div>{text}</div>");
+                }
+            }
+            for (_, text) in self.notes.iter().filter(|n| n.0 == section) {
+                let _ = writeln!(h, "<p>{}</p>", escape(text));
+            }
+        }
+        h.push_str("</body></html>\n");
+        h
     }
 }

@@ -89,7 +89,7 @@ fn fault_figure(r: &mut Report, channel: usize, fig: &str) -> [(Vec<f64>, Vec<f6
         panel_size: (900, 560),
     };
     let out = r.dir().join(DIR);
-    figure.write(&out, &fig.to_lowercase().replace(". ", "")).expect("writable");
+    r.figure(&figure, &out, &fig.to_lowercase().replace(". ", ""));
     let rows: Vec<Vec<f64>> = ks
         .iter()
         .map(|&k| {
@@ -219,7 +219,8 @@ fn metric_figure(
         }],
         panel_size: (900, 560),
     };
-    fig.write(&r.dir().join(DIR), stem).expect("writable");
+    let dir = r.dir().join(DIR);
+    r.figure(&fig, &dir, stem);
 }
 
 fn reference() -> Value {
@@ -439,7 +440,7 @@ pub fn sensitivity(r: &mut Report) {
         panel_size: (900, 560),
     };
     let out = r.dir().join(DIR);
-    fig.write(&out, "sensitivity_noise").expect("writable");
+    r.figure(&fig, &out, "sensitivity_noise");
     let mut header = vec!["t_min".to_string()];
     for scale in [1, 100, 400, 1000] {
         for e in EPS {

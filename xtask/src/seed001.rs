@@ -36,12 +36,11 @@ pub fn fig4(r: &mut Report) {
     write_csv(&out.join("fig4.csv"), &header, &wc.grid_rows()).expect("writable");
     write_csv(&out.join("fig4_envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &env.boundary_rows())
         .expect("writable");
-    fdcert::plots::worst_case_figure(
+    let figure = fdcert::plots::worst_case_figure(
         &wc,
         "Hu & Seiler (worst-case false alarm) Fig. 4: sampled bounds and α_N^(2), aileron example (T = 45, N = 3.6e5)",
-    )
-    .write(&out, "fig4")
-    .expect("writable");
+    );
+    r.figure(&figure, &out, "fig4");
 
     let ratios: Vec<f64> = wc.grid.iter().map(|g| g.extended_sidak / g.sidak).collect();
     let (rmin, rmax) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));

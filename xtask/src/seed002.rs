@@ -106,7 +106,7 @@ pub fn fig3(r: &mut Report) {
         }],
         panel_size: (900, 580),
     };
-    fig.write(&out, "fig3").expect("writable");
+    r.figure(&fig, &out, "fig3");
 }
 
 fn optimum(s: &ThresholdDuplex, f: f64) -> Optimum {
@@ -201,7 +201,7 @@ pub fn fig4(r: &mut Report) {
         ],
         panel_size: (900, 460),
     };
-    fig.write(&out, "fig4").expect("writable");
+    r.figure(&fig, &out, "fig4");
 }
 
 /// Fig. 5: single-frame and N-step ROC curves at f/σ = 3.5 with the optimum.
@@ -251,5 +251,5 @@ pub fn fig5(r: &mut Report) {
         }],
         panel_size: (900, 580),
     };
-    fig.write(&out, "fig5").expect("writable");
+    r.figure(&fig, &out, "fig5");
 }

@@ -502,7 +502,7 @@ pub fn fig_a2_3(r: &mut Report) {
         }
     }
     write_csv(&out.join("figA_2_3.csv"), &["p", "t", "J_star"], &csv).expect("writable");
-    Figure {
+    let figure = Figure {
         panels: vec![Panel {
             title: "Weiss et al. 1985 Fig. A-2-3: robust redundancy J*(p, t), F-100 at PLA 60/65/70 (expm, Δt = 0.02 s, Σ = I, R = 0)".into(),
             x: Axis { label: "number of parity relations t".into(), range: (1.0, 12.0), scale: Scale::Linear },
@@ -511,9 +511,8 @@ pub fn fig_a2_3(r: &mut Report) {
             markers: vec![],
         }],
         panel_size: (900, 580),
-    }
-    .write(&out, "figA_2_3")
-    .expect("writable");
+    };
+    r.figure(&figure, &out, "figA_2_3");
     // Table A-2-2 beside the computed G of p = 2, t = 5.
     let printed = PlaPoint::table_a_2_2();
     let ours = g2.expect("p = 2 computed");

@@ -302,7 +302,7 @@ pub fn figs5_3_to_5_7(r: &mut Report) {
         ],
         panel_size: (900, 380),
     };
-    fig.write(&out, "figs5_3_to_5_7").expect("writable");
+    r.figure(&fig, &out, "figs5_3_to_5_7");
     let rows: Vec<Vec<f64>> = (0..t.len())
         .map(|k| {
             let mut row = vec![t[k]];
