@@ -29,6 +29,19 @@ pub enum Algorithm {
     Shift,
 }
 
+impl Algorithm {
+    /// The spec's name of the algorithm (`auto`, `general-chain`, `restricted`, `superposition`, `shift`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Auto => "auto",
+            Algorithm::GeneralChain => "general-chain",
+            Algorithm::Restricted => "restricted",
+            Algorithm::Superposition => "superposition",
+            Algorithm::Shift => "shift",
+        }
+    }
+}
+
 /// Exact sums, or sums with a rigorous error bound at a tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Precision {

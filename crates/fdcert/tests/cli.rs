@@ -251,7 +251,7 @@ fn analyze_combines_a_plant_and_a_filter() {
     let out = fdcert(&["analyze", &example("plant_filter.toml"), "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(doc["algorithm"].as_str(), Some("Shift"), "an LTI plant and filter are shifted");
+    assert_eq!(doc["algorithm"].as_str(), Some("shift"), "an LTI plant and filter are shifted");
     let pd = doc["thresholds"][0]["p_d"].as_array().unwrap();
     assert!(pd.last().and_then(|v| v.as_f64()).is_some_and(|d| d > 0.99), "{pd:?}");
     let bad = std::fs::read_to_string(example("plant_filter.toml")).unwrap().replace("fault = 1", "fault = 2");

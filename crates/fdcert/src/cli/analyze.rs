@@ -359,7 +359,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         let doc = json!({
             "reference": crate::papers::WHEELER.json(),
             "title": spec.title,
-            "algorithm": format!("{:?}", result.algorithm),
+            "algorithm": result.algorithm.name(),
             "discretization": discretization,
             "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
             "thresholds": result.thresholds.iter().zip(&spec.thresholds).map(|(s, &eps)| json!({
@@ -385,30 +385,50 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         if !spec.title.is_empty() {
             println!("{}", spec.title);
         }
+        let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+        let bound = match precision {
+            Precision::Exact => None,
+            Precision::Bounded { tol } => Some(tol),
+        };
         println!(
-            "metrics of Wheeler et al.: {:?}, {discretization}, {} components, {} steps",
-            result.algorithm,
-            components.len(),
-            result.k.len()
+            "metrics of Wheeler et al.: {} algorithm, {discretization}, {}, {}{}",
+            result.algorithm.name(),
+            plural(components.len(), "component", "components"),
+            plural(result.k.len(), "step", "steps"),
+            bound.map_or(String::new(), |b| format!(", bounded: every number within {b:e}"))
         );
+        // A probability as a table cell: 0 and 1 plainly, below a bounded run's resolution as "< bound".
+        let cell = |p: f64| -> String {
+            match bound {
+                Some(b) if p < b => format!("< {b:.0e}"),
+                _ if p == 0.0 => "0".into(),
+                _ if p == 1.0 => "1".into(),
+                // Near 1, the distance to 1 is what the digits must show.
+                _ if p > 0.9999 && p < 1.0 => format!("1 - {:.2e}", 1.0 - p),
+                _ => format!("{p:.4e}"),
+            }
+        };
+        let stride = result.k.len().div_ceil(12).max(1);
+        if stride > 1 {
+            println!("  (every {stride}th of {} steps; --json or --out for all)", result.k.len());
+        }
         for (s, eps) in result.thresholds.iter().zip(&spec.thresholds) {
             println!("  ε = {eps}");
             println!(
                 "  {:>8} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
                 "k", "t, s", "P^TN", "P^FP", "P^FN", "P^TP", "P^D", "P^F"
             );
-            let stride = result.k.len().div_ceil(12).max(1);
             for (i, m) in s.steps.iter().enumerate().step_by(stride) {
                 println!(
-                    "  {:>8} {:>10.2} {:>11.4e} {:>11.4e} {:>11.4e} {:>11.4e} {:>11} {:>11.4e}",
+                    "  {:>8} {:>10.2} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
                     result.k[i],
                     result.k[i] as f64 * dt,
-                    m.p_tn,
-                    m.p_fp,
-                    m.p_fn,
-                    m.p_tp,
-                    m.p_d.map_or("-".into(), |d| format!("{d:.4e}")),
-                    m.p_f
+                    cell(m.p_tn),
+                    cell(m.p_fp),
+                    cell(m.p_fn),
+                    cell(m.p_tp),
+                    m.p_d.map_or("-".into(), cell),
+                    cell(m.p_f)
                 );
             }
         }
