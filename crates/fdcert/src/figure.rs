@@ -169,7 +169,14 @@ where
     for s in &p.series {
         let style = ShapeStyle::from(color(s.color)).stroke_width(2);
         let c = color(s.color);
-        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2));
+        // The legend's sample is drawn in the series' own stroke: two short dashes for a dashed one.
+        let dashed = s.stroke == Stroke::Dashed;
+        let legend = move |(x, y): (i32, i32)| {
+            let gap = if dashed { 6 } else { 0 };
+            EmptyElement::at((0, 0))
+                + PathElement::new(vec![(x, y), (x + 12 - gap / 2, y)], c.stroke_width(2))
+                + PathElement::new(vec![(x + 12 + gap / 2, y), (x + 24, y)], c.stroke_width(2))
+        };
         match s.stroke {
             Stroke::Solid => chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?,
             Stroke::Dashed => chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))?,
@@ -227,8 +234,38 @@ impl Figure {
         let png = dir.join(format!("{stem}.png"));
         draw_all(SVGBackend::new(&svg, size).into_drawing_area(), self).map_err(|e| OutputError::new(&svg, e))?;
         draw_all(BitMapBackend::new(&png, size).into_drawing_area(), self).map_err(|e| OutputError::new(&png, e))?;
+        record(&svg);
+        record(&png);
         Ok([svg, png])
     }
+}
+
+/// Every file this process has written through [`write_csv`], [`Figure::write`] and
+/// [`write_file`], in order: the CLI lists them after `--out`.
+static WRITTEN: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn record(path: &Path) {
+    if let Ok(mut w) = WRITTEN.lock() {
+        w.push(path.to_path_buf());
+    }
+}
+
+/// The files written so far, emptied.
+pub fn take_written() -> Vec<PathBuf> {
+    WRITTEN.lock().map(|mut w| std::mem::take(&mut *w)).unwrap_or_default()
+}
+
+/// Writes a text file (a report), creating its folder, and records it.
+///
+/// # Errors
+/// [`OutputError`] naming the file.
+pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
+    }
+    std::fs::write(path, text).map_err(|e| OutputError::new(path, e))?;
+    record(path);
+    Ok(())
 }
 
 /// Writes a CSV table with a header row; numbers in shortest round-trip form.
@@ -238,12 +275,25 @@ impl Figure {
 pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), OutputError> {
     let mut text = header.join(",");
     text.push('\n');
+    // Whole numbers (frame indices, counts) plainly, others in shortest round-trip form, NaN (a value
+    // that does not exist, e.g. P^D before any failure is possible) as an empty cell.
+    let cell = |v: f64| -> String {
+        if v.is_nan() {
+            String::new()
+        } else if v.fract() == 0.0 && v.abs() < 1e15 {
+            format!("{}", v as i64)
+        } else {
+            format!("{v:e}")
+        }
+    };
     for row in rows {
-        let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+        let cells: Vec<String> = row.iter().map(|&v| cell(v)).collect();
         let _ = writeln!(text, "{}", cells.join(","));
     }
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
     }
-    std::fs::write(path, text).map_err(|e| OutputError::new(path, e))
+    std::fs::write(path, text).map_err(|e| OutputError::new(path, e))?;
+    record(path);
+    Ok(())
 }

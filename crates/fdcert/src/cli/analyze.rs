@@ -440,9 +440,14 @@ fn write_outputs(dir: &std::path::Path, title: &str, a: &Analysis, dt: f64) -> R
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
     let mut header = vec!["k".to_string(), "t_s".into(), "mean".into(), "std".into(), "p_h1".into()];
-    for (j, _) in a.thresholds.iter().enumerate() {
+    // Columns named by their threshold: p_tn_eps_2, p_fp_eps_2, … (an empty p_d where P^D is undefined).
+    for (j, s) in a.thresholds.iter().enumerate() {
+        let eps = match &s.threshold {
+            Threshold::Constant(e) => format!("{e}"),
+            Threshold::Sequence(_) => format!("seq{j}"),
+        };
         for n in ["p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "error_bound"] {
-            header.push(format!("{n}_{j}"));
+            header.push(format!("{n}_eps_{eps}"));
         }
     }
     let rows: Vec<Vec<f64>> =

@@ -3,7 +3,7 @@
 
 use super::CliError;
 use super::certify::{Outcome, agrees, class_name, document, table, with_band};
-use crate::figure::{OutputError, write_csv};
+use crate::figure::{OutputError, write_csv, write_file};
 use crate::plots::{missed_detection_figure, threshold_figure};
 use fdcert_certify::Certification;
 use fdcert_reliability::FdiPerformance;
@@ -80,12 +80,12 @@ pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
     .map_err(out)?;
     let doc = document(o);
     let json = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?;
-    std::fs::write(dir.join("certify.json"), &json).map_err(|e| CliError::Input(e.to_string()))?;
+    write_file(&dir.join("certify.json"), &json).map_err(out)?;
     let md = markdown(o, &title);
-    std::fs::write(dir.join("report.md"), &md).map_err(|e| CliError::Input(e.to_string()))?;
+    write_file(&dir.join("report.md"), &md).map_err(out)?;
     let svg = |stem: &str| std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap_or_default();
     let html = html(o, &title, &[svg("missed_detection"), svg("threshold_sweep")]);
-    std::fs::write(dir.join("report.html"), html).map_err(|e| CliError::Input(e.to_string()))?;
+    write_file(&dir.join("report.html"), &html).map_err(out)?;
     Ok(())
 }
 

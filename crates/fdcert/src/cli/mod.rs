@@ -101,7 +101,15 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(&args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            // `--out`: say what was written (on stderr, so a JSON document on stdout stays clean).
+            let written = crate::figure::take_written();
+            if !written.is_empty() {
+                let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+                eprintln!("fdcert: wrote {} files: {}", names.len(), names.join(", "));
+            }
+            ExitCode::SUCCESS
+        }
         Err(CliError::Input(m)) => {
             eprintln!("fdcert: {m}");
             ExitCode::from(2)
