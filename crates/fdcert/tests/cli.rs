@@ -83,7 +83,7 @@ fn out_writes_csv_and_figures() {
         assert!(meta.len() > 100, "{f} is empty");
     }
     let table = String::from_utf8_lossy(&out.stdout);
-    assert!(table.contains("P_S,N, system failure (14)"));
+    assert!(table.contains("P_S,N, system failure, eq. (14)"));
 }
 
 #[test]

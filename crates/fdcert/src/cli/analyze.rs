@@ -480,7 +480,8 @@ fn write_outputs(dir: &std::path::Path, title: &str, a: &Analysis, dt: f64) -> R
             [
                 Series {
                     name: format!("P^D, ε = {eps}"),
-                    points: pts(|m| m.p_d.unwrap_or(0.0)),
+                    // P^D is undefined while no failure is possible (P(H1, k) = 0): not drawn there.
+                    points: a.k.iter().zip(&s.steps).filter_map(|(&k, m)| m.p_d.map(|d| (k as f64 * dt, d))).collect(),
                     color: j,
                     stroke: Stroke::Solid,
                 },

@@ -248,16 +248,16 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
     );
     if let Some(env) = &wc.envelope {
         println!(
-            "  spectral-envelope bound alpha_N^(2) = {:.6e} (at {}(c = {:.4}), {} panels, last change {:.1e}); ratio to the gridded worst case {:.5}",
+            "  spectral-envelope bound α_N^(2) = {:.6e}, attained on the {} edge of the (β0, β1) set at the switching frequency c = {:.4} rad/frame ({} frequency panels, last change {:.1e}); ratio to the gridded worst case {:.5}",
             env.alpha_n2,
-            operator_name(env.attained_at.operator),
+            if env.attained_at.operator == BoundaryOperator::Lower { "lower (M⁻)" } else { "upper (M⁺)" },
             env.attained_at.c,
             env.panels,
             env.last_change,
             env.alpha_n2 / w.extended_sidak
         );
         println!(
-            "  robust H2: beta0* <= {:.6} (envelope, eq. (30)); worst-case Sidak bound from it {:.6e}",
+            "  robust H2: the worst-case variance β0* <= {:.6} (envelope, eq. (30)); the worst-case Sidak bound from it {:.6e}",
             env.beta0_range.1, env.robust_sidak
         );
     } else {
