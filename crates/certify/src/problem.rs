@@ -15,7 +15,7 @@
 use crate::error::{CertifyError, require};
 use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
 use crate::miss_bound::halfspace_miss_bound;
-use crate::residual::{FaultSignal, ResidualClass, ResidualModel, check_fault};
+use crate::residual::{FaultSignal, ResidualClass, ResidualModel};
 use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
@@ -174,7 +174,7 @@ impl Problem {
         duplex: Duplex,
         options: Options,
     ) -> Result<Self, CertifyError> {
-        check_fault(&fault)?;
+        fault.check()?;
         let frames = timing.frames()?;
         require(timing.n0 >= 1, "timing.n0", timing.n0 as f64, "at least 1 frame")?;
         require(timing.n0 <= 100_000, "timing.n0", timing.n0 as f64, "at most 100000 frames")?;
@@ -426,15 +426,5 @@ impl Problem {
             searched: (lo, hi),
             curve: grid.into_iter().zip(values).collect(),
         })
-    }
-
-    /// The kind P_S,N has for this problem (the same at every threshold).
-    pub fn kind(&self) -> Kind {
-        match (self.grid.is_empty(), self.nominal.class) {
-            (true, ResidualClass::General) => Kind::UpperBound,
-            (true, _) => Kind::Exact,
-            (false, _) if self.robust.is_some() => Kind::UpperBound,
-            (false, _) => Kind::Estimate,
-        }
     }
 }

@@ -44,7 +44,8 @@ impl FaultSignal {
         }
     }
 
-    fn check(&self) -> Result<(), CertifyError> {
+    /// The fault's size or slope must be finite.
+    pub(crate) fn check(&self) -> Result<(), CertifyError> {
         let (name, v) = match *self {
             FaultSignal::Bias { size } => ("fault.size", size),
             FaultSignal::Ramp { slope } => ("fault.slope", slope),
@@ -263,11 +264,6 @@ fn fault_column_check(m: &StateSpace, channels: usize) -> Result<(), CertifyErro
         .into());
     }
     Ok(())
-}
-
-/// The fault signal's check, for the problem's constructor.
-pub(crate) fn check_fault(fault: &FaultSignal) -> Result<(), CertifyError> {
-    fault.check()
 }
 
 #[cfg(test)]

@@ -182,27 +182,6 @@ fn run(options: &ValidationOptions, estimator: u64, sample: &(impl Fn(&mut ChaCh
     total.estimate()
 }
 
-/// |Z| conditioned on |Z| > a, a >= 0 (Robert 1995: exponential proposals beyond 1).
-fn tail_normal(rng: &mut ChaCha20Rng, a: f64) -> f64 {
-    if a < 1.0 {
-        loop {
-            let z: f64 = StandardNormal.sample(rng);
-            if z.abs() > a {
-                return z.abs();
-            }
-        }
-    }
-    let lambda = 0.5 * (a + (a * a + 4.0).sqrt());
-    loop {
-        let e: f64 = Exp1.sample(rng);
-        let x = a + e / lambda;
-        let u: f64 = rng.random();
-        if u <= (-0.5 * (x - lambda) * (x - lambda)).exp() {
-            return x;
-        }
-    }
-}
-
 /// L y for the lower-triangular L.
 fn lower_times(l: &[Vec<f64>], u: &[f64]) -> Vec<f64> {
     l.iter().enumerate().map(|(i, row)| (0..=i).map(|k| row[k] * u[k]).sum()).collect()
@@ -262,7 +241,7 @@ fn false_alarm(
     let sample = |rng: &mut ChaCha20Rng| -> f64 {
         let j = rng.random_range(1..=n) as i64;
         let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
-        let r_j = sign * sd * tail_normal(rng, t);
+        let r_j = sign * sd * truncated_normal(rng, t, f64::INFINITY);
         let noise = lower_times(&l, &standard_normals(rng, others.len()));
         let mut count = 1u32;
         for (idx, &i) in others.iter().enumerate() {

@@ -175,13 +175,12 @@ fn a_first_order_residual_is_exact_and_an_uncertain_one_bounded() {
     let p = problem(ResidualModel::new(ar1, &[]).unwrap(), FaultSignal::Bias { size: 3.5 }, 20, 1.0, (1000.0, 1000.0));
     let c = p.certify(5.0).unwrap();
     assert_eq!(c.p_system.kind, Kind::Exact);
-    assert_eq!(p.kind(), Kind::Exact);
     // The missed detection never grows with the failure frame, and is at most M(1).
     let perf = c.metrics.performance(20, p.frames()).unwrap();
     assert!((1..p.frames()).step_by(997).all(|k| perf.missed(k + 1) <= perf.missed(k) * (1.0 + 1e-12)));
     let u =
         problem(uncertain_first_order(0.5, (-0.1, 0.1)), FaultSignal::Ramp { slope: 0.5 }, 10, 0.1, (1000.0, 1000.0));
-    assert_eq!(u.kind(), Kind::UpperBound);
+    assert_eq!(u.certify(0.5).unwrap().p_system.kind, Kind::UpperBound);
 }
 
 #[test]
