@@ -33,4 +33,7 @@ pub enum FaultChainError {
     /// a general-chain enumeration of a horizon it cannot finish).
     #[error("{0}")]
     Unsupported(String),
+    /// Shards given to [`merge`](crate::merge) do not make one analysis.
+    #[error("the shards do not make one analysis: {0}")]
+    Shards(String),
 }

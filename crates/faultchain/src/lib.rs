@@ -14,6 +14,7 @@
 //! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
+//! | shards that merge bit-identically | [`Shard`], [`analyze_shard`], [`PartialAnalysis`], [`merge`] | eqs. (5)-(6) |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
 //! component's failure time τ is in {1, 2, …} (docs/papers/seed000.md R4).  Memory
@@ -27,6 +28,7 @@ mod metrics;
 mod model;
 mod oracle;
 mod response;
+mod shard;
 
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
@@ -34,3 +36,4 @@ pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, 
 pub use model::{Detector, FaultComponent, FaultSignal, Threshold, combined_system};
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};
+pub use shard::{PartialAnalysis, Shard, analyze_shard, merge};

@@ -7,12 +7,14 @@ use crate::error::FaultChainError;
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
+use crate::shard::Shard;
 use fdcert_gauss::{norm_sf, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
 /// Which algorithm of seed 000 Table I computes the sums.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
     /// Shift for an LTI system, superposition otherwise.
     Auto,
@@ -88,7 +90,7 @@ impl std::fmt::Debug for AnalysisOptions<'_> {
 
 /// The c with 2 Q(c) P(H_1) = tol/2 (bisection on the normal tail), so that
 /// skipping every term beyond c standard deviations costs at most half the
-/// tolerance (the interpolation of [`interpolated_sums`] may take the rest).
+/// tolerance (the interpolation of [`interpolated_parts`] may take the rest).
 fn cutoff_for(tol: f64, p_h1: f64) -> Cutoff {
     let target = if p_h1 > 0.0 { 0.5 * tol / (2.0 * p_h1) } else { 1.0 };
     if target >= 0.5 {
@@ -225,55 +227,93 @@ impl StepData<'_> {
 }
 
 /// Options of component 0 per parallel task.
-const CHUNK: usize = 256;
+pub(crate) const CHUNK: usize = 256;
 
-/// Σ over component 0's options 0..`options`, cut into fixed chunks run in
-/// parallel and added in chunk order, so the result is bit-identical
-/// whatever the thread count.
-fn chunked_sum(
-    d: &StepData<'_>,
-    options: usize,
-    part: impl Fn(std::ops::Range<usize>, &mut [[f64; 3]]) + Sync,
-) -> Vec<[f64; 3]> {
-    let chunks: Vec<std::ops::Range<usize>> =
-        (0..options).step_by(CHUNK).map(|s| s..(s + CHUNK).min(options)).collect();
-    let partial: Vec<Vec<[f64; 3]>> = chunks
-        .par_iter()
-        .map(|r| {
-            let mut acc = vec![[0.0; 3]; d.eps.len()];
-            part(r.clone(), &mut acc);
-            acc
-        })
-        .collect();
-    let mut total = vec![[0.0; 3]; d.eps.len()];
-    for p in partial {
-        for (t, v) in total.iter_mut().zip(p) {
-            for (a, b) in t.iter_mut().zip(v) {
-                *a += b;
+/// Adds `p` into `total`, elementwise.
+fn add_into(total: &mut [[f64; 3]], p: &[[f64; 3]]) {
+    for (t, v) in total.iter_mut().zip(p) {
+        for (a, b) in t.iter_mut().zip(v) {
+            *a += b;
+        }
+    }
+}
+
+/// The failed-tuple sums of one step as the parts they are added from: the
+/// terms outside the chunked sum (`base`, only where bounded mode
+/// interpolates), and the partial sum of each fixed chunk of component 0's
+/// options.  A shard holds the chunks of its range; [`StepParts::total`]
+/// adds them in chunk order, so any split gives the same bits.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepParts {
+    pub base: Option<Vec<[f64; 3]>>,
+    pub first_chunk: usize,
+    pub total_chunks: usize,
+    pub chunks: Vec<Vec<[f64; 3]>>,
+}
+
+impl StepParts {
+    /// base + (((0 + c_0) + c_1) + …), per threshold: (TP, FN, error bound).
+    pub(crate) fn total<'a>(
+        base: Option<&[[f64; 3]]>,
+        chunks: impl IntoIterator<Item = &'a [[f64; 3]]>,
+        thresholds: usize,
+    ) -> Vec<[f64; 3]> {
+        let mut streamed = vec![[0.0; 3]; thresholds];
+        for c in chunks {
+            add_into(&mut streamed, c);
+        }
+        match base {
+            None => streamed,
+            Some(b) => {
+                let mut t = b.to_vec();
+                add_into(&mut t, &streamed);
+                t
             }
         }
     }
-    total
+}
+
+/// Component 0's options 0..`options` cut into chunks of [`CHUNK`]; the
+/// partial sums of the chunks in `shard`'s range, run in parallel.
+fn chunk_partials(
+    d: &StepData<'_>,
+    options: usize,
+    shard: Shard,
+    base: Option<Vec<[f64; 3]>>,
+    part: impl Fn(std::ops::Range<usize>, &mut [[f64; 3]]) + Sync,
+) -> StepParts {
+    let total_chunks = options.div_ceil(CHUNK);
+    let mine = shard.range(total_chunks);
+    let chunks = mine
+        .clone()
+        .into_par_iter()
+        .map(|c| {
+            let mut acc = vec![[0.0; 3]; d.eps.len()];
+            part(c * CHUNK..((c + 1) * CHUNK).min(options), &mut acc);
+            acc
+        })
+        .collect();
+    StepParts { base: if shard.index() == 0 { base } else { None }, first_chunk: mine.start, total_chunks, chunks }
 }
 
 /// Σ over tuples with at least one failure of p(τ)·[P(|r| > ε), P(|r| <= ε)],
-/// per threshold: (TP, FN).  Deterministic whatever the thread count: the
-/// top-level options are cut into fixed chunks whose partial sums are added
-/// in chunk order.
-pub(crate) fn failed_sums(d: &StepData<'_>) -> Vec<[f64; 3]> {
+/// per threshold: (TP, FN), as the parts `shard` computes.  Deterministic
+/// whatever the thread count: the top-level options are cut into fixed
+/// chunks whose partial sums are added in chunk order.
+pub(crate) fn failed_parts(d: &StepData<'_>, shard: Shard) -> StepParts {
     let leaf = d.cutoff.map(|_| {
         let last = d.resp.len() - 1;
         SortedLeaf::new(&d.resp[last], d.pmf[last])
     });
     if let (Some(l), Some(cut)) = (&leaf, d.cutoff)
-        && let Some(sums) = interpolated_sums(d, l, cut)
+        && let Some(parts) = interpolated_parts(d, l, cut, shard)
     {
-        return sums;
+        return parts;
     }
     // With one component the bounded leaf is the whole sum; otherwise
     // component 0's options (healthy, or failed at τ = 1..=k) are split.
     let options = if d.resp.len() == 1 && leaf.is_some() { 1 } else { d.k + 1 };
-    chunked_sum(d, options, |r, acc| match (&leaf, d.cutoff) {
+    chunk_partials(d, options, shard, None, |r, acc| match (&leaf, d.cutoff) {
         (Some(l), Some(cut)) => walk(d, 0, r, Prefix::START, acc, &|_, pre: Prefix, acc: &mut [[f64; 3]]| {
             bounded_leaf(d, l, cut, pre.offset, pre.prob, pre.any_failed, acc)
         }),
@@ -352,7 +392,7 @@ const MAX_HE3_PDF: f64 = 0.551;
 /// amplified by at most the Lebesgue constant 2 (so tol/4).  The charged
 /// bounds therefore add to at most tol.  `None` when the grid would not be
 /// smaller than the combinations it replaces.
-fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option<Vec<[f64; 3]>> {
+fn interpolated_parts(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff, shard: Shard) -> Option<StepParts> {
     let l = d.resp.len();
     if l < 2 || d.k == 0 {
         return None;
@@ -400,28 +440,22 @@ fn interpolated_sums(d: &StepData<'_>, leaf: &SortedLeaf, cut: Cutoff) -> Option
             acc
         })
         .collect();
-    let mut total = vec![[0.0; 3]; d.eps.len()];
     // All other components healthy: summed directly (the leaf's own healthy option is H0, excluded).
+    let mut base = vec![[0.0; 3]; d.eps.len()];
     let healthy: f64 = d.survival[..last].iter().product();
-    bounded_leaf(d, leaf, cut, 0.0, healthy, false, &mut total);
+    bounded_leaf(d, leaf, cut, 0.0, healthy, false, &mut base);
     // Every combination with some other component failed, streamed.
     let interp = Interpolation { d, table: &table, o_min, step, unit_bound };
-    let streamed = chunked_sum(d, d.k + 1, |r, acc| {
+    Some(chunk_partials(d, d.k + 1, shard, Some(base), |r, acc| {
         walk(d, 0, r, Prefix::START, acc, &|_, pre: Prefix, acc: &mut [[f64; 3]]| {
             if pre.any_failed {
                 interp.add(pre.offset, pre.prob, acc);
             }
         })
-    });
-    for (t, v) in total.iter_mut().zip(streamed) {
-        for (a, b) in t.iter_mut().zip(v) {
-            *a += b;
-        }
-    }
-    Some(total)
+    }))
 }
 
-/// The table of [`interpolated_sums`] and how to read it.
+/// The table of [`interpolated_parts`] and how to read it.
 struct Interpolation<'a> {
     d: &'a StepData<'a>,
     table: &'a [Vec<[f64; 3]>],
@@ -531,16 +565,23 @@ fn add_term(acc: &mut [[f64; 3]], eps: &[f64], m: f64, sd: f64, w: f64) {
     }
 }
 
-/// Metrics at one step from the failed-tuple sums and the fault-free term.
-pub(crate) fn step_metrics(d: &StepData<'_>, failed: &[[f64; 3]], p_h1: f64) -> Vec<StepMetrics> {
-    let healthy: f64 = d.survival.iter().product();
-    d.eps
-        .iter()
+/// Metrics at one step from the failed-tuple sums and the fault-free term:
+/// thresholds `eps`, fault-free mean `base` and deviation `sd`, `healthy` =
+/// P(no component failed by k).
+pub(crate) fn step_metrics(
+    eps: &[f64],
+    base: f64,
+    sd: f64,
+    healthy: f64,
+    failed: &[[f64; 3]],
+    p_h1: f64,
+) -> Vec<StepMetrics> {
+    eps.iter()
         .zip(failed)
         .map(|(&e, &[tp, fn_, error_bound])| {
-            let p_f = prob_outside(e, d.base, d.sd);
+            let p_f = prob_outside(e, base, sd);
             StepMetrics {
-                p_tn: healthy * prob_inside(e, d.base, d.sd),
+                p_tn: healthy * prob_inside(e, base, sd),
                 p_fp: healthy * p_f,
                 p_fn: fn_,
                 p_tp: tp,
@@ -577,83 +618,139 @@ pub fn analyze<D: Dynamics + Sync>(
     at: &[usize],
     options: &AnalysisOptions<'_>,
 ) -> Result<Analysis, FaultChainError> {
-    det.check(comps, thresholds)?;
-    if let Precision::Bounded { tol } = options.precision
-        && !(tol > 0.0 && tol < 1.0)
-    {
-        return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "in (0, 1)" });
-    }
-    if comps.is_empty() {
-        return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
-    }
-    let horizon = det.horizon();
-    let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
-    if let Some(&bad) = steps.iter().find(|&&k| k > horizon) {
-        return Err(FaultChainError::InvalidParameter {
-            name: "step",
-            value: bad as f64,
-            expected: "within the horizon of the known input",
-        });
-    }
-    if steps.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(FaultChainError::InvalidParameter {
-            name: "steps",
-            value: f64::NAN,
-            expected: "strictly increasing",
-        });
-    }
-    let last = *steps.last().expect("non-empty");
-    let lti = is_time_invariant(det.system, last)?;
-    let algorithm = match options.algorithm {
-        Algorithm::Auto if lti => Algorithm::Shift,
-        Algorithm::Auto => Algorithm::Superposition,
-        Algorithm::Shift if !lti => {
-            return Err(FaultChainError::Unsupported(
-                "shifting needs an LTI system; this one varies with k (use superposition)".into(),
-            ));
+    let plan = Plan::new(det, comps, thresholds, at, options)?;
+    let out = match plan.algorithm {
+        Algorithm::GeneralChain => oracle::general_chain(det, comps, thresholds, &plan.steps, &plan.nom)?,
+        Algorithm::Restricted => oracle::restricted(det, comps, thresholds, &plan.steps, &plan.nom)?,
+        _ => {
+            let mut out = Vec::with_capacity(plan.steps.len());
+            fast(det, comps, thresholds, &plan, options, Shard::WHOLE, |s, parts| {
+                let failed =
+                    StepParts::total(parts.base.as_deref(), parts.chunks.iter().map(Vec::as_slice), s.eps.len());
+                out.push(step_metrics(&s.eps, s.base, s.sd, s.healthy, &failed, s.p_h1));
+            })?;
+            out
         }
-        a => a,
     };
-    let nom = nominal(det)?;
-    let out = match algorithm {
-        Algorithm::GeneralChain => oracle::general_chain(det, comps, thresholds, &steps, &nom)?,
-        Algorithm::Restricted => oracle::restricted(det, comps, thresholds, &steps, &nom)?,
-        _ => fast(det, comps, thresholds, &steps, &nom, algorithm, options)?,
-    };
-    Ok(Analysis {
-        mean: steps.iter().map(|&k| nom.mean[k]).collect(),
-        std: steps.iter().map(|&k| nom.sd[k]).collect(),
-        p_h1: steps.iter().map(|&k| p_h1(comps, k)).collect(),
-        k: steps,
-        thresholds: thresholds
-            .iter()
-            .enumerate()
-            .map(|(j, t)| ThresholdSeries { threshold: t.clone(), steps: out.iter().map(|s| s[j]).collect() })
-            .collect(),
-        algorithm,
-    })
+    Ok(plan.analysis(comps, thresholds, out))
 }
 
-/// Superposition or shifting: the responses are maintained, the sums streamed.
-fn fast<D: Dynamics>(
+/// What an analysis does, checked and decided before any sum: the steps,
+/// the algorithm that runs, the fault-free moments.
+pub(crate) struct Plan {
+    pub steps: Vec<usize>,
+    pub algorithm: Algorithm,
+    pub nom: Nominal,
+}
+
+impl Plan {
+    pub(crate) fn new<D: Dynamics>(
+        det: &Detector<'_, D>,
+        comps: &[FaultComponent],
+        thresholds: &[Threshold],
+        at: &[usize],
+        options: &AnalysisOptions<'_>,
+    ) -> Result<Plan, FaultChainError> {
+        det.check(comps, thresholds)?;
+        if let Precision::Bounded { tol } = options.precision
+            && !(tol > 0.0 && tol < 1.0)
+        {
+            return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "in (0, 1)" });
+        }
+        if comps.is_empty() {
+            return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
+        }
+        let horizon = det.horizon();
+        let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
+        if let Some(&bad) = steps.iter().find(|&&k| k > horizon) {
+            return Err(FaultChainError::InvalidParameter {
+                name: "step",
+                value: bad as f64,
+                expected: "within the horizon of the known input",
+            });
+        }
+        if steps.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(FaultChainError::InvalidParameter {
+                name: "steps",
+                value: f64::NAN,
+                expected: "strictly increasing",
+            });
+        }
+        let last = *steps.last().expect("non-empty");
+        let lti = is_time_invariant(det.system, last)?;
+        let algorithm = match options.algorithm {
+            Algorithm::Auto if lti => Algorithm::Shift,
+            Algorithm::Auto => Algorithm::Superposition,
+            Algorithm::Shift if !lti => {
+                return Err(FaultChainError::Unsupported(
+                    "shifting needs an LTI system; this one varies with k (use superposition)".into(),
+                ));
+            }
+            a => a,
+        };
+        Ok(Plan { nom: nominal(det)?, steps, algorithm })
+    }
+
+    /// The analysis from the metrics of every step (per step, per threshold).
+    pub(crate) fn analysis(
+        &self,
+        comps: &[FaultComponent],
+        thresholds: &[Threshold],
+        out: Vec<Vec<StepMetrics>>,
+    ) -> Analysis {
+        Analysis {
+            mean: self.steps.iter().map(|&k| self.nom.mean[k]).collect(),
+            std: self.steps.iter().map(|&k| self.nom.sd[k]).collect(),
+            p_h1: self.steps.iter().map(|&k| p_h1(comps, k)).collect(),
+            k: self.steps.clone(),
+            thresholds: series(thresholds, &out),
+            algorithm: self.algorithm,
+        }
+    }
+}
+
+/// Per-threshold series from metrics given per step, per threshold.
+pub(crate) fn series(thresholds: &[Threshold], out: &[Vec<StepMetrics>]) -> Vec<ThresholdSeries> {
+    thresholds
+        .iter()
+        .enumerate()
+        .map(|(j, t)| ThresholdSeries { threshold: t.clone(), steps: out.iter().map(|s| s[j]).collect() })
+        .collect()
+}
+
+/// The fault-free side of one step, the same in every shard.
+pub(crate) struct StepFree {
+    pub eps: Vec<f64>,
+    pub base: f64,
+    pub sd: f64,
+    /// P(no component failed by k).
+    pub healthy: f64,
+    pub p_h1: f64,
+}
+
+/// Superposition or shifting: the responses are maintained, the sums
+/// streamed; `emit` receives each wanted step's fault-free side and the
+/// parts of its failed-tuple sums that `shard` computes.
+pub(crate) fn fast<D: Dynamics>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],
     thresholds: &[Threshold],
-    steps: &[usize],
-    nom: &Nominal,
-    algorithm: Algorithm,
+    plan: &Plan,
     options: &AnalysisOptions<'_>,
-) -> Result<Vec<Vec<StepMetrics>>, FaultChainError> {
+    shard: Shard,
+    mut emit: impl FnMut(StepFree, StepParts),
+) -> Result<(), FaultChainError> {
+    let steps = &plan.steps;
     let last = *steps.last().expect("non-empty");
-    let mut responses = match algorithm {
+    let mut responses = match plan.algorithm {
         Algorithm::Shift => Responses::shift(det, comps, last)?,
         _ => Responses::superposition(comps),
     };
     let pmf: Vec<Vec<f64>> = comps.iter().map(|c| (1..=last).map(|j| c.law.at(j)).collect()).collect();
     let mut resp = vec![Vec::new(); comps.len()];
-    let mut out = Vec::with_capacity(steps.len());
+    let mut done = 0;
     let mut wanted = steps.iter().peekable();
-    let shift = algorithm == Algorithm::Shift;
+    let shift = plan.algorithm == Algorithm::Shift;
     for k in 0..=last {
         let needed = wanted.peek() == Some(&&k);
         if !needed && shift {
@@ -681,21 +778,23 @@ fn fast<D: Dynamics>(
         };
         let d = StepData {
             k,
-            base: nom.mean[k],
-            sd: nom.sd[k],
+            base: plan.nom.mean[k],
+            sd: plan.nom.sd[k],
             eps: &eps,
             resp: &resp,
             pmf: &pmf_k,
             survival: &survival,
             cutoff,
         };
-        let failed = failed_sums(&d);
-        out.push(step_metrics(&d, &failed, ph1));
+        let parts = failed_parts(&d, shard);
+        let free = StepFree { base: d.base, sd: d.sd, healthy: survival.iter().product(), p_h1: ph1, eps };
+        emit(free, parts);
+        done += 1;
         if let Some(cb) = options.progress {
-            cb(out.len(), steps.len());
+            cb(done, steps.len());
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The conditional Gaussian mixture of seed 000 eq. (9) at step k: `visit`

@@ -63,7 +63,8 @@ pub struct FaultComponent {
 }
 
 /// ε_k of the decision δ_k(r) = I(|r| > ε_k).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Threshold {
     /// The same ε at every step.
     Constant(f64),

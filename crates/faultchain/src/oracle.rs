@@ -4,7 +4,7 @@
 //! the restricted chain, every failure-time tuple simulated from k = 0.
 
 use crate::error::FaultChainError;
-use crate::metrics::{Algorithm, Analysis, StepData, StepMetrics, ThresholdSeries, p_h1, step_metrics};
+use crate::metrics::{Algorithm, Analysis, StepMetrics, p_h1, series, step_metrics};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::Nominal;
 use fdcert_gauss::{prob_inside, prob_outside};
@@ -143,18 +143,8 @@ pub(crate) fn restricted<D: Dynamics>(
                 break;
             }
         }
-        let survival: Vec<f64> = comps.iter().map(|c| c.law.survival(k)).collect();
-        let d = StepData {
-            k,
-            base: nom.mean[k],
-            sd: nom.sd[k],
-            eps: &eps,
-            resp: &[],
-            pmf: &[],
-            survival: &survival,
-            cutoff: None,
-        };
-        out.push(step_metrics(&d, &failed, p_h1(comps, k)));
+        let healthy: f64 = comps.iter().map(|c| c.law.survival(k)).product();
+        out.push(step_metrics(&eps, nom.mean[k], nom.sd[k], healthy, &failed, p_h1(comps, k)));
     }
     Ok(out)
 }
@@ -282,11 +272,7 @@ pub fn analyze_chain<D: Dynamics>(
         mean: steps.iter().map(|&k| nom.mean[k]).collect(),
         std: steps.iter().map(|&k| nom.sd[k]).collect(),
         p_h1,
-        thresholds: thresholds
-            .iter()
-            .enumerate()
-            .map(|(j, t)| ThresholdSeries { threshold: t.clone(), steps: metrics.iter().map(|s| s[j]).collect() })
-            .collect(),
+        thresholds: series(thresholds, &metrics),
         k: steps,
         algorithm: Algorithm::GeneralChain,
     })

@@ -240,19 +240,20 @@ impl Figure {
     }
 }
 
-/// Every file this process has written through [`write_csv`], [`Figure::write`] and
-/// [`write_file`], in order: the CLI lists them after `--out`.
-static WRITTEN: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
-
-fn record(path: &Path) {
-    if let Ok(mut w) = WRITTEN.lock() {
-        w.push(path.to_path_buf());
-    }
+thread_local! {
+    /// Every file this thread has written through [`write_csv`], [`Figure::write`] and
+    /// [`write_file`], in order: the CLI lists them after `--out` (per thread, so that
+    /// commands run side by side from Python threads keep their own lists).
+    static WRITTEN: std::cell::RefCell<Vec<PathBuf>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The files written so far, emptied.
+fn record(path: &Path) {
+    WRITTEN.with(|w| w.borrow_mut().push(path.to_path_buf()));
+}
+
+/// The files this thread has written so far, emptied.
 pub fn take_written() -> Vec<PathBuf> {
-    WRITTEN.lock().map(|mut w| std::mem::take(&mut *w)).unwrap_or_default()
+    WRITTEN.with(|w| std::mem::take(&mut *w.borrow_mut()))
 }
 
 /// Writes a text file (a report), creating its folder, and records it.

@@ -21,12 +21,21 @@ pub struct SpecError {
 /// # Errors
 /// An unreadable file, or a parse error with its line and the offending key.
 pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
-    let err = |message: String| SpecError { path: path.display().to_string(), message };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
-        serde_json::from_str(&text).map_err(|e| err(e.to_string()))
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SpecError { path: name.clone(), message: e.to_string() })?;
+    parse(&name, path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")), &text)
+}
+
+/// Parses a spec document named `name` (in errors), JSON or TOML.
+///
+/// # Errors
+/// A parse error with its line and the offending key.
+pub fn parse<T: DeserializeOwned>(name: &str, json: bool, text: &str) -> Result<T, SpecError> {
+    let err = |message: String| SpecError { path: name.to_string(), message };
+    if json {
+        serde_json::from_str(text).map_err(|e| err(e.to_string()))
     } else {
-        toml::from_str(&text).map_err(|e| {
+        toml::from_str(text).map_err(|e| {
             // 1-based line of the span's start (a span at a line's first byte is on that line).
             let line = e
                 .span()

@@ -4,13 +4,13 @@
 use super::CliError;
 use crate::examples::pitot::{Discretization, PitotExample};
 use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
-use crate::spec::{StateSpaceSpec, load};
+use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
-    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
-    analyze, combined_system,
+    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, PartialAnalysis,
+    Precision, Shard, Threshold, analyze, analyze_shard, combined_system,
 };
 use fdcert_linsys::faer::Mat;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -29,6 +29,42 @@ pub struct AnalyzeArgs {
     /// Write the metric series as CSV and SVG/PNG figures into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Compute only shard I of N (0-based) of every step's sums and print its
+    /// partial JSON document; `fdcert merge` joins the N parts bit for bit.
+    #[arg(long, value_name = "I/N", value_parser = shard, conflicts_with_all = ["json", "out"])]
+    shard: Option<Shard>,
+}
+
+/// `I/N`, 0 <= I < N.
+fn shard(s: &str) -> Result<Shard, String> {
+    let (i, n) = s.split_once('/').ok_or_else(|| format!("'{s}' is not I/N (shard I of N, from 0)"))?;
+    let parse = |t: &str| t.trim().parse::<usize>().map_err(|_| format!("'{s}' is not I/N (shard I of N, from 0)"));
+    Shard::new(parse(i)?, parse(n)?).map_err(|e| e.to_string())
+}
+
+/// What an analysis's output shows besides its numbers; a shard's partial
+/// document carries it, so that `fdcert merge` prints what `analyze` would.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(super) struct Context {
+    pub title: String,
+    pub discretization: String,
+    /// The bounded mode's tolerance; exact when absent.
+    pub bound: Option<f64>,
+    /// The sampling interval, s.
+    pub dt: f64,
+    /// The constant thresholds ε.
+    pub eps: Vec<f64>,
+    pub components: usize,
+}
+
+/// The partial document of `analyze --shard`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PartialDocument {
+    /// Always "analyze": what `fdcert merge` merges.
+    pub fdcert_partial: String,
+    pub context: Context,
+    pub partial: PartialAnalysis,
 }
 
 /// The model: an LTI combined system (eq. (11)) or the pitot example (LTV).
@@ -202,7 +238,7 @@ impl Cost {
 
 /// Runs the command.
 pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
-    let spec: AnalyzeSpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: AnalyzeSpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |m: String| input(&a.spec, m);
     let algorithm = match spec.algorithm.as_str() {
         "auto" => Algorithm::Auto,
@@ -300,7 +336,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = analyze(&det, &components, &thresholds, &steps, &options).map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &components, &thresholds, &steps, &options, a.shard).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
         }
         ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input } => {
@@ -325,7 +361,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = analyze(&det, &components, &thresholds, &steps, &options).map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &components, &thresholds, &steps, &options, a.shard).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time plant and filter)".to_string())
         }
         ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
@@ -347,22 +383,72 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 ..crate::examples::pitot::PAPER
             };
             let model = ex.model(spec.horizon).map_err(|e| bad(e.to_string()))?;
-            let r = analyze(&model.detector(), &components, &thresholds, &steps, &options)
+            let r = sums(&model.detector(), &components, &thresholds, &steps, &options, a.shard)
                 .map_err(|e| bad(e.to_string()))?;
             (r, *dt, disc.name().to_string())
         }
     };
-    if let Some(dir) = &a.out {
-        write_outputs(dir, &spec.title, &result, dt)?;
+    let context = Context {
+        title: spec.title,
+        discretization,
+        bound: spec.bound,
+        dt,
+        eps: spec.thresholds,
+        components: components.len(),
+    };
+    match result {
+        Sums::Whole(result) => show(&context, &result, a.json, a.out.as_deref()),
+        Sums::Part(partial) => {
+            let doc = PartialDocument { fdcert_partial: "analyze".into(), context, partial };
+            super::session::emit_json(&serde_json::to_value(doc).map_err(|e| CliError::Internal(e.to_string()))?)
+        }
     }
-    if a.json {
+}
+
+/// The whole analysis, or one shard's part of it.
+enum Sums {
+    Whole(Analysis),
+    Part(PartialAnalysis),
+}
+
+fn sums<D: fdcert_linsys::Dynamics + Sync>(
+    det: &Detector<'_, D>,
+    components: &[FaultComponent],
+    thresholds: &[Threshold],
+    steps: &[usize],
+    options: &AnalysisOptions<'_>,
+    shard: Option<Shard>,
+) -> Result<Sums, fdcert_faultchain::FaultChainError> {
+    Ok(match shard {
+        None => Sums::Whole(analyze(det, components, thresholds, steps, options)?),
+        Some(s) => Sums::Part(analyze_shard(det, components, thresholds, steps, options, s)?),
+    })
+}
+
+/// Prints (table or `--json`) and writes (`--out`) an analysis.
+pub(super) fn show(
+    context: &Context,
+    result: &Analysis,
+    json: bool,
+    out: Option<&std::path::Path>,
+) -> Result<(), CliError> {
+    let dt = context.dt;
+    let discretization = &context.discretization;
+    let precision = match context.bound {
+        Some(tol) => Precision::Bounded { tol },
+        None => Precision::Exact,
+    };
+    if let Some(dir) = out {
+        write_outputs(dir, &context.title, result, dt)?;
+    }
+    if json {
         let doc = json!({
             "reference": crate::papers::WHEELER.json(),
-            "title": spec.title,
+            "title": context.title,
             "algorithm": result.algorithm.name(),
             "discretization": discretization,
             "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
-            "thresholds": result.thresholds.iter().zip(&spec.thresholds).map(|(s, &eps)| json!({
+            "thresholds": result.thresholds.iter().zip(&context.eps).map(|(s, &eps)| json!({
                 "eps": eps,
                 "k": result.k,
                 "t_s": result.k.iter().map(|&k| k as f64 * dt).collect::<Vec<_>>(),
@@ -380,10 +466,10 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             })).collect::<Vec<_>>(),
             "p_h1": result.p_h1,
         });
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+        super::session::emit_json(&doc)?;
     } else {
-        if !spec.title.is_empty() {
-            println!("{}", spec.title);
+        if !context.title.is_empty() {
+            println!("{}", context.title);
         }
         let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
         let bound = match precision {
@@ -393,7 +479,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         println!(
             "metrics of Wheeler et al.: {} algorithm, {discretization}, {}, {}{}",
             result.algorithm.name(),
-            plural(components.len(), "component", "components"),
+            plural(context.components, "component", "components"),
             plural(result.k.len(), "step", "steps"),
             bound.map_or(String::new(), |b| format!(", bounded: every number within {b:e}"))
         );
@@ -412,7 +498,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         if stride > 1 {
             println!("  (every {stride}th of {} steps; --json or --out for all)", result.k.len());
         }
-        for (s, eps) in result.thresholds.iter().zip(&spec.thresholds) {
+        for (s, eps) in result.thresholds.iter().zip(&context.eps) {
             println!("  ε = {eps}");
             println!(
                 "  {:>8} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",

@@ -4,8 +4,8 @@
 //! would not finish or not fit.
 
 use super::CliError;
+use std::cell::Cell;
 use std::io::IsTerminal;
-use std::sync::OnceLock;
 
 /// The limits of this run (`--max-work`, `--max-memory-gib`).
 #[derive(Debug, Clone, Copy)]
@@ -21,15 +21,18 @@ pub(super) const DEFAULT_MAX_WORK: f64 = 2.5e11;
 /// The default memory limit, GiB.
 pub(super) const DEFAULT_MAX_MEMORY_GIB: f64 = 8.0;
 
-static BUDGET: OnceLock<Budget> = OnceLock::new();
+thread_local! {
+    /// The limits of the command running on this thread (commands check them on the thread that runs them).
+    static BUDGET: Cell<Budget> = const { Cell::new(Budget { max_work: DEFAULT_MAX_WORK, max_bytes: DEFAULT_MAX_MEMORY_GIB * GIB }) };
+}
 
-/// Sets the limits once, from the command line.
+/// Sets the limits of the commands this thread runs, from the command line.
 pub(super) fn set(budget: Budget) {
-    BUDGET.set(budget).ok();
+    BUDGET.with(|b| b.set(budget));
 }
 
 fn current() -> Budget {
-    *BUDGET.get_or_init(|| Budget { max_work: DEFAULT_MAX_WORK, max_bytes: DEFAULT_MAX_MEMORY_GIB * GIB })
+    BUDGET.with(Cell::get)
 }
 
 const GIB: f64 = 1024.0 * 1024.0 * 1024.0;

@@ -4,7 +4,7 @@
 //! optionally a rare-event validation.
 
 use super::CliError;
-use crate::spec::{CertifySpec, load};
+use crate::spec::CertifySpec;
 use fdcert_certify::{
     Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation, ValidationOptions,
     Verdict, validate, validation_work,
@@ -49,7 +49,7 @@ fn input(path: &Path, e: CertifyError) -> CliError {
 
 /// Runs the command.
 pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
-    let spec: CertifySpec = load(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: CertifySpec = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let problem = spec.problem().map_err(|e| input(&args.spec, e))?;
     let frames = problem.frames() as f64;
     super::budget::check("the certification", frames * 2e3, frames * 16.0)?;
@@ -87,7 +87,7 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     }
     if args.json {
         let doc = document(&outcome);
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+        super::session::emit_json(&doc)?;
     } else {
         print!("{}", table(&outcome));
     }

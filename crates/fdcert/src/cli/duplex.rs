@@ -116,7 +116,7 @@ pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+        super::session::emit_json(&doc)?;
     } else {
         print_table(&example, &system, f, &at, flat, approx.p_system, single, triplex);
     }

@@ -6,7 +6,7 @@
 
 use super::{CliError, positive};
 use crate::figure::write_csv;
-use crate::spec::{WorstCaseSpec, load};
+use crate::spec::WorstCaseSpec;
 use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case};
 use fdcert_gauss::{
     GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
@@ -118,7 +118,7 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
         if let Some(p) = ar1 {
             doc["ar1_exact"] = json!(p);
         }
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+        super::session::emit_json(&doc)?;
     } else {
         println!(
             "zero-mean stationary Gaussian residual: β0 = {}, β1 = {} (ρ = {:.6}), threshold T = {} ({:.4} σ), N = {} frames",
@@ -147,7 +147,7 @@ fn spec_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
 }
 
 fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
-    let spec: WorstCaseSpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: WorstCaseSpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let sys = spec.system().map_err(|e| spec_error(&a.spec, e))?;
     let test = Test { threshold: spec.threshold, frames: spec.frames };
     let options = Options {
@@ -203,7 +203,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 "last_change": env.last_change,
             });
         }
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?);
+        super::session::emit_json(&doc)?;
     } else {
         print_worst_case(&spec, &options, &wc);
     }

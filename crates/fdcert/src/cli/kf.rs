@@ -7,7 +7,6 @@ use super::spec_parts::{
     EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, input, print_json, print_tables, rows_of,
     write_table_csv,
 };
-use crate::spec::load;
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::mat_from_rows;
 use fdcert_parity::{BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability};
@@ -82,7 +81,7 @@ pub fn run(cmd: &KfCommand) -> Result<(), CliError> {
 
 fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
-    let spec: KfSpec = load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: KfSpec = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: ParityError| input(path, e);
     let built = build(path, &spec.model, &spec.ensemble)?;
     let noise = Noise::diagonal(&spec.noise.q, &spec.noise.r).map_err(bad)?;

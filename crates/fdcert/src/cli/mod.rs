@@ -10,12 +10,16 @@ mod certify_report;
 mod duplex;
 mod false_alarm;
 mod kf;
+mod merge;
 mod parity;
+mod session;
 mod simulate;
 mod spec_parts;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+
+pub use session::{Document, document};
 
 /// fdcert: certify model-based fault detection and isolation.
 #[derive(Debug, Parser)]
@@ -59,6 +63,9 @@ enum Command {
     /// Simulate the plant, parity and Kalman-filter residuals and the
     /// WSSR/SPRT logic with bias failures: program SIMULATE (Weiss et al. 1985).
     Simulate(spec_parts::SpecArgs),
+    /// Merge the partial documents of a sharded run (`analyze --shard I/N`)
+    /// into the unsharded run's output, bit for bit.
+    Merge(merge::MergeArgs),
 }
 
 /// How a command failed.
@@ -90,16 +97,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
-    let result = match cli.command {
-        Command::Analyze(args) => analyze::run(&args),
-        Command::Certify(args) => certify::run(&args),
-        Command::Duplex(args) => duplex::run(&args),
-        Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
-        Command::Parity(cmd) => parity::run(&cmd),
-        Command::Kf(cmd) => kf::run(&cmd),
-        Command::Simulate(args) => simulate::run(&args),
-    };
+    let result = execute(cli);
     match result {
         Ok(()) => {
             // `--out`: say what was written (on stderr, so a JSON document on stdout stays clean).
@@ -118,6 +116,21 @@ pub fn main() -> ExitCode {
             eprintln!("fdcert: internal error: {m}");
             ExitCode::from(1)
         }
+    }
+}
+
+/// Runs a parsed command line on this thread, with its work and memory limits.
+fn execute(cli: Cli) -> Result<(), CliError> {
+    budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
+    match cli.command {
+        Command::Analyze(args) => analyze::run(&args),
+        Command::Certify(args) => certify::run(&args),
+        Command::Duplex(args) => duplex::run(&args),
+        Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
+        Command::Parity(cmd) => parity::run(&cmd),
+        Command::Kf(cmd) => kf::run(&cmd),
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Merge(args) => merge::run(&args),
     }
 }
 

@@ -8,7 +8,6 @@ use super::spec_parts::{
     out_dir, print_json, print_tables, write_table_csv,
 };
 use crate::figure::write_csv;
-use crate::spec::load;
 use fdcert_parity::{CheckMethod, Design, DesignOptions, Ensemble, GramMethod, Noise, ParityError, design, evaluate};
 use serde::Deserialize;
 use serde_json::json;
@@ -107,14 +106,14 @@ pub fn run(cmd: &ParityCommand) -> Result<(), CliError> {
     }
 }
 
-fn load_spec(a: &SpecArgs) -> Result<(ParitySpec, Setup), CliError> {
-    let spec: ParitySpec = load(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+fn load(a: &SpecArgs) -> Result<(ParitySpec, Setup), CliError> {
+    let spec: ParitySpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let setup = setup(&a.spec, &spec)?;
     Ok((spec, setup))
 }
 
 fn run_design(a: &SpecArgs) -> Result<(), CliError> {
-    let (spec, setup) = load_spec(a)?;
+    let (spec, setup) = load(a)?;
     let result = design(&setup.ensemble, &setup.options).map_err(|e| input(&a.spec, e))?;
     if let Some(dir) = &a.out {
         write_design_csv(dir, &result)?;
@@ -190,7 +189,7 @@ fn write_design_csv(dir: &Path, result: &Design) -> Result<(), CliError> {
 }
 
 fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
-    let (spec, setup) = load_spec(a)?;
+    let (spec, setup) = load(a)?;
     let checks = if spec.checks.is_empty() {
         design(&setup.ensemble, &setup.options)
             .map_err(|e| input(&a.spec, e))?

@@ -6,7 +6,6 @@
 use super::CliError;
 use super::spec_parts::{CheckSpec, ModelSpec, SpecArgs, given_checks, input, model_of, out_dir, print_json, rows_of};
 use crate::figure::write_csv;
-use crate::spec::load;
 use fdcert_detect::{
     BiasFailure, DetectError, FdiEvent, InputModel, SensorChecks, Simulation, TwoLevel, age_weight, simulate,
     wald_thresholds,
@@ -110,7 +109,7 @@ struct SimulateSpec {
 /// Runs `fdcert simulate`.
 pub fn run(a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
-    let spec: SimulateSpec = load(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: SimulateSpec = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad_p = |e: ParityError| input(path, e);
     let bad_d = |e: DetectError| input(path, e);
     let (nominal, perturbation) = model_of(path, &spec.model)?;

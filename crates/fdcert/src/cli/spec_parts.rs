@@ -187,7 +187,7 @@ pub(super) fn matrices(sys: &StateSpace, m: &MatricesSpec) -> Result<StateSpace,
 }
 
 pub(super) fn print_json(doc: &serde_json::Value) -> Result<(), CliError> {
-    println!("{}", serde_json::to_string_pretty(doc).map_err(|e| CliError::Internal(e.to_string()))?);
+    super::session::emit_json(doc)?;
     Ok(())
 }
 
