@@ -191,13 +191,7 @@ pub fn merge(parts: &[PartialAnalysis]) -> Result<Analysis, FaultChainError> {
     let ordered: Vec<&PartialAnalysis> = by_index
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            s.ok_or(FaultChainError::InvalidParameter {
-                name: "missing shard index",
-                value: i as f64,
-                expected: "given",
-            })
-        })
+        .map(|(i, s)| s.ok_or_else(|| FaultChainError::Shards(format!("shard {i}/{count} is missing"))))
         .collect::<Result<_, _>>()?;
     let n_thr = first.thresholds.len();
     let mut out: Vec<Vec<StepMetrics>> = Vec::with_capacity(first.k.len());
