@@ -42,7 +42,8 @@ impl Drop for Reset {
 
 /// Runs `fdcert ARGS…` on this thread and returns its document instead of
 /// printing it.  A file argument equal to the name of one of `inputs` is read
-/// from that input's text (JSON), not from disk.
+/// from that input's text, not from disk: TOML if the name ends in `.toml`,
+/// JSON otherwise.
 ///
 /// ```
 /// let args = ["false-alarm", "bounds", "--beta0", "1", "--beta1", "0.5", "--threshold", "4", "--frames", "1000", "--json"];
@@ -91,7 +92,10 @@ fn input_text(path: &Path) -> Option<String> {
 /// Reads and parses a spec (or partial document) named on the command line.
 pub(super) fn load_spec<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
     match input_text(path) {
-        Some(text) => crate::spec::parse(&path.display().to_string(), true, &text),
+        Some(text) => {
+            let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+            crate::spec::parse(&path.display().to_string(), !toml, &text)
+        }
         None => crate::spec::load(path),
     }
 }
