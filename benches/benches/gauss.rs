@@ -74,9 +74,31 @@ fn bivariate(c: &mut Criterion) {
     g.finish();
 }
 
+/// The Rust side of the Python package's overhead check: the same 1e6-element
+/// calls as crates/python/bench/kernels.py, output allocated per call as the
+/// package does.
+fn million(c: &mut Criterion) {
+    const M: usize = 1_000_000;
+    let means: Vec<f64> = (0..M).map(|i| -10.0 + 20.0 * ((i * 7919) % M) as f64 / M as f64).collect();
+    let mut g = c.benchmark_group("batch_1e6");
+    g.throughput(Throughput::Elements(M as u64));
+    g.sample_size(10);
+    g.bench_function("prob_outside_batch", |b| {
+        b.iter(|| {
+            let mut out = vec![0.0; M];
+            fdcert_gauss::prob_outside_batch(3.5, black_box(&means), 0.6, &mut out).unwrap();
+            out
+        })
+    });
+    g.bench_function("norm_sf", |b| {
+        b.iter(|| black_box(&means).iter().map(|&x| fdcert_gauss::norm_sf(x)).collect::<Vec<f64>>())
+    });
+    g.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default().sample_size(30).warm_up_time(std::time::Duration::from_millis(500))
 }
 
-criterion_group! { name = benches; config = config(); targets = erfc, prob_outside, bivariate }
+criterion_group! { name = benches; config = config(); targets = erfc, prob_outside, bivariate, million }
 criterion_main!(benches);

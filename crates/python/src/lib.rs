@@ -274,12 +274,21 @@ fn run(py: Python<'_>, args: Vec<String>, inputs: Vec<(String, String)>) -> PyRe
     Ok((json, doc.written.iter().map(|p| p.display().to_string()).collect()))
 }
 
+/// A spec's text (TOML if `name` ends in `.toml`, JSON otherwise) as JSON text,
+/// parse errors as the command line reports them.
+#[pyfunction]
+fn spec_json(name: &str, text: &str) -> PyResult<String> {
+    let toml = std::path::Path::new(name).extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let value: serde_json::Value = fdcert::spec::parse(name, !toml, text).map_err(|e| Error::Input(e.to_string()))?;
+    Ok(value.to_string())
+}
+
 #[pymodule]
 mod _fdcert {
     #[pymodule_export]
     use super::{
         FdcertError, ar1_false_alarm, box_escape, box_stay, box3_escape, bvn_upper, dlyap, erf, erfc,
         extended_sidak_bound, h2_norm, interval_batch, kalman_steady_state, ln_norm_sf, norm_cdf, norm_pdf, norm_sf,
-        prob_inside_each, prob_outside_each, run, sidak_bound, third_order_sidak_bound,
+        prob_inside_each, prob_outside_each, run, sidak_bound, spec_json, third_order_sidak_bound,
     };
 }

@@ -419,6 +419,14 @@ def run(args: Sequence[str], inputs: Iterable[tuple[str, str]] = ()) -> dict | N
     return None if text is None else _arrays(json.loads(text))
 
 
+def _document(args: Sequence[str], inputs: Iterable[tuple[str, str]] = ()) -> dict:
+    """:func:`run` for a command that prints a document."""
+    doc = run(args, inputs)
+    if doc is None:
+        raise RuntimeError(f"fdcert {' '.join(args[:2])} printed no document")
+    return doc
+
+
 def _command(words: Sequence[str], spec=None, json_flag: bool = True, **options) -> dict:
     args = list(words)
     inputs: list[tuple[str, str]] = []
@@ -428,10 +436,7 @@ def _command(words: Sequence[str], spec=None, json_flag: bool = True, **options)
     args += _flags(options)
     if json_flag:
         args.append("--json")
-    doc = run(args, inputs)
-    if doc is None:
-        raise RuntimeError(f"fdcert {' '.join(words)} printed no document")
-    return doc
+    return _document(args, inputs)
 
 
 def analyze(spec, *, at: Sequence[int] | None = None, shard: tuple[int, int] | None = None, out=None, **limits) -> dict:
@@ -466,7 +471,7 @@ def merge(parts: Sequence[Any], *, out=None) -> dict:
         args.append(name)
         inputs.append((name, text))
     args += _flags({"out": out}) + ["--json"]
-    return run(args, inputs)
+    return _document(args, inputs)
 
 
 def _lists(x):

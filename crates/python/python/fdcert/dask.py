@@ -44,6 +44,8 @@ def shipped_spec(spec) -> tuple[str, list[tuple[str, str]]]:
 def _shard(name: str, inputs: list[tuple[str, str]], flags: list[str], i: int, n: int) -> str:
     """One shard's partial document, as JSON text (what a task returns)."""
     text, _ = fdcert._fdcert.run(["analyze", name, "--shard", f"{i}/{n}", *flags], inputs)
+    if text is None:
+        raise RuntimeError(f"shard {i}/{n} printed no document")
     return text
 
 
@@ -102,10 +104,10 @@ def sweep(client, command: str, grid: Mapping[str, Sequence[Any]], *, spec=None,
     keys = list(grid)
     if not keys or any(len(grid[k]) == 0 for k in keys):
         raise fdcert.FdcertError("grid: at least one key, each with at least one value")
-    base = None
+    base: dict | None = None
     if spec is not None:
         name, inputs = shipped_spec(spec)
-        base = json.loads(inputs[0][1]) if not name.endswith(".toml") else _toml(inputs[0][1], name)
+        base = json.loads(fdcert._fdcert.spec_json(name, inputs[0][1]))
     elif any(k.startswith("spec.") for k in keys):
         raise fdcert.FdcertError("grid: spec.* keys need a spec")
     cells, futures = [], []
@@ -114,7 +116,7 @@ def sweep(client, command: str, grid: Mapping[str, Sequence[Any]], *, spec=None,
         cell_spec = json.loads(json.dumps(base)) if base is not None else None
         cell_options = dict(options)
         for k, v in cell.items():
-            if k.startswith("spec."):
+            if k.startswith("spec.") and cell_spec is not None:
                 _set(cell_spec, k[len("spec."):], fdcert._jsonable(v))
             else:
                 cell_options[k] = v
@@ -122,16 +124,3 @@ def sweep(client, command: str, grid: Mapping[str, Sequence[Any]], *, spec=None,
         futures.append(client.submit(_cell, command, cell_spec, cell_options, pure=False))
     return [{"cell": c, "result": r} for c, r in zip(cells, client.gather(futures))]
 
-
-def _toml(text: str, name: str) -> dict:
-    try:
-        import tomllib  # Python 3.11
-    except ModuleNotFoundError:  # pragma: no cover - Python 3.9, 3.10
-        try:
-            import tomli as tomllib
-        except ModuleNotFoundError:
-            raise fdcert.FdcertError(f"{name}: editing a TOML spec in a sweep needs Python 3.11 or the tomli package") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise fdcert.FdcertError(f"{name}: {e}") from None
