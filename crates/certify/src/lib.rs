@@ -34,5 +34,8 @@ pub use metrics::{FdiMetrics, Kind, Metric};
 pub use miss_bound::{MissBound, halfspace_miss_bound};
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
-pub use validation::{BATCH, Estimate, MAX_WINDOW, Validation, ValidationOptions, validate, validation_work};
+pub use validation::{
+    BATCH, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart, merge_validation,
+    validate, validate_shard, validation_work,
+};
 pub use verdict::Verdict;

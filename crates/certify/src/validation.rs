@@ -48,7 +48,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, Exp1, StandardNormal};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Samples per batch (and per random stream).
 pub const BATCH: u64 = 1000;
@@ -62,7 +62,7 @@ const Z: f64 = 1.959_963_984_540_054;
 const ROUND: u64 = 8;
 
 /// How to validate.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ValidationOptions {
     /// Most samples per estimator (rounded up to whole batches).
     pub samples: u64,
@@ -112,16 +112,17 @@ pub struct Validation {
     pub seed: u64,
 }
 
-/// Running sums of weights.
-#[derive(Debug, Clone, Copy, Default)]
-struct Sums {
+/// Running sums of the weights of one batch (or of several, merged in batch
+/// order); what a shard of a validation records per batch.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct BatchSums {
     n: u64,
     sum: f64,
     sum_sq: f64,
     max: f64,
 }
 
-impl Sums {
+impl BatchSums {
     fn add(&mut self, w: f64) {
         self.n += 1;
         self.sum += w;
@@ -129,8 +130,8 @@ impl Sums {
         self.max = self.max.max(w);
     }
 
-    fn merge(self, o: Sums) -> Sums {
-        Sums { n: self.n + o.n, sum: self.sum + o.sum, sum_sq: self.sum_sq + o.sum_sq, max: self.max.max(o.max) }
+    fn merge(self, o: BatchSums) -> BatchSums {
+        BatchSums { n: self.n + o.n, sum: self.sum + o.sum, sum_sq: self.sum_sq + o.sum_sq, max: self.max.max(o.max) }
     }
 
     fn estimate(&self) -> Estimate {
@@ -151,35 +152,73 @@ impl Sums {
     }
 }
 
-/// Runs batches of one estimator until the sample budget or the relative target.
-fn run(options: &ValidationOptions, estimator: u64, sample: &(impl Fn(&mut ChaCha20Rng) -> f64 + Sync)) -> Estimate {
+/// One estimator's batches in a shard: its part of the `total` batches,
+/// from `first`, each batch's sums.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchRun {
+    total: u64,
+    first: u64,
+    sums: Vec<BatchSums>,
+}
+
+/// Which batches the estimators draw.
+enum Draws<'a> {
+    /// All of them (stopping early at the relative target).
+    All,
+    /// Shard `index` of `count`: a contiguous part of every estimator's batches.
+    Shard { index: u64, count: u64 },
+    /// None: every batch's sums given, per estimator (a merge).
+    Replay(&'a [Vec<BatchSums>; 3]),
+}
+
+/// How the estimators sample: the options, and which batches they draw.
+struct Sampling<'a> {
+    options: &'a ValidationOptions,
+    draws: &'a Draws<'a>,
+}
+
+/// Runs batches of one estimator (numbered 1, 2, 3) as `s.draws` says; the
+/// estimate from the sums of the batches run, added in batch order, and those sums.
+fn run(s: &Sampling<'_>, estimator: u64, sample: &(impl Fn(&mut ChaCha20Rng) -> f64 + Sync)) -> (Estimate, BatchRun) {
+    let (options, draws) = (s.options, s.draws);
     let batches = options.samples.div_ceil(BATCH).max(2);
-    let mut total = Sums::default();
-    let mut next = 0;
-    while next < batches {
-        let end = (next + ROUND).min(batches);
-        let parts: Vec<Sums> = (next..end)
-            .into_par_iter()
-            .map(|b| {
-                let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
-                rng.set_stream((estimator << 40) | b);
-                let mut s = Sums::default();
-                for _ in 0..BATCH {
-                    s.add(sample(&mut rng));
-                }
-                s
-            })
-            .collect();
-        total = parts.into_iter().fold(total, Sums::merge);
-        next = end;
-        if let Some(rel) = options.rel_target {
-            let e = total.estimate();
-            if e.value > 0.0 && (e.ci_high - e.value) <= rel * e.value {
-                break;
-            }
+    let batch = |b: u64| {
+        let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
+        rng.set_stream((estimator << 40) | b);
+        let mut s = BatchSums::default();
+        for _ in 0..BATCH {
+            s.add(sample(&mut rng));
         }
-    }
-    total.estimate()
+        s
+    };
+    let (first, sums): (u64, Vec<BatchSums>) = match draws {
+        Draws::All => {
+            let mut sums = Vec::new();
+            let mut total = BatchSums::default();
+            let mut next = 0;
+            while next < batches {
+                let end = (next + ROUND).min(batches);
+                let round: Vec<BatchSums> = (next..end).into_par_iter().map(batch).collect();
+                total = round.iter().copied().fold(total, BatchSums::merge);
+                sums.extend(round);
+                next = end;
+                if let Some(rel) = options.rel_target {
+                    let e = total.estimate();
+                    if e.value > 0.0 && (e.ci_high - e.value) <= rel * e.value {
+                        break;
+                    }
+                }
+            }
+            (0, sums)
+        }
+        &Draws::Shard { index, count } => {
+            let at = |i: u64| (i as u128 * batches as u128 / count as u128) as u64;
+            (at(index), (at(index)..at(index + 1)).into_par_iter().map(batch).collect())
+        }
+        Draws::Replay(given) => (0, given[estimator as usize - 1].clone()),
+    };
+    let total = sums.iter().copied().fold(BatchSums::default(), BatchSums::merge);
+    (total.estimate(), BatchRun { total: batches, first, sums })
 }
 
 /// L y for the lower-triangular L.
@@ -213,8 +252,8 @@ fn false_alarm(
     beta: &[f64],
     window: usize,
     threshold: f64,
-    o: &ValidationOptions,
-) -> Result<Estimate, CertifyError> {
+    s: &Sampling<'_>,
+) -> Result<(Estimate, BatchRun), CertifyError> {
     let n = problem.frames();
     let sd = beta[0].sqrt();
     let t = threshold / sd;
@@ -252,11 +291,11 @@ fn false_alarm(
         }
         n as f64 * p1 / f64::from(count)
     };
-    let mut e = run(o, 1, &sample);
+    let (mut e, batches) = run(s, 1, &sample);
     // Alarms beyond the window are missed in C: E[C - C_W | A_J] <= about (N - |W|) p1.
     e.bias_allowance = (n as f64 * p1).powi(2).min(e.value);
     e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
-    Ok(e)
+    Ok((e, batches))
 }
 
 /// P(a <= Z <= b) for a standard normal, tail-accurate (infinite ends allowed).
@@ -349,9 +388,10 @@ fn missed(
     window: usize,
     threshold: f64,
     frames: Option<&FailureFrames>,
-    o: &ValidationOptions,
+    s: &Sampling<'_>,
     estimator: u64,
-) -> Result<Estimate, CertifyError> {
+) -> Result<(Estimate, BatchRun), CertifyError> {
+    let o = s.options;
     let (_, means) = problem.nominal_statistics();
     let n0 = means.len();
     let prefix = if frames.is_some() { window } else { 0 };
@@ -403,7 +443,7 @@ fn missed(
     let pilot_cv = |c: usize| -> f64 {
         let mut rng = ChaCha20Rng::seed_from_u64(o.seed);
         rng.set_stream((estimator << 40) | (1 << 39) | c as u64);
-        let mut s = Sums::default();
+        let mut s = BatchSums::default();
         for _ in 0..BATCH {
             s.add(sample_with(&candidates[c], &mut rng));
         }
@@ -414,14 +454,14 @@ fn missed(
     let best = (0..3).fold(0, |b, c| if cvs[c] < cvs[b] { c } else { b });
     let mu = &candidates[best];
     let sample = |rng: &mut ChaCha20Rng| sample_with(mu, rng);
-    let mut e = run(o, estimator, &sample);
+    let (mut e, batches) = run(s, estimator, &sample);
     if frames.is_some() {
         // Healthy frames before K - L are not tested: at most P(alarm there) <= N p1 of M(K) more.
         let p1 = prob_outside(threshold, 0.0, beta[0].sqrt());
         e.bias_allowance = (e.value * problem.frames() as f64 * p1).min(e.value);
         e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
     }
-    Ok(e)
+    Ok((e, batches))
 }
 
 /// The elementary operations [`validate`] will take for `samples` samples per
@@ -446,6 +486,90 @@ pub fn validation_work(problem: &Problem, samples: u64) -> Result<f64, CertifyEr
 /// window covariance, fewer than 2 batches' worth of samples requested is
 /// rounded up, a bad threshold.
 pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) -> Result<Validation, CertifyError> {
+    Ok(validation(problem, threshold, options, &Draws::All)?.0)
+}
+
+/// One shard of what [`validate`] samples: a contiguous part (shard `index`
+/// of `count`, from 0) of every estimator's batches, each batch drawn from
+/// its own ChaCha20 stream as in the whole run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValidationPart {
+    index: u64,
+    count: u64,
+    options: ValidationOptions,
+    threshold: f64,
+    /// The false alarm, M(1) and E[M(K)] estimators' batches.
+    estimators: [BatchRun; 3],
+}
+
+/// Shard `index` of `count` of [`validate`]'s batches; [`merge_validation`]
+/// joins the parts into exactly what [`validate`] returns.
+///
+/// # Errors
+/// As [`validate`]; a relative target (its stopping rule reads the batches
+/// in order, so a sharded run draws every batch); `count` = 0 or `index` >= `count`.
+pub fn validate_shard(
+    problem: &Problem,
+    threshold: f64,
+    options: &ValidationOptions,
+    index: u64,
+    count: u64,
+) -> Result<ValidationPart, CertifyError> {
+    if options.rel_target.is_some() {
+        return Err(CertifyError::Validation(
+            "a sharded validation draws every batch: drop the relative target (--validate-rel)".into(),
+        ));
+    }
+    crate::error::require(count >= 1, "shard count", count as f64, "at least 1")?;
+    crate::error::require(index < count, "shard index", index as f64, "below the shard count (from 0)")?;
+    let (_, estimators) = validation(problem, threshold, options, &Draws::Shard { index, count })?;
+    Ok(ValidationPart { index, count, options: *options, threshold, estimators })
+}
+
+/// [`validate`]'s result from all its shards (any order): every estimator's
+/// batch sums added in batch order, as the whole run adds them, so the result
+/// is the same bit for bit.
+///
+/// # Errors
+/// No parts; parts of other options, thresholds or shard counts; a shard
+/// missing or given twice; and those of [`validate`].
+pub fn merge_validation(problem: &Problem, parts: &[ValidationPart]) -> Result<Validation, CertifyError> {
+    let refuse = |m: String| Err(CertifyError::Validation(format!("the validation shards do not make one run: {m}")));
+    let Some(first) = parts.first() else { return refuse("none given".into()) };
+    let mut ordered: Vec<Option<&ValidationPart>> = vec![None; first.count as usize];
+    for p in parts {
+        if p.count != first.count || p.options != first.options || p.threshold.to_bits() != first.threshold.to_bits() {
+            return refuse(format!("shard {}/{} has other options, threshold or shard count", p.index, p.count));
+        }
+        match ordered.get_mut(p.index as usize) {
+            Some(slot @ None) => *slot = Some(p),
+            _ => return refuse(format!("shard {}/{} is given twice", p.index, p.count)),
+        }
+    }
+    let mut sums: [Vec<BatchSums>; 3] = Default::default();
+    for (i, p) in ordered.iter().enumerate() {
+        let Some(p) = p else { return refuse(format!("shard {i}/{} is missing", first.count)) };
+        for (all, run) in sums.iter_mut().zip(&p.estimators) {
+            if run.first != all.len() as u64 {
+                return refuse(format!("shard {i}/{}: its batches do not follow the previous shard's", first.count));
+            }
+            all.extend(&run.sums);
+        }
+    }
+    if sums.iter().zip(&first.estimators).any(|(all, run)| all.len() as u64 != run.total) {
+        return refuse("the batches do not add up to the run's".into());
+    }
+    Ok(validation(problem, first.threshold, &first.options, &Draws::Replay(&sums))?.0)
+}
+
+/// The validation, drawing (or replaying) batches as `draws` says, and every
+/// estimator's batches.
+fn validation(
+    problem: &Problem,
+    threshold: f64,
+    options: &ValidationOptions,
+    draws: &Draws<'_>,
+) -> Result<(Validation, [BatchRun; 3]), CertifyError> {
     if !problem.model().ranges().is_empty() {
         return Err(CertifyError::Validation(
             "the residual has uncertain parameters; validation estimates one fixed system (drop [uncertainty] or fix Δ)".into(),
@@ -465,9 +589,10 @@ pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) 
     let n = problem.frames();
     let (primary, backup) = problem.failure_times()?;
     let frames = FailureFrames::new(&primary, n);
-    let fa = false_alarm(problem, &beta, window, threshold, options)?;
-    let m1 = missed(problem, &beta, window, threshold, None, options, 2)?;
-    let avg = missed(problem, &beta, window, threshold, Some(&frames), options, 3)?;
+    let s = Sampling { options, draws };
+    let (fa, fa_runs) = false_alarm(problem, &beta, window, threshold, &s)?;
+    let (m1, m1_runs) = missed(problem, &beta, window, threshold, None, &s, 2)?;
+    let (avg, avg_runs) = missed(problem, &beta, window, threshold, Some(&frames), &s, 3)?;
     // Eq. (16): exact hardware terms, the estimated metrics with their (independent) variances.
     let (q1, q2) = (primary.fails_within(), backup.fails_within());
     let (s1, s2) = (primary.survives(), backup.survives());
@@ -486,5 +611,7 @@ pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) 
         bias_allowance: c_fa * fa.bias_allowance + c_m * avg.bias_allowance,
     };
     let p_system = Estimate { ci_low: (p_system.ci_low - p_system.bias_allowance).max(q1 * q2), ..p_system };
-    Ok(Validation { false_alarm: fa, missed_detection: m1, missed_average: avg, p_system, window, seed: options.seed })
+    let validation =
+        Validation { false_alarm: fa, missed_detection: m1, missed_average: avg, p_system, window, seed: options.seed };
+    Ok((validation, [fa_runs, m1_runs, avg_runs]))
 }

@@ -84,3 +84,48 @@ fn validation_is_bit_identical_across_thread_counts_and_stops_at_its_target() {
     assert!(early.false_alarm.samples < 200_000);
     assert!(early.false_alarm.ci_high - early.false_alarm.value <= 0.05 * early.false_alarm.value);
 }
+
+#[test]
+fn sharded_validation_merges_into_the_whole_run_bit_for_bit() {
+    use fdcert_certify::{ValidationPart, merge_validation, validate_shard};
+    let bits = |v: &fdcert_certify::Validation| format!("{v:?}"); // Debug prints every f64 in round-trip form
+    for (p, h) in [
+        (problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 3.5), 5.0),
+        (
+            problem(
+                mat![[0.6, 0.3], [-0.2, 0.5]],
+                mat![[0.4, 0.0, 0.2], [0.1, 0.3, 0.0]],
+                mat![[1.0, 0.5]],
+                mat![[0.3, 0.0, 1.0]],
+                2.0,
+            ),
+            5.0,
+        ),
+    ] {
+        let sd = p.nominal_sd();
+        let options = ValidationOptions { samples: 9_000, seed: 11, rel_target: None };
+        let whole = validate(&p, h * sd, &options).unwrap();
+        for count in [1u64, 2, 4, 13] {
+            // Written and read back as JSON, merged in reverse order.
+            let parts: Vec<ValidationPart> = (0..count)
+                .rev()
+                .map(|i| {
+                    let part = validate_shard(&p, h * sd, &options, i, count).unwrap();
+                    serde_json::from_str(&serde_json::to_string(&part).unwrap()).unwrap()
+                })
+                .collect();
+            assert_eq!(bits(&merge_validation(&p, &parts).unwrap()), bits(&whole), "{count} shards");
+        }
+        let part = |i, n| validate_shard(&p, h * sd, &options, i, n).unwrap();
+        let refused = |parts: &[ValidationPart]| merge_validation(&p, parts).unwrap_err().to_string();
+        assert!(refused(&[part(0, 3), part(2, 3)]).contains("shard 1/3 is missing"));
+        assert!(refused(&[part(0, 2), part(0, 2), part(1, 2)]).contains("shard 0/2 is given twice"));
+        assert!(refused(&[]).contains("none given"));
+        let other = ValidationOptions { seed: 12, ..options };
+        let mixed = [part(0, 2), validate_shard(&p, h * sd, &other, 1, 2).unwrap()];
+        assert!(refused(&mixed).contains("other options"));
+        let with_target = ValidationOptions { rel_target: Some(0.1), ..options };
+        assert!(validate_shard(&p, h * sd, &with_target, 0, 2).unwrap_err().to_string().contains("relative target"));
+        assert!(validate_shard(&p, h * sd, &options, 2, 2).is_err());
+    }
+}

@@ -1,7 +1,8 @@
-//! `fdcert analyze --shard I/N` and `fdcert merge` as a batch system runs
-//! them: the merged output equals the unsharded run's byte for byte (JSON
-//! document and the files of `--out`), and parts that do not make one
-//! analysis are refused with exit status 2 and one line.
+//! `fdcert analyze --shard I/N`, `fdcert certify --validate N --shard I/N`
+//! and `fdcert merge` as a batch system runs them: the merged output equals
+//! the unsharded run's byte for byte (JSON document, table and the files of
+//! `--out`), and parts that do not make one run are refused with exit
+//! status 2 and one line.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -94,4 +95,34 @@ fn parts_that_do_not_make_one_analysis_are_refused() {
     assert!(refused(&["analyze", spec, "--shard", "0/2", "--json"]).contains("cannot be used with"));
     let not_a_part = write("duplex.json", &["duplex", "--json"]);
     assert!(refused(&["merge", &not_a_part]).contains("duplex.json"));
+}
+
+#[test]
+fn merged_validation_shards_print_what_the_whole_validation_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/certify_ar1.toml");
+    let run = ["certify", spec, "--validate", "6000", "--seed", "9"];
+    let whole = ok(fdcert(&[&run[..], &["--json"]].concat()));
+    let parts: Vec<String> = (0..4)
+        .rev()
+        .map(|i| {
+            let p = dir.path().join(format!("v{i}.json"));
+            let shard = format!("{i}/4");
+            std::fs::write(&p, ok(fdcert(&[&run[..], &["--shard", &shard]].concat()))).unwrap();
+            p.display().to_string()
+        })
+        .collect();
+    let args: Vec<&str> = std::iter::once("merge").chain(parts.iter().map(String::as_str)).collect();
+    assert!(ok(fdcert(&[&args[..], &["--json"]].concat())) == whole, "merged validation differs");
+    assert_eq!(ok(fdcert(&args)), ok(fdcert(&run)), "tables differ");
+    assert!(refused(&["merge", &parts[0], &parts[1]]).contains("is missing"));
+    let analyze = dir.path().join("a.json");
+    let pitot = &specs(dir.path())[0];
+    std::fs::write(&analyze, ok(fdcert(&["analyze", pitot, "--shard", "0/1"]))).unwrap();
+    assert!(refused(&["merge", &parts[0], analyze.to_str().unwrap()]).contains("not a shard of the same command"));
+    assert!(refused(&["certify", spec, "--shard", "0/2"]).contains("--validate"));
+    assert!(
+        refused(&["certify", spec, "--validate", "100", "--validate-rel", "0.1", "--shard", "0/2"])
+            .contains("cannot be used with")
+    );
 }

@@ -118,3 +118,10 @@ def test_errors_carry_the_command_line_message(cli, tmp_path):
         fdcert.certify(tmp_path / "absent.toml")
     with pytest.raises(fdcert.FdcertError, match="shard 1/2 is missing"):
         fdcert.merge([fdcert.analyze(example("plant_filter.toml"), shard=(0, 2))])
+
+
+def test_validation_shards_merge_into_the_whole_validation():
+    path = example("certify_ar1.toml")
+    whole = fdcert.certify(path, validate=5000, seed=2)
+    parts = [fdcert.certify(path, validate=5000, seed=2, shard=(i, 2)) for i in (1, 0)]
+    same_bits(fdcert.merge(parts), whole)

@@ -55,3 +55,10 @@ def test_spec_sweep_sets_values_inside_the_spec(client):
         same_bits(c["result"], fdcert.certify(spec))
     with pytest.raises(fdcert.FdcertError, match="command"):
         fdcert.dask.sweep(client, "rm", {"x": [1]})
+
+
+def test_sharded_validation_equals_the_single_process_one(client):
+    path = EXAMPLES / "certify_ar1.toml"
+    whole = fdcert.certify(path, validate=8000, seed=4)
+    same_bits(fdcert.dask.validate(client, path, 8000, seed=4, shards=3), whole)
+    assert whole["validation"]["seed"] == 4

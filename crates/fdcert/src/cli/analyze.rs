@@ -37,9 +37,8 @@ pub struct AnalyzeArgs {
 
 /// `I/N`, 0 <= I < N.
 fn shard(s: &str) -> Result<Shard, String> {
-    let (i, n) = s.split_once('/').ok_or_else(|| format!("'{s}' is not I/N (shard I of N, from 0)"))?;
-    let parse = |t: &str| t.trim().parse::<usize>().map_err(|_| format!("'{s}' is not I/N (shard I of N, from 0)"));
-    Shard::new(parse(i)?, parse(n)?).map_err(|e| e.to_string())
+    let (i, n) = super::shard_arg(s)?;
+    Shard::new(i as usize, n as usize).map_err(|e| e.to_string())
 }
 
 /// What an analysis's output shows besides its numbers; a shard's partial

@@ -7,7 +7,7 @@ use super::CliError;
 use crate::spec::CertifySpec;
 use fdcert_certify::{
     Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation, ValidationOptions,
-    Verdict, validate, validation_work,
+    ValidationPart, Verdict, merge_validation, validate, validate_shard, validation_work,
 };
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -32,6 +32,11 @@ pub struct CertifyArgs {
     /// Stop each validation estimator once its 95 % half-width is at most this fraction of it.
     #[arg(long, value_name = "REL", value_parser = super::positive, requires = "validate")]
     pub(super) validate_rel: Option<f64>,
+    /// Draw only shard I of N (0-based) of the validation's batches and print its
+    /// partial JSON document; `fdcert merge` joins the N parts bit for bit.
+    #[arg(long, value_name = "I/N", value_parser = super::shard_arg, requires = "validate",
+          conflicts_with_all = ["json", "out", "validate_rel"])]
+    pub(super) shard: Option<(u64, u64)>,
 }
 
 /// What a certify run produced, for the table, the JSON and the report.
@@ -50,48 +55,91 @@ fn input(path: &Path, e: CertifyError) -> CliError {
 /// Runs the command.
 pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let spec: CertifySpec = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
-    let problem = spec.problem().map_err(|e| input(&args.spec, e))?;
+    let (problem, at, design) = certification(&spec, &args.spec)?;
+    let options =
+        args.validate.map(|samples| ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel });
+    if let Some(o) = &options {
+        let work = validation_work(&problem, o.samples).map_err(|e| input(&args.spec, e))?;
+        super::budget::check("the validation", work, 64.0 * 4e6)?;
+    }
+    if let (Some((index, count)), Some(o)) = (args.shard, &options) {
+        let partial = validate_shard(&problem, at.threshold, o, index, count).map_err(|e| input(&args.spec, e))?;
+        // The spec itself travels with the part, so that `fdcert merge` needs nothing else.
+        let spec: Value = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
+        let doc = json!({ "fdcert_partial": "certify", "spec_name": args.spec.display().to_string(), "spec": spec, "partial": partial });
+        return super::session::emit_json(&doc);
+    }
+    let validation = match &options {
+        None => None,
+        Some(o) => Some(validate(&problem, at.threshold, o).map_err(|e| input(&args.spec, e))?),
+    };
+    show(Outcome { spec, problem, at, design, validation }, args.json, args.out.as_deref())
+}
+
+/// `fdcert merge` of `certify --shard` parts: the certification of their spec
+/// with the validation joined from every part.
+pub(super) fn merge(parts: &[(PathBuf, Value)], json: bool, out: Option<&Path>) -> Result<(), CliError> {
+    let (first_path, first) = &parts[0];
+    if let Some((p, _)) = parts.iter().find(|(_, d)| d["spec"] != first["spec"]) {
+        return Err(CliError::Input(format!(
+            "{}: a shard of another certification (its spec differs from {}'s)",
+            p.display(),
+            first_path.display()
+        )));
+    }
+    let name = PathBuf::from(first["spec_name"].as_str().unwrap_or("spec"));
+    let spec: CertifySpec = serde_json::from_value(first["spec"].clone())
+        .map_err(|e| CliError::Input(format!("{}: spec: {e}", first_path.display())))?;
+    let partials = parts
+        .iter()
+        .map(|(p, d)| {
+            serde_json::from_value(d["partial"].clone())
+                .map_err(|e| CliError::Input(format!("{}: partial: {e}", p.display())))
+        })
+        .collect::<Result<Vec<ValidationPart>, _>>()?;
+    let (problem, at, design) = certification(&spec, &name)?;
+    let validation = merge_validation(&problem, &partials).map_err(|e| input(&name, e))?;
+    show(Outcome { spec, problem, at, design, validation: Some(validation) }, json, out)
+}
+
+/// The problem of a spec and its certification at the spec's threshold (or the optimised one).
+fn certification(spec: &CertifySpec, path: &Path) -> Result<(Problem, Certification, Option<Design>), CliError> {
+    let problem = spec.problem().map_err(|e| input(path, e))?;
     let frames = problem.frames() as f64;
     super::budget::check("the certification", frames * 2e3, frames * 16.0)?;
     let (at, design) = match (spec.decision.threshold, spec.decision.optimize) {
         (Some(_), true) => {
             return Err(CliError::Input(format!(
                 "{}: [decision] has both threshold and optimize = true: give one",
-                args.spec.display()
+                path.display()
             )));
         }
-        (Some(h), false) => (problem.certify(h).map_err(|e| input(&args.spec, e))?, None),
+        (Some(h), false) => (problem.certify(h).map_err(|e| input(path, e))?, None),
         (None, true) => {
-            let d = problem.optimize().map_err(|e| input(&args.spec, e))?;
+            let d = problem.optimize().map_err(|e| input(path, e))?;
             (d.at.clone(), Some(d))
         }
         (None, false) => {
             return Err(CliError::Input(format!(
                 "{}: [decision] needs threshold = H or optimize = true",
-                args.spec.display()
+                path.display()
             )));
         }
     };
-    let validation = match args.validate {
-        None => None,
-        Some(samples) => {
-            let options = ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel };
-            let work = validation_work(&problem, samples).map_err(|e| input(&args.spec, e))?;
-            super::budget::check("the validation", work, 64.0 * 4e6)?;
-            Some(validate(&problem, at.threshold, &options).map_err(|e| input(&args.spec, e))?)
-        }
-    };
-    let outcome = Outcome { spec, problem, at, design, validation };
-    if let Some(dir) = &args.out {
+    Ok((problem, at, design))
+}
+
+/// Prints (table or `--json`) and writes (`--out`) a certification.
+fn show(outcome: Outcome, json: bool, out: Option<&Path>) -> Result<(), CliError> {
+    if let Some(dir) = out {
         super::certify_report::write(dir, &outcome)?;
     }
-    if args.json {
-        let doc = document(&outcome);
-        super::session::emit_json(&doc)?;
+    if json {
+        super::session::emit_json(&document(&outcome))
     } else {
         print!("{}", table(&outcome));
+        Ok(())
     }
-    Ok(())
 }
 
 pub(super) fn class_name(c: ResidualClass) -> &'static str {

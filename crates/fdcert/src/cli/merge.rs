@@ -1,15 +1,19 @@
-//! `fdcert merge PARTS…`: the output of a sharded `analyze` from its partial
-//! documents, bit for bit what the unsharded run prints and writes.
+//! `fdcert merge PARTS…`: the output of a sharded `analyze` or `certify
+//! --validate` from its partial documents, bit for bit what the unsharded run
+//! prints and writes.
 
 use super::CliError;
 use super::analyze::{PartialDocument, show};
 use fdcert_faultchain::{PartialAnalysis, merge};
+use serde::Deserialize;
+use serde_json::Value;
 use std::path::PathBuf;
 
 /// Arguments of `fdcert merge`.
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
-    /// The partial documents of `fdcert analyze SPEC --shard I/N`, one per shard, in any order.
+    /// The partial documents of `fdcert analyze SPEC --shard I/N` (or of `certify SPEC
+    /// --validate N --shard I/N`), one per shard, in any order.
     #[arg(required = true)]
     parts: Vec<PathBuf>,
     /// Print a JSON document instead of a table.
@@ -26,26 +30,38 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
         .parts
         .iter()
         .map(|p| {
-            let doc: PartialDocument = super::session::load_spec(p).map_err(|e| CliError::Input(e.to_string()))?;
-            if doc.fdcert_partial != "analyze" {
-                return Err(CliError::Input(format!(
-                    "{}: fdcert_partial = {:?}: only analyze shards are merged",
-                    p.display(),
-                    doc.fdcert_partial
-                )));
-            }
-            Ok(doc)
+            let doc: Value = super::session::load_spec(p).map_err(|e| CliError::Input(e.to_string()))?;
+            Ok((p.clone(), doc))
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    let context = &docs[0].context;
-    if let Some((p, _)) = a.parts.iter().zip(&docs).find(|(_, d)| &d.context != context) {
+        .collect::<Result<Vec<_>, CliError>>()?;
+    let kind = |d: &Value| d["fdcert_partial"].as_str().unwrap_or("").to_string();
+    let first = kind(&docs[0].1);
+    if let Some((p, d)) =
+        docs.iter().find(|(_, d)| kind(d) != first || !["analyze", "certify"].contains(&kind(d).as_str()))
+    {
         return Err(CliError::Input(format!(
-            "{}: a shard of another analysis (its title, thresholds, tolerance or model differ from {}'s)",
+            "{}: fdcert_partial = {}: not a shard of the same command as {} (analyze and certify shards are merged)",
             p.display(),
-            a.parts[0].display()
+            d["fdcert_partial"],
+            docs[0].0.display()
         )));
     }
-    let parts: Vec<PartialAnalysis> = docs.iter().map(|d| d.partial.clone()).collect();
-    let result = merge(&parts).map_err(|e| CliError::Input(format!("merge: {e}")))?;
+    if first == "certify" {
+        return super::certify::merge(&docs, a.json, a.out.as_deref());
+    }
+    let parts = docs
+        .iter()
+        .map(|(p, d)| PartialDocument::deserialize(d).map_err(|e| CliError::Input(format!("{}: {e}", p.display()))))
+        .collect::<Result<Vec<_>, _>>()?;
+    let context = &parts[0].context;
+    if let Some((p, _)) = docs.iter().zip(&parts).find(|(_, d)| &d.context != context) {
+        return Err(CliError::Input(format!(
+            "{}: a shard of another analysis (its title, thresholds, tolerance or model differ from {}'s)",
+            p.0.display(),
+            docs[0].0.display()
+        )));
+    }
+    let partials: Vec<PartialAnalysis> = parts.iter().map(|d| d.partial.clone()).collect();
+    let result = merge(&partials).map_err(|e| CliError::Input(format!("merge: {e}")))?;
     show(context, &result, a.json, a.out.as_deref())
 }

@@ -63,8 +63,8 @@ enum Command {
     /// Simulate the plant, parity and Kalman-filter residuals and the
     /// WSSR/SPRT logic with bias failures: program SIMULATE (Weiss et al. 1985).
     Simulate(spec_parts::SpecArgs),
-    /// Merge the partial documents of a sharded run (`analyze --shard I/N`)
-    /// into the unsharded run's output, bit for bit.
+    /// Merge the partial documents of a sharded run (`analyze --shard I/N`,
+    /// `certify --validate N --shard I/N`) into the unsharded run's output, bit for bit.
     Merge(merge::MergeArgs),
 }
 
@@ -181,6 +181,20 @@ fn count_from_2(s: &str) -> Result<u64, String> {
 /// Grid points per uncertain parameter: 2..=100000, as the spec key.
 fn grid_count(s: &str) -> Result<u64, String> {
     count_in(s, 2, crate::worst_case::MAX_GRID_POINTS as u64)
+}
+
+/// `I/N` of `--shard`: shard I of N, 0 <= I < N.
+fn shard_arg(s: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("'{s}' is not I/N (shard I of N, from 0)");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n) = (i.trim().parse::<u64>().map_err(|_| bad())?, n.trim().parse::<u64>().map_err(|_| bad())?);
+    if n == 0 {
+        return Err(format!("'{s}': at least one shard"));
+    }
+    if i >= n {
+        return Err(format!("'{s}': shard {i} is not below the shard count {n} (shards are numbered from 0)"));
+    }
+    Ok((i, n))
 }
 
 /// A clap value parser for a finite number >= 0.

@@ -458,9 +458,9 @@ def analyze(spec, *, at: Sequence[int] | None = None, shard: tuple[int, int] | N
 
 
 def merge(parts: Sequence[Any], *, out=None) -> dict:
-    """``fdcert merge``: the analysis of its shards (partial documents from
-    ``analyze(spec, shard=(i, n))``, as dicts, JSON text or paths, in any order),
-    bit for bit the unsharded :func:`analyze`."""
+    """``fdcert merge``: the document of a sharded run from its partial documents
+    (of ``analyze(spec, shard=(i, n))`` or ``certify(spec, validate=N, shard=(i, n))``;
+    dicts, JSON text or paths, in any order), bit for bit the unsharded run's."""
     args, inputs = ["merge"], []
     for i, p in enumerate(parts):
         if isinstance(p, (str, os.PathLike)) and not str(p).lstrip().startswith("{"):
@@ -485,14 +485,29 @@ def _lists(x):
     return x
 
 
-def certify(spec, *, validate: int | None = None, seed: int | None = None, validate_rel: float | None = None, out=None, **limits) -> dict:
+def certify(
+    spec,
+    *,
+    validate: int | None = None,
+    seed: int | None = None,
+    validate_rel: float | None = None,
+    shard: tuple[int, int] | None = None,
+    out=None,
+    **limits,
+) -> dict:
     """``fdcert certify``: from a residual generator, its fault, a threshold test and a
     duplex architecture to the failure probability per hour (Hu & Seiler 2015), every
     number labelled exact, upper bound or estimate.  ``validate=N`` adds an importance
-    sampling check with N samples (``seed``, ``validate_rel``).
+    sampling check with at most N samples per estimator (``seed``, ``validate_rel``);
+    with ``shard=(i, n)`` only shard i of n of its batches, as a partial document for
+    :func:`merge`.
 
-    >>> certify("examples/certify_iid.toml")["verdict"]           # doctest: +SKIP
+    >>> certify("examples/certify_iid.toml")["verdict"]["verdict"]  # doctest: +SKIP
+    'meets'
     """
+    if shard is not None:
+        i, n = shard
+        return _command(["certify"], spec, json_flag=False, validate=validate, seed=seed, shard=f"{int(i)}/{int(n)}", **limits)
     return _command(["certify"], spec, validate=validate, seed=seed, validate_rel=validate_rel, out=out, **limits)
 
 

@@ -1,5 +1,5 @@
-"""fdcert's work on a Dask cluster: the shards of an exact analysis, the cells of a
-sweep, run as tasks of a ``dask.distributed`` client and merged in a fixed order,
+"""fdcert's work on a Dask cluster: the shards of an exact analysis or of a
+rare-event validation, the cells of a sweep, run as tasks of a ``dask.distributed`` client and merged in a fixed order,
 so the results equal the single-process ones bit for bit.
 
 fdcert runs no scheduler of its own: the same calls run on a laptop
@@ -22,7 +22,7 @@ from typing import Any, Mapping, Sequence
 
 import fdcert
 
-__all__ = ["analyze", "sweep", "shipped_spec"]
+__all__ = ["analyze", "validate", "sweep", "shipped_spec"]
 
 
 def shipped_spec(spec) -> tuple[str, list[tuple[str, str]]]:
@@ -41,9 +41,9 @@ def shipped_spec(spec) -> tuple[str, list[tuple[str, str]]]:
     raise fdcert.FdcertError(f"spec: a dict or a path, not {type(spec).__name__}")
 
 
-def _shard(name: str, inputs: list[tuple[str, str]], flags: list[str], i: int, n: int) -> str:
+def _shard(command: str, name: str, inputs: list[tuple[str, str]], flags: list[str], i: int, n: int) -> str:
     """One shard's partial document, as JSON text (what a task returns)."""
-    text, _ = fdcert._fdcert.run(["analyze", name, "--shard", f"{i}/{n}", *flags], inputs)
+    text, _ = fdcert._fdcert.run([command, name, "--shard", f"{i}/{n}", *flags], inputs)
     if text is None:
         raise RuntimeError(f"shard {i}/{n} printed no document")
     return text
@@ -56,15 +56,29 @@ def analyze(client, spec, *, shards: int | None = None, at: Sequence[int] | None
 
     The shards split the O(k^ℓ) sums; each also runs the O(ℓ·k) response recursion,
     so use shards where the sums dominate (long horizons, ℓ >= 2)."""
+    return _sharded(client, "analyze", spec, shards, {"at": at, **limits})
+
+
+def _sharded(client, command: str, spec, shards: int | None, options: dict) -> dict:
     if shards is None:
         shards = 2 * max(1, sum(client.nthreads().values()))
     if not (isinstance(shards, int) and shards >= 1):
         raise fdcert.FdcertError(f"shards = {shards!r}: must be a whole number, at least 1")
     name, inputs = shipped_spec(spec)
-    flags = fdcert._flags({"at": at, **limits})
-    futures = [client.submit(_shard, name, inputs, flags, i, shards, pure=False) for i in range(shards)]
-    parts = client.gather(futures)
-    return fdcert.merge(parts)
+    flags = fdcert._flags(options)
+    futures = [client.submit(_shard, command, name, inputs, flags, i, shards, pure=False) for i in range(shards)]
+    return fdcert.merge(client.gather(futures))
+
+
+def validate(client, spec, samples: int, *, seed: int = 1, shards: int | None = None, **limits) -> dict:
+    """:func:`fdcert.certify` with an importance-sampling validation of ``samples``
+    samples per estimator, its batches of 1000 spread over ``shards`` tasks (default:
+    twice the cluster's worker threads).  Every batch draws from its own ChaCha20
+    stream, numbered by estimator and batch under ``seed``, so the shards' streams are
+    independent and the merged document equals ``fdcert.certify(spec, validate=samples,
+    seed=seed)`` bit for bit.  (A relative-error target stops a run at a batch that
+    depends on the batches before it, so a sharded validation draws every sample.)"""
+    return _sharded(client, "certify", spec, shards, {"validate": samples, "seed": seed, **limits})
 
 
 def _set(spec: dict, dotted: str, value: Any) -> None:
