@@ -246,13 +246,22 @@ def extended_sidak_bound(beta0, beta1, threshold, n):
 
 
 def third_order_sidak_bound(beta0, beta1, beta2, threshold, n):
-    """The third-order Sidak bound (lag-two covariance beta2 added), elementwise."""
+    """The third-order Sidak bound (lag-two covariance beta2 added), elementwise; at least
+    as tight as the extended bound wherever the lag-two terms are known.
+
+    >>> bool(third_order_sidak_bound(1.0, 0.5, 0.25, 5.0, 360000) <= extended_sidak_bound(1.0, 0.5, 5.0, 360000))
+    True
+    """
     return _elementwise(_fdcert.third_order_sidak_bound, beta0, beta1, beta2, threshold, n)
 
 
 def ar1_false_alarm(beta0, beta1, threshold, n):
     """The exact n-frame false alarm probability of an AR(1) residual
-    (|beta1/beta0| <= 0.999), elementwise."""
+    (|beta1/beta0| <= 0.999), elementwise; below the Sidak-type bounds, which hold for it.
+
+    >>> bool(ar1_false_alarm(1.0, 0.5, 5.0, 360000) <= third_order_sidak_bound(1.0, 0.5, 0.25, 5.0, 360000))
+    True
+    """
     return _elementwise(_fdcert.ar1_false_alarm, beta0, beta1, threshold, n)
 
 
@@ -448,8 +457,9 @@ def analyze(spec, *, at: Sequence[int] | None = None, shard: tuple[int, int] | N
     n as a partial document for :func:`merge`.  Keys as ``fdcert analyze --json``.
     ``limits``: ``max_work``, ``max_memory_gib``.
 
-    >>> doc = analyze("examples/pitot.toml", at=[0, 600])          # doctest: +SKIP
-    >>> doc["thresholds"][0]["p_tp"]                               # doctest: +SKIP
+    >>> doc = analyze("examples/pitot.toml", at=[0, 600])   # run from the repository's root
+    >>> doc["thresholds"][0]["p_tp"]
+    array([0.00000000e+00, 8.33365331e-05])
     """
     if shard is not None:
         i, n = shard
@@ -460,7 +470,12 @@ def analyze(spec, *, at: Sequence[int] | None = None, shard: tuple[int, int] | N
 def merge(parts: Sequence[Any], *, out=None) -> dict:
     """``fdcert merge``: the document of a sharded run from its partial documents
     (of ``analyze(spec, shard=(i, n))`` or ``certify(spec, validate=N, shard=(i, n))``;
-    dicts, JSON text or paths, in any order), bit for bit the unsharded run's."""
+    dicts, JSON text or paths, in any order), bit for bit the unsharded run's.
+
+    >>> parts = [analyze("examples/pitot.toml", at=[600], shard=(i, 2)) for i in (1, 0)]
+    >>> merge(parts)["thresholds"][0]["p_tp"] == analyze("examples/pitot.toml", at=[600])["thresholds"][0]["p_tp"]
+    array([ True])
+    """
     args, inputs = ["merge"], []
     for i, p in enumerate(parts):
         if isinstance(p, (str, os.PathLike)) and not str(p).lstrip().startswith("{"):
@@ -502,7 +517,7 @@ def certify(
     with ``shard=(i, n)`` only shard i of n of its batches, as a partial document for
     :func:`merge`.
 
-    >>> certify("examples/certify_iid.toml")["verdict"]["verdict"]  # doctest: +SKIP
+    >>> certify("examples/certify_iid.toml")["verdict"]["verdict"]
     'meets'
     """
     if shard is not None:
@@ -526,7 +541,12 @@ def duplex(*, out=None, **options) -> dict:
 def worst_case(spec, *, grid_points: int | None = None, envelope_tol: float | None = None, out=None) -> dict:
     """``fdcert false-alarm worst-case``: the worst-case false alarm probability of an
     uncertain system (Hu & Seiler): per-Δ bounds, the gridded worst case and the
-    spectral-envelope bound."""
+    spectral-envelope bound.
+
+    >>> doc = worst_case("examples/aileron.toml", grid_points=11)
+    >>> bool(doc["worst"]["extended_sidak"] <= doc["worst"]["sidak"])
+    True
+    """
     return _command(["false-alarm", "worst-case"], spec, grid_points=grid_points, envelope_tol=envelope_tol, out=out)
 
 
@@ -545,23 +565,39 @@ def false_alarm_bounds(*, beta0: float, beta1: float, threshold: float, frames: 
 
 def parity_design(spec, *, out=None) -> dict:
     """``fdcert parity design``: robust parity relations of an uncertain model (program
-    DESIGN of Weiss, Pattipati, Willsky, Eterno & Crawford 1985)."""
+    DESIGN of Weiss, Pattipati, Willsky, Eterno & Crawford 1985).
+
+    >>> sorted(parity_design("examples/f100_design.toml"))
+    ['checks', 'ensemble', 'orders', 'title']
+    """
     return _command(["parity", "design"], spec, out=out)
 
 
 def parity_evaluate(spec, *, out=None) -> dict:
     """``fdcert parity evaluate``: separability of sensor-bias failures in parity
-    residuals (program PARCEV of Weiss et al. 1985)."""
+    residuals (program PARCEV of Weiss et al. 1985).
+
+    >>> "bhattacharyya" in parity_evaluate("examples/f100_design.toml")
+    True
+    """
     return _command(["parity", "evaluate"], spec, out=out)
 
 
 def kf_evaluate(spec, *, out=None) -> dict:
     """``fdcert kf evaluate``: separability of sensor-bias failures in the residuals of
-    a nominal Kalman filter under model error (program KFRES of Weiss et al. 1985)."""
+    a nominal Kalman filter under model error (program KFRES of Weiss et al. 1985).
+
+    >>> "gain" in kf_evaluate("examples/f100_kf.toml")
+    True
+    """
     return _command(["kf", "evaluate"], spec, out=out)
 
 
 def simulate(spec, *, out=None) -> dict:
     """``fdcert simulate``: plant, parity and Kalman-filter residuals and the WSSR/SPRT
-    logic with bias failures (program SIMULATE of Weiss et al. 1985)."""
+    logic with bias failures (program SIMULATE of Weiss et al. 1985).
+
+    >>> sorted(simulate("examples/f100_simulate.toml"))[:3]
+    ['events', 'kalman', 'parity']
+    """
     return _command(["simulate"], spec, out=out)
