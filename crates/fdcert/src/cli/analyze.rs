@@ -12,7 +12,6 @@ use fdcert_faultchain::{
 use fdcert_linsys::faer::Mat;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Arguments of `fdcert analyze`.
@@ -285,15 +284,8 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         }
     };
     let thresholds: Vec<Threshold> = spec.thresholds.iter().map(|&e| Threshold::Constant(e)).collect();
-    let progress_bar = std::io::stderr().is_terminal() && !a.json;
-    let report = |done: usize, total: usize| {
-        if progress_bar {
-            eprint!("\r  step {done}/{total}");
-            if done == total {
-                eprintln!();
-            }
-        }
-    };
+    let bar = super::progress::Progress::new("steps", steps.len() as u64, a.json || a.shard.is_some());
+    let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let options = AnalysisOptions { algorithm, precision, progress: Some(&report) };
     let cost = Cost {
         algorithm: match (algorithm, &spec.model) {

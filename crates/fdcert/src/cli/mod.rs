@@ -12,6 +12,7 @@ mod false_alarm;
 mod kf;
 mod merge;
 mod parity;
+mod progress;
 mod session;
 mod simulate;
 mod spec_parts;
@@ -33,6 +34,9 @@ struct Cli {
     /// Refuse requests estimated to need more memory than this, GiB.
     #[arg(long, global = true, value_parser = positive, default_value_t = budget::DEFAULT_MAX_MEMORY_GIB)]
     max_memory_gib: f64,
+    /// Progress bars of long runs on stderr: auto (on a terminal, not with --json or in CI), always (on a terminal), never.
+    #[arg(long, global = true, value_enum, default_value_t = progress::ProgressMode::Auto)]
+    progress: progress::ProgressMode,
 }
 
 #[derive(Debug, Subcommand)]
@@ -122,6 +126,7 @@ pub fn main() -> ExitCode {
 /// Runs a parsed command line on this thread, with its work and memory limits.
 fn execute(cli: Cli) -> Result<(), CliError> {
     budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
+    progress::set(cli.progress);
     match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Certify(args) => certify::run(&args),
