@@ -53,6 +53,10 @@ pub enum Stroke {
     Solid,
     /// A dashed line.
     Dashed,
+    /// Filled dots at the points, not joined (samples at chosen steps).
+    Dots,
+    /// Hollow rings at the points, not joined.
+    Rings,
 }
 
 /// One curve of a panel.
@@ -169,17 +173,28 @@ where
     for s in &p.series {
         let style = ShapeStyle::from(color(s.color)).stroke_width(2);
         let c = color(s.color);
-        // The legend's sample is drawn in the series' own stroke: two short dashes for a dashed one.
-        let dashed = s.stroke == Stroke::Dashed;
+        // The legend's sample is drawn in the series' own stroke: two short dashes for a dashed
+        // one, a dot or a ring for points.
+        let stroke = s.stroke;
         let legend = move |(x, y): (i32, i32)| {
-            let gap = if dashed { 6 } else { 0 };
+            let gap = if stroke == Stroke::Dashed { 6 } else { 0 };
+            let none = TRANSPARENT.stroke_width(0);
+            let (line, mark) = match stroke {
+                Stroke::Dots => (none, c.filled()),
+                Stroke::Rings => (none, c.stroke_width(2)),
+                Stroke::Solid | Stroke::Dashed => (c.stroke_width(2), none),
+            };
             EmptyElement::at((0, 0))
-                + PathElement::new(vec![(x, y), (x + 12 - gap / 2, y)], c.stroke_width(2))
-                + PathElement::new(vec![(x + 12 + gap / 2, y), (x + 24, y)], c.stroke_width(2))
+                + PathElement::new(vec![(x, y), (x + 12 - gap / 2, y)], line)
+                + PathElement::new(vec![(x + 12 + gap / 2, y), (x + 24, y)], line)
+                + Circle::new((x + 12, y), 4, mark)
         };
+        let points = s.points.iter().copied();
         match s.stroke {
-            Stroke::Solid => chart.draw_series(LineSeries::new(s.points.iter().copied(), style))?,
-            Stroke::Dashed => chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))?,
+            Stroke::Solid => chart.draw_series(LineSeries::new(points, style))?,
+            Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 5, style))?,
+            Stroke::Dots => chart.draw_series(points.map(|p| Circle::new(p, 4, c.filled())))?,
+            Stroke::Rings => chart.draw_series(points.map(|p| Circle::new(p, 4, c.stroke_width(2))))?,
         }
         .label(&s.name)
         .legend(legend);

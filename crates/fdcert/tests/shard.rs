@@ -89,7 +89,7 @@ fn parts_that_do_not_make_one_analysis_are_refused() {
     let other = write("other.json", &["analyze", spec, "--shard", "2/3", "--at", "5,10"]);
     assert!(refused(&["merge", &p0, &p1]).contains("shard 2/3 is missing"));
     assert!(refused(&["merge", &p0, &p1, &p1]).contains("shard 1/3 is given twice"));
-    assert!(refused(&["merge", &p0, &p1, &other]).contains("their steps differ"));
+    assert!(refused(&["merge", &p0, &p1, &other]).contains("a shard of another analysis"));
     assert!(refused(&["analyze", spec, "--shard", "3/3"]).contains("below the shard count"));
     assert!(refused(&["analyze", spec, "--shard", "two"]).contains("is not I/N"));
     assert!(refused(&["analyze", spec, "--shard", "0/2", "--json"]).contains("cannot be used with"));

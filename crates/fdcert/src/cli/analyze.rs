@@ -53,6 +53,8 @@ pub(super) struct Context {
     /// The constant thresholds ε.
     pub eps: Vec<f64>,
     pub components: usize,
+    /// Steps chosen with `--at`: drawn as points, not joined by lines.
+    pub chosen_steps: bool,
 }
 
 /// The partial document of `analyze --shard`.
@@ -386,6 +388,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         dt,
         eps: spec.thresholds,
         components: components.len(),
+        chosen_steps: a.at.is_some(),
     };
     match result {
         Sums::Whole(result) => show(&context, &result, a.json, a.out.as_deref()),
@@ -430,7 +433,7 @@ pub(super) fn show(
         None => Precision::Exact,
     };
     if let Some(dir) = out {
-        write_outputs(dir, &context.title, result, dt)?;
+        write_outputs(dir, context, result)?;
     }
     if json {
         let doc = json!({
@@ -513,7 +516,9 @@ pub(super) fn show(
     Ok(())
 }
 
-fn write_outputs(dir: &std::path::Path, title: &str, a: &Analysis, dt: f64) -> Result<(), CliError> {
+fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Result<(), CliError> {
+    let (title, dt) = (context.title.as_str(), context.dt);
+    let (pd, pf) = if context.chosen_steps { (Stroke::Dots, Stroke::Rings) } else { (Stroke::Solid, Stroke::Dashed) };
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
     let mut header = vec!["k".to_string(), "t_s".into(), "mean".into(), "std".into(), "p_h1".into()];
@@ -560,9 +565,9 @@ fn write_outputs(dir: &std::path::Path, title: &str, a: &Analysis, dt: f64) -> R
                     // P^D is undefined while no failure is possible (P(H1, k) = 0): not drawn there.
                     points: a.k.iter().zip(&s.steps).filter_map(|(&k, m)| m.p_d.map(|d| (k as f64 * dt, d))).collect(),
                     color: j,
-                    stroke: Stroke::Solid,
+                    stroke: pd,
                 },
-                Series { name: format!("P^F, ε = {eps}"), points: pts(|m| m.p_f), color: j, stroke: Stroke::Dashed },
+                Series { name: format!("P^F, ε = {eps}"), points: pts(|m| m.p_f), color: j, stroke: pf },
             ]
         })
         .collect();
