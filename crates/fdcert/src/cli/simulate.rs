@@ -229,8 +229,26 @@ pub fn run(a: &SpecArgs) -> Result<(), CliError> {
     if spec.logic.is_none() {
         println!("no [logic]: residuals only (--json or --out for the trace)");
     }
+    if spec.logic.is_some() {
+        if events.is_empty() {
+            println!("the WSSR/SPRT logic decided nothing (no trigger fired)");
+        } else {
+            println!("  {:>8}  decision of the WSSR/SPRT logic", "time, s");
+        }
+    }
     for e in &events {
-        println!("{}", describe(e));
+        let (step, what) = match e {
+            FdiEvent::Triggered { step, trigger } => {
+                (step, format!("triggered: WSSR trigger {} fired, the SPRTs start", trigger + 1))
+            }
+            FdiEvent::Cleared { step } => {
+                (step, "cleared: every verify SPRT accepted no failure, monitoring again".into())
+            }
+            FdiEvent::Isolated { step, sensor } => {
+                (step, format!("isolated: sensor {sensor}, every SPRT involving it voted for it"))
+            }
+        };
+        println!("  {:>8.2}  {what}", *step as f64 * dt);
     }
     Ok(())
 }
