@@ -131,6 +131,16 @@ fn color(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
+/// [lo, hi] widened to whole powers of ten, so that a log axis is labelled at
+/// every decade it spans (positive, finite ends; anything else is returned as given).
+pub fn decade_range(lo: f64, hi: f64) -> (f64, f64) {
+    if lo > 0.0 && hi > lo && hi.is_finite() {
+        (10f64.powf(lo.log10().floor()), 10f64.powf(hi.log10().ceil()))
+    } else {
+        (lo, hi)
+    }
+}
+
 /// Tick label: plain for moderate values, powers of ten otherwise.
 fn tick(v: f64) -> String {
     let a = v.abs();
@@ -157,7 +167,7 @@ where
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, ("sans-serif", 20))
         .margin(12)
-        .x_label_area_size(48)
+        .x_label_area_size(60)
         .y_label_area_size(72)
         .build_cartesian_2d(x, y)?;
     chart

@@ -1,6 +1,6 @@
 //! Figures of analysis results, drawn with [`crate::figure`].
 
-use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke};
+use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range};
 use fdcert_certify::worst_case::{BoundsAtDelta, WorstCase};
 
 /// The worst-case figure of Hu & Seiler's worst-case false alarm analysis
@@ -39,7 +39,12 @@ pub fn worst_case_figure(wc: &WorstCase, title: &str) -> Figure {
         panels: vec![Panel {
             title: title.to_string(),
             x: Axis { label: "Δ".into(), range: (x0, x1), scale: Scale::Linear },
-            y: Axis { label: "bound on P_N(Δ)".into(), range: (lo, (hi * 2.0).max(lo * 10.0)), scale: Scale::Log },
+            // Whole decades, the top one above the curves for the legend.
+            y: Axis {
+                label: "bound on P_N(Δ)".into(),
+                range: decade_range(lo, (hi * 3.0).max(lo * 10.0)),
+                scale: Scale::Log,
+            },
             series,
             markers: vec![Marker {
                 name: "refined worst case".into(),
@@ -55,7 +60,7 @@ pub fn worst_case_figure(wc: &WorstCase, title: &str) -> Figure {
 fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) =
         values.filter(|v| *v > 0.0 && v.is_finite()).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-    if lo.is_finite() { (lo / 3.0, (hi * 3.0).max(lo * 10.0)) } else { (1e-300, 1.0) }
+    if lo.is_finite() { decade_range(lo / 3.0, (hi * 3.0).max(lo * 10.0)) } else { (1e-300, 1.0) }
 }
 
 /// A certification's missed detection M(k) against the failure frame k.

@@ -2,7 +2,7 @@
 
 use super::{CliError, finite, non_negative, positive};
 use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
-use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, write_csv};
+use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
 use fdcert_reliability::{
     FailureTime, FdiPerformance, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
 };
@@ -218,7 +218,12 @@ fn write_outputs(
         panels: vec![Panel {
             title: format!("Duplex P_S,N vs threshold, f/σ = {f}"),
             x: Axis { label: "threshold H/σ".into(), range: (hs[0], hs[hs.len() - 1]), scale: Scale::Linear },
-            y: Axis { label: "P_S,N per window".into(), range: (lo, 3e-3f64.max(single * 3.0)), scale: Scale::Log },
+            // Whole decades; the top one (above the single actuator's level) keeps the legend off the curves.
+            y: Axis {
+                label: "P_S,N per window".into(),
+                range: decade_range(lo, 3e-3f64.max(single * 3.0)),
+                scale: Scale::Log,
+            },
             series: vec![
                 Series { name: "duplex with FDI".into(), points: curve, color: 0, stroke: Stroke::Solid },
                 Series { name: "single actuator".into(), points: flat_line(single), color: 5, stroke: Stroke::Dashed },
