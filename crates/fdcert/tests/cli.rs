@@ -468,3 +468,50 @@ fn json_documents_cite_their_paper() {
         assert!(doc.get("seed").is_none());
     }
 }
+
+/// Every key of a table, nested tables and arrays of tables included.
+fn keys(v: &toml::Value, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, v) in t {
+                out.push(k.clone());
+                keys(v, out);
+            }
+        }
+        toml::Value::Array(a) => a.iter().for_each(|v| keys(v, out)),
+        _ => {}
+    }
+}
+
+#[test]
+fn help_gives_the_spec_schema_with_every_key_of_the_examples() {
+    for (command, examples) in [
+        (
+            vec!["certify"],
+            vec!["certify_iid.toml", "certify_ar1.toml", "certify_aileron_duplex.toml", "guide_actuator.toml"],
+        ),
+        (vec!["analyze"], vec!["pitot.toml", "plant_filter.toml", "guide_actuator_analyze.toml"]),
+        (vec!["false-alarm", "worst-case"], vec!["aileron.toml"]),
+        (vec!["parity", "design"], vec!["f100_design.toml", "parity_user_model.toml"]),
+        (vec!["kf", "evaluate"], vec!["f100_kf.toml"]),
+        (vec!["simulate"], vec!["f100_simulate.toml"]),
+    ] {
+        let mut args = command.clone();
+        args.push("--help");
+        let out = fdcert(&args);
+        assert!(out.status.success());
+        let help = String::from_utf8(out.stdout).unwrap();
+        for ex in examples {
+            let text = std::fs::read_to_string(format!("{}/../../examples/{ex}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+            let mut found = Vec::new();
+            keys(&toml::Value::Table(toml::from_str::<toml::Table>(&text).unwrap()), &mut found);
+            for k in found {
+                assert!(
+                    help.contains(&k),
+                    "`fdcert {} --help` does not name `{k}` of examples/{ex}",
+                    command.join(" ")
+                );
+            }
+        }
+    }
+}

@@ -16,6 +16,7 @@ use std::path::PathBuf;
 
 /// Arguments of `fdcert analyze`.
 #[derive(Debug, clap::Args)]
+#[command(after_long_help = super::schema::ANALYZE)]
 pub struct AnalyzeArgs {
     /// The spec file (TOML, or JSON with a .json extension); see examples/pitot.toml.
     spec: PathBuf,

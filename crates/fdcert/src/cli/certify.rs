@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `fdcert certify`.
 #[derive(Debug, clap::Args)]
+#[command(after_long_help = super::schema::CERTIFY)]
 pub struct CertifyArgs {
     /// The spec file (TOML, or JSON with a .json extension); see examples/certify_*.toml.
     pub(super) spec: PathBuf,

@@ -28,6 +28,7 @@ pub enum FalseAlarmCommand {
 
 /// Arguments of `fdcert false-alarm worst-case`.
 #[derive(Debug, clap::Args)]
+#[command(after_long_help = super::schema::WORST_CASE)]
 pub struct WorstCaseArgs {
     /// The spec file (TOML, or JSON with a .json extension).
     spec: PathBuf,

@@ -18,6 +18,7 @@ use serde_json::json;
 pub enum KfCommand {
     /// Program KFRES: Bhattacharyya distances, correlations and error bounds
     /// between no failure and a ± bias of each sensor in the KF residuals.
+    #[command(after_long_help = super::schema::KF)]
     Evaluate(SpecArgs),
 }
 

@@ -13,6 +13,7 @@ mod kf;
 mod merge;
 mod parity;
 mod progress;
+mod schema;
 mod session;
 mod simulate;
 mod spec_parts;
@@ -66,6 +67,7 @@ enum Command {
     Kf(kf::KfCommand),
     /// Simulate the plant, parity and Kalman-filter residuals and the
     /// WSSR/SPRT logic with bias failures: program SIMULATE (Weiss et al. 1985).
+    #[command(after_long_help = schema::SIMULATE)]
     Simulate(spec_parts::SpecArgs),
     /// Merge the partial documents of a sharded run (`analyze --shard I/N`,
     /// `certify --validate N --shard I/N`) into the unsharded run's output, bit for bit.

@@ -18,9 +18,11 @@ use std::path::Path;
 pub enum ParityCommand {
     /// Program DESIGN: robust parity checks (robust residual or robust
     /// detection, null-space or ACF C₀) with their S/N ratios.
+    #[command(after_long_help = super::schema::PARITY)]
     Design(SpecArgs),
     /// Program PARCEV: Bhattacharyya distances, correlations and error bounds
     /// between no failure and a ± bias of each sensor.
+    #[command(after_long_help = super::schema::PARITY)]
     Evaluate(SpecArgs),
 }
 

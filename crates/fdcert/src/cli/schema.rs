@@ -1,0 +1,72 @@
+//! The spec schema of each command that reads a spec file, shown by its
+//! `--help` (`-h` gives the short form): the keys, what they mean, and the
+//! example file to start from.
+
+/// `fdcert certify --help`.
+pub(super) const CERTIFY: &str = "\
+SPEC (TOML, or JSON with a .json extension; start from examples/certify_ar1.toml):
+  title = \"…\"                     optional
+  [residual]                      x⁺ = A x + B [w; f], r = C x + D [w; f]: a, b, c, d (arrays of rows), dt
+                                  inputs: unit white noise channels, the fault channel last; dt = 1/rate_hz
+  [uncertainty] ranges            optional: [lower, upper] per real parameter δ; the first inputs and
+                                  outputs of the residual model are the Δ channels
+  [analysis]                      optional: grid_points (101), refine (true), envelope_tol (1e-6)
+  [fault] kind = \"bias\", size     or kind = \"ramp\", slope (f = slope·(i+1) in frame i after the failure)
+  [decision] threshold = H        |r| > H in the residual's units; or optimize = true
+  [timing] rate_hz, hours, n0     N = hours·3600·rate_hz frames; n0 bad frames in a row fail the system
+  [architecture] kind = \"duplex\", primary_mtbf_hours, backup_mtbf_hours; optional primary_weibull_beta,
+                                  backup_weibull_beta, common_cause_mtbf_hours, requirement_per_hour
+docs/certify.md has every key, the methods and their accuracy.";
+
+/// `fdcert analyze --help`.
+pub(super) const ANALYZE: &str = "\
+SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml):
+  title, horizon (last step k), every (report stride, 1), thresholds = [ε, …]
+  algorithm = \"auto\"              or superposition, shift, restricted, general-chain (Wheeler et al. Table I)
+  bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
+  [[components]] name, q          per-step failure probability; bias = [...] or ramp = [...] on the fault inputs
+  [model] kind = \"plant-filter\"   plant (inputs [u, v, f]) and filter (inputs [u, y]), each {a, b, c, d, dt};
+                                  known, noise, fault (input counts), x0, optional known_input
+          kind = \"lti\"            system {a, b, c, d, dt} with known, noise, fault = [start, end), x0
+          kind = \"pitot\"          the pitot-static probe of Wheeler et al. Sec. IV: washout, optional dt,
+                                  airspeed, gamma_deg, h0, noise_variance, discretization";
+
+/// `fdcert false-alarm worst-case --help`.
+pub(super) const WORST_CASE: &str = "\
+SPEC (TOML or JSON; start from examples/aileron.toml):
+  title, threshold (T of |r_k| > T), frames (N)
+  [system] a, b, c, d, dt         the interconnection M: first inputs and outputs are the uncertainty
+                                  channels, other inputs unit white noise, the last output the residual
+  [uncertainty] ranges            [lower, upper] per real parameter
+  [analysis]                      optional: grid_points (101), refine (true), envelope_tol (1e-6)";
+
+/// `fdcert parity … --help`.
+pub(super) const PARITY: &str = "\
+SPEC (TOML or JSON; start from examples/f100_design.toml or examples/parity_user_model.toml):
+  title                           optional
+  [model] kind = \"f100\"           or kind = \"lti\" with system {a, b, c, d, dt} and optional uncertainty
+                                  (element standard deviations {a, b, c, d})
+  [ensemble] kind = \"perturbed\"   size, seed, true_model; or \"nominal\"; or \"given\" with models, weights
+  [noise] q, r                    diagonals of the control and sensor noise covariances
+  [design]                        max_order, all_orders, checks, gram (\"null-space\" or \"acf\"),
+                                  method (\"robust-detection\" or \"robust-residual\"), bias_sizes
+  [[checks]]                      evaluate only, optional: order, coefficients over [y(k−p)…y(k), u(k−p)…u(k)]";
+
+/// `fdcert kf evaluate --help`.
+pub(super) const KF: &str = "\
+SPEC (TOML or JSON; start from examples/f100_kf.toml):
+  title                           optional
+  [model] kind, [ensemble] kind, size, seed (optional skip_unstable), [noise] q, r   as a parity spec
+  bias_sizes
+  [filter] gain (rows)            or process_inputs (columns of B) with process_variances: a Riccati design
+  [base_points]                   optional: percent, seed, equations (\"main-body\" or \"kfres\"), x, u, y";
+
+/// `fdcert simulate --help`.
+pub(super) const SIMULATE: &str = "\
+SPEC (TOML or JSON; start from examples/f100_simulate.toml):
+  title, duration, seed, [model] (as a parity spec), [truth] perturbed, seed
+  [input] kind = \"white\"          or \"markov\" with variances, tau
+  sensor_noise, [[failures]] time, sensor (from 1), size
+  [[checks]] order, coefficients  optional kalman_gain
+  [logic]                         optional: tau, wssr_threshold, sprt_threshold or sprt_error, bias_sizes,
+                                  covariance or design_ensemble with noise, diagonal_isolation";
