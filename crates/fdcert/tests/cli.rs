@@ -515,3 +515,41 @@ fn help_gives_the_spec_schema_with_every_key_of_the_examples() {
         }
     }
 }
+
+#[test]
+fn worst_case_third_order_is_the_bounds_commands_at_every_grid_point() {
+    let spec = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/aileron.toml");
+    let out = fdcert(&["false-alarm", "worst-case", spec, "--grid-points", "7", "--third-order", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (threshold, frames) = (doc["threshold"].as_f64().unwrap(), doc["frames"].as_u64().unwrap());
+    let mut largest = 0.0f64;
+    for row in doc["grid"].as_array().unwrap() {
+        let arg = |k: &str| format!("{:?}", row[k].as_f64().unwrap());
+        let (b0, b1, b2) = (arg("beta0"), arg("beta1"), arg("beta2"));
+        let (t, n) = (format!("{threshold:?}"), frames.to_string());
+        let args = [
+            "false-alarm",
+            "bounds",
+            "--beta0",
+            &b0,
+            "--beta1",
+            &b1,
+            "--beta2",
+            &b2,
+            "--threshold",
+            &t,
+            "--frames",
+            &n,
+            "--json",
+        ];
+        let single: serde_json::Value = serde_json::from_slice(&fdcert(&args).stdout).unwrap();
+        assert_eq!(row["third_order"], single["third_order"], "at delta {}", row["delta"]);
+        largest = largest.max(row["third_order"].as_f64().unwrap());
+    }
+    assert_eq!(doc["third_order_worst"]["bound"].as_f64().unwrap(), largest);
+    // Without the flag the key is absent.
+    let out = fdcert(&["false-alarm", "worst-case", spec, "--grid-points", "7", "--json"]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc.get("third_order_worst").is_none() && doc["grid"][0].get("third_order").is_none());
+}

@@ -12,7 +12,8 @@ use fdcert_gauss::{
     GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
 };
 use fdcert_linsys::BoundaryOperator;
-use serde_json::json;
+use rayon::prelude::*;
+use serde_json::{Value, json};
 use std::path::PathBuf;
 
 /// `fdcert false-alarm …`.
@@ -38,6 +39,9 @@ pub struct WorstCaseArgs {
     /// Relative change of α_N^(2) at which the frequency grid is accepted [default: the spec's, else 1e-6].
     #[arg(long, value_parser = positive)]
     envelope_tol: Option<f64>,
+    /// Also the third-order bound 1 - (Q3/Q2)^(N-3) Q3 at every grid point (about 2 ms each) and its gridded worst case.
+    #[arg(long)]
+    third_order: bool,
     /// Print a JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -169,6 +173,18 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         }
         other => spec_error(&a.spec, other),
     })?;
+    // The third-order bound at every grid point, in parallel (each a trivariate integral).
+    let third: Option<Vec<f64>> = if a.third_order {
+        super::budget::check("the third-order bounds", wc.grid.len() as f64 * 2e6, wc.grid.len() as f64 * 8.0)?;
+        let values: Result<Vec<f64>, _> = wc.grid.par_iter().map(|g| g.third_order(test)).collect();
+        Some(values.map_err(|e| spec_error(&a.spec, e))?)
+    } else {
+        None
+    };
+    // Its gridded worst case: the largest value and where.
+    let third_worst = third.as_ref().and_then(|t| {
+        t.iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1)).map(|(i, &v)| (wc.grid[i].delta.clone(), v))
+    });
     if let Some(dir) = &a.out {
         write_worst_case(dir, &spec, &wc)?;
     }
@@ -180,6 +196,12 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 "p1": g.p1, "sidak": g.sidak, "extended_sidak": g.extended_sidak,
             })
         };
+        let mut grid: Vec<Value> = wc.grid.iter().map(row).collect();
+        if let Some(t) = &third {
+            for (r, v) in grid.iter_mut().zip(t) {
+                r["third_order"] = json!(v);
+            }
+        }
         let mut doc = json!({
             "reference": crate::papers::HU_SEILER_WORST_CASE.json(),
             "title": spec.title,
@@ -188,9 +210,16 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             "grid_points": options.grid_points,
             "worst_delta": if wc.worst.delta.len() == 1 { json!(wc.worst.delta[0]) } else { json!(wc.worst.delta) },
             "worst": row(&wc.worst),
-            "grid": wc.grid.iter().map(row).collect::<Vec<_>>(),
+            "grid": grid,
             "alpha_n2": wc.envelope.as_ref().map(|e| e.alpha_n2),
         });
+        if let Some((delta, v)) = &third_worst {
+            doc["third_order_worst"] = json!({
+                "delta": if delta.len() == 1 { json!(delta[0]) } else { json!(delta) },
+                "bound": v,
+                "kind": "gridded worst case of the third-order bound (an estimate of the sup over Δ)",
+            });
+        }
         if let Some(env) = &wc.envelope {
             doc["envelope"] = json!({
                 "alpha_n2": env.alpha_n2,
@@ -207,6 +236,12 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         super::session::emit_json(&doc)?;
     } else {
         print_worst_case(&spec, &options, &wc);
+        if let Some((delta, v)) = &third_worst {
+            println!(
+                "  third-order bound: gridded worst case {v:.6e} at delta = {delta:?} (ratio to the extended Sidak worst case {:.5})",
+                v / wc.worst.extended_sidak
+            );
+        }
     }
     Ok(())
 }

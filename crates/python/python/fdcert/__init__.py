@@ -538,16 +538,26 @@ def duplex(*, out=None, **options) -> dict:
     return _command(["duplex"], out=out, **options)
 
 
-def worst_case(spec, *, grid_points: int | None = None, envelope_tol: float | None = None, out=None) -> dict:
+def worst_case(
+    spec, *, grid_points: int | None = None, envelope_tol: float | None = None, third_order: bool = False, out=None
+) -> dict:
     """``fdcert false-alarm worst-case``: the worst-case false alarm probability of an
     uncertain system (Hu & Seiler): per-Δ bounds, the gridded worst case and the
-    spectral-envelope bound.
+    spectral-envelope bound; ``third_order=True`` adds the third-order bound at every
+    grid point and its gridded worst case.
 
     >>> doc = worst_case("examples/aileron.toml", grid_points=11)
     >>> bool(doc["worst"]["extended_sidak"] <= doc["worst"]["sidak"])
     True
     """
-    return _command(["false-alarm", "worst-case"], spec, grid_points=grid_points, envelope_tol=envelope_tol, out=out)
+    return _command(
+        ["false-alarm", "worst-case"],
+        spec,
+        grid_points=grid_points,
+        envelope_tol=envelope_tol,
+        third_order=third_order,
+        out=out,
+    )
 
 
 def false_alarm_bounds(*, beta0: float, beta1: float, threshold: float, frames: int, beta2: float | None = None, ar1: bool = False) -> dict:
