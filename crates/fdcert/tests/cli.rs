@@ -553,3 +553,69 @@ fn worst_case_third_order_is_the_bounds_commands_at_every_grid_point() {
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(doc.get("third_order_worst").is_none() && doc["grid"][0].get("third_order").is_none());
 }
+
+/// examples/plant_filter.toml with its component's law and its threshold replaced.
+fn plant_filter_with(dir: &std::path::Path, name: &str, law: &str, thresholds: &str) -> String {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plant_filter.toml")).unwrap();
+    let text = text.replace("\nq = 0.01", &format!("\n{law}")).replace("\nthresholds = [1.0]", &format!("\n{thresholds}"));
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+fn analyze_json(spec: &str) -> serde_json::Value {
+    let out = fdcert(&["analyze", spec, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn analyze_takes_mttf_pmf_and_time_varying_thresholds() {
+    let dir = tempfile::tempdir().unwrap();
+    let series = |d: &serde_json::Value, key: &str| -> Vec<f64> {
+        d["thresholds"][0][key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+    };
+    // MTTF: the geometric law with q = 1 - exp(-dt/MTTF), dt = 0.1 s.
+    let mttf_hours = 0.1 / 3600.0 / -(-0.01f64).ln_1p();
+    let by_q = analyze_json(&plant_filter_with(dir.path(), "q.toml", "q = 0.01", "thresholds = [1.0]"));
+    let by_mttf = analyze_json(&plant_filter_with(
+        dir.path(),
+        "m.toml",
+        &format!("mttf_hours = {mttf_hours:?}"),
+        "thresholds = [1.0]",
+    ));
+    // A pmf equal to the geometric law's over the horizon.
+    let pmf: Vec<String> = (1..=200).map(|j| format!("{:?}", 0.01 * 0.99f64.powi(j - 1))).collect();
+    let by_pmf = analyze_json(&plant_filter_with(
+        dir.path(),
+        "p.toml",
+        &format!("pmf = [{}]", pmf.join(", ")),
+        "thresholds = [1.0]",
+    ));
+    for key in ["p_tp", "p_fn", "p_tn", "p_fp"] {
+        for (other, tol) in [(&by_mttf, 1e-12), (&by_pmf, 1e-12)] {
+            for (a, b) in series(&by_q, key).iter().zip(series(other, key)) {
+                assert!((a - b).abs() <= tol * a.abs().max(1e-300), "{key}: {a} vs {b}");
+            }
+        }
+    }
+    // A constant sequence of thresholds is the constant threshold, to the bit; a rising one lowers P^F.
+    let flat = analyze_json(&plant_filter_with(dir.path(), "f.toml", "q = 0.01", "thresholds = [[1.0, 1.0, 1.0]]"));
+    assert_eq!(series(&flat, "p_tp"), series(&by_q, "p_tp"));
+    assert_eq!(series(&flat, "eps"), vec![1.0; series(&by_q, "p_tp").len()]);
+    let rising: Vec<String> = (0..=200).map(|k| format!("{:?}", 1.0 + 0.005 * k as f64)).collect();
+    let up = analyze_json(&plant_filter_with(
+        dir.path(),
+        "r.toml",
+        "q = 0.01",
+        &format!("thresholds = [[{}]]", rising.join(", ")),
+    ));
+    let (pf_flat, pf_up) = (series(&by_q, "p_f"), series(&up, "p_f"));
+    assert!(pf_up.iter().zip(&pf_flat).skip(1).all(|(u, f)| u < f), "{pf_up:?} vs {pf_flat:?}");
+    // Two laws at once is refused by name.
+    let both = plant_filter_with(dir.path(), "b.toml", "q = 0.01\nmttf_hours = 1.0", "thresholds = [1.0]");
+    let out = fdcert(&["analyze", &both]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("exactly one of q, mttf_hours or pmf"));
+}

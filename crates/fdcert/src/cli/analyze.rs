@@ -51,8 +51,6 @@ pub(super) struct Context {
     pub bound: Option<f64>,
     /// The sampling interval, s.
     pub dt: f64,
-    /// The constant thresholds ε.
-    pub eps: Vec<f64>,
     pub components: usize,
     /// Steps chosen with `--at`: drawn as points, not joined by lines.
     pub chosen_steps: bool,
@@ -139,13 +137,21 @@ fn pitot_zoh() -> String {
     "zero-order-hold".into()
 }
 
-/// One fail-permanent component.
+/// One fail-permanent component; its failure-time law is one of q,
+/// mttf_hours and pmf.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ComponentSpec {
     name: String,
-    /// Per-step failure probability.
-    q: f64,
+    /// Per-step failure probability (a geometric law).
+    #[serde(default)]
+    q: Option<f64>,
+    /// Mean time to failure, hours: the geometric law q = 1 - exp(-dt/MTTF).
+    #[serde(default)]
+    mttf_hours: Option<f64>,
+    /// P(τ = 1), P(τ = 2), …: any law (the rest of the mass fails after the horizon).
+    #[serde(default)]
+    pmf: Option<Vec<f64>>,
     /// A constant bias on the fault inputs once failed.
     #[serde(default)]
     bias: Option<Vec<f64>>,
@@ -165,8 +171,8 @@ struct AnalyzeSpec {
     /// Report every `every` steps (and the last); default 1.
     #[serde(default = "one")]
     every: usize,
-    /// Constant thresholds ε.
-    thresholds: Vec<f64>,
+    /// Thresholds: a number ε, or a list ε_0, ε_1, … per step (the last held beyond it).
+    thresholds: Vec<ThresholdSpec>,
     /// auto, superposition, shift, restricted, general-chain.
     #[serde(default = "auto")]
     algorithm: String,
@@ -175,6 +181,14 @@ struct AnalyzeSpec {
     bound: Option<f64>,
     model: ModelSpec,
     components: Vec<ComponentSpec>,
+}
+
+/// A constant threshold or one per step.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+enum ThresholdSpec {
+    Constant(f64),
+    Sequence(Vec<f64>),
 }
 
 fn one() -> usize {
@@ -260,6 +274,12 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         Some(tol) => Precision::Bounded { tol },
         None => Precision::Exact,
     };
+    // The sample time, for failure laws given by their MTTF.
+    let model_dt = match &spec.model {
+        ModelSpec::Lti { system, .. } => system.dt,
+        ModelSpec::PlantFilter { plant, .. } => plant.dt,
+        ModelSpec::Pitot { dt, .. } => *dt,
+    };
     let components = spec
         .components
         .iter()
@@ -269,7 +289,13 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 (None, Some(r)) => FaultSignal::Ramp(r.clone()),
                 _ => return Err(bad(format!("component {:?}: give exactly one of bias or ramp", c.name))),
             };
-            let law = FailureLaw::geometric(c.q).map_err(|e| bad(format!("component {:?}: {e}", c.name)))?;
+            let law = match (c.q, c.mttf_hours, &c.pmf) {
+                (Some(q), None, None) => FailureLaw::geometric(q),
+                (None, Some(mttf), None) => FailureLaw::from_mttf(mttf * 3600.0, model_dt),
+                (None, None, Some(pmf)) => FailureLaw::pmf(pmf.clone()),
+                _ => return Err(bad(format!("component {:?}: give exactly one of q, mttf_hours or pmf", c.name))),
+            }
+            .map_err(|e| bad(format!("component {:?}: {e}", c.name)))?;
             Ok(FaultComponent { name: c.name.clone(), law, signal })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -286,7 +312,14 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             s
         }
     };
-    let thresholds: Vec<Threshold> = spec.thresholds.iter().map(|&e| Threshold::Constant(e)).collect();
+    let thresholds: Vec<Threshold> = spec
+        .thresholds
+        .iter()
+        .map(|t| match t {
+            ThresholdSpec::Constant(e) => Threshold::Constant(*e),
+            ThresholdSpec::Sequence(v) => Threshold::Sequence(v.clone()),
+        })
+        .collect();
     let bar = super::progress::Progress::new("steps", steps.len() as u64, a.json || a.shard.is_some());
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let options = AnalysisOptions { algorithm, precision, progress: Some(&report) };
@@ -387,7 +420,6 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         discretization,
         bound: spec.bound,
         dt,
-        eps: spec.thresholds,
         components: components.len(),
         chosen_steps: a.at.is_some(),
     };
@@ -443,8 +475,12 @@ pub(super) fn show(
             "algorithm": result.algorithm.name(),
             "discretization": discretization,
             "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
-            "thresholds": result.thresholds.iter().zip(&context.eps).map(|(s, &eps)| json!({
-                "eps": eps,
+            "thresholds": result.thresholds.iter().map(|s| json!({
+                // A constant ε, or ε_k at the reported steps.
+                "eps": match &s.threshold {
+                    Threshold::Constant(e) => json!(e),
+                    Threshold::Sequence(_) => json!(result.k.iter().map(|&k| s.threshold.at(k)).collect::<Vec<_>>()),
+                },
                 "k": result.k,
                 "t_s": result.k.iter().map(|&k| k as f64 * dt).collect::<Vec<_>>(),
                 "p_tn": s.steps.iter().map(|m| m.p_tn).collect::<Vec<_>>(),
@@ -493,8 +529,14 @@ pub(super) fn show(
         if stride > 1 {
             println!("  (every {stride}th of {} steps; --json or --out for all)", result.k.len());
         }
-        for (s, eps) in result.thresholds.iter().zip(&context.eps) {
-            println!("  ε = {eps}");
+        for s in &result.thresholds {
+            match &s.threshold {
+                Threshold::Constant(e) => println!("  ε = {e}"),
+                Threshold::Sequence(v) => {
+                    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| (a.min(e), b.max(e)));
+                    println!("  ε_k time-varying, {lo} to {hi} over {} steps (the last held beyond)", v.len());
+                }
+            }
             println!(
                 "  {:>8} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11}",
                 "k", "t, s", "P^TN", "P^FP", "P^FN", "P^TP", "P^D", "P^F"
@@ -557,18 +599,18 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
                 a.k.iter().zip(&s.steps).map(|(&k, m)| (k as f64 * dt, f(m))).collect()
             };
             let eps = match &s.threshold {
-                Threshold::Constant(e) => *e,
-                Threshold::Sequence(v) => v[0],
+                Threshold::Constant(e) => format!("ε = {e}"),
+                Threshold::Sequence(v) => format!("ε_k from {}", v[0]),
             };
             [
                 Series {
-                    name: format!("P^D, ε = {eps}"),
+                    name: format!("P^D, {eps}"),
                     // P^D is undefined while no failure is possible (P(H1, k) = 0): not drawn there.
                     points: a.k.iter().zip(&s.steps).filter_map(|(&k, m)| m.p_d.map(|d| (k as f64 * dt, d))).collect(),
                     color: j,
                     stroke: pd,
                 },
-                Series { name: format!("P^F, ε = {eps}"), points: pts(|m| m.p_f), color: j, stroke: pf },
+                Series { name: format!("P^F, {eps}"), points: pts(|m| m.p_f), color: j, stroke: pf },
             ]
         })
         .collect();

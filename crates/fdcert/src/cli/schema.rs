@@ -21,10 +21,12 @@ docs/certify.md has every key, the methods and their accuracy.";
 /// `fdcert analyze --help`.
 pub(super) const ANALYZE: &str = "\
 SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml):
-  title, horizon (last step k), every (report stride, 1), thresholds = [ε, …]
+  title, horizon (last step k), every (report stride, 1), thresholds = [ε, …] (an ε may be a list ε_0, ε_1, …
+                                  per step, the last held beyond it)
   algorithm = \"auto\"              or superposition, shift, restricted, general-chain (Wheeler et al. Table I)
   bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
-  [[components]] name, q          per-step failure probability; bias = [...] or ramp = [...] on the fault inputs
+  [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))
+                                  or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs
   [model] kind = \"plant-filter\"   plant (inputs [u, v, f]) and filter (inputs [u, y]), each {a, b, c, d, dt};
                                   known, noise, fault (input counts), x0, optional known_input
           kind = \"lti\"            system {a, b, c, d, dt} with known, noise, fault = [start, end), x0
