@@ -558,7 +558,8 @@ fn worst_case_third_order_is_the_bounds_commands_at_every_grid_point() {
 fn plant_filter_with(dir: &std::path::Path, name: &str, law: &str, thresholds: &str) -> String {
     let text =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plant_filter.toml")).unwrap();
-    let text = text.replace("\nq = 0.01", &format!("\n{law}")).replace("\nthresholds = [1.0]", &format!("\n{thresholds}"));
+    let text =
+        text.replace("\nq = 0.01", &format!("\n{law}")).replace("\nthresholds = [1.0]", &format!("\n{thresholds}"));
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path.display().to_string()
@@ -618,4 +619,36 @@ fn analyze_takes_mttf_pmf_and_time_varying_thresholds() {
     let out = fdcert(&["analyze", &both]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("exactly one of q, mttf_hours or pmf"));
+}
+
+fn duplex_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["duplex", "--json"];
+    all.extend(args);
+    let out = fdcert(&all);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn duplex_takes_weibull_laws_and_a_common_cause_shock() {
+    let p = |d: &serde_json::Value| d["p_system"].as_f64().unwrap();
+    let geometric = duplex_json(&["--threshold", "5.03"]);
+    // β = 1 is the geometric law: eq. (16) through the chain equals the closed form (22)-(24).
+    let beta_one = duplex_json(&["--threshold", "5.03", "--weibull-beta", "1", "--backup-weibull-beta", "1"]);
+    assert!((p(&beta_one) / p(&geometric) - 1.0).abs() < 1e-12, "{} vs {}", p(&beta_one), p(&geometric));
+    assert_eq!(beta_one["laws"]["primary"], "discrete Weibull, beta = 1");
+    // A shock C failing both: P = P[C <= N] + P[C > N]·P_S,N (Hu & Seiler 2015, App. A, with T_i = min(A_i, C)).
+    let shocked = duplex_json(&["--threshold", "5.03", "--common-cause-mtbf-hours", "1e5"]);
+    let c = shocked["common_cause"]["q_hat"].as_f64().unwrap();
+    let frames = geometric["n"].as_f64().unwrap();
+    assert!((c / -(-frames / 100.0 / (1e5 * 3600.0)).exp_m1() - 1.0).abs() < 1e-12, "P[C <= N] = {c}");
+    let expected = c + (1.0 - c) * p(&geometric);
+    assert!((p(&shocked) / expected - 1.0).abs() < 1e-12, "{} vs {expected}", p(&shocked));
+    // An increasing hazard (β > 1) fails the primary sooner: a larger P_S,N at the same threshold.
+    let wearing = duplex_json(&["--threshold", "5.03", "--weibull-beta", "1.05"]);
+    assert!(p(&wearing) > p(&geometric));
+    // The geometric-only outputs are refused rather than silently wrong.
+    let out = fdcert(&["duplex", "--weibull-beta", "1.5", "--out", "/tmp/never"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("assume geometric laws"));
 }

@@ -518,11 +518,7 @@ pub(super) fn show(
         let cell = |p: f64| -> String {
             match bound {
                 Some(b) if p < b => format!("< {b:.0e}"),
-                _ if p == 0.0 => "0".into(),
-                _ if p == 1.0 => "1".into(),
-                // Near 1, the distance to 1 is what the digits must show.
-                _ if p > 0.9999 && p < 1.0 => format!("1 - {:.2e}", 1.0 - p),
-                _ => format!("{p:.4e}"),
+                _ => super::probability_cell(p),
             }
         };
         let stride = result.k.len().div_ceil(12).max(1);

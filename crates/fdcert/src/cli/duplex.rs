@@ -37,6 +37,15 @@ pub struct DuplexArgs {
     /// Choose the threshold that minimises P_S,N (the default when --threshold is absent).
     #[arg(long)]
     optimize: bool,
+    /// The primary's failure time discrete Weibull, P[T > k] = (1-q)^(k^β), with this β [default: geometric].
+    #[arg(long, value_parser = positive)]
+    weibull_beta: Option<f64>,
+    /// The backup's discrete Weibull β [default: geometric].
+    #[arg(long, value_parser = positive)]
+    backup_weibull_beta: Option<f64>,
+    /// Correlated failures: a common-cause shock that fails both actuators at once, with this MTBF, hours.
+    #[arg(long, value_parser = positive)]
+    common_cause_mtbf_hours: Option<f64>,
     /// Print a JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -51,6 +60,9 @@ fn input(e: ReliabilityError) -> CliError {
 
 /// Runs the analysis and prints it.
 pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
+    if args.weibull_beta.is_some() || args.backup_weibull_beta.is_some() || args.common_cause_mtbf_hours.is_some() {
+        return run_general(args);
+    }
     let example = DuplexExample {
         mtbf_hours: args.mtbf_hours,
         backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
@@ -164,7 +176,7 @@ fn print_table(
         ("P_S,N / single actuator", at.p_system / single),
     ];
     for (name, v) in rows {
-        println!("  {name:<44} {v:>12.4e}");
+        println!("  {name:<44} {:>12}", super::probability_cell(v));
     }
 }
 
@@ -234,5 +246,122 @@ fn write_outputs(
         panel_size: (900, 560),
     };
     fig.write(dir, "duplex_p_system").map_err(out)?;
+    Ok(())
+}
+
+/// Discrete Weibull laws or a common-cause shock: P_S,N by eq. (16) with those
+/// laws (Hu & Seiler 2015, Appendix A for the shock), through the certify
+/// chain with the static residual r = n + f (σ = 1, independent frames), whose
+/// metrics are exactly the paper's eqs. (30)-(31).  The closed form (22)-(24),
+/// its approximation and the triplex benchmark assume geometric laws and are
+/// not given.
+fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
+    use fdcert_certify::{Actuator, Duplex, FaultSignal, Problem, ResidualModel, Timing, worst_case::Options};
+    let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
+    let dt = 1.0 / args.rate_hz;
+    let one = |v: f64| fdcert_linsys::faer::Mat::from_fn(1, 1, |_, _| v);
+    let residual = fdcert_linsys::StateSpace::new(
+        one(0.0).as_ref(),
+        fdcert_linsys::faer::Mat::zeros(1, 2).as_ref(),
+        one(0.0).as_ref(),
+        fdcert_linsys::faer::Mat::from_fn(1, 2, |_, _| 1.0).as_ref(),
+        dt,
+    )
+    .map_err(|e| CliError::Input(e.to_string()))?;
+    let problem = Problem::new(
+        ResidualModel::new(residual, &[]).map_err(bad)?,
+        FaultSignal::Bias { size: args.f_over_sigma },
+        Timing { rate_hz: args.rate_hz, hours: args.hours, n0: args.n0 },
+        Duplex {
+            primary: Actuator { mtbf_hours: args.mtbf_hours, weibull_beta: args.weibull_beta },
+            backup: Actuator {
+                mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
+                weibull_beta: args.backup_weibull_beta,
+            },
+            common_cause_mtbf_hours: args.common_cause_mtbf_hours,
+            requirement_per_hour: None,
+        },
+        Options::default(),
+    )
+    .map_err(bad)?;
+    let frames = problem.frames() as f64;
+    super::budget::check("the duplex analysis", frames * 2e3, frames * 16.0)?;
+    let (at, flat) = match args.threshold {
+        Some(h) => (problem.certify(h).map_err(bad)?, None),
+        None => {
+            let d = problem.optimize().map_err(bad)?;
+            (d.at.clone(), Some(d.flat_interval))
+        }
+    };
+    if args.out.is_some() {
+        return Err(CliError::Input(
+            "--out: the figures of duplex assume geometric laws; with --weibull-beta or --common-cause-mtbf-hours use \
+             fdcert certify with a static residual (examples/certify_iid.toml) and --out"
+                .into(),
+        ));
+    }
+    let law = |beta: Option<f64>| beta.map_or("geometric".to_string(), |b| format!("discrete Weibull, beta = {b}"));
+    if args.json {
+        let mut doc = json!({
+            "reference": crate::papers::HU_SEILER_2015.json(),
+            "f_over_sigma": args.f_over_sigma,
+            "n": at.frames,
+            "n0": args.n0,
+            "laws": { "primary": law(args.weibull_beta), "backup": law(args.backup_weibull_beta) },
+            "q_hat": at.q_hat.0,
+            "q_hat_backup": at.q_hat.1,
+            "threshold": at.threshold,
+            "optimized": flat.is_some(),
+            "p_f_hat": at.metrics.false_alarm.value,
+            "p_system": at.p_system.value,
+            "terms": {
+                "both_fail": at.terms.both_fail,
+                "false_alarm_backup_fails": at.terms.false_alarm_backup_fails,
+                "missed_backup_healthy": at.terms.missed_backup_healthy,
+            },
+        });
+        if let Some(cc) = args.common_cause_mtbf_hours {
+            doc["common_cause"] = json!({ "mtbf_hours": cc, "q_hat": at.common_cause_hat });
+        }
+        if let Some((lo, hi)) = flat {
+            doc["threshold_flat_interval"] = json!([lo, hi]);
+        }
+        return super::session::emit_json(&doc);
+    }
+    println!(
+        "duplex actuator system (Hu & Seiler 2015, eq. (16)): primary {} (q from MTBF {} h), backup {} (q from MTBF {} h), {} Hz, N0 = {}, N = {} frames",
+        law(args.weibull_beta),
+        args.mtbf_hours,
+        law(args.backup_weibull_beta),
+        args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
+        args.rate_hz,
+        args.n0,
+        at.frames
+    );
+    if let Some(cc) = args.common_cause_mtbf_hours {
+        println!(
+            "common-cause shock failing both at once: MTBF {cc} h, P[shock within the window] = {:.4e}",
+            at.common_cause_hat
+        );
+    }
+    match flat {
+        Some((lo, hi)) => println!(
+            "fault f/σ = {}, threshold H/σ = {:.4} (optimised; P_S,N within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
+            args.f_over_sigma, at.threshold
+        ),
+        None => println!("fault f/σ = {}, threshold H/σ = {}", args.f_over_sigma, at.threshold),
+    }
+    let rows = [
+        ("hat Q1, primary fails within the window", at.q_hat.0),
+        ("hat Q2, backup fails within the window", at.q_hat.1),
+        ("hat P_F, N-step false alarm, eq. (19)", at.metrics.false_alarm.value),
+        ("both actuators fail (eq. (16), term 1)", at.terms.both_fail),
+        ("false alarm, backup fails (eq. (16), term 2)", at.terms.false_alarm_backup_fails),
+        ("missed, backup healthy (eq. (16), term 3)", at.terms.missed_backup_healthy),
+        ("P_S,N, system failure", at.p_system.value),
+    ];
+    for (name, v) in rows {
+        println!("  {name:<44} {:>12}", super::probability_cell(v));
+    }
     Ok(())
 }

@@ -204,6 +204,20 @@ fn shard_arg(s: &str) -> Result<(u64, u64), String> {
     Ok((i, n))
 }
 
+/// A probability as a table cell: 0 and 1 plainly, near 1 as `1 - x` (the
+/// distance to 1 is what the digits must show), otherwise four digits.
+fn probability_cell(p: f64) -> String {
+    if p == 0.0 {
+        "0".into()
+    } else if p == 1.0 {
+        "1".into()
+    } else if p > 0.9999 && p < 1.0 {
+        format!("1 - {:.2e}", 1.0 - p)
+    } else {
+        format!("{p:.4e}")
+    }
+}
+
 /// A clap value parser for a finite number >= 0.
 fn non_negative(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
