@@ -652,3 +652,20 @@ fn duplex_takes_weibull_laws_and_a_common_cause_shock() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("assume geometric laws"));
 }
+
+#[test]
+fn duplex_validates_by_importance_sampling() {
+    for extra in [&[][..], &["--weibull-beta", "1.2"][..]] {
+        let mut args = vec!["--threshold", "5", "--validate", "4000", "--seed", "2"];
+        args.extend(extra);
+        let d = duplex_json(&args);
+        let v = &d["validation"];
+        assert_eq!(v["seed"], 2);
+        for key in ["false_alarm", "missed_detection", "p_system"] {
+            assert_eq!(v["agrees"][key], true, "{extra:?}: {key} {v}");
+        }
+        let (lo, hi) = (v["ci_low"].as_f64().unwrap(), v["ci_high"].as_f64().unwrap());
+        let p = d["p_system"].as_f64().unwrap();
+        assert!(lo <= p && p <= hi, "{extra:?}: {p} outside [{lo}, {hi}]");
+    }
+}

@@ -187,10 +187,15 @@ fn estimate_json(e: &Estimate) -> Value {
 }
 
 /// Whether the validation agrees with a computed metric: an exact value inside
-/// the interval, a bound at or above its lower end; an estimate is not judged.
+/// the interval (widened by the value's own documented relative error, so that
+/// a zero-variance estimator, whose interval is one point, is not judged on
+/// rounding), a bound at or above its lower end; an estimate is not judged.
 pub(super) fn agrees(m: &Metric, e: &Estimate) -> Option<bool> {
     match m.kind {
-        Kind::Exact => Some(e.ci_low <= m.value && m.value <= e.ci_high),
+        Kind::Exact => {
+            let tol = if m.rel_error.is_finite() { m.rel_error * m.value.abs() } else { 0.0 };
+            Some(e.ci_low - tol <= m.value && m.value <= e.ci_high + tol)
+        }
         Kind::UpperBound => Some(m.value >= e.ci_low),
         Kind::Estimate => None,
     }
@@ -263,29 +268,71 @@ pub(super) fn document(o: &Outcome) -> Value {
         doc["threshold_searched"] = json!([d.searched.0, d.searched.1]);
     }
     if let Some(v) = &o.validation {
-        doc["validation"] = json!({
-            "method": "importance sampling: union estimator for the false alarm, dominating-point shift for the missed detection",
-            "seed": v.seed,
-            "window": v.window,
-            "p_system": v.p_system.value,
-            "ci_low": v.p_system.ci_low,
-            "ci_high": v.p_system.ci_high,
-            "samples": v.p_system.samples,
-            "false_alarm": estimate_json(&v.false_alarm),
-            "missed_detection": estimate_json(&v.missed_detection),
-            "missed_average": estimate_json(&v.missed_average),
-        });
-        let agreement: serde_json::Map<String, Value> = [
-            ("false_alarm", agrees(&m.false_alarm, &v.false_alarm)),
-            ("missed_detection", agrees(&m.missed_detection, &v.missed_detection)),
-            ("p_system", agrees(&at.p_system, &v.p_system)),
-        ]
-        .into_iter()
-        .filter_map(|(k, a)| a.map(|a| (k.to_string(), json!(a))))
-        .collect();
-        doc["validation"]["agrees"] = Value::Object(agreement);
+        doc["validation"] = validation_json(v, at);
     }
     doc
+}
+
+/// A validation as JSON, with whether it agrees with the certification's metrics.
+pub(super) fn validation_json(v: &Validation, at: &Certification) -> Value {
+    let m = &at.metrics;
+    let mut doc = json!({
+        "method": "importance sampling: union estimator for the false alarm, dominating-point shift for the missed detection",
+        "seed": v.seed,
+        "window": v.window,
+        "p_system": v.p_system.value,
+        "ci_low": v.p_system.ci_low,
+        "ci_high": v.p_system.ci_high,
+        "samples": v.p_system.samples,
+        "false_alarm": estimate_json(&v.false_alarm),
+        "missed_detection": estimate_json(&v.missed_detection),
+        "missed_average": estimate_json(&v.missed_average),
+    });
+    let agreement: serde_json::Map<String, Value> = [
+        ("false_alarm", agrees(&m.false_alarm, &v.false_alarm)),
+        ("missed_detection", agrees(&m.missed_detection, &v.missed_detection)),
+        ("p_system", agrees(&at.p_system, &v.p_system)),
+    ]
+    .into_iter()
+    .filter_map(|(k, a)| a.map(|a| (k.to_string(), json!(a))))
+    .collect();
+    doc["agrees"] = Value::Object(agreement);
+    doc
+}
+
+/// A validation's lines of the table, each estimate with its interval and whether it agrees.
+pub(super) fn validation_table(s: &mut String, v: &Validation, at: &Certification) {
+    use std::fmt::Write;
+    let m = &at.metrics;
+    let _ = writeln!(
+        s,
+        "  validation by importance sampling (seed {}, window L = {} frames, 95 % intervals):",
+        v.seed, v.window
+    );
+    let est = |s: &mut String, name: &str, e: &Estimate, against: Option<&Metric>, combined: bool| {
+        let verdict = match against.and_then(|m| agrees(m, e)) {
+            Some(true) => "agrees",
+            Some(false) => "DISAGREES",
+            None => "",
+        };
+        let diagnostics = if !combined {
+            format!(
+                "n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum",
+                e.samples, e.cv, e.ess, e.max_weight_share
+            )
+        } else {
+            format!("n = {} (both estimators), allowance {:.1e}", e.samples, e.bias_allowance)
+        };
+        let _ = writeln!(
+            s,
+            "    {:<40} {:.4e} [{:.4e}, {:.4e}]  {diagnostics}  {verdict}",
+            name, e.value, e.ci_low, e.ci_high
+        );
+    };
+    est(s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm), false);
+    est(s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection), false);
+    est(s, "E[M(K)], K from the failure law", &v.missed_average, None, false);
+    est(s, "P_S,N over the window", &v.p_system, Some(&at.p_system), true);
 }
 
 /// The human-readable table.
@@ -380,35 +427,38 @@ pub(super) fn table(o: &Outcome) -> String {
         );
     }
     if let Some(v) = &o.validation {
-        let _ = writeln!(
-            s,
-            "  validation by importance sampling (seed {}, window L = {} frames, 95 % intervals):",
-            v.seed, v.window
-        );
-        let est = |s: &mut String, name: &str, e: &Estimate, against: Option<&Metric>, combined: bool| {
-            let verdict = match against.and_then(|m| agrees(m, e)) {
-                Some(true) => "agrees",
-                Some(false) => "DISAGREES",
-                None => "",
-            };
-            let diagnostics = if !combined {
-                format!(
-                    "n = {}, cv {:.3}, ess {:.0}, largest weight {:.2e} of the sum",
-                    e.samples, e.cv, e.ess, e.max_weight_share
-                )
-            } else {
-                format!("n = {} (both estimators), allowance {:.1e}", e.samples, e.bias_allowance)
-            };
-            let _ = writeln!(
-                s,
-                "    {:<40} {:.4e} [{:.4e}, {:.4e}]  {diagnostics}  {verdict}",
-                name, e.value, e.ci_low, e.ci_high
-            );
-        };
-        est(&mut s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm), false);
-        est(&mut s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection), false);
-        est(&mut s, "E[M(K)], K from the failure law", &v.missed_average, None, false);
-        est(&mut s, "P_S,N over the window", &v.p_system, Some(&at.p_system), true);
+        validation_table(&mut s, v, at);
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(v: f64) -> Estimate {
+        Estimate {
+            value: v,
+            ci_low: v,
+            ci_high: v,
+            samples: 1000,
+            cv: 0.0,
+            ess: 1000.0,
+            max_weight_share: 1e-3,
+            bias_allowance: 0.0,
+        }
+    }
+
+    #[test]
+    fn agreement_allows_the_exact_values_documented_error_and_no_more() {
+        let exact = |value: f64| Metric { value, kind: Kind::Exact, method: String::new(), rel_error: 1e-13 };
+        // A zero-variance estimate off by rounding (the duplex case: 3.7e-15 relative).
+        assert_eq!(agrees(&exact(0.250_857_780_435_892_5), &point(0.250_857_780_435_893_46)), Some(true));
+        // Off by more than the documented 1e-13: a disagreement.
+        assert_eq!(agrees(&exact(0.25), &point(0.25 * (1.0 + 1e-11))), Some(false));
+        // A bound only needs to lie above the interval's lower end; an estimate is not judged.
+        let bound = Metric { kind: Kind::UpperBound, ..exact(0.3) };
+        assert_eq!(agrees(&bound, &point(0.25)), Some(true));
+        assert_eq!(agrees(&Metric { kind: Kind::Estimate, ..exact(0.3) }, &point(0.25)), None);
+    }
 }

@@ -3,6 +3,7 @@
 use super::{CliError, finite, non_negative, positive};
 use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
+use fdcert_certify::{Certification, Validation, ValidationOptions, validate, validation_work};
 use fdcert_reliability::{
     FailureTime, FdiPerformance, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
 };
@@ -46,6 +47,12 @@ pub struct DuplexArgs {
     /// Correlated failures: a common-cause shock that fails both actuators at once, with this MTBF, hours.
     #[arg(long, value_parser = positive)]
     common_cause_mtbf_hours: Option<f64>,
+    /// Validate by importance sampling with at most this many samples per estimator (as `certify --validate`).
+    #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
+    validate: Option<u64>,
+    /// The validation's seed.
+    #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
+    seed: u64,
     /// Print a JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -128,9 +135,17 @@ pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
+        if let Some((v, c)) = validation(args, at.h_over_sigma)? {
+            doc["validation"] = super::certify::validation_json(&v, &c);
+        }
         super::session::emit_json(&doc)?;
     } else {
         print_table(&example, &system, f, &at, flat, approx.p_system, single, triplex);
+        if let Some((v, c)) = validation(args, at.h_over_sigma)? {
+            let mut s = String::new();
+            super::certify::validation_table(&mut s, &v, &c);
+            print!("{s}");
+        }
     }
     Ok(())
 }
@@ -249,13 +264,10 @@ fn write_outputs(
     Ok(())
 }
 
-/// Discrete Weibull laws or a common-cause shock: P_S,N by eq. (16) with those
-/// laws (Hu & Seiler 2015, Appendix A for the shock), through the certify
-/// chain with the static residual r = n + f (σ = 1, independent frames), whose
-/// metrics are exactly the paper's eqs. (30)-(31).  The closed form (22)-(24),
-/// its approximation and the triplex benchmark assume geometric laws and are
-/// not given.
-fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
+/// The duplex as a certify problem: the static residual r = n + f (σ = 1,
+/// independent frames), whose metrics are the paper's eqs. (30)-(31), with
+/// the flags' laws, timing and fault.
+fn static_problem(args: &DuplexArgs) -> Result<fdcert_certify::Problem, CliError> {
     use fdcert_certify::{Actuator, Duplex, FaultSignal, Problem, ResidualModel, Timing, worst_case::Options};
     let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
     let dt = 1.0 / args.rate_hz;
@@ -268,7 +280,7 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         dt,
     )
     .map_err(|e| CliError::Input(e.to_string()))?;
-    let problem = Problem::new(
+    Problem::new(
         ResidualModel::new(residual, &[]).map_err(bad)?,
         FaultSignal::Bias { size: args.f_over_sigma },
         Timing { rate_hz: args.rate_hz, hours: args.hours, n0: args.n0 },
@@ -283,7 +295,29 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         },
         Options::default(),
     )
-    .map_err(bad)?;
+    .map_err(bad)
+}
+
+/// `--validate`: the certification of the static problem at H/σ and its validation.
+fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certification)>, CliError> {
+    let Some(samples) = args.validate else { return Ok(None) };
+    let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
+    let problem = static_problem(args)?;
+    let work = validation_work(&problem, samples).map_err(bad)?;
+    super::budget::check("the validation", work, 64.0 * 4e6)?;
+    let at = problem.certify(h).map_err(bad)?;
+    let options = ValidationOptions { samples, seed: args.seed, rel_target: None };
+    Ok(Some((validate(&problem, h, &options).map_err(bad)?, at)))
+}
+
+/// Discrete Weibull laws or a common-cause shock: P_S,N by eq. (16) with those
+/// laws (Hu & Seiler 2015, Appendix A for the shock), through the certify
+/// chain with the static residual.  The closed form (22)-(24), its
+/// approximation and the triplex benchmark assume geometric laws and are not
+/// given.
+fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
+    let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
+    let problem = static_problem(args)?;
     let frames = problem.frames() as f64;
     super::budget::check("the duplex analysis", frames * 2e3, frames * 16.0)?;
     let (at, flat) = match args.threshold {
@@ -326,6 +360,9 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
+        if let Some((v, c)) = validation(args, at.threshold)? {
+            doc["validation"] = super::certify::validation_json(&v, &c);
+        }
         return super::session::emit_json(&doc);
     }
     println!(
@@ -362,6 +399,11 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     ];
     for (name, v) in rows {
         println!("  {name:<44} {:>12}", super::probability_cell(v));
+    }
+    if let Some((v, c)) = validation(args, at.threshold)? {
+        let mut s = String::new();
+        super::certify::validation_table(&mut s, &v, &c);
+        print!("{s}");
     }
     Ok(())
 }
