@@ -35,7 +35,7 @@ pub use miss_bound::{MissBound, halfspace_miss_bound};
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
 pub use validation::{
-    BATCH, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart, merge_validation,
-    validate, validate_shard, validation_work,
+    BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart,
+    merge_validation, validate, validate_observed, validate_shard, validation_work,
 };
 pub use verdict::Verdict;

@@ -171,10 +171,26 @@ enum Draws<'a> {
     Replay(&'a [Vec<BatchSums>; 3]),
 }
 
-/// How the estimators sample: the options, and which batches they draw.
+/// A callback told (batches done, batches in all) as a validation samples.
+pub type BatchProgress<'p> = Option<&'p (dyn Fn(u64, u64) + Sync)>;
+
+/// How the estimators sample: the options, which batches they draw, and
+/// whom to tell how far they are.
 struct Sampling<'a> {
     options: &'a ValidationOptions,
     draws: &'a Draws<'a>,
+    progress: BatchProgress<'a>,
+    done: std::sync::atomic::AtomicU64,
+}
+
+impl Sampling<'_> {
+    /// One batch done, of three estimators' batches.
+    fn tick(&self, batches: u64) {
+        if let Some(report) = self.progress {
+            let done = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            report(done, 3 * batches);
+        }
+    }
 }
 
 /// Runs batches of one estimator (numbered 1, 2, 3) as `s.draws` says; the
@@ -185,11 +201,12 @@ fn run(s: &Sampling<'_>, estimator: u64, sample: &(impl Fn(&mut ChaCha20Rng) -> 
     let batch = |b: u64| {
         let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
         rng.set_stream((estimator << 40) | b);
-        let mut s = BatchSums::default();
+        let mut sums = BatchSums::default();
         for _ in 0..BATCH {
-            s.add(sample(&mut rng));
+            sums.add(sample(&mut rng));
         }
-        s
+        s.tick(batches);
+        sums
     };
     let (first, sums): (u64, Vec<BatchSums>) = match draws {
         Draws::All => {
@@ -486,7 +503,21 @@ pub fn validation_work(problem: &Problem, samples: u64) -> Result<f64, CertifyEr
 /// window covariance, fewer than 2 batches' worth of samples requested is
 /// rounded up, a bad threshold.
 pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) -> Result<Validation, CertifyError> {
-    Ok(validation(problem, threshold, options, &Draws::All)?.0)
+    validate_observed(problem, threshold, options, None)
+}
+
+/// [`validate`], reporting its batches to `progress` (for a progress bar);
+/// the result does not depend on it.
+///
+/// # Errors
+/// As [`validate`].
+pub fn validate_observed(
+    problem: &Problem,
+    threshold: f64,
+    options: &ValidationOptions,
+    progress: BatchProgress<'_>,
+) -> Result<Validation, CertifyError> {
+    Ok(validation(problem, threshold, options, &Draws::All, progress)?.0)
 }
 
 /// One shard of what [`validate`] samples: a contiguous part (shard `index`
@@ -522,7 +553,7 @@ pub fn validate_shard(
     }
     crate::error::require(count >= 1, "shard count", count as f64, "at least 1")?;
     crate::error::require(index < count, "shard index", index as f64, "below the shard count (from 0)")?;
-    let (_, estimators) = validation(problem, threshold, options, &Draws::Shard { index, count })?;
+    let (_, estimators) = validation(problem, threshold, options, &Draws::Shard { index, count }, None)?;
     Ok(ValidationPart { index, count, options: *options, threshold, estimators })
 }
 
@@ -559,7 +590,7 @@ pub fn merge_validation(problem: &Problem, parts: &[ValidationPart]) -> Result<V
     if sums.iter().zip(&first.estimators).any(|(all, run)| all.len() as u64 != run.total) {
         return refuse("the batches do not add up to the run's".into());
     }
-    Ok(validation(problem, first.threshold, &first.options, &Draws::Replay(&sums))?.0)
+    Ok(validation(problem, first.threshold, &first.options, &Draws::Replay(&sums), None)?.0)
 }
 
 /// The validation, drawing (or replaying) batches as `draws` says, and every
@@ -569,6 +600,7 @@ fn validation(
     threshold: f64,
     options: &ValidationOptions,
     draws: &Draws<'_>,
+    progress: BatchProgress<'_>,
 ) -> Result<(Validation, [BatchRun; 3]), CertifyError> {
     if !problem.model().ranges().is_empty() {
         return Err(CertifyError::Validation(
@@ -589,7 +621,7 @@ fn validation(
     let n = problem.frames();
     let (primary, backup) = problem.failure_times()?;
     let frames = FailureFrames::new(&primary, n);
-    let s = Sampling { options, draws };
+    let s = Sampling { options, draws, progress, done: std::sync::atomic::AtomicU64::new(0) };
     let (fa, fa_runs) = false_alarm(problem, &beta, window, threshold, &s)?;
     let (m1, m1_runs) = missed(problem, &beta, window, threshold, None, &s, 2)?;
     let (avg, avg_runs) = missed(problem, &beta, window, threshold, Some(&frames), &s, 3)?;

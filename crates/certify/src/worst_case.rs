@@ -251,10 +251,42 @@ fn refine_along(
 /// Bad options, an unstable Δ ⋆ M anywhere on the grid, bound domain errors,
 /// an envelope that does not settle within `max_envelope_panels`.
 pub fn worst_case(sys: &UncertainSystem, test: Test, options: &Options) -> Result<WorstCase, WorstCaseError> {
+    worst_case_observed(sys, test, options, None)
+}
+
+/// A callback told (grid points done, grid points in all) as the grid is evaluated.
+pub type GridProgress<'p> = Option<&'p (dyn Fn(usize, usize) + Sync)>;
+
+/// [`worst_case`], reporting the grid's progress to `progress` (for a
+/// progress bar).  The grid points are evaluated in parallel; the result
+/// (an error too: the first failing point in grid order) is the same
+/// whatever the thread count.
+///
+/// # Errors
+/// As [`worst_case`].
+pub fn worst_case_observed(
+    sys: &UncertainSystem,
+    test: Test,
+    options: &Options,
+    progress: GridProgress<'_>,
+) -> Result<WorstCase, WorstCaseError> {
+    use rayon::prelude::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
     check_options(options)?;
-    let grid = delta_grid(sys.ranges(), options.grid_points)
-        .iter()
-        .map(|d| bounds_at(sys, d, test))
+    let deltas = delta_grid(sys.ranges(), options.grid_points);
+    let done = AtomicUsize::new(0);
+    let grid = deltas
+        .par_iter()
+        .map(|d| {
+            let b = bounds_at(sys, d, test);
+            if let Some(report) = progress {
+                report(done.fetch_add(1, Ordering::Relaxed) + 1, deltas.len());
+            }
+            b
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        // The first failing point in grid order, whatever the threads did.
         .collect::<Result<Vec<_>, _>>()?;
     let best =
         grid.iter().enumerate().fold(0, |b, (i, g)| if g.extended_sidak > grid[b].extended_sidak { i } else { b });
@@ -364,5 +396,27 @@ mod tests {
         assert!(e.to_string().contains("grid_points = 1"), "{e}");
         let o = Options { envelope_tol: 0.0, ..Options::default() };
         assert!(matches!(worst_case(&sys, test, &o), Err(WorstCaseError::InvalidOption { name: "envelope_tol", .. })));
+    }
+
+    #[test]
+    fn the_observed_grid_reports_every_point_and_changes_nothing() {
+        let m = StateSpace::new(
+            mat![[0.9]].as_ref(),
+            mat![[0.1, 1.0]].as_ref(),
+            mat![[1.0], [1.0]].as_ref(),
+            mat![[0.0, 0.0], [0.0, 0.0]].as_ref(),
+            0.01,
+        )
+        .unwrap();
+        let sys = UncertainSystem::new(m, &[(-0.5, 0.5)]).unwrap();
+        let test = Test { threshold: 10.0, frames: 1000 };
+        let o = Options { grid_points: 37, ..Options::default() };
+        let calls = std::sync::Mutex::new(Vec::new());
+        let report = |done: usize, total: usize| calls.lock().unwrap().push((done, total));
+        let observed = worst_case_observed(&sys, test, &o, Some(&report)).unwrap();
+        let mut calls = calls.into_inner().unwrap();
+        calls.sort_unstable();
+        assert_eq!(calls, (1..=37).map(|d| (d, 37)).collect::<Vec<_>>());
+        assert_eq!(format!("{observed:?}"), format!("{:?}", worst_case(&sys, test, &o).unwrap()));
     }
 }

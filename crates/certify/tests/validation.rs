@@ -129,3 +129,19 @@ fn sharded_validation_merges_into_the_whole_run_bit_for_bit() {
         assert!(validate_shard(&p, h * sd, &options, 2, 2).is_err());
     }
 }
+
+#[test]
+fn the_observed_validation_reports_every_batch_and_changes_nothing() {
+    use fdcert_certify::validate_observed;
+    let p = problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 3.5);
+    let options = ValidationOptions { samples: 5_000, seed: 3, rel_target: None };
+    let last = std::sync::Mutex::new((0u64, 0u64, 0u64)); // calls, largest done, total
+    let report = |done: u64, total: u64| {
+        let mut l = last.lock().unwrap();
+        *l = (l.0 + 1, l.1.max(done), total);
+    };
+    let observed = validate_observed(&p, 5.0, &options, Some(&report)).unwrap();
+    // Three estimators of 5 batches each, every one reported once.
+    assert_eq!(*last.lock().unwrap(), (15, 15, 15));
+    assert_eq!(format!("{observed:?}"), format!("{:?}", validate(&p, 5.0, &options).unwrap()));
+}

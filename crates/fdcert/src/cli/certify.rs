@@ -6,8 +6,8 @@
 use super::CliError;
 use crate::spec::CertifySpec;
 use fdcert_certify::{
-    Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation, ValidationOptions,
-    ValidationPart, Verdict, merge_validation, validate, validate_shard, validation_work,
+    BATCH, Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation,
+    ValidationOptions, ValidationPart, Verdict, merge_validation, validate_observed, validate_shard, validation_work,
 };
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -72,7 +72,12 @@ pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     }
     let validation = match &options {
         None => None,
-        Some(o) => Some(validate(&problem, at.threshold, o).map_err(|e| input(&args.spec, e))?),
+        Some(o) => {
+            let bar =
+                super::progress::Progress::new("validation batches", 3 * o.samples.div_ceil(BATCH).max(2), args.json);
+            let report = |done: u64, total: u64| bar.set(done, total);
+            Some(validate_observed(&problem, at.threshold, o, Some(&report)).map_err(|e| input(&args.spec, e))?)
+        }
     };
     show(Outcome { spec, problem, at, design, validation }, args.json, args.out.as_deref())
 }

@@ -3,7 +3,7 @@
 use super::{CliError, finite, non_negative, positive};
 use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
-use fdcert_certify::{Certification, Validation, ValidationOptions, validate, validation_work};
+use fdcert_certify::{BATCH, Certification, Validation, ValidationOptions, validate_observed, validation_work};
 use fdcert_reliability::{
     FailureTime, FdiPerformance, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
 };
@@ -307,7 +307,9 @@ fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certifica
     super::budget::check("the validation", work, 64.0 * 4e6)?;
     let at = problem.certify(h).map_err(bad)?;
     let options = ValidationOptions { samples, seed: args.seed, rel_target: None };
-    Ok(Some((validate(&problem, h, &options).map_err(bad)?, at)))
+    let bar = super::progress::Progress::new("validation batches", 3 * samples.div_ceil(BATCH).max(2), args.json);
+    let report = |done: u64, total: u64| bar.set(done, total);
+    Ok(Some((validate_observed(&problem, h, &options, Some(&report)).map_err(bad)?, at)))
 }
 
 /// Discrete Weibull laws or a common-cause shock: P_S,N by eq. (16) with those

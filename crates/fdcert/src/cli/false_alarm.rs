@@ -7,7 +7,7 @@
 use super::{CliError, positive};
 use crate::figure::write_csv;
 use crate::spec::WorstCaseSpec;
-use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case};
+use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case_observed};
 use fdcert_gauss::{
     GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
 };
@@ -166,7 +166,9 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
     super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
-    let wc = worst_case(&sys, test, &options).map_err(|e| match e {
+    let bar = super::progress::Progress::new("grid points", cells as u64, a.json);
+    let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
+    let wc = worst_case_observed(&sys, test, &options, Some(&report)).map_err(|e| match e {
         // The input asked for more than the frequency grid limit can give.
         WorstCaseError::NotConverged { .. } => {
             CliError::Input(format!("{}: {e}; raise envelope_tol", a.spec.display()))
