@@ -318,9 +318,9 @@ fn spec_cases(dir: &Path) -> Vec<(String, Vec<String>)> {
         };
         cases.push((format!("{name} (table)"), with(&[])));
         let flags: &[&str] = match command[0] {
-            "analyze" => &["--at"],
+            "analyze" => &["--at", "--shard"],
             "false-alarm" => &["--grid-points", "--envelope-tol"],
-            "certify" => &["--validate", "--seed", "--validate-rel"],
+            "certify" => &["--validate", "--seed", "--validate-rel", "--shard"],
             _ => &[],
         };
         for flag in flags {
@@ -352,7 +352,19 @@ fn flag_cases() -> Vec<(String, Vec<String>)> {
     let commands: [(&[&str], &[&str]); 2] = [
         (
             &["duplex", "--json"],
-            &["--mtbf-hours", "--backup-mtbf-hours", "--rate-hz", "--n0", "--hours", "--f-over-sigma", "--threshold"],
+            &[
+                "--mtbf-hours",
+                "--backup-mtbf-hours",
+                "--rate-hz",
+                "--n0",
+                "--hours",
+                "--f-over-sigma",
+                "--threshold",
+                "--weibull-beta",
+                "--backup-weibull-beta",
+                "--common-cause-mtbf-hours",
+                "--validate",
+            ],
         ),
         (
             &[

@@ -146,6 +146,8 @@ impl FailureTime {
         }
         match self {
             FailureTime::Geometric { q, .. } => k as f64 * (-q).ln_1p(),
+            // q = 0 never fails: 0, not k^β·(-0), which is NaN once k^β overflows.
+            FailureTime::DiscreteWeibull { q, .. } if *q == 0.0 => 0.0,
             FailureTime::DiscreteWeibull { q, beta, .. } => (k as f64).powf(*beta) * (-q).ln_1p(),
             FailureTime::Pmf { .. } => unreachable!("pmf laws are tabulated"),
         }
@@ -164,8 +166,14 @@ impl FailureTime {
             FailureTime::Geometric { q, .. } => q * self.ln_survival(k - 1).exp(),
             FailureTime::DiscreteWeibull { q, beta, .. } => {
                 // S(k-1) - S(k) = S(k-1) (1 - (1-q)^(k^β - (k-1)^β)), without cancellation.
+                let survived = self.ln_survival(k - 1).exp();
+                if survived == 0.0 || *q == 0.0 {
+                    // Nothing left to fail, or nothing ever fails (and with a huge β,
+                    // k^β - (k-1)^β would be inf - inf, and inf·0 would be NaN).
+                    return 0.0;
+                }
                 let step = (k as f64).powf(*beta) - ((k - 1) as f64).powf(*beta);
-                self.ln_survival(k - 1).exp() * -(step * (-q).ln_1p()).exp_m1()
+                survived * -(step * (-q).ln_1p()).exp_m1()
             }
             FailureTime::Pmf { pmf } => pmf[k as usize - 1],
         }
@@ -176,7 +184,8 @@ impl FailureTime {
     pub fn fails_within(&self) -> f64 {
         match self {
             FailureTime::Pmf { pmf } => compensated_sum(pmf[..pmf.len() - 1].iter().copied()),
-            _ => -self.ln_survival(self.horizon()).exp_m1(),
+            // 0 - expm1, not -expm1: a law that never fails gives +0, not -0.
+            _ => 0.0 - self.ln_survival(self.horizon()).exp_m1(),
         }
     }
 

@@ -2,7 +2,7 @@
 //! result is a finite probability in [0, 1] (never −0, NaN or out of range)
 //! or a typed error, never a panic.
 
-use fdcert_reliability::{ThresholdDuplex, closed_form};
+use fdcert_reliability::{FailureTime, ThresholdDuplex, closed_form};
 use proptest::prelude::*;
 
 /// Any number, the awkward ones often.
@@ -51,5 +51,25 @@ proptest! {
             probability(e.p_f_hat, "hat P_F")?;
             probability(e.p_d_hat, "hat P_D")?;
         }
+    }
+
+    /// A discrete Weibull law of any shape is a pmf over 1..=N+1: finite, in [0, 1], summing to 1
+    /// (a huge β once made k^β - (k-1)^β = inf - inf, a NaN where nothing was left to fail).
+    #[test]
+    fn discrete_weibull_is_a_pmf_for_every_shape(
+        q in prop_oneof![Just(0.0), Just(1.0), 0.0f64..1.0],
+        beta in anything(),
+        n in 1u64..2000,
+    ) {
+        let Ok(law) = FailureTime::discrete_weibull(q, beta, n) else { return Ok(()) };
+        let mut total = 0.0;
+        for k in 1..=n + 1 {
+            let p = law.pmf(k);
+            probability(p, "pmf")?;
+            total += p;
+        }
+        prop_assert!((total - 1.0).abs() < 1e-9, "total {total} for q = {q:e}, beta = {beta:e}");
+        probability(law.fails_within(), "fails within")?;
+        probability(law.survives(), "survives")?;
     }
 }
