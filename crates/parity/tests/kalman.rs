@@ -164,3 +164,44 @@ fn monte_carlo_residual_mean_and_covariance() {
         }
     }
 }
+
+/// Eq. (C-17): each entry of a base-point error is N(0, (Pe/100 · x)²). Over 20000
+/// draws the sample mean of every entry lies within 4.5 standard errors of 0 and
+/// the sample standard deviation within 4.5 of its standard errors
+/// (σ/√(2(n−1))) of Pe/100·|x|; zero entries stay zero; the draws are the seed's.
+#[test]
+fn base_point_errors_have_the_printed_spread() {
+    use fdcert_parity::BasePointError;
+    let (state, control, output) = (vec![2.0, -0.5, 0.0], vec![10.0], vec![1.0, 3.0]);
+    let n = 20_000;
+    let draws = BasePointError::draw(&state, &control, &output, 2.0, n, 42).unwrap();
+    assert_eq!(draws.len(), n);
+    let columns: Vec<(f64, Vec<f64>)> = state
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| (x, draws.iter().map(|d| d.state[i]).collect()))
+        .chain(std::iter::once((control[0], draws.iter().map(|d| d.control[0]).collect())))
+        .chain(output.iter().enumerate().map(|(i, &x)| (x, draws.iter().map(|d| d.output[i]).collect())))
+        .collect();
+    for (x, v) in &columns {
+        let sigma = 0.02 * x.abs();
+        if sigma == 0.0 {
+            assert!(v.iter().all(|&e| e == 0.0));
+            continue;
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = (v.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        assert!(mean.abs() <= 4.5 * sigma / (n as f64).sqrt(), "x = {x}: mean {mean}");
+        assert!((sd - sigma).abs() <= 4.5 * sigma / (2.0 * (n - 1) as f64).sqrt(), "x = {x}: sd {sd} vs {sigma}");
+    }
+    let again = BasePointError::draw(&state, &control, &output, 2.0, 3, 42).unwrap();
+    assert_eq!(again[..], draws[..3]);
+    assert!(
+        BasePointError::draw(&state, &control, &output, 0.0, 2, 1)
+            .unwrap()
+            .iter()
+            .all(|d| d.state.iter().all(|&e| e == 0.0))
+    );
+    assert!(BasePointError::draw(&state, &control, &output, -1.0, 2, 1).is_err());
+    assert!(BasePointError::draw(&state, &control, &output, f64::NAN, 2, 1).is_err());
+}
