@@ -23,14 +23,20 @@ CASES = [
     ("certify", ["certify_iid.toml"], {}),
     ("certify", ["certify_ar1.toml"], {}),
     ("certify", ["certify_ar1.toml"], {"validate": 4000, "seed": 5}),
+    ("certify", ["certify_aileron_duplex.toml"], {}),
+    ("certify", ["guide_actuator.toml"], {}),
+    ("certify", ["guide_actuator_relaxed.toml"], {}),
     ("worst_case", ["aileron.toml"], {"grid_points": 41}),
     ("parity_design", ["f100_design.toml"], {}),
     ("parity_evaluate", ["f100_design.toml"], {}),
+    ("parity_design", ["parity_user_model.toml"], {}),
+    ("parity_evaluate", ["parity_user_model.toml"], {}),
     ("kf_evaluate", ["f100_kf.toml"], {}),
     ("simulate", ["f100_simulate.toml"], {}),
     ("analyze", ["plant_filter.toml"], {}),
     ("analyze", ["guide_actuator_analyze.toml"], {}),
     ("analyze", ["pitot.toml"], {"at": [0, 6000, 24000]}),
+    ("worst_case", ["aileron.toml"], {"grid_points": 21, "third_order": True}),
 ]
 
 WORDS = {
