@@ -60,6 +60,21 @@ const WINDOW_CORRELATION: f64 = 1e-8;
 const Z: f64 = 1.959_963_984_540_054;
 /// Batches per round of the relative-error stopping rule.
 const ROUND: u64 = 8;
+/// The documented relative accuracy of each normal interval probability a
+/// weight is built from (fdcert-gauss: `prob_inside`, `prob_outside`, `norm_sf`).
+const INTERVAL_ACCURACY: f64 = 1e-13;
+
+/// Widens an estimate's interval by the numerical error of its weights: each is
+/// a product of `factors` interval probabilities of relative error at most
+/// [`INTERVAL_ACCURACY`], so the mean may be off by `factors` times that
+/// relative beside its statistical error.  (A zero-variance estimator —
+/// independent frames — otherwise reports a one-point interval that rounding
+/// alone misses.)
+fn widen_by_numerical_error(e: &mut Estimate, factors: usize) {
+    let err = e.value * factors as f64 * INTERVAL_ACCURACY;
+    e.ci_low = (e.ci_low - err).max(0.0);
+    e.ci_high += err;
+}
 
 /// How to validate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -309,6 +324,7 @@ fn false_alarm(
         n as f64 * p1 / f64::from(count)
     };
     let (mut e, batches) = run(s, 1, &sample);
+    widen_by_numerical_error(&mut e, 1); // the weight N p1 / C
     // Alarms beyond the window are missed in C: E[C - C_W | A_J] <= about (N - |W|) p1.
     e.bias_allowance = (n as f64 * p1).powi(2).min(e.value);
     e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
@@ -472,6 +488,7 @@ fn missed(
     let mu = &candidates[best];
     let sample = |rng: &mut ChaCha20Rng| sample_with(mu, rng);
     let (mut e, batches) = run(s, estimator, &sample);
+    widen_by_numerical_error(&mut e, d); // one conditional interval probability per frame of the window
     if frames.is_some() {
         // Healthy frames before K - L are not tested: at most P(alarm there) <= N p1 of M(K) more.
         let p1 = prob_outside(threshold, 0.0, beta[0].sqrt());

@@ -378,9 +378,8 @@ mod tests {
         assert_eq!(g[8], vec![1.0, 2.0]);
     }
 
-    #[test]
-    fn bad_options_are_named() {
-        // x⁺ = 0.9 x + 0.1 w_δ + n, z = x, r = x: one uncertainty channel, one noise input.
+    /// x⁺ = 0.9 x + 0.1 w_δ + n, z = x, r = x: one uncertainty channel, one noise input.
+    fn first_order(range: (f64, f64)) -> UncertainSystem {
         let m = StateSpace::new(
             mat![[0.9]].as_ref(),
             mat![[0.1, 1.0]].as_ref(),
@@ -389,7 +388,12 @@ mod tests {
             0.01,
         )
         .unwrap();
-        let sys = UncertainSystem::new(m, &[(-1.0, 1.0)]).unwrap();
+        UncertainSystem::new(m, &[range]).unwrap()
+    }
+
+    #[test]
+    fn bad_options_are_named() {
+        let sys = first_order((-1.0, 1.0));
         let test = Test { threshold: 10.0, frames: 1000 };
         let o = Options { grid_points: 1, ..Options::default() };
         let e = worst_case(&sys, test, &o).unwrap_err();
@@ -400,15 +404,7 @@ mod tests {
 
     #[test]
     fn the_observed_grid_reports_every_point_and_changes_nothing() {
-        let m = StateSpace::new(
-            mat![[0.9]].as_ref(),
-            mat![[0.1, 1.0]].as_ref(),
-            mat![[1.0], [1.0]].as_ref(),
-            mat![[0.0, 0.0], [0.0, 0.0]].as_ref(),
-            0.01,
-        )
-        .unwrap();
-        let sys = UncertainSystem::new(m, &[(-0.5, 0.5)]).unwrap();
+        let sys = first_order((-0.5, 0.5));
         let test = Test { threshold: 10.0, frames: 1000 };
         let o = Options { grid_points: 37, ..Options::default() };
         let calls = std::sync::Mutex::new(Vec::new());

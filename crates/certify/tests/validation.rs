@@ -145,3 +145,18 @@ fn the_observed_validation_reports_every_batch_and_changes_nothing() {
     assert_eq!(*last.lock().unwrap(), (15, 15, 15));
     assert_eq!(format!("{observed:?}"), format!("{:?}", validate(&p, 5.0, &options).unwrap()));
 }
+
+#[test]
+fn a_zero_variance_interval_still_holds_the_exact_value() {
+    // Independent frames r = n + f: the missed-detection estimator has zero variance, so its interval
+    // is only its numerical error; the exact M(1) = (1 - P_D)^N0 must lie inside it.
+    let p = problem(mat![[0.0]], mat![[0.0, 0.0]], mat![[0.0]], mat![[1.0, 1.0]], 3.5);
+    let c = p.certify(5.0).unwrap();
+    let v = validate(&p, 5.0, &ValidationOptions { samples: 3_000, seed: 1, rel_target: None }).unwrap();
+    let e = &v.missed_detection;
+    assert_eq!(e.cv, 0.0, "{e:?}");
+    let exact = c.metrics.missed_detection.value;
+    assert!(e.ci_low <= exact && exact <= e.ci_high, "{exact} outside [{}, {}]", e.ci_low, e.ci_high);
+    // The interval is no wider than the numerical error of 20 interval probabilities.
+    assert!(e.ci_high - e.ci_low <= 2.0 * 20.0 * 1e-13 * e.value * (1.0 + 1e-9));
+}

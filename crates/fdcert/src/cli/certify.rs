@@ -192,15 +192,10 @@ fn estimate_json(e: &Estimate) -> Value {
 }
 
 /// Whether the validation agrees with a computed metric: an exact value inside
-/// the interval (widened by the value's own documented relative error, so that
-/// a zero-variance estimator, whose interval is one point, is not judged on
-/// rounding), a bound at or above its lower end; an estimate is not judged.
+/// the interval, a bound at or above its lower end; an estimate is not judged.
 pub(super) fn agrees(m: &Metric, e: &Estimate) -> Option<bool> {
     match m.kind {
-        Kind::Exact => {
-            let tol = if m.rel_error.is_finite() { m.rel_error * m.value.abs() } else { 0.0 };
-            Some(e.ci_low - tol <= m.value && m.value <= e.ci_high + tol)
-        }
+        Kind::Exact => Some(e.ci_low <= m.value && m.value <= e.ci_high),
         Kind::UpperBound => Some(m.value >= e.ci_low),
         Kind::Estimate => None,
     }
@@ -435,35 +430,4 @@ pub(super) fn table(o: &Outcome) -> String {
         validation_table(&mut s, v, at);
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn point(v: f64) -> Estimate {
-        Estimate {
-            value: v,
-            ci_low: v,
-            ci_high: v,
-            samples: 1000,
-            cv: 0.0,
-            ess: 1000.0,
-            max_weight_share: 1e-3,
-            bias_allowance: 0.0,
-        }
-    }
-
-    #[test]
-    fn agreement_allows_the_exact_values_documented_error_and_no_more() {
-        let exact = |value: f64| Metric { value, kind: Kind::Exact, method: String::new(), rel_error: 1e-13 };
-        // A zero-variance estimate off by rounding (the duplex case: 3.7e-15 relative).
-        assert_eq!(agrees(&exact(0.250_857_780_435_892_5), &point(0.250_857_780_435_893_46)), Some(true));
-        // Off by more than the documented 1e-13: a disagreement.
-        assert_eq!(agrees(&exact(0.25), &point(0.25 * (1.0 + 1e-11))), Some(false));
-        // A bound only needs to lie above the interval's lower end; an estimate is not judged.
-        let bound = Metric { kind: Kind::UpperBound, ..exact(0.3) };
-        assert_eq!(agrees(&bound, &point(0.25)), Some(true));
-        assert_eq!(agrees(&Metric { kind: Kind::Estimate, ..exact(0.3) }, &point(0.25)), None);
-    }
 }

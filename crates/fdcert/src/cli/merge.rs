@@ -53,15 +53,15 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
         .iter()
         .map(|(p, d)| PartialDocument::deserialize(d).map_err(|e| CliError::Input(format!("{}: {e}", p.display()))))
         .collect::<Result<Vec<_>, _>>()?;
-    let context = &parts[0].context;
-    if let Some((p, _)) = docs.iter().zip(&parts).find(|(_, d)| &d.context != context) {
+    let context = parts[0].context.clone();
+    if let Some((p, _)) = docs.iter().zip(&parts).find(|(_, d)| d.context != context) {
         return Err(CliError::Input(format!(
             "{}: a shard of another analysis (its title, thresholds, tolerance or model differ from {}'s)",
             p.0.display(),
             docs[0].0.display()
         )));
     }
-    let partials: Vec<PartialAnalysis> = parts.iter().map(|d| d.partial.clone()).collect();
+    let partials: Vec<PartialAnalysis> = parts.into_iter().map(|d| d.partial).collect();
     let result = merge(&partials).map_err(|e| CliError::Input(format!("merge: {e}")))?;
-    show(context, &result, a.json, a.out.as_deref())
+    show(&context, &result, a.json, a.out.as_deref())
 }

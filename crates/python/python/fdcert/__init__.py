@@ -151,7 +151,7 @@ def ln_norm_sf(x):
 
 def _interval(outside: bool, eps, mean, sd):
     eps_a, sd_a = np.asarray(eps, dtype=np.float64), np.asarray(sd, dtype=np.float64)
-    if eps_a.size == 1 and sd_a.size == 1 and eps_a.ndim == 0 and sd_a.ndim == 0:
+    if eps_a.ndim == 0 and sd_a.ndim == 0:
         # One threshold and one deviation: the batch kernel of the fault-chain sums.
         m = np.asarray(mean, dtype=np.float64)
         flat = np.ascontiguousarray(m).reshape(-1)
