@@ -318,6 +318,13 @@ fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certifica
 /// approximation and the triplex benchmark assume geometric laws and are not
 /// given.
 fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
+    if args.out.is_some() {
+        return Err(CliError::Input(
+            "--out: the figures of duplex assume geometric laws; with --weibull-beta or --common-cause-mtbf-hours use \
+             fdcert certify with a static residual (examples/certify_iid.toml) and --out"
+                .into(),
+        ));
+    }
     let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
     let problem = static_problem(args)?;
     let frames = problem.frames() as f64;
@@ -329,13 +336,6 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
             (d.at.clone(), Some(d.flat_interval))
         }
     };
-    if args.out.is_some() {
-        return Err(CliError::Input(
-            "--out: the figures of duplex assume geometric laws; with --weibull-beta or --common-cause-mtbf-hours use \
-             fdcert certify with a static residual (examples/certify_iid.toml) and --out"
-                .into(),
-        ));
-    }
     let law = |beta: Option<f64>| beta.map_or("geometric".to_string(), |b| format!("discrete Weibull, beta = {b}"));
     if args.json {
         let mut doc = json!({
