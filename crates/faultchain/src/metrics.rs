@@ -8,7 +8,7 @@ use crate::model::{Detector, FaultComponent, Threshold};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
 use crate::shard::Shard;
-use fdcert_gauss::{norm_sf, prob_inside, prob_outside};
+use fdcert_gauss::{norm_sf, prob_inside, prob_outside, threshold_sums};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -319,12 +319,17 @@ pub(crate) fn failed_parts(d: &StepData<'_>, shard: Shard) -> StepParts {
         }),
         _ => walk(d, 0, r, Prefix::START, acc, &|options, pre: Prefix, acc: &mut [[f64; 3]]| {
             let last = d.resp.len() - 1;
-            for o in options {
-                let (p, shift, failed) = d.option(last, o, pre.prob, pre.any_failed);
-                if p > 0.0 && failed {
-                    add_term(acc, d.eps, d.base + pre.offset + shift, d.sd, p);
+            let mut failures = options;
+            if failures.start == 0 {
+                // The last component healthy: a failed tuple only if another has failed.
+                let p = pre.prob * d.survival[last];
+                if p > 0.0 && pre.any_failed {
+                    add_term(acc, d.eps, d.base + pre.offset, d.sd, p);
                 }
+                failures.start = 1;
             }
+            let taus = failures.start - 1..failures.end - 1;
+            add_sums(acc, d, d.base + pre.offset, &d.resp[last][taus.clone()], &d.pmf[last][taus], pre.prob);
         }),
     })
 }
@@ -539,17 +544,22 @@ fn bounded_leaf(
         a[0] += prob * w_out;
         a[1] += prob * w_in;
         a[2] += prob * (w_out + w_in) * cut.per_weight;
-        for j in (i_lo_out..i_in_lo).chain(i_in_hi..i_hi_out) {
-            let w = prob * leaf.w[j];
-            if w == 0.0 {
-                continue;
-            }
-            let m = shift + leaf.g[j];
-            let out = prob_outside(e, m, d.sd);
-            let inside = if out <= 0.5 { 1.0 - out } else { prob_inside(e, m, d.sd) };
-            a[0] += w * out;
-            a[1] += w * inside;
+        for r in [i_lo_out..i_in_lo, i_in_hi..i_hi_out] {
+            let sums = threshold_sums(e, shift, &leaf.g[r.clone()], &leaf.w[r], prob, d.sd)
+                .expect("the sorted leaf's responses and weights have one length");
+            a[0] += sums.outside;
+            a[1] += sums.inside;
         }
+    }
+}
+
+/// Adds, for every threshold, the (TP, FN) sums of the terms with means
+/// `shift + g[j]` and weights `scale·w[j]` (one component's failure times).
+fn add_sums(acc: &mut [[f64; 3]], d: &StepData<'_>, shift: f64, g: &[f64], w: &[f64], scale: f64) {
+    for (a, &e) in acc.iter_mut().zip(d.eps) {
+        let sums = threshold_sums(e, shift, g, w, scale, d.sd).expect("responses and pmf have one length");
+        a[0] += sums.outside;
+        a[1] += sums.inside;
     }
 }
 

@@ -20,7 +20,8 @@
 //! ([`crate::quad`]) with breakpoints at multiples of the local scale.
 
 use crate::dd::{square_dd, two_sum};
-use crate::erf::{erfcx_rational, exp_neg_dd};
+use crate::erf::erfcx_rational;
+use crate::exp::exp_neg_dd_f64;
 use crate::genz::bvnu;
 use crate::interval::prob_inside;
 use crate::normal::{FRAC_1_SQRT_2PI, SMALL, UNDERFLOW, norm_pdf, norm_sf};
@@ -90,7 +91,7 @@ impl Conditional {
         let (sx, tx) = square_dd(x, 0.0);
         let (sg, tg) = square_dd(g, 0.0);
         let (s, e) = two_sum(sx, sg);
-        FRAC_1_SQRT_2PI * 0.5 * exp_neg_dd(0.5 * s, 0.5 * (e + tx + tg)) * erfcx_rational(g * FRAC_1_SQRT_2)
+        FRAC_1_SQRT_2PI * 0.5 * exp_neg_dd_f64(0.5 * s, 0.5 * (e + tx + tg)) * erfcx_rational(g * FRAC_1_SQRT_2)
     }
 
     /// First derivative of the log integrand and minus its second.

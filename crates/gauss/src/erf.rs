@@ -7,14 +7,18 @@
 //!
 //! Two changes from CALERF, both for accuracy: the factor `exp(-x²)` is
 //! evaluated from the exact square `x² = s + t` (see [`crate::dd`]) as
-//! `exp(-s)·(1 - t)` instead of CALERF's split at multiples of 1/16, and the
-//! scaled rational part is exposed inside the crate so that the normal-tail
-//! kernels can supply an argument carried to twice the working precision.
+//! `exp(-s)·(1 - t)` ([`crate::exp`]) instead of CALERF's split at multiples
+//! of 1/16, and the scaled rational part is exposed inside the crate, also in
+//! SIMD lanes, so that the normal-tail kernels can supply an argument carried
+//! to twice the working precision.
 
 // The coefficient tables keep CALERF's published digits.
 #![allow(clippy::excessive_precision)]
 
 use crate::dd::square_dd;
+use crate::exp::exp_neg_dd;
+use crate::lanes::{F, Real, estrin, scalar};
+use pulp::Simd;
 
 const THRESH: f64 = 0.46875;
 /// 1/sqrt(pi).
@@ -66,60 +70,84 @@ const Q: [f64; 5] = [
     2.335_204_976_268_691_8e-3,
 ];
 
+/// CALERF's rationals with their coefficients in ascending powers (its loops
+/// evaluate the leading coefficient first): erf(x)/x = A↑(x²)/B↑(x²) near 0,
+/// …
+const A_UP: [f64; 5] = [A[3], A[2], A[1], A[0], A[4]];
+const B_UP: [f64; 5] = [B[3], B[2], B[1], B[0], 1.0];
+/// … erfc(y)·exp(y²) = C↑(y)/D↑(y) on (0.46875, 4] …
+const C_UP: [f64; 9] = [C[7], C[6], C[5], C[4], C[3], C[2], C[1], C[0], C[8]];
+const D_UP: [f64; 9] = [D[7], D[6], D[5], D[4], D[3], D[2], D[1], D[0], 1.0];
+/// … and (1/√π − z·P↑(z)/Q↑(z))/y with z = 1/y² beyond 4.
+const P_UP: [f64; 6] = [P[4], P[3], P[2], P[1], P[0], P[5]];
+const Q_UP: [f64; 6] = [Q[4], Q[3], Q[2], Q[1], Q[0], 1.0];
+
 /// erf(x)/x on |x| <= 0.46875 (CALERF's first approximation, in x²).
 #[inline(always)]
-pub(crate) fn erf_small_ratio(x: f64) -> f64 {
+pub(crate) fn erf_small_ratio<T: Real>(x: T) -> T {
     let y2 = x * x;
-    let mut num = A[4] * y2;
-    let mut den = y2;
-    for i in 0..3 {
-        num = (num + A[i]) * y2;
-        den = (den + B[i]) * y2;
-    }
-    (num + A[3]) / (den + B[3])
+    estrin(y2, &A_UP) / estrin(y2, &B_UP)
 }
 
-/// `erfc(y)·exp(y²)` for `y > 0.46875` (CALERF's second and third
-/// approximations).  The result is between 0 and 1 and varies slowly, so a
-/// rounding of `y` moves it by about one ulp only.
+/// `erfc(y)·exp(y²)` for `0.46875 < y <= 4` (CALERF's second approximation).
+#[inline(always)]
+fn erfcx_near<T: Real>(y: T) -> T {
+    estrin(y, &C_UP) / estrin(y, &D_UP)
+}
+
+/// `erfc(y)·exp(y²)` for `y > 4` (CALERF's third approximation,
+/// `(1/√π − z·P(z)/Q(z))/y` with z = 1/y², as `(Q/√π − z·P)/(Q·y)`: one
+/// division; z·P is below 1/8 of Q/√π, so nothing cancels).
+#[inline(always)]
+fn erfcx_far<T: Real>(y: T) -> T {
+    let iy = y.lit(1.0) / y;
+    let z = iy * iy;
+    let (n, d) = (z * estrin(z, &P_UP), estrin(z, &Q_UP));
+    (z.lit(SQRPI) * d - n) / (d * y)
+}
+
+/// `erfc(y)·exp(y²)` for `y > 0.46875` in every lane; each approximation is
+/// evaluated only if some lane needs it.  The result is between 0 and 1 and
+/// varies slowly, so a rounding of `y` moves it by about one ulp only.
+#[inline(always)]
+pub(crate) fn erfcx_lanes<S: Simd>(y: F<S>) -> F<S> {
+    let near = y.le(4.0);
+    if near.all() {
+        erfcx_near(y)
+    } else if near.any() {
+        near.select(erfcx_near(y), erfcx_far(y))
+    } else {
+        erfcx_far(y)
+    }
+}
+
+/// [`erfcx_lanes`] of one f64.
 #[inline(always)]
 pub(crate) fn erfcx_rational(y: f64) -> f64 {
-    if y <= 4.0 {
-        let mut num = C[8] * y;
-        let mut den = y;
-        for i in 0..7 {
-            num = (num + C[i]) * y;
-            den = (den + D[i]) * y;
-        }
-        (num + C[7]) / (den + D[7])
-    } else {
-        let z = 1.0 / (y * y);
-        let mut num = P[5] * z;
-        let mut den = z;
-        for i in 0..4 {
-            num = (num + P[i]) * z;
-            den = (den + Q[i]) * z;
-        }
-        let r = z * (num + P[4]) / (den + Q[4]);
-        (SQRPI - r) / y
-    }
+    if y <= 4.0 { erfcx_near(y) } else { erfcx_far(y) }
 }
 
-/// `exp(-(s + t))` for an exactly represented square `s + t` with `|t| <=
-/// ulp(s)`: `exp(-s)·(1 - t)`, the neglected term `t²/2` being below 1e-26.
+/// `erfc(y)` for `y > 0.46875`, in every lane.
 #[inline(always)]
-pub(crate) fn exp_neg_dd(s: f64, t: f64) -> f64 {
-    (-s).exp() * (1.0 - t)
+fn erfc_tail_lanes<S: Simd>(y: F<S>) -> F<S> {
+    // Beyond 27.3 below 2^-1075; the blend also keeps inf out of the square.
+    let vanishes = y.gt(27.3);
+    if vanishes.all() {
+        return y.lit(0.0);
+    }
+    let (s, t) = square_dd(y, y.lit(0.0));
+    vanishes.select(y.lit(0.0), exp_neg_dd(s, t) * erfcx_lanes(y))
 }
 
-/// `erfc(y)` for `y > 0.46875`.
+/// erf(x) for `x >= 0` in every lane (with erf(+0) = +0); NaN in, NaN out.
 #[inline(always)]
-fn erfc_tail(y: f64) -> f64 {
-    if y > 27.3 {
-        return 0.0; // below 2^-1075; also keeps inf out of the exact square
+pub(crate) fn erf_nonnegative_lanes<S: Simd>(x: F<S>) -> F<S> {
+    let small = x.le(THRESH);
+    let near_zero = if small.any() { x * erf_small_ratio(x) } else { x };
+    if small.all() {
+        return near_zero;
     }
-    let (s, t) = square_dd(y, 0.0);
-    exp_neg_dd(s, t) * erfcx_rational(y)
+    small.select(near_zero, x.lit(1.0) - erfc_tail_lanes(x))
 }
 
 /// The error function erf(x) = 2/sqrt(pi) ∫₀ˣ exp(-t²) dt.
@@ -135,13 +163,8 @@ fn erfc_tail(y: f64) -> f64 {
 /// assert!((e - 0.520_499_877_813_046_5).abs() < 1e-16);
 /// ```
 pub fn erf(x: f64) -> f64 {
-    let y = x.abs();
-    if y <= THRESH {
-        x * erf_small_ratio(x)
-    } else {
-        let r = 1.0 - erfc_tail(y);
-        if x < 0.0 { -r } else { r }
-    }
+    // Odd: erf(-x) = -erf(x) exactly in both branches, and erf(-0) = -0.
+    erf_nonnegative_lanes(scalar(x.abs())).1.copysign(x)
 }
 
 /// The complementary error function erfc(x) = 1 - erf(x), computed directly.
@@ -162,7 +185,7 @@ pub fn erfc(x: f64) -> f64 {
     if y <= THRESH {
         return 1.0 - x * erf_small_ratio(x);
     }
-    let r = erfc_tail(y);
+    let r = erfc_tail_lanes(scalar(y)).1;
     if x < 0.0 { 2.0 - r } else { r }
 }
 

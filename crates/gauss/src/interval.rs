@@ -3,22 +3,46 @@
 //! eqs. (30)-(31).  Each is computed on its own, never as one minus the other.
 
 use crate::dd::{div_dd, square_dd, two_sum};
-use crate::erf::{erf, exp_neg_dd};
+use crate::erf::erf_nonnegative_lanes;
 use crate::error::GaussError;
-use crate::normal::{FRAC_1_SQRT_2PI, sf_dd};
+use crate::exp::{exp_neg_dd, exp_nonpositive};
+use crate::lanes::{F, Real, scalar};
+use crate::normal::{FRAC_1_SQRT_2PI, sf_dd_lanes};
+use pulp::{Arch, Simd, WithSimd};
 use std::f64::consts::FRAC_1_SQRT_2;
 
-/// `(a + b)/sd` as an unevaluated sum; the low part is kept only where it can
-/// matter (|quotient| < 64, beyond which the tail is 0 or 1 anyway).
-#[inline(always)]
-fn standardize(a: f64, b: f64, sd: f64) -> (f64, f64) {
-    let (d, e) = two_sum(a, b);
-    let (q, r) = div_dd(d, e, sd);
-    if q.abs() < 64.0 && r.is_finite() { (q, r) } else { (d / sd, 0.0) }
+/// A standard deviation and its reciprocal (rounded), the divisor of every
+/// standardised argument.
+#[derive(Clone, Copy)]
+struct Scale<S: Simd> {
+    sd: F<S>,
+    inv: F<S>,
 }
 
-/// The degenerate cases shared by both functions: `Some(outside)` when the
-/// answer does not need the normal law.
+impl<S: Simd> Scale<S> {
+    #[inline(always)]
+    fn new(sd: F<S>) -> Self {
+        Scale { sd, inv: sd.lit(1.0) / sd }
+    }
+}
+
+/// `(a + b)/sd` as an unevaluated sum; the low part is kept only where it can
+/// matter (|quotient| < 64, beyond which the tail is 0 or 1 anyway), and
+/// where the reciprocal cannot serve (sd = ∞ or so small that 1/sd
+/// overflows) the quotient is a plain division.
+#[inline(always)]
+fn standardize<S: Simd>(a: F<S>, b: F<S>, sd: Scale<S>) -> (F<S>, F<S>) {
+    let (d, e) = two_sum(a, b);
+    let (q, r) = div_dd(d, e, sd.sd, sd.inv);
+    let keep = q.abs().lt(64.0).and(r.is_finite());
+    if keep.all() {
+        return (q, r);
+    }
+    (keep.select(q, d / sd.sd), keep.select(r, r.lit(0.0)))
+}
+
+/// The cases that do not need the normal law: `Some(outside)`.  Past it,
+/// `eps >= 0`, `sd > 0` and neither is NaN, which the lane kernels assume.
 #[inline(always)]
 fn degenerate_outside(eps: f64, mean: f64, sd: f64) -> Option<f64> {
     if eps.is_nan() || mean.is_nan() || sd.is_nan() || sd < 0.0 {
@@ -31,6 +55,100 @@ fn degenerate_outside(eps: f64, mean: f64, sd: f64) -> Option<f64> {
         return Some(if mean.abs() > eps { 1.0 } else { 0.0 });
     }
     None
+}
+
+/// Whether one threshold and one deviation leave every mean to the lane
+/// kernels (NaN means are theirs too: NaN out).
+#[inline(always)]
+fn regular(eps: f64, sd: f64) -> bool {
+    eps >= 0.0 && sd > 0.0
+}
+
+/// [`prob_outside`] in every lane, for `eps >= 0`, `sd > 0`.
+#[inline(always)]
+fn outside_lanes<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> F<S> {
+    let m = mean.abs();
+    let (b, bl) = standardize(eps, -m, sd);
+    // The far tail Q((eps + m)/sd) is below exp(-2 eps m/sd²) times the near
+    // one; past e^-38 < 2^-54 adding it cannot change the rounded sum.
+    let far_negligible = (eps.lit(2.0) * eps * m * (sd.inv * sd.inv)).gt(38.0);
+    let near = sf_dd_lanes(b, bl);
+    let p = if far_negligible.all() {
+        near
+    } else {
+        let (c, cl) = standardize(eps, m, sd);
+        near + far_negligible.select(eps.lit(0.0), sf_dd_lanes(c, cl))
+    };
+    mean.is_nan().select(mean, p)
+}
+
+/// Gauss-Legendre nodes and weights on [0, 1] (16 points; the mirror nodes
+/// 1 - x share the weights), from testdata/gen/quadrature.py.
+const GL16: [(f64, f64); 8] = [
+    (0.005_299_532_504_175_033, 0.013_576_229_705_877_048),
+    (0.027_712_488_463_383_71, 0.031_126_761_969_323_947),
+    (0.067_184_398_806_084_12, 0.047_579_255_841_246_39),
+    (0.122_297_795_822_498_49, 0.062_314_485_627_766_94),
+    (0.191_061_877_798_678_11, 0.074_797_994_408_288_37),
+    (0.270_991_611_171_386_3, 0.084_578_259_697_501_27),
+    (0.359_198_224_610_370_54, 0.091_301_707_522_461_79),
+    (0.452_493_745_081_181_3, 0.094_725_305_227_534_25),
+];
+
+/// ∫₀ʷ exp(-lo·u - u²/2) du for `0 <= lo`, `lo·w + w²/2 <= 0.7`: a 16-point
+/// Gauss-Legendre rule, whose error for this entire, slowly varying integrand
+/// is far below 1e-17 relative.
+#[inline(always)]
+fn narrow_integral<S: Simd>(lo: F<S>, w: F<S>) -> F<S> {
+    let mut sum = w.lit(0.0);
+    for &(x, wt) in &GL16 {
+        for u in [w.lit(x) * w, w.lit(1.0 - x) * w] {
+            sum = sum + w.lit(wt) * exp_nonpositive(-(lo * u + w.lit(0.5) * u * u));
+        }
+    }
+    sum * w
+}
+
+/// [`prob_inside`] in every lane, for `eps >= 0`, `sd > 0`; each branch is
+/// evaluated only if some lane takes it.
+#[inline(always)]
+fn inside_lanes<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> F<S> {
+    let zero = eps.lit(0.0);
+    let m = mean.abs();
+    let (b, _) = standardize(eps, -m, sd);
+    let straddles = b.gt(0.0);
+    let body = if straddles.any() {
+        let (a, _) = standardize(-eps, -m, sd);
+        let c = eps.lit(FRAC_1_SQRT_2);
+        eps.lit(0.5) * (erf_nonnegative_lanes(b * c) + erf_nonnegative_lanes(-a * c))
+    } else {
+        zero
+    };
+    let p = if straddles.all() {
+        body
+    } else {
+        // The interval lies in the tail: Q(lo) - Q(hi), or the integral where that would cancel.
+        let (lo, lo_l) = standardize(m, -eps, sd);
+        // Below Q(40) ≈ 3.7e-350: zero in double precision (and lo² may overflow).
+        let vanishes = lo.ge(40.0);
+        let w = eps.lit(2.0) * eps * sd.inv;
+        let narrow = (lo * w + eps.lit(0.5) * w * w).lt(0.7);
+        let live = straddles.not().and(vanishes.not());
+        let thin = if live.and(narrow).any() {
+            let (s, t) = square_dd(lo, lo_l);
+            eps.lit(FRAC_1_SQRT_2PI) * exp_neg_dd(eps.lit(0.5) * s, eps.lit(0.5) * t) * narrow_integral(lo, w)
+        } else {
+            zero
+        };
+        let wide = if live.and(narrow.not()).any() {
+            let (hi, hi_l) = standardize(m, eps, sd);
+            sf_dd_lanes(lo, lo_l) - sf_dd_lanes(hi, hi_l)
+        } else {
+            zero
+        };
+        straddles.select(body, vanishes.select(zero, narrow.select(thin, wide)))
+    };
+    mean.is_nan().select(mean, p)
 }
 
 /// P(|Z| > eps) for Z ~ N(mean, sd²): the probability that a threshold test
@@ -48,7 +166,8 @@ fn degenerate_outside(eps: f64, mean: f64, sd: f64) -> Option<f64> {
 /// # Accuracy
 /// Relative error below 1e-13 (measured: below 2e-15) whenever the result is a
 /// normal f64, including results near 1e-300 and results within 1e-16 of 1
-/// (tests/reference.rs, against mpmath at 45 digits).
+/// (tests/reference.rs, against mpmath at 45 digits).  The same bits as
+/// [`prob_outside_batch`] on every processor.
 ///
 /// # Examples
 /// ```
@@ -58,45 +177,10 @@ fn degenerate_outside(eps: f64, mean: f64, sd: f64) -> Option<f64> {
 /// ```
 #[inline]
 pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
-    if let Some(p) = degenerate_outside(eps, mean, sd) {
-        return p;
+    match degenerate_outside(eps, mean, sd) {
+        Some(p) => p,
+        None => outside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).1,
     }
-    let m = mean.abs();
-    let (b, bl) = standardize(eps, -m, sd);
-    // The far tail Q((eps + m)/sd) is below exp(-2 eps m/sd²) times the near
-    // one; past e^-38 < 2^-54 adding it cannot change the rounded sum.
-    if 2.0 * eps * m / (sd * sd) > 38.0 {
-        return sf_dd(b, bl);
-    }
-    let (c, cl) = standardize(eps, m, sd);
-    sf_dd(b, bl) + sf_dd(c, cl)
-}
-
-/// Gauss-Legendre nodes and weights on [0, 1] (16 points; the mirror nodes
-/// 1 - x share the weights), from testdata/gen/quadrature.py.
-const GL16: [(f64, f64); 8] = [
-    (0.005_299_532_504_175_033, 0.013_576_229_705_877_048),
-    (0.027_712_488_463_383_71, 0.031_126_761_969_323_947),
-    (0.067_184_398_806_084_12, 0.047_579_255_841_246_39),
-    (0.122_297_795_822_498_49, 0.062_314_485_627_766_94),
-    (0.191_061_877_798_678_11, 0.074_797_994_408_288_37),
-    (0.270_991_611_171_386_3, 0.084_578_259_697_501_27),
-    (0.359_198_224_610_370_54, 0.091_301_707_522_461_79),
-    (0.452_493_745_081_181_3, 0.094_725_305_227_534_25),
-];
-
-/// ∫₀ʷ exp(-lo·u - u²/2) du for `lo·w + w²/2 <= 0.7`: a 16-point
-/// Gauss-Legendre rule, whose error for this entire, slowly varying integrand
-/// is far below 1e-17 relative.
-#[inline]
-fn narrow_integral(lo: f64, w: f64) -> f64 {
-    let mut sum = 0.0;
-    for &(x, wt) in &GL16 {
-        for u in [x * w, (1.0 - x) * w] {
-            sum += wt * (-(lo * u + 0.5 * u * u)).exp();
-        }
-    }
-    sum * w
 }
 
 /// P(|Z| <= eps) for Z ~ N(mean, sd²): the probability that a threshold test
@@ -116,7 +200,7 @@ fn narrow_integral(lo: f64, w: f64) -> f64 {
 /// # Accuracy
 /// Relative error below 1e-13 (measured: below 3e-15) whenever the result is a
 /// normal f64, including when it is near 1e-300 and when `prob_outside` is
-/// near 1e-16 (tests/reference.rs).
+/// near 1e-16 (tests/reference.rs).  The same bits as [`prob_inside_batch`].
 ///
 /// # Examples
 /// ```
@@ -127,65 +211,222 @@ fn narrow_integral(lo: f64, w: f64) -> f64 {
 /// ```
 #[inline]
 pub fn prob_inside(eps: f64, mean: f64, sd: f64) -> f64 {
-    if let Some(p) = degenerate_outside(eps, mean, sd) {
-        return if p.is_nan() { p } else { 1.0 - p };
+    match degenerate_outside(eps, mean, sd) {
+        Some(p) => 1.0 - p,
+        None => inside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).1,
     }
-    let m = mean.abs();
-    let (b, _) = standardize(eps, -m, sd);
-    if b > 0.0 {
-        let (a, _) = standardize(-eps, -m, sd);
-        return 0.5 * (erf(b * FRAC_1_SQRT_2) + erf(-a * FRAC_1_SQRT_2));
-    }
-    let (lo, lo_l) = standardize(m, -eps, sd);
-    if lo >= 40.0 {
-        // Below Q(40) ≈ 3.7e-350: zero in double precision (and lo² may overflow).
-        return 0.0;
-    }
-    let w = 2.0 * eps / sd;
-    if lo * w + 0.5 * w * w < 0.7 {
-        let (s, t) = square_dd(lo, lo_l);
-        return FRAC_1_SQRT_2PI * exp_neg_dd(0.5 * s, 0.5 * t) * narrow_integral(lo, w);
-    }
-    let (hi, hi_l) = standardize(m, eps, sd);
-    sf_dd(lo, lo_l) - sf_dd(hi, hi_l)
 }
 
-fn check_lengths(means: &[f64], out: &[f64]) -> Result<(), GaussError> {
-    if means.len() == out.len() {
+fn check_lengths(what: &'static str, means: &[f64], other: &[f64]) -> Result<(), GaussError> {
+    if means.len() == other.len() {
         Ok(())
     } else {
-        Err(GaussError::LengthMismatch { what: "out", expected: means.len(), found: out.len() })
+        Err(GaussError::LengthMismatch { what, expected: means.len(), found: other.len() })
     }
+}
+
+/// Which probability a slice kernel computes.
+#[derive(Clone, Copy)]
+enum Side {
+    Outside,
+    Inside,
+}
+
+/// `out[i]` = the `side` probability at `means[i]`, over SIMD registers.
+struct Batch<'a> {
+    eps: f64,
+    sd: f64,
+    side: Side,
+    means: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl WithSimd for Batch<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) {
+        let (eps, sd) = (F::splat(s, self.eps), Scale::new(F::splat(s, self.sd)));
+        let (mh, mt) = S::as_simd_f64s(self.means);
+        let (oh, ot) = S::as_mut_simd_f64s(self.out);
+        match self.side {
+            Side::Outside => {
+                for (o, &m) in oh.iter_mut().zip(mh) {
+                    *o = outside_lanes(eps, F(s, m), sd).1;
+                }
+                s.partial_store_f64s(ot, outside_lanes(eps, F(s, s.partial_load_f64s(mt)), sd).1);
+            }
+            Side::Inside => {
+                for (o, &m) in oh.iter_mut().zip(mh) {
+                    *o = inside_lanes(eps, F(s, m), sd).1;
+                }
+                s.partial_store_f64s(ot, inside_lanes(eps, F(s, s.partial_load_f64s(mt)), sd).1);
+            }
+        }
+    }
+}
+
+fn batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64], side: Side) -> Result<(), GaussError> {
+    check_lengths("out", means, out)?;
+    if regular(eps, sd) {
+        Arch::new().dispatch(Batch { eps, sd, side, means, out });
+    } else {
+        let f = match side {
+            Side::Outside => prob_outside,
+            Side::Inside => prob_inside,
+        };
+        for (o, &m) in out.iter_mut().zip(means) {
+            *o = f(eps, m, sd);
+        }
+    }
+    Ok(())
 }
 
 /// [`prob_outside`] for many means that share one threshold and one standard
 /// deviation, the inner loop of seed 000's mode-sequence sums: `out[i] =
 /// P(|Z_i| > eps)`, `Z_i ~ N(means[i], sd²)`.
 ///
-/// The loop body has no calls but `exp`, so the compiler keeps it in
-/// registers; results are bit-identical to the scalar function.
+/// Runs over SIMD registers (AVX2 on x86-64, NEON on aarch64, chosen at run
+/// time); the results are bit-identical to the scalar function on every
+/// processor.
 ///
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
 pub fn prob_outside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
-    check_lengths(means, out)?;
-    for (o, &m) in out.iter_mut().zip(means) {
-        *o = prob_outside(eps, m, sd);
-    }
-    Ok(())
+    batch(eps, means, sd, out, Side::Outside)
 }
 
-/// [`prob_inside`] for many means: `out[i] = P(|Z_i| <= eps)`, bit-identical
-/// to the scalar function.
+/// [`prob_inside`] for many means: `out[i] = P(|Z_i| <= eps)`, over SIMD
+/// registers, bit-identical to the scalar function.
 ///
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
 pub fn prob_inside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
-    check_lengths(means, out)?;
-    for (o, &m) in out.iter_mut().zip(means) {
-        *o = prob_inside(eps, m, sd);
+    batch(eps, means, sd, out, Side::Inside)
+}
+
+/// The two weighted sums of [`threshold_sums`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThresholdSums {
+    /// Σ_j w_j·P(|Z_j| > ε).
+    pub outside: f64,
+    /// Σ_j w_j·P(|Z_j| <= ε).
+    pub inside: f64,
+}
+
+/// Outside and inside in every lane, inside as `1 − outside` where outside
+/// is at most 1/2 (no cancellation there) and directly elsewhere.
+#[inline(always)]
+fn both_sides<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> (S::f64s, S::f64s) {
+    let out = outside_lanes(eps, mean, sd);
+    let small = out.le(0.5);
+    let inside = if small.all() {
+        eps.lit(1.0) - out
+    } else {
+        small.select(eps.lit(1.0) - out, inside_lanes(eps, mean, sd))
+    };
+    (out.1, inside.1)
+}
+
+/// Terms per block of [`WeightedSums`] (a multiple of every lane count).
+const BLOCK: usize = 64;
+
+/// The weighted sums over SIMD registers, added in a fixed order.
+struct WeightedSums<'a> {
+    eps: f64,
+    sd: f64,
+    shift: f64,
+    scale: f64,
+    offsets: &'a [f64],
+    weights: &'a [f64],
+}
+
+impl WithSimd for WeightedSums<'_> {
+    type Output = ThresholdSums;
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, s: S) -> ThresholdSums {
+        let (eps, sd) = (F::splat(s, self.eps), Scale::new(F::splat(s, self.sd)));
+        let (mut acc_out, mut acc_in) = ([0.0f64; 4], [0.0f64; 4]);
+        let (mut means, mut outs, mut ins) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+        for (g, w) in self.offsets.chunks(BLOCK).zip(self.weights.chunks(BLOCK)) {
+            let n = g.len();
+            for (m, &gj) in means.iter_mut().zip(g) {
+                *m = self.shift + gj;
+            }
+            let (mh, mt) = S::as_simd_f64s(&means[..n]);
+            let (oh, ot) = S::as_mut_simd_f64s(&mut outs[..n]);
+            let (ih, it) = S::as_mut_simd_f64s(&mut ins[..n]);
+            for ((o, i), &m) in oh.iter_mut().zip(ih.iter_mut()).zip(mh) {
+                (*o, *i) = both_sides(eps, F(s, m), sd);
+            }
+            let (o, i) = both_sides(eps, F(s, s.partial_load_f64s(mt)), sd);
+            s.partial_store_f64s(ot, o);
+            s.partial_store_f64s(it, i);
+            // Term j goes to accumulator j mod 4, whatever the lane count.
+            for ((o4, i4), w4) in outs[..n].chunks(4).zip(ins[..n].chunks(4)).zip(w.chunks(4)) {
+                for r in 0..w4.len() {
+                    let wj = self.scale * w4[r];
+                    acc_out[r] += wj * o4[r];
+                    acc_in[r] += wj * i4[r];
+                }
+            }
+        }
+        ThresholdSums {
+            outside: (acc_out[0] + acc_out[1]) + (acc_out[2] + acc_out[3]),
+            inside: (acc_in[0] + acc_in[1]) + (acc_in[2] + acc_in[3]),
+        }
     }
-    Ok(())
+}
+
+/// Σ_j scale·w_j·P(|Z_j| > ε) and Σ_j scale·w_j·P(|Z_j| <= ε) for
+/// Z_j ~ N(shift + offsets[j], sd²): one threshold's share of seed 000's
+/// mode-sequence sums (eqs. (10)-(11)) over one fault component's failure
+/// times, with `offsets` its responses, `weights` their probabilities and
+/// `shift`, `scale` what the other components contribute.
+///
+/// Each term is [`prob_outside`] at mean `shift + offsets[j]`, and for the
+/// inside sum `1 − outside` where `outside <= 1/2` and [`prob_inside`]
+/// otherwise, so no term cancels; the weight is `scale·w_j`, rounded.  The
+/// terms run over SIMD registers and are added into four partial sums (term j
+/// into sum j mod 4) combined as `(s0 + s1) + (s2 + s3)`: the same bits on
+/// every processor.
+///
+/// # Domain and accuracy
+/// As [`prob_outside`] for each term; the sums carry the rounding of
+/// ordinary summation (at most about n·2^-53 relative for n nonnegative terms).
+///
+/// # Errors
+/// [`GaussError::LengthMismatch`] if `weights` and `offsets` differ in length.
+///
+/// # Examples
+/// ```
+/// // Two equally likely failure times whose responses are 0 and 4 sigma.
+/// let s = fdcert_gauss::threshold_sums(3.0, 0.0, &[0.0, 4.0], &[0.5, 0.5], 1.0, 1.0).unwrap();
+/// let direct = 0.5 * fdcert_gauss::prob_outside(3.0, 0.0, 1.0) + 0.5 * fdcert_gauss::prob_outside(3.0, 4.0, 1.0);
+/// assert!((s.outside - direct).abs() < 1e-16);
+/// assert!((s.outside + s.inside - 1.0).abs() < 1e-15);
+/// ```
+pub fn threshold_sums(
+    eps: f64,
+    shift: f64,
+    offsets: &[f64],
+    weights: &[f64],
+    scale: f64,
+    sd: f64,
+) -> Result<ThresholdSums, GaussError> {
+    check_lengths("weights", offsets, weights)?;
+    let op = WeightedSums { eps, sd, shift, scale, offsets, weights };
+    if regular(eps, sd) {
+        return Ok(Arch::new().dispatch(op));
+    }
+    // One threshold and deviation for all terms: the point-mass or NaN answers.
+    let (mut outside, mut inside) = (0.0, 0.0);
+    for (&g, &w) in offsets.iter().zip(weights) {
+        outside += scale * w * prob_outside(eps, shift + g, sd);
+        inside += scale * w * prob_inside(eps, shift + g, sd);
+    }
+    Ok(ThresholdSums { outside, inside })
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | error function (Cody 1969) | [`erf`], [`erfc`] | 000 |
 //! | standard normal | [`norm_pdf`], [`norm_cdf`], [`norm_sf`], [`ln_norm_sf`] | 000, 002 |
-//! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`] | 000 eq. (10), 002 eqs. (30)-(31) |
+//! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`], [`threshold_sums`] | 000 eqs. (10)-(11), 002 eqs. (30)-(31) |
 //! | bivariate normal | [`bvn_upper`], [`box_escape`], [`box_stay`] | 001 eq. (20) |
 //! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. [9] |
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
@@ -37,8 +37,10 @@ mod bivariate;
 mod dd;
 mod erf;
 mod error;
+mod exp;
 mod genz;
 mod interval;
+mod lanes;
 mod normal;
 mod quad;
 mod sidak;
@@ -48,7 +50,7 @@ pub use ar1::{Ar1Detection, ar1_detection, ar1_false_alarm};
 pub use bivariate::{box_escape, box_stay, bvn_upper};
 pub use erf::{erf, erfc};
 pub use error::GaussError;
-pub use interval::{prob_inside, prob_inside_batch, prob_outside, prob_outside_batch};
+pub use interval::{ThresholdSums, prob_inside, prob_inside_batch, prob_outside, prob_outside_batch, threshold_sums};
 pub use normal::{ln_norm_sf, norm_cdf, norm_pdf, norm_sf};
 pub use sidak::{extended_sidak_bound, sidak_bound, third_order_sidak_bound};
 pub use trivariate::box3_escape;

@@ -7,7 +7,10 @@
 //! argument `(eps - mean)/sd` can keep its rounding error out of the result.
 
 use crate::dd::square_dd;
-use crate::erf::{erf_small_ratio, erfcx_rational, exp_neg_dd};
+use crate::erf::{erf_small_ratio, erfcx_lanes, erfcx_rational};
+use crate::exp::{exp_neg_dd, exp_neg_dd_f64};
+use crate::lanes::{F, Real, scalar};
+use pulp::Simd;
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// 1/sqrt(2 pi).
@@ -19,22 +22,38 @@ pub(crate) const SMALL: f64 = 0.662_912_607_362_388_3;
 /// subnormal (exp(-x²/2) < 2^-1075).
 pub(crate) const UNDERFLOW: f64 = 38.7;
 
-/// 1 - Phi(hi + lo), for `|lo| <= ulp(hi)`.  Relative error about 4 ulp while
-/// the result is a normal f64 (hi below 37.5).
+/// 1 - Φ(hi + lo) in every lane, for `|lo| <= ulp(hi)`.  Relative error
+/// about 4 ulp while the result is a normal f64 (hi below 37.5); NaN in,
+/// NaN out.
+#[inline(always)]
+pub(crate) fn sf_dd_lanes<S: Simd>(hi: F<S>, lo: F<S>) -> F<S> {
+    let y = hi.abs();
+    let small = y.le(SMALL);
+    let body = if small.any() {
+        let t = hi * hi.lit(FRAC_1_SQRT_2);
+        hi.lit(0.5) - hi.lit(0.5) * t * erf_small_ratio(t)
+    } else {
+        hi
+    };
+    if small.all() {
+        return body;
+    }
+    let negative = hi.lt(0.0);
+    let vanishes = y.gt(UNDERFLOW);
+    let tail = if vanishes.all() {
+        hi.lit(0.0)
+    } else {
+        let (s, t) = square_dd(y, negative.select(-lo, lo));
+        let e = exp_neg_dd(hi.lit(0.5) * s, hi.lit(0.5) * t);
+        vanishes.select(hi.lit(0.0), hi.lit(0.5) * e * erfcx_lanes(y * hi.lit(FRAC_1_SQRT_2)))
+    };
+    small.select(body, negative.select(hi.lit(1.0) - tail, tail))
+}
+
+/// [`sf_dd_lanes`] of one f64 pair.
 #[inline(always)]
 pub(crate) fn sf_dd(hi: f64, lo: f64) -> f64 {
-    let y = hi.abs();
-    if y <= SMALL {
-        let t = hi * FRAC_1_SQRT_2;
-        return 0.5 - 0.5 * t * erf_small_ratio(t);
-    }
-    let tail = if y > UNDERFLOW {
-        0.0
-    } else {
-        let (s, t) = square_dd(y, if hi < 0.0 { -lo } else { lo });
-        0.5 * exp_neg_dd(0.5 * s, 0.5 * t) * erfcx_rational(y * FRAC_1_SQRT_2)
-    };
-    if hi < 0.0 { 1.0 - tail } else { tail }
+    sf_dd_lanes(scalar(hi), scalar(lo)).1
 }
 
 /// The standard normal density φ(x) = exp(-x²/2)/sqrt(2π).
@@ -48,7 +67,7 @@ pub fn norm_pdf(x: f64) -> f64 {
         return if y.is_nan() { y } else { 0.0 };
     }
     let (s, t) = square_dd(y, 0.0);
-    FRAC_1_SQRT_2PI * exp_neg_dd(0.5 * s, 0.5 * t)
+    FRAC_1_SQRT_2PI * exp_neg_dd_f64(0.5 * s, 0.5 * t)
 }
 
 /// The standard normal distribution function Φ(x) = P(Z <= x).
