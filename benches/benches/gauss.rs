@@ -12,7 +12,7 @@ const N: usize = 1024;
 
 /// Deterministic inputs spread over `[lo, hi]`.
 fn spread(lo: f64, hi: f64) -> Vec<f64> {
-    (0..N).map(|i| lo + (hi - lo) * ((i * 617) % N) as f64 / N as f64).collect()
+    fdcert_benches::spread(N, lo, hi)
 }
 
 fn erfc(c: &mut Criterion) {

@@ -85,6 +85,28 @@ def response(a, horizon, channel, start, scheme="zoh"):
     return out
 
 
+def responses_at(a, k):
+    """g_i(k, tau) for tau = 1..k, both channels: the response at k to a fault at tau."""
+    if k <= 400:
+        return (np.array([response(a, k, 0, tau)[k] for tau in range(1, k + 1)]),
+                np.array([response(a, k, 1, tau)[k] for tau in range(1, k + 1)]))
+    # The system is LTV (the Jacobian drifts slowly as the aircraft climbs), so every
+    # failure time is simulated, vectorised over tau by running k steps with a vector state.
+    A, row, J, _ = model(a, k, "zoh")
+    g = []
+    for f in (np.array([BT, 0.0]), np.array([0.0, BS])):
+        eta = np.zeros(k)      # one state per tau = 1..k
+        out = np.zeros(k)
+        for j in range(1, k + 1):
+            w = J[j] @ f
+            active = np.arange(k) < j   # tau = idx + 1 <= j
+            if j == k:
+                out = np.where(active, -eta + w[1], 0.0)
+            eta = np.where(active, A * eta + row @ w, 0.0)
+        g.append(out)
+    return g[0], g[1]
+
+
 def metrics(k, mean, sd, g_t, g_s, eps):
     """Exact sum over (tau_t, tau_s) in ({1..k} U {later})^2 at step k."""
     taus = np.arange(1, k + 1)
@@ -123,25 +145,7 @@ def main():
     rt = {k: None for k in steps}
     for k in steps:
         # g_i(k, tau) for tau = 1..k: the response at k to a fault at tau.
-        g_t = np.array([response(a, k, 0, tau)[k] for tau in range(1, k + 1)]) if k <= 400 else None
-        g_s = np.array([response(a, k, 1, tau)[k] for tau in range(1, k + 1)]) if k <= 400 else None
-        if g_t is None:
-            # The system is LTV (the Jacobian drifts slowly as the aircraft climbs), so
-            # every failure time is simulated; done on a subsample and interpolated?
-            # No: simulate all, vectorised over tau by running k steps with a vector state.
-            A, row, J, _ = model(a, k, "zoh")
-            g_t, g_s = [], []
-            for ch, f in ((0, np.array([BT, 0.0])), (1, np.array([0.0, BS]))):
-                eta = np.zeros(k)      # one state per tau = 1..k
-                out = np.zeros(k)
-                for j in range(1, k + 1):
-                    w = J[j] @ f
-                    active = np.arange(k) < j   # tau = idx + 1 <= j
-                    if j == k:
-                        out = np.where(active, -eta + w[1], 0.0)
-                    eta = np.where(active, A * eta + row @ w, 0.0)
-                (g_t if ch == 0 else g_s).append(out)
-            g_t, g_s = g_t[0], g_s[0]
+        g_t, g_s = responses_at(a, k)
         row_ = {"k": k, "mean": mean[k], "sd": sd[k], "mean_euler": mean_e[k], "sd_euler": sd_e[k]}
         for eps in (2.0, 3.5, 5.0):
             row_["eps_%g" % eps] = metrics(k, mean[k], sd[k], g_t, g_s, eps)

@@ -2,8 +2,12 @@
 //! figure of the seeds into target/reproduce/ and compare each number with
 //! the published one.  Items are named after the paper's numbering
 //! (`seed002-fig3`, …); with none named, all run.
+//!
+//! `cargo xtask bench-compare [--python]`: time fdcert against its peers in
+//! one run and write the table of docs/performance.md ([`bench_compare`]).
 
 mod band;
+mod bench_compare;
 mod certify;
 mod report;
 mod seed000;
@@ -50,6 +54,7 @@ const ITEMS: &[Item] = &[
 
 fn usage() -> ExitCode {
     eprintln!("usage: cargo xtask reproduce [--check] [ITEM...]");
+    eprintln!("       cargo xtask bench-compare [--python]");
     eprintln!("items: {}", ITEMS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "));
     ExitCode::from(2)
 }
@@ -58,6 +63,7 @@ fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("reproduce") => {}
+        Some("bench-compare") => return bench_compare::main(&workspace_root(), &args.collect::<Vec<_>>()),
         _ => return usage(),
     }
     let mut check = false;

@@ -110,15 +110,13 @@ fn erfcx_far<T: Real>(y: T) -> T {
 /// evaluated only if some lane needs it.  The result is between 0 and 1 and
 /// varies slowly, so a rounding of `y` moves it by about one ulp only.
 #[inline(always)]
-pub(crate) fn erfcx_lanes<S: Simd>(y: F<S>) -> F<S> {
+pub(crate) fn erfcx_lanes<S: Simd, const K: usize>(y: F<S, K>) -> F<S, K> {
     let near = y.le(4.0);
+    let inner = if near.any() { erfcx_near(y) } else { y };
     if near.all() {
-        erfcx_near(y)
-    } else if near.any() {
-        near.select(erfcx_near(y), erfcx_far(y))
-    } else {
-        erfcx_far(y)
+        return inner;
     }
+    near.select(inner, erfcx_far(y))
 }
 
 /// [`erfcx_lanes`] of one f64.
@@ -129,7 +127,7 @@ pub(crate) fn erfcx_rational(y: f64) -> f64 {
 
 /// `erfc(y)` for `y > 0.46875`, in every lane.
 #[inline(always)]
-fn erfc_tail_lanes<S: Simd>(y: F<S>) -> F<S> {
+fn erfc_tail_lanes<S: Simd, const K: usize>(y: F<S, K>) -> F<S, K> {
     // Beyond 27.3 below 2^-1075; the blend also keeps inf out of the square.
     let vanishes = y.gt(27.3);
     if vanishes.all() {
@@ -141,7 +139,7 @@ fn erfc_tail_lanes<S: Simd>(y: F<S>) -> F<S> {
 
 /// erf(x) for `x >= 0` in every lane (with erf(+0) = +0); NaN in, NaN out.
 #[inline(always)]
-pub(crate) fn erf_nonnegative_lanes<S: Simd>(x: F<S>) -> F<S> {
+pub(crate) fn erf_nonnegative_lanes<S: Simd, const K: usize>(x: F<S, K>) -> F<S, K> {
     let small = x.le(THRESH);
     let near_zero = if small.any() { x * erf_small_ratio(x) } else { x };
     if small.all() {
@@ -164,7 +162,7 @@ pub(crate) fn erf_nonnegative_lanes<S: Simd>(x: F<S>) -> F<S> {
 /// ```
 pub fn erf(x: f64) -> f64 {
     // Odd: erf(-x) = -erf(x) exactly in both branches, and erf(-0) = -0.
-    erf_nonnegative_lanes(scalar(x.abs())).1.copysign(x)
+    erf_nonnegative_lanes(scalar(x.abs())).value().copysign(x)
 }
 
 /// The complementary error function erfc(x) = 1 - erf(x), computed directly.
@@ -185,7 +183,7 @@ pub fn erfc(x: f64) -> f64 {
     if y <= THRESH {
         return 1.0 - x * erf_small_ratio(x);
     }
-    let r = erfc_tail_lanes(scalar(y)).1;
+    let r = erfc_tail_lanes(scalar(y)).value();
     if x < 0.0 { 2.0 - r } else { r }
 }
 

@@ -13,8 +13,7 @@
 use crate::lanes::{F, Real, estrin, scalar};
 use pulp::Simd;
 
-/// log2(e).
-const LOG2E: f64 = 1.442_695_040_888_963_4;
+use std::f64::consts::LOG2_E as LOG2E;
 /// ln 2 to 32 significant bits (its product with any |n| < 2^21 is exact) …
 const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
 /// … and the rest.
@@ -49,7 +48,7 @@ const TAYLOR: [f64; 14] = [
 /// −745.2 and for −∞ (`tests` of this module against `f64::exp`).  Lanes
 /// with x > 0 or NaN return unspecified values; callers blend them away.
 #[inline(always)]
-pub(crate) fn exp_nonpositive<S: Simd>(x: F<S>) -> F<S> {
+pub(crate) fn exp_nonpositive<S: Simd, const K: usize>(x: F<S, K>) -> F<S, K> {
     let n = (x * x.lit(LOG2E) + x.lit(SHIFTER)) - x.lit(SHIFTER);
     let r = (x - n * x.lit(LN2_HI)) - n * x.lit(LN2_LO);
     let p = estrin(r, &TAYLOR);
@@ -63,14 +62,14 @@ pub(crate) fn exp_nonpositive<S: Simd>(x: F<S>) -> F<S> {
 /// `exp(-(s + t))` for an exactly represented square `s + t` with `|t| <=
 /// ulp(s)`: `exp(-s)·(1 - t)`, the neglected term `t²/2` being below 1e-26.
 #[inline(always)]
-pub(crate) fn exp_neg_dd<S: Simd>(s: F<S>, t: F<S>) -> F<S> {
+pub(crate) fn exp_neg_dd<S: Simd, const K: usize>(s: F<S, K>, t: F<S, K>) -> F<S, K> {
     exp_nonpositive(-s) * (t.lit(1.0) - t)
 }
 
 /// [`exp_neg_dd`] of one f64 pair.
 #[inline(always)]
 pub(crate) fn exp_neg_dd_f64(s: f64, t: f64) -> f64 {
-    exp_neg_dd(scalar(s), scalar(t)).1
+    exp_neg_dd(scalar(s), scalar(t)).value()
 }
 
 #[cfg(test)]
@@ -86,11 +85,11 @@ mod tests {
         let mut worst = 0.0f64;
         for i in 0..=200_000 {
             let x = -708.0 * i as f64 / 200_000.0;
-            worst = worst.max(ulps(exp_nonpositive(scalar(x)).1, x.exp()));
+            worst = worst.max(ulps(exp_nonpositive(scalar(x)).value(), x.exp()));
         }
         for i in 0..=10_000 {
             let x = -1e-3 * i as f64 / 10_000.0;
-            worst = worst.max(ulps(exp_nonpositive(scalar(x)).1, x.exp()));
+            worst = worst.max(ulps(exp_nonpositive(scalar(x)).value(), x.exp()));
         }
         // libm is within 1 ulp itself; together below 3e-16 relative.
         assert!(worst * f64::EPSILON < 3e-16 + f64::EPSILON, "{worst} ulp");
@@ -100,12 +99,12 @@ mod tests {
     fn subnormal_and_underflowing_results() {
         for i in 0..=1000 {
             let x = -708.5 - 36.6 * i as f64 / 1000.0;
-            let (ours, libm) = (exp_nonpositive(scalar(x)).1, x.exp());
+            let (ours, libm) = (exp_nonpositive(scalar(x)).value(), x.exp());
             assert!((ours - libm).abs() <= 4.0 * 5e-324, "{x}: {ours:e} {libm:e}");
         }
-        assert_eq!(exp_nonpositive(scalar(-746.0)).1, 0.0);
-        assert_eq!(exp_nonpositive(scalar(f64::NEG_INFINITY)).1, 0.0);
-        assert_eq!(exp_nonpositive(scalar(0.0)).1, 1.0);
-        assert_eq!(exp_nonpositive(scalar(-0.0)).1, 1.0);
+        assert_eq!(exp_nonpositive(scalar(-746.0)).value(), 0.0);
+        assert_eq!(exp_nonpositive(scalar(f64::NEG_INFINITY)).value(), 0.0);
+        assert_eq!(exp_nonpositive(scalar(0.0)).value(), 1.0);
+        assert_eq!(exp_nonpositive(scalar(-0.0)).value(), 1.0);
     }
 }

@@ -14,14 +14,14 @@ use std::f64::consts::FRAC_1_SQRT_2;
 /// A standard deviation and its reciprocal (rounded), the divisor of every
 /// standardised argument.
 #[derive(Clone, Copy)]
-struct Scale<S: Simd> {
-    sd: F<S>,
-    inv: F<S>,
+struct Scale<S: Simd, const K: usize> {
+    sd: F<S, K>,
+    inv: F<S, K>,
 }
 
-impl<S: Simd> Scale<S> {
+impl<S: Simd, const K: usize> Scale<S, K> {
     #[inline(always)]
-    fn new(sd: F<S>) -> Self {
+    fn new(sd: F<S, K>) -> Self {
         Scale { sd, inv: sd.lit(1.0) / sd }
     }
 }
@@ -31,7 +31,7 @@ impl<S: Simd> Scale<S> {
 /// where the reciprocal cannot serve (sd = ∞ or so small that 1/sd
 /// overflows) the quotient is a plain division.
 #[inline(always)]
-fn standardize<S: Simd>(a: F<S>, b: F<S>, sd: Scale<S>) -> (F<S>, F<S>) {
+fn standardize<S: Simd, const K: usize>(a: F<S, K>, b: F<S, K>, sd: Scale<S, K>) -> (F<S, K>, F<S, K>) {
     let (d, e) = two_sum(a, b);
     let (q, r) = div_dd(d, e, sd.sd, sd.inv);
     let keep = q.abs().lt(64.0).and(r.is_finite());
@@ -66,7 +66,7 @@ fn regular(eps: f64, sd: f64) -> bool {
 
 /// [`prob_outside`] in every lane, for `eps >= 0`, `sd > 0`.
 #[inline(always)]
-fn outside_lanes<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> F<S> {
+fn outside_lanes<S: Simd, const K: usize>(eps: F<S, K>, mean: F<S, K>, sd: Scale<S, K>) -> F<S, K> {
     let m = mean.abs();
     let (b, bl) = standardize(eps, -m, sd);
     // The far tail Q((eps + m)/sd) is below exp(-2 eps m/sd²) times the near
@@ -99,7 +99,7 @@ const GL16: [(f64, f64); 8] = [
 /// Gauss-Legendre rule, whose error for this entire, slowly varying integrand
 /// is far below 1e-17 relative.
 #[inline(always)]
-fn narrow_integral<S: Simd>(lo: F<S>, w: F<S>) -> F<S> {
+fn narrow_integral<S: Simd, const K: usize>(lo: F<S, K>, w: F<S, K>) -> F<S, K> {
     let mut sum = w.lit(0.0);
     for &(x, wt) in &GL16 {
         for u in [w.lit(x) * w, w.lit(1.0 - x) * w] {
@@ -112,7 +112,7 @@ fn narrow_integral<S: Simd>(lo: F<S>, w: F<S>) -> F<S> {
 /// [`prob_inside`] in every lane, for `eps >= 0`, `sd > 0`; each branch is
 /// evaluated only if some lane takes it.
 #[inline(always)]
-fn inside_lanes<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> F<S> {
+fn inside_lanes<S: Simd, const K: usize>(eps: F<S, K>, mean: F<S, K>, sd: Scale<S, K>) -> F<S, K> {
     let zero = eps.lit(0.0);
     let m = mean.abs();
     let (b, _) = standardize(eps, -m, sd);
@@ -179,7 +179,7 @@ fn inside_lanes<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> F<S> {
 pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
     match degenerate_outside(eps, mean, sd) {
         Some(p) => p,
-        None => outside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).1,
+        None => outside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).value(),
     }
 }
 
@@ -213,7 +213,7 @@ pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
 pub fn prob_inside(eps: f64, mean: f64, sd: f64) -> f64 {
     match degenerate_outside(eps, mean, sd) {
         Some(p) => 1.0 - p,
-        None => inside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).1,
+        None => inside_lanes(scalar(eps), scalar(mean), Scale::new(scalar(sd))).value(),
     }
 }
 
@@ -225,56 +225,72 @@ fn check_lengths(what: &'static str, means: &[f64], other: &[f64]) -> Result<(),
     }
 }
 
-/// Which probability a slice kernel computes.
-#[derive(Clone, Copy)]
-enum Side {
-    Outside,
-    Inside,
+/// Which probability a slice kernel computes (a const parameter, so that a
+/// kernel holds only the code of its own side).
+const OUTSIDE: u8 = 0;
+const INSIDE: u8 = 1;
+/// Outside, and inside as in [`both_sides`].
+const BOTH: u8 = 2;
+
+/// Registers evaluated together (see [`F`]): two independent chains.
+const PACK: usize = 2;
+
+/// Terms per block of the slice kernels (a multiple of PACK × every lane count).
+const BLOCK: usize = 64;
+
+/// The `SIDE` probabilities at means `shift + x[i]`, `x.len() <= BLOCK`, in
+/// PACK registers at a time; the last pack is padded with zero means (whose
+/// results are not read), so the kernel has one call site.
+#[inline(always)]
+fn run_block<S: Simd, const SIDE: u8>(s: S, eps: f64, sd: f64, shift: f64, x: &[f64]) -> ([f64; BLOCK], [f64; BLOCK]) {
+    let mut means = [0.0; BLOCK];
+    for (m, &v) in means.iter_mut().zip(x) {
+        *m = shift + v;
+    }
+    let (mut a, mut b) = ([0.0; BLOCK], [0.0; BLOCK]);
+    let registers = x.len().div_ceil(S::F64_LANES * PACK) * PACK;
+    let (eps, sd) = (F::splat(s, eps), Scale::new(F::splat(s, sd)));
+    let (mh, ah, bh) = (S::as_simd_f64s(&means).0, S::as_mut_simd_f64s(&mut a).0, S::as_mut_simd_f64s(&mut b).0);
+    for ((mc, ac), bc) in
+        mh[..registers].chunks_exact(PACK).zip(ah.chunks_exact_mut(PACK)).zip(bh.chunks_exact_mut(PACK))
+    {
+        let m = F(s, <[S::f64s; PACK]>::try_from(mc).expect("chunks of PACK"));
+        let (ra, rb) = match SIDE {
+            OUTSIDE => (outside_lanes(eps, m, sd).1, [s.splat_f64s(0.0); PACK]),
+            INSIDE => (inside_lanes(eps, m, sd).1, [s.splat_f64s(0.0); PACK]),
+            _ => both_sides(eps, m, sd),
+        };
+        ac.copy_from_slice(&ra);
+        bc.copy_from_slice(&rb);
+    }
+    (a, b)
 }
 
-/// `out[i]` = the `side` probability at `means[i]`, over SIMD registers.
-struct Batch<'a> {
+/// `out[i]` = the `SIDE` probability at `means[i]`, over SIMD registers.
+struct Batch<'a, const SIDE: u8> {
     eps: f64,
     sd: f64,
-    side: Side,
     means: &'a [f64],
     out: &'a mut [f64],
 }
 
-impl WithSimd for Batch<'_> {
+impl<const SIDE: u8> WithSimd for Batch<'_, SIDE> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        let (eps, sd) = (F::splat(s, self.eps), Scale::new(F::splat(s, self.sd)));
-        let (mh, mt) = S::as_simd_f64s(self.means);
-        let (oh, ot) = S::as_mut_simd_f64s(self.out);
-        match self.side {
-            Side::Outside => {
-                for (o, &m) in oh.iter_mut().zip(mh) {
-                    *o = outside_lanes(eps, F(s, m), sd).1;
-                }
-                s.partial_store_f64s(ot, outside_lanes(eps, F(s, s.partial_load_f64s(mt)), sd).1);
-            }
-            Side::Inside => {
-                for (o, &m) in oh.iter_mut().zip(mh) {
-                    *o = inside_lanes(eps, F(s, m), sd).1;
-                }
-                s.partial_store_f64s(ot, inside_lanes(eps, F(s, s.partial_load_f64s(mt)), sd).1);
-            }
+        for (m, o) in self.means.chunks(BLOCK).zip(self.out.chunks_mut(BLOCK)) {
+            o.copy_from_slice(&run_block::<S, SIDE>(s, self.eps, self.sd, 0.0, m).0[..m.len()]);
         }
     }
 }
 
-fn batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64], side: Side) -> Result<(), GaussError> {
+fn batch<const SIDE: u8>(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
     check_lengths("out", means, out)?;
     if regular(eps, sd) {
-        Arch::new().dispatch(Batch { eps, sd, side, means, out });
+        Arch::new().dispatch(Batch::<SIDE> { eps, sd, means, out });
     } else {
-        let f = match side {
-            Side::Outside => prob_outside,
-            Side::Inside => prob_inside,
-        };
+        let f = if SIDE == INSIDE { prob_inside } else { prob_outside };
         for (o, &m) in out.iter_mut().zip(means) {
             *o = f(eps, m, sd);
         }
@@ -293,7 +309,7 @@ fn batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64], side: Side) -> Resul
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
 pub fn prob_outside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
-    batch(eps, means, sd, out, Side::Outside)
+    batch::<OUTSIDE>(eps, means, sd, out)
 }
 
 /// [`prob_inside`] for many means: `out[i] = P(|Z_i| <= eps)`, over SIMD
@@ -302,7 +318,7 @@ pub fn prob_outside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> 
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
 pub fn prob_inside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
-    batch(eps, means, sd, out, Side::Inside)
+    batch::<INSIDE>(eps, means, sd, out)
 }
 
 /// The two weighted sums of [`threshold_sums`].
@@ -317,19 +333,13 @@ pub struct ThresholdSums {
 /// Outside and inside in every lane, inside as `1 − outside` where outside
 /// is at most 1/2 (no cancellation there) and directly elsewhere.
 #[inline(always)]
-fn both_sides<S: Simd>(eps: F<S>, mean: F<S>, sd: Scale<S>) -> (S::f64s, S::f64s) {
+fn both_sides<S: Simd, const K: usize>(eps: F<S, K>, mean: F<S, K>, sd: Scale<S, K>) -> ([S::f64s; K], [S::f64s; K]) {
     let out = outside_lanes(eps, mean, sd);
     let small = out.le(0.5);
-    let inside = if small.all() {
-        eps.lit(1.0) - out
-    } else {
-        small.select(eps.lit(1.0) - out, inside_lanes(eps, mean, sd))
-    };
+    let inside =
+        if small.all() { eps.lit(1.0) - out } else { small.select(eps.lit(1.0) - out, inside_lanes(eps, mean, sd)) };
     (out.1, inside.1)
 }
-
-/// Terms per block of [`WeightedSums`] (a multiple of every lane count).
-const BLOCK: usize = 64;
 
 /// The weighted sums over SIMD registers, added in a fixed order.
 struct WeightedSums<'a> {
@@ -346,23 +356,10 @@ impl WithSimd for WeightedSums<'_> {
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) -> ThresholdSums {
-        let (eps, sd) = (F::splat(s, self.eps), Scale::new(F::splat(s, self.sd)));
         let (mut acc_out, mut acc_in) = ([0.0f64; 4], [0.0f64; 4]);
-        let (mut means, mut outs, mut ins) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
         for (g, w) in self.offsets.chunks(BLOCK).zip(self.weights.chunks(BLOCK)) {
             let n = g.len();
-            for (m, &gj) in means.iter_mut().zip(g) {
-                *m = self.shift + gj;
-            }
-            let (mh, mt) = S::as_simd_f64s(&means[..n]);
-            let (oh, ot) = S::as_mut_simd_f64s(&mut outs[..n]);
-            let (ih, it) = S::as_mut_simd_f64s(&mut ins[..n]);
-            for ((o, i), &m) in oh.iter_mut().zip(ih.iter_mut()).zip(mh) {
-                (*o, *i) = both_sides(eps, F(s, m), sd);
-            }
-            let (o, i) = both_sides(eps, F(s, s.partial_load_f64s(mt)), sd);
-            s.partial_store_f64s(ot, o);
-            s.partial_store_f64s(it, i);
+            let (outs, ins) = run_block::<S, BOTH>(s, self.eps, self.sd, self.shift, g);
             // Term j goes to accumulator j mod 4, whatever the lane count.
             for ((o4, i4), w4) in outs[..n].chunks(4).zip(ins[..n].chunks(4)).zip(w.chunks(4)) {
                 for r in 0..w4.len() {

@@ -52,56 +52,81 @@ pub(crate) fn estrin<T: Real, const N: usize>(x: T, c: &[f64; N]) -> T {
     terms[0]
 }
 
-/// The f64 lanes of one register of SIMD level `S`.
-#[derive(Clone, Copy)]
-pub(crate) struct F<S: Simd>(pub S, pub S::f64s);
+/// Lanewise comparison of `F` lanes with a constant.
+macro_rules! compare {
+    ($x:expr, $c:expr, $op:ident) => {{
+        let x = $x;
+        let (s, c) = (x.0, x.0.splat_f64s($c));
+        let mut r = [s.equal_f64s(c, c); K];
+        for (m, &v) in r.iter_mut().zip(&x.1) {
+            *m = s.$op(v, c);
+        }
+        M(s, r)
+    }};
+}
 
-/// A lane mask of SIMD level `S` (the result of a comparison).
+/// The f64 lanes of `K` registers of SIMD level `S`, operated on together:
+/// K independent dependency chains keep the floating-point units busy where
+/// one register's chain (exp, rationals) would leave them waiting.
 #[derive(Clone, Copy)]
-pub(crate) struct M<S: Simd>(S, S::m64s);
+pub(crate) struct F<S: Simd, const K: usize>(pub S, pub [S::f64s; K]);
 
-impl<S: Simd> F<S> {
+/// A lane mask of `K` registers of SIMD level `S` (the result of a comparison).
+#[derive(Clone, Copy)]
+pub(crate) struct M<S: Simd, const K: usize>(S, [S::m64s; K]);
+
+impl<S: Simd, const K: usize> F<S, K> {
     #[inline(always)]
     pub(crate) fn splat(s: S, x: f64) -> Self {
-        F(s, s.splat_f64s(x))
+        F(s, [s.splat_f64s(x); K])
     }
 
     #[inline(always)]
     pub(crate) fn abs(self) -> Self {
-        F(self.0, self.0.abs_f64s(self.1))
+        let mut r = self.1;
+        for x in &mut r {
+            *x = self.0.abs_f64s(*x);
+        }
+        F(self.0, r)
     }
 
     #[inline(always)]
-    pub(crate) fn lt(self, c: f64) -> M<S> {
-        M(self.0, self.0.less_than_f64s(self.1, self.0.splat_f64s(c)))
+    pub(crate) fn lt(self, c: f64) -> M<S, K> {
+        compare!(self, c, less_than_f64s)
     }
 
     #[inline(always)]
-    pub(crate) fn le(self, c: f64) -> M<S> {
-        M(self.0, self.0.less_than_or_equal_f64s(self.1, self.0.splat_f64s(c)))
+    pub(crate) fn le(self, c: f64) -> M<S, K> {
+        compare!(self, c, less_than_or_equal_f64s)
     }
 
     #[inline(always)]
-    pub(crate) fn gt(self, c: f64) -> M<S> {
-        M(self.0, self.0.greater_than_f64s(self.1, self.0.splat_f64s(c)))
+    pub(crate) fn gt(self, c: f64) -> M<S, K> {
+        compare!(self, c, greater_than_f64s)
     }
 
     #[inline(always)]
-    pub(crate) fn ge(self, c: f64) -> M<S> {
-        M(self.0, self.0.greater_than_or_equal_f64s(self.1, self.0.splat_f64s(c)))
+    pub(crate) fn ge(self, c: f64) -> M<S, K> {
+        compare!(self, c, greater_than_or_equal_f64s)
     }
 
     /// Lanes that are NaN.
     #[inline(always)]
-    pub(crate) fn is_nan(self) -> M<S> {
-        M(self.0, self.0.not_m64s(self.0.equal_f64s(self.1, self.1)))
+    pub(crate) fn is_nan(self) -> M<S, K> {
+        let s = self.0;
+        let mut r = [s.equal_f64s(self.1[0], self.1[0]); K];
+        for (m, &x) in r.iter_mut().zip(&self.1) {
+            *m = s.not_m64s(s.equal_f64s(x, x));
+        }
+        M(s, r)
     }
 
     /// Lanes that are finite (`x − x` is 0 exactly for finite x, NaN otherwise).
     #[inline(always)]
-    pub(crate) fn is_finite(self) -> M<S> {
-        let d = self - self;
-        M(self.0, self.0.equal_f64s(d.1, self.0.splat_f64s(0.0)))
+    pub(crate) fn is_finite(self) -> M<S, K> {
+        #[allow(clippy::eq_op)] // x − x is the finiteness test
+        let difference = self - self;
+        compare!(difference, 0.0, equal_f64s)
     }
 
     /// The integer-valued lanes `n` in [-1022, 1023] as the powers 2^n, exactly.
@@ -111,17 +136,25 @@ impl<S: Simd> F<S> {
         // the exponent field (× 2^52 as an integer) it is the bit pattern of 2^n.
         const SHIFTER: f64 = 6_755_399_441_055_744.0;
         let s = self.0;
-        let biased = s.transmute_u64s_f64s((self + self.lit(1023.0 + SHIFTER)).1);
-        let exponent = s.sub_u64s(biased, s.splat_u64s(SHIFTER.to_bits()));
-        F(s, s.transmute_f64s_u64s(s.mul_u64s(exponent, s.splat_u64s(1 << 52))))
+        let mut r = (self + self.lit(1023.0 + SHIFTER)).1;
+        for x in &mut r {
+            let exponent = s.sub_u64s(s.transmute_u64s_f64s(*x), s.splat_u64s(SHIFTER.to_bits()));
+            *x = s.transmute_f64s_u64s(s.mul_u64s(exponent, s.splat_u64s(1 << 52)));
+        }
+        F(s, r)
     }
 }
 
-impl<S: Simd> M<S> {
+impl<S: Simd, const K: usize> M<S, K> {
     /// Whether any lane is set.
     #[inline(always)]
     pub(crate) fn any(self) -> bool {
-        self.0.first_true_m64s(self.1) < S::F64_LANES
+        let s = self.0;
+        let mut m = self.1[0];
+        for &x in &self.1[1..] {
+            m = s.or_m64s(m, x);
+        }
+        s.first_true_m64s(m) < S::F64_LANES
     }
 
     /// Whether every lane is set.
@@ -132,22 +165,34 @@ impl<S: Simd> M<S> {
 
     #[inline(always)]
     pub(crate) fn not(self) -> Self {
-        M(self.0, self.0.not_m64s(self.1))
+        let mut r = self.1;
+        for m in &mut r {
+            *m = self.0.not_m64s(*m);
+        }
+        M(self.0, r)
     }
 
     #[inline(always)]
     pub(crate) fn and(self, other: Self) -> Self {
-        M(self.0, self.0.and_m64s(self.1, other.1))
+        let mut r = self.1;
+        for (m, &o) in r.iter_mut().zip(&other.1) {
+            *m = self.0.and_m64s(*m, o);
+        }
+        M(self.0, r)
     }
 
     /// `if_true` in the set lanes, `if_false` in the others.
     #[inline(always)]
-    pub(crate) fn select(self, if_true: F<S>, if_false: F<S>) -> F<S> {
-        F(self.0, self.0.select_f64s(self.1, if_true.1, if_false.1))
+    pub(crate) fn select(self, if_true: F<S, K>, if_false: F<S, K>) -> F<S, K> {
+        let mut r = if_false.1;
+        for ((x, &t), &m) in r.iter_mut().zip(&if_true.1).zip(&self.1) {
+            *x = self.0.select_f64s(m, t, *x);
+        }
+        F(self.0, r)
     }
 }
 
-impl<S: Simd> Real for F<S> {
+impl<S: Simd, const K: usize> Real for F<S, K> {
     #[inline(always)]
     fn lit(self, c: f64) -> Self {
         F::splat(self.0, c)
@@ -156,11 +201,15 @@ impl<S: Simd> Real for F<S> {
 
 macro_rules! lane_op {
     ($trait:ident, $method:ident, $op:ident) => {
-        impl<S: Simd> $trait for F<S> {
+        impl<S: Simd, const K: usize> $trait for F<S, K> {
             type Output = Self;
             #[inline(always)]
             fn $method(self, rhs: Self) -> Self {
-                F(self.0, self.0.$op(self.1, rhs.1))
+                let mut r = self.1;
+                for (x, &y) in r.iter_mut().zip(&rhs.1) {
+                    *x = self.0.$op(*x, y);
+                }
+                F(self.0, r)
             }
         }
     };
@@ -170,19 +219,31 @@ lane_op!(Sub, sub, sub_f64s);
 lane_op!(Mul, mul, mul_f64s);
 lane_op!(Div, div, div_f64s);
 
-impl<S: Simd> Neg for F<S> {
+impl<S: Simd, const K: usize> Neg for F<S, K> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        F(self.0, self.0.neg_f64s(self.1))
+        let mut r = self.1;
+        for x in &mut r {
+            *x = self.0.neg_f64s(*x);
+        }
+        F(self.0, r)
     }
 }
 
 /// One f64 as a lane of `pulp::Scalar`, and back: how the scalar functions
 /// run the lane code.
 #[inline(always)]
-pub(crate) fn scalar(x: f64) -> F<pulp::Scalar> {
-    F(pulp::Scalar, x)
+pub(crate) fn scalar(x: f64) -> F<pulp::Scalar, 1> {
+    F(pulp::Scalar, [x])
+}
+
+impl F<pulp::Scalar, 1> {
+    /// The one lane's value.
+    #[inline(always)]
+    pub(crate) fn value(self) -> f64 {
+        self.1[0]
+    }
 }
 
 #[cfg(test)]
@@ -192,7 +253,7 @@ mod tests {
     #[test]
     fn exp2_integer_is_exact_over_the_normal_range() {
         for n in -1022..=1023 {
-            assert_eq!(scalar(n as f64).exp2_integer().1, 2f64.powi(n), "2^{n}");
+            assert_eq!(scalar(n as f64).exp2_integer().value(), 2f64.powi(n), "2^{n}");
         }
     }
 

@@ -26,7 +26,7 @@ pub(crate) const UNDERFLOW: f64 = 38.7;
 /// about 4 ulp while the result is a normal f64 (hi below 37.5); NaN in,
 /// NaN out.
 #[inline(always)]
-pub(crate) fn sf_dd_lanes<S: Simd>(hi: F<S>, lo: F<S>) -> F<S> {
+pub(crate) fn sf_dd_lanes<S: Simd, const K: usize>(hi: F<S, K>, lo: F<S, K>) -> F<S, K> {
     let y = hi.abs();
     let small = y.le(SMALL);
     let body = if small.any() {
@@ -53,7 +53,7 @@ pub(crate) fn sf_dd_lanes<S: Simd>(hi: F<S>, lo: F<S>) -> F<S> {
 /// [`sf_dd_lanes`] of one f64 pair.
 #[inline(always)]
 pub(crate) fn sf_dd(hi: f64, lo: f64) -> f64 {
-    sf_dd_lanes(scalar(hi), scalar(lo)).1
+    sf_dd_lanes(scalar(hi), scalar(lo)).value()
 }
 
 /// The standard normal density φ(x) = exp(-x²/2)/sqrt(2π).
