@@ -77,7 +77,7 @@ fn kernel_rows(rows: &mut Vec<Row>, peers: &Value) {
     let mut out = vec![0.0; KERNEL_N];
     let k = std::f64::consts::FRAC_1_SQRT_2 / sd;
     rows.push(Row {
-        what: format!("P(|N(m, σ²)| > ε), 1e6 means in [-1, 1] (both tails), ε = {eps}, σ = {sd}"),
+        what: format!("P(\\|N(m, σ²)\\| > ε), 1e6 means in [-1, 1] (both tails), ε = {eps}, σ = {sd}"),
         fdcert: seconds_per_call(|| gauss::prob_outside_batch(eps, &means, sd, &mut out)),
         peers: vec![
             (

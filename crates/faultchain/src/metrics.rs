@@ -698,7 +698,7 @@ impl Plan {
             }
             a => a,
         };
-        Ok(Plan { nom: nominal(det)?, steps, algorithm })
+        Ok(Plan { nom: nominal(det, last)?, steps, algorithm })
     }
 
     /// The analysis from the metrics of every step (per step, per threshold).
@@ -829,7 +829,7 @@ pub fn mixture<D: Dynamics>(
             expected: "within the horizon of the known input",
         });
     }
-    let nom = nominal(det)?;
+    let nom = nominal(det, k)?;
     let mut responses = if is_time_invariant(det.system, k)? {
         Responses::shift(det, comps, k)?
     } else {

@@ -266,7 +266,7 @@ pub fn analyze_chain<D: Dynamics>(
             expected: "within the horizon of the known input",
         });
     }
-    let nom = crate::response::nominal(det)?;
+    let nom = crate::response::nominal(det, *steps.last().unwrap_or(&0))?;
     let (metrics, p_h1) = chain_sums(det, chain, comps, thresholds, &steps, &nom)?;
     Ok(Analysis {
         mean: steps.iter().map(|&k| nom.mean[k]).collect(),

@@ -25,18 +25,20 @@ fn mean_inputs<D: Dynamics>(det: &Detector<'_, D>) -> Mat<f64> {
 /// # Errors
 /// A non-positive variance at some step (the noise must reach the residual).
 pub fn residual_moments<D: Dynamics>(det: &Detector<'_, D>) -> Result<(Vec<f64>, Vec<f64>), FaultChainError> {
-    let n = nominal(det)?;
+    let n = nominal(det, det.horizon())?;
     Ok((n.mean, n.sd))
 }
 
-/// Eqs. (12)-(13) without faults.
-pub(crate) fn nominal<D: Dynamics>(det: &Detector<'_, D>) -> Result<Nominal, FaultChainError> {
+/// Eqs. (12)-(13) without faults, k = 0..=last (the steps an analysis
+/// reaches; propagating the rest of the horizon would be wasted work).
+pub(crate) fn nominal<D: Dynamics>(det: &Detector<'_, D>, last: usize) -> Result<Nominal, FaultChainError> {
     let n = det.system.n_states();
+    let inputs = mean_inputs(det);
     let m = propagate_moments(
         det.system,
         &det.x0,
         Mat::<f64>::zeros(n, n).as_ref(),
-        mean_inputs(det).as_ref(),
+        inputs.subcols(0, (last + 1).min(inputs.ncols())),
         det.noise.clone(),
     )?;
     let mean: Vec<f64> = (0..m.output_mean.ncols()).map(|k| m.output_mean[(0, k)]).collect();
