@@ -103,6 +103,24 @@ fn shift_agrees_on_an_lti_detector() {
 }
 
 #[test]
+fn three_components_agree_with_restricted_enumeration() {
+    // ℓ = 3: the SIMD leaf under two levels of outer failure times (superposition
+    // on the LTV detector, shifting on the LTI one) against the enumeration of
+    // every restricted mode sequence.
+    let mut comps = components();
+    comps.push(FaultComponent {
+        name: "both channels".into(),
+        law: FailureLaw::geometric(0.05).unwrap(),
+        signal: FaultSignal::Bias(vec![-0.7, 0.3]),
+    });
+    let (ltv_sys, lti_sys) = (ltv(), lti());
+    let on_ltv = |alg| analyze(&detector(&ltv_sys), &comps, &thresholds(), &[], &opts(alg)).unwrap();
+    assert_same(&on_ltv(Algorithm::Restricted), &on_ltv(Algorithm::Superposition), "ℓ = 3, LTV");
+    let on_lti = |alg| analyze(&detector(&lti_sys), &comps, &thresholds(), &[], &opts(alg)).unwrap();
+    assert_same(&on_lti(Algorithm::Restricted), &on_lti(Algorithm::Shift), "ℓ = 3, LTI");
+}
+
+#[test]
 fn metrics_are_probabilities_that_sum_to_one() {
     let a = run(&ltv(), Algorithm::Auto);
     for s in &a.thresholds {
