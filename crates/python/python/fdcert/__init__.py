@@ -105,8 +105,8 @@ def erfc(x):
     """erfc(x), elementwise; relative error below 1e-15 wherever the result is a normal
     float (x below about 26.54), subnormal then 0 beyond.
 
-    >>> float(erfc(5.0))
-    1.537459794428035e-12
+    >>> abs(float(erfc(5.0)) / 1.53745979442803485019e-12 - 1) < 1e-15  # erfc(5), mpmath
+    True
     """
     return _elementwise(_fdcert.erfc, x)
 
@@ -165,8 +165,8 @@ def prob_outside(eps, mean, sd):
     wherever the result is a normal float, down to 1e-300 and up to within 1e-16 of 1.
     With one ``eps`` and one ``sd`` it is the batch kernel of the fault-chain sums.
 
-    >>> float(prob_outside(3.0, 0.0, 1.0))
-    0.0026997960632601883
+    >>> abs(float(prob_outside(3.0, 0.0, 1.0)) / 0.00269979606326018905330 - 1) < 1e-13  # 2 Q(3), mpmath
+    True
     """
     return _interval(True, eps, mean, sd)
 
