@@ -122,7 +122,7 @@ pub(crate) fn erfcx_lanes<S: Simd, const K: usize>(y: F<S, K>) -> F<S, K> {
 /// [`erfcx_lanes`] of one f64.
 #[inline(always)]
 pub(crate) fn erfcx_rational(y: f64) -> f64 {
-    if y <= 4.0 { erfcx_near(y) } else { erfcx_far(y) }
+    erfcx_lanes(scalar(y)).value()
 }
 
 /// `erfc(y)` for `y > 0.46875`, in every lane.

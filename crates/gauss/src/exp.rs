@@ -4,22 +4,21 @@
 //! The classic reduction: `x = n·ln 2 + r` with n the integer nearest
 //! x/ln 2 and |r| ≲ ln 2 / 2, ln 2 split Cody–Waite style into a head whose
 //! products with n are exact and a tail; `exp(r)` by its Taylor polynomial
-//! of degree 13 (truncation below 4e-18 relative; Estrin's scheme); then the scaling by 2^n,
-//! in two steps where the result is subnormal so that it is rounded once.
+//! of degree 13 (truncation below 4e-18 relative), evaluated by Estrin's
+//! scheme; then the scaling by 2^n, in two steps where the result is
+//! subnormal so that it is rounded once.
 
 // Taylor coefficients and ln 2 pieces keep their full digits.
 #![allow(clippy::excessive_precision)]
 
-use crate::lanes::{F, Real, estrin, scalar};
+use crate::lanes::{F, ROUNDING_SHIFTER, Real, estrin, scalar};
 use pulp::Simd;
+use std::f64::consts::LOG2_E;
 
-use std::f64::consts::LOG2_E as LOG2E;
 /// ln 2 to 32 significant bits (its product with any |n| < 2^21 is exact) …
 const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
 /// … and the rest.
 const LN2_LO: f64 = 1.908_214_929_270_587_8e-10;
-/// 1.5·2^52: adding it rounds to an integer.
-const SHIFTER: f64 = 6_755_399_441_055_744.0;
 /// Below this exp(x) < 2^-1075 rounds to 0.
 const UNDERFLOW: f64 = -745.2;
 /// 1/k! for k = 0..=13.
@@ -43,13 +42,13 @@ const TAYLOR: [f64; 14] = [
 /// `exp(x)` in every lane, for `x <= 0`.
 ///
 /// # Accuracy
-/// Relative error below 3e-16 where the result is a normal f64 (x above
-/// −708.39), a few units of 2^-1074 where it is subnormal, exactly 0 below
-/// −745.2 and for −∞ (`tests` of this module against `f64::exp`).  Lanes
+/// Within 2 ulp (4.4e-16 relative) of libm's `f64::exp` where the result is a
+/// normal f64 (x above −708.39), a few units of 2^-1074 where it is
+/// subnormal, exactly 0 below −745.2 and for −∞ (`tests` of this module).  Lanes
 /// with x > 0 or NaN return unspecified values; callers blend them away.
 #[inline(always)]
 pub(crate) fn exp_nonpositive<S: Simd, const K: usize>(x: F<S, K>) -> F<S, K> {
-    let n = (x * x.lit(LOG2E) + x.lit(SHIFTER)) - x.lit(SHIFTER);
+    let n = (x * x.lit(LOG2_E) + x.lit(ROUNDING_SHIFTER)) - x.lit(ROUNDING_SHIFTER);
     let r = (x - n * x.lit(LN2_HI)) - n * x.lit(LN2_LO);
     let p = estrin(r, &TAYLOR);
     // 2^n directly down to 2^-1000; below, 2^(n+600) and one rounding by 2^-600.
@@ -91,8 +90,8 @@ mod tests {
             let x = -1e-3 * i as f64 / 10_000.0;
             worst = worst.max(ulps(exp_nonpositive(scalar(x)).value(), x.exp()));
         }
-        // libm is within 1 ulp itself; together below 3e-16 relative.
-        assert!(worst * f64::EPSILON < 3e-16 + f64::EPSILON, "{worst} ulp");
+        // Measured: 1.94 (relative difference 4.3e-16), libm's own error included.
+        assert!(worst <= 2.0, "{worst} ulp");
     }
 
     #[test]

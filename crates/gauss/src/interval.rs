@@ -255,13 +255,15 @@ fn run_block<S: Simd, const SIDE: u8>(s: S, eps: f64, sd: f64, shift: f64, x: &[
         mh[..registers].chunks_exact(PACK).zip(ah.chunks_exact_mut(PACK)).zip(bh.chunks_exact_mut(PACK))
     {
         let m = F(s, <[S::f64s; PACK]>::try_from(mc).expect("chunks of PACK"));
-        let (ra, rb) = match SIDE {
-            OUTSIDE => (outside_lanes(eps, m, sd).1, [s.splat_f64s(0.0); PACK]),
-            INSIDE => (inside_lanes(eps, m, sd).1, [s.splat_f64s(0.0); PACK]),
-            _ => both_sides(eps, m, sd),
-        };
-        ac.copy_from_slice(&ra);
-        bc.copy_from_slice(&rb);
+        match SIDE {
+            OUTSIDE => ac.copy_from_slice(&outside_lanes(eps, m, sd).1),
+            INSIDE => ac.copy_from_slice(&inside_lanes(eps, m, sd).1),
+            _ => {
+                let (ra, rb) = both_sides(eps, m, sd);
+                ac.copy_from_slice(&ra);
+                bc.copy_from_slice(&rb);
+            }
+        }
     }
     (a, b)
 }

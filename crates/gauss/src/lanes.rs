@@ -1,11 +1,11 @@
 //! Arithmetic written once for one `f64` and for a register of SIMD lanes.
 //!
 //! The tail kernels are written against [`Real`] (plain `+ − × ÷` and
-//! constants) and, where they branch, against [`F`]`<S>`, the lanes of the
-//! `pulp` SIMD level `S`, whose branches are masks and blends.  A scalar call
-//! runs the same code with `S = pulp::Scalar` (one lane), a slice call with
-//! the widest level the processor has (AVX2 + FMA on x86-64, NEON on
-//! aarch64, picked at run time).  Only correctly rounded IEEE operations are
+//! constants) and, where they branch, against [`F`]`<S, K>`, K registers of
+//! the `pulp` SIMD level `S`, whose branches are masks and blends.  A scalar
+//! call runs the same code with `S = pulp::Scalar` and K = 1 (one lane), a
+//! slice call with the widest level the processor has (AVX2 on x86-64, NEON
+//! on aarch64, picked at run time).  Only correctly rounded IEEE operations are
 //! used — no fused multiply-add, no approximate reciprocal — so every level
 //! returns the same bits for the same input.
 
@@ -27,6 +27,10 @@ impl Real for f64 {
         c
     }
 }
+
+/// 1.5·2^52: adding it to a float below 2^51 in magnitude rounds it to an
+/// integer, held in the sum's low mantissa bits.
+pub(crate) const ROUNDING_SHIFTER: f64 = 6_755_399_441_055_744.0;
 
 /// The polynomial Σ c[i]·x^i by Estrin's scheme: pairs `c[2i] + c[2i+1]·x`,
 /// then pairs of those with x², x⁴, …  Its dependency chain is about
@@ -134,11 +138,10 @@ impl<S: Simd, const K: usize> F<S, K> {
     pub(crate) fn exp2_integer(self) -> Self {
         // n + 1023 + 1.5·2^52 holds n + 1023 in its low mantissa bits; shifted to
         // the exponent field (× 2^52 as an integer) it is the bit pattern of 2^n.
-        const SHIFTER: f64 = 6_755_399_441_055_744.0;
         let s = self.0;
-        let mut r = (self + self.lit(1023.0 + SHIFTER)).1;
+        let mut r = (self + self.lit(1023.0 + ROUNDING_SHIFTER)).1;
         for x in &mut r {
-            let exponent = s.sub_u64s(s.transmute_u64s_f64s(*x), s.splat_u64s(SHIFTER.to_bits()));
+            let exponent = s.sub_u64s(s.transmute_u64s_f64s(*x), s.splat_u64s(ROUNDING_SHIFTER.to_bits()));
             *x = s.transmute_f64s_u64s(s.mul_u64s(exponent, s.splat_u64s(1 << 52)));
         }
         F(s, r)
