@@ -15,6 +15,7 @@ Requires: mpmath (tested with 1.3.0).  Deterministic: the random cases come
 from random.Random(SEED + index of the generator).
 """
 import json
+import math
 import multiprocessing
 import os
 import random
@@ -265,6 +266,17 @@ def gen_bvn(rng):
         k = -h - 10 ** near.uniform(-3, 0.5)
         rho = -(1 - 10 ** near.uniform(-6, -1))
         fixed.append((k, h, rho) if near.random() < 0.5 else (h, k, rho))
+    # The integrand steep at its lower limit: rho near -1 and k - rho h = g s with
+    # g = 3 .. 30, so that its slope there, about g |rho| / s, reaches 2e4.  A node
+    # rounded to the ulp of h (~2e-15) moves the integrand by up to 4e-11 there, so
+    # the quadrature must place its nodes by their offset from the limit.
+    steep = random.Random(SEED + 101)
+    for _ in range(40):
+        h = steep.uniform(2, 30)
+        rho = -(1 - 10 ** steep.uniform(-6, -2))
+        s = math.sqrt((1 - rho) * (1 + rho))
+        g = steep.uniform(3, min(30, math.sqrt(1300 - h * h)))
+        fixed.append((h, g * s + rho * h, rho))
     cases = []
     with multiprocessing.Pool() as pool:
         values = pool.starmap(bvn_upper, fixed)

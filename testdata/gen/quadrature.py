@@ -2,8 +2,9 @@
 """Quadrature tables used in fdcert-gauss, recomputed with mpmath.
 
 Prints the 16-point Gauss-Legendre rule on [0, 1] of crates/gauss/src/interval.rs
-and the 6-, 12- and 20-point rules on [-1, 1] (negative nodes) of
-crates/gauss/src/genz.rs.
+the 6-, 12- and 20-point rules on [-1, 1] (negative nodes) of
+crates/gauss/src/genz.rs, and the 10-point rule of the panels in
+crates/gauss/src/bivariate.rs.
 The 7/15-point Gauss-Kronrod pair of crates/gauss/src/quad.rs is the standard
 QUADPACK table (Piessens et al. 1983); a unit test there checks that it
 integrates every polynomial of degree <= 22 exactly.
@@ -39,7 +40,7 @@ if __name__ == "__main__":
     print("// 16 points on [0, 1]")
     for x, w in gauss_legendre_01(16)[:8]:
         print("    (%r, %r)," % (float(x), float(w)))
-    for n in (6, 12, 20):
+    for n in (6, 10, 12, 20):
         print("// %d points on [-1, 1], negative half: (node, weight)" % n)
         for x, w in gauss_legendre_01(n)[: n // 2]:
             print("    (%r, %r)," % (float(2 * x - 1), float(2 * w)))

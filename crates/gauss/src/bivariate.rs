@@ -14,26 +14,62 @@
 //! with `s = sqrt(1 - ρ²)` and Q the upper normal tail.  No term is ever
 //! subtracted from another, so there is no cancellation however small the
 //! answer.  The integrand's mode is found by a safeguarded Newton iteration
-//! on its log-derivative; since the log integrand has curvature at least 1
-//! everywhere (that of φ), it is below e^-45 of its peak beyond 9.5 of the
-//! mode, which bounds the range.  The rest is adaptive Gauss-Kronrod
-//! ([`crate::quad`]) with breakpoints at multiples of the local scale.
+//! on its log-derivative.
+//!
+//! The first two are integrated by a fixed rule, with no error estimate and
+//! no refinement: 10-point Gauss–Legendre panels marched outward from the
+//! mode, each as long as the log integrand may fall by a bounded amount
+//! (from its slope and largest curvature on the panel), short across Q's
+//! turn from 1 to its tail, and stopped where the rest is provably below
+//! 1e-17 of the sum (`Conditional::integral_with`).  Its nodes are placed by
+//! their exact offset from the panel's start and evaluated over SIMD lanes.
+//! The third, whose integrand is not of that form, is adaptive Gauss-Kronrod
+//! ([`crate::quad`]) with breakpoints at multiples of the local scale; since
+//! the log integrand has curvature at least 1 everywhere (that of φ), it is
+//! below e^-45 of its peak beyond 9.5 of the mode, which bounds the range.
 
 use crate::dd::{square_dd, two_sum};
-use crate::erf::erfcx_rational;
-use crate::exp::exp_neg_dd_f64;
+use crate::erf::{erfcx_lanes, erfcx_rational};
+use crate::exp::exp_neg_dd;
 use crate::genz::bvnu;
 use crate::interval::prob_inside;
-use crate::normal::{FRAC_1_SQRT_2PI, SMALL, UNDERFLOW, norm_pdf, norm_sf};
+use crate::lanes::{F, Real, scalar};
+use crate::normal::{FRAC_1_SQRT_2PI, SMALL, UNDERFLOW, norm_pdf, norm_sf, sf_dd_lanes};
 use crate::quad::integrate;
+use pulp::{Arch, Simd, WithSimd};
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// sqrt(2/pi).
 const SQRT_2_OVER_PI: f64 = 0.797_884_560_802_865_4;
-/// Relative tolerance handed to the adaptive rule.  Its |Kronrod - Gauss|
-/// estimate overstates the error of the Kronrod result by orders of
-/// magnitude, so the delivered error is far smaller (tests/reference.rs).
+/// Relative tolerance handed to the adaptive rule of [`box_stay`].  Its
+/// |Kronrod - Gauss| estimate overstates the error of the Kronrod result by
+/// orders of magnitude, so the delivered error is far smaller
+/// (tests/reference.rs).
 const REL_TOL: f64 = 1e-12;
+/// The 10-point Gauss–Legendre rule on [-1, 1], negative half: (node, weight)
+/// (testdata/gen/quadrature.py).
+const GL10: [(f64, f64); 5] = [
+    (-0.973_906_528_517_171_7, 0.066_671_344_308_688_14),
+    (-0.865_063_366_688_984_5, 0.149_451_349_150_580_6),
+    (-0.679_409_568_299_024_4, 0.219_086_362_515_982_04),
+    (-0.433_395_394_129_247_2, 0.269_266_719_309_996_35),
+    (-0.148_874_338_981_631_22, 0.295_524_224_714_752_87),
+];
+/// How far the log integrand may fall across the first panel of a side; each
+/// later panel may fall this much plus the fall already behind it.
+const FIRST_DROP: f64 = 3.0;
+/// Across Q's turn from 1 to its Gaussian tail, −9 < g < 6, a panel spans at
+/// most this many widths s/|ρ| (2 in g).  Q(g) = 1 − Φ(g) is a smooth tail
+/// only for g < −9, where Φ(g) < 1e-19: at g = −6, Φ = 1e-9 still varies
+/// over a fraction of a width, and one long panel from there lost 7e-12.
+const KNEE_PANEL: f64 = 2.0;
+const KNEE_FROM: f64 = -9.0;
+const KNEE_TO: f64 = 6.0;
+/// A side's panels are far fewer (about 5 to 25 on the tested domain); the
+/// cap only stops a loop that a NaN could otherwise keep going.
+const MAX_PANELS: usize = 200;
+/// √(π/2) = ∫_0^∞ exp(−v²/2) dv.
+const SQRT_HALF_PI: f64 = 1.253_314_137_315_500_3;
 /// Beyond this distance from the mode the integrand is below e^-45 of its peak.
 const REACH: f64 = 9.5;
 /// Genz's method has an absolute error of about 1e-16 (measured: at most
@@ -62,39 +98,70 @@ struct Conditional {
 }
 
 impl Conditional {
-    /// g = (k − ρx)/s with k − ρx formed without cancellation near |ρ| = 1:
-    /// there k and ρx nearly cancel, and the rounding of ρx (ε|x|, divided by
-    /// a small s) would reach g.  With d = 1 ± ρ (exact for |ρ| >= 1/2),
+    /// k − ρx, formed without cancellation near |ρ| = 1: there k and ρx
+    /// nearly cancel, and the rounding of ρx (ε|x|, divided by a small s)
+    /// would reach g.  With d = 1 ± ρ (exact for |ρ| >= 1/2),
     /// k − ρx = (k ± x) ∓ d·x, where k ± x is exact wherever it cancels
     /// (Sterbenz) and d·x is small.
     #[inline]
-    fn argument(&self, x: f64) -> f64 {
-        let numerator = if self.rho <= -0.5 {
+    fn numerator(&self, x: f64) -> f64 {
+        if self.rho <= -0.5 {
             (self.k + x) - (1.0 + self.rho) * x
         } else if self.rho >= 0.5 {
             (self.k - x) + (1.0 - self.rho) * x
         } else {
             self.k - self.rho * x
-        };
-        numerator / self.s
+        }
     }
 
-    /// φ(x)·Q(g), g = (k - ρx)/s.  Where Q(g) = exp(-g²/2)·erfcx(g/√2)/2,
-    /// the two Gaussian factors share one exponential of (x² + g²)/2, formed
-    /// exactly as an unevaluated sum.
+    /// g = (k − ρx)/s, the argument of Q.
+    #[inline]
+    fn argument(&self, x: f64) -> f64 {
+        self.numerator(x) / self.s
+    }
+
+    /// φ(x)·Q(g) in every lane, at x = `anchor + u`, given `numerator = k − ρ·anchor`.
+    ///
+    /// The node is never rounded to a double: x is carried as the exact sum
+    /// anchor + u and g as (numerator − ρu)/s.  Rounding x to the ulp of the
+    /// anchor (2e-15 at 17) would move an integrand of log-slope 1e3 … 2e4
+    /// (ρ near −1, g of 20 or more) by 2e-12 … 4e-11 relative.  Where
+    /// Q(g) = exp(-g²/2)·erfcx(g/√2)/2, the two Gaussian factors share one
+    /// exponential of (x² + g²)/2, formed exactly as an unevaluated sum;
+    /// elsewhere (g <= 0.66, or Q(g) below the subnormals) φ(x)·Q(g).
+    #[inline(always)]
+    fn value_lanes<S: Simd, const K: usize>(&self, anchor: f64, numerator: f64, u: F<S, K>) -> F<S, K> {
+        let (xh, xl) = two_sum(u.lit(anchor), u);
+        let g = (u.lit(numerator) - u.lit(self.rho) * u) / u.lit(self.s);
+        let (sx, tx) = square_dd(xh, xl);
+        let joint = g.gt(SMALL).and(g.le(UNDERFLOW));
+        let product = if joint.any() {
+            let (sg, tg) = square_dd(g, g.lit(0.0));
+            let (s, e) = two_sum(sx, sg);
+            let half = u.lit(0.5);
+            u.lit(FRAC_1_SQRT_2PI * 0.5)
+                * exp_neg_dd(half * s, half * (e + tx + tg))
+                * erfcx_lanes(g * u.lit(FRAC_1_SQRT_2))
+        } else {
+            g
+        };
+        if joint.all() {
+            return product;
+        }
+        let half = u.lit(0.5);
+        let apart = u.lit(FRAC_1_SQRT_2PI) * exp_neg_dd(half * sx, half * tx) * sf_dd_lanes(g, g.lit(0.0));
+        joint.select(product, apart)
+    }
+
+    /// φ(x)·Q((k − ρx)/s).
     #[inline]
     fn value(&self, x: f64) -> f64 {
-        let g = self.argument(x);
-        if g <= SMALL || x.abs() > UNDERFLOW || g > UNDERFLOW {
-            return norm_pdf(x) * norm_sf(g);
-        }
-        let (sx, tx) = square_dd(x, 0.0);
-        let (sg, tg) = square_dd(g, 0.0);
-        let (s, e) = two_sum(sx, sg);
-        FRAC_1_SQRT_2PI * 0.5 * exp_neg_dd_f64(0.5 * s, 0.5 * (e + tx + tg)) * erfcx_rational(g * FRAC_1_SQRT_2)
+        self.value_lanes(x, self.numerator(x), scalar(0.0)).value()
     }
 
-    /// First derivative of the log integrand and minus its second.
+    /// First derivative of the log integrand and minus its second (the
+    /// curvature, in [1, 1 + ρ²/s²] and monotone in x, because the inverse
+    /// Mills ratio m has 0 < m' < 1 and m'' > 0).
     #[inline]
     fn log_slope_curvature(&self, x: f64) -> (f64, f64) {
         let g = self.argument(x);
@@ -103,18 +170,13 @@ impl Conditional {
         (-x + r * m, 1.0 + r * r * m * (m - g))
     }
 
-    /// The mode on [a, b], the scale of the peak there, and how far the
-    /// integrand reaches on each side.
-    fn peak(&self, a: f64, b: f64) -> Peak {
-        let (da, ca) = self.log_slope_curvature(a);
-        if da <= 0.0 {
-            return Peak::at_end(a, ca, -da, false);
+    /// The mode of the integrand on [a, b] (an end if it is monotone there).
+    fn mode(&self, a: f64, b: f64) -> f64 {
+        if self.log_slope_curvature(a).0 <= 0.0 {
+            return a;
         }
-        if b.is_finite() {
-            let (db, cb) = self.log_slope_curvature(b);
-            if db >= 0.0 {
-                return Peak::at_end(b, cb, db, true);
-            }
+        if b.is_finite() && self.log_slope_curvature(b).0 >= 0.0 {
+            return b;
         }
         // f' < 0 beyond `hi`: for ρ > 0 because the inverse Mills ratio falls
         // as x grows, for ρ <= 0 because the second term is never positive.
@@ -128,10 +190,8 @@ impl Conditional {
         };
         let centre = if self.k > 0.0 { self.rho * self.k } else { 0.0 };
         let mut x = centre.clamp(lo, hi);
-        let mut scale = 1.0;
         for _ in 0..100 {
             let (d, c) = self.log_slope_curvature(x);
-            scale = 1.0 / c.sqrt();
             if d > 0.0 {
                 lo = x;
             } else {
@@ -143,31 +203,128 @@ impl Conditional {
             }
             let step = (next - x).abs();
             x = next;
-            if step < 1e-3 * scale || hi - lo < 1e-3 * scale {
+            if step * c.sqrt() < 1e-3 || (hi - lo) * c.sqrt() < 1e-3 {
                 break;
             }
         }
-        Peak { at: x, scale, reach_left: REACH, reach_right: REACH }
+        x
     }
 
-    /// ∫_a^b of the integrand.
+    /// ∫ of the integrand over one panel [from, to] (either order) by the
+    /// 10-point Gauss–Legendre rule, each node placed by its offset from
+    /// `from`; the nodes are evaluated over SIMD lanes, and summed in one
+    /// fixed order whatever the lane count.
+    #[inline(always)]
+    fn panel<S: Simd>(&self, simd: S, from: f64, to: f64) -> f64 {
+        let numerator = self.numerator(from);
+        let half = 0.5 * (to - from);
+        let mut offsets = [0.0; 16];
+        for (pair, &(t, _)) in offsets.chunks_exact_mut(2).zip(&GL10) {
+            pair[0] = half * (1.0 + t);
+            pair[1] = half * (1.0 - t);
+        }
+        let mut values = [0.0; 16];
+        let registers = (2 * GL10.len()).div_ceil(S::F64_LANES);
+        let (nodes, out) = (S::as_simd_f64s(&offsets).0, S::as_mut_simd_f64s(&mut values).0);
+        for (u, v) in nodes[..registers].iter().zip(out.iter_mut()) {
+            *v = self.value_lanes(from, numerator, F(simd, [*u])).1[0];
+        }
+        let mut sum = 0.0;
+        for (pair, &(_, w)) in values.chunks_exact(2).zip(&GL10) {
+            sum += w * (pair[0] + pair[1]);
+        }
+        sum * half.abs()
+    }
+
+    /// ∫_a^b of the integrand (b may be +inf) by a fixed rule: panels marched
+    /// outward from the mode, each as long as the log integrand may fall by
+    /// `FIRST_DROP` plus the fall already behind it, by the quadratic model
+    /// with the panel's largest curvature (at one of its ends, the curvature
+    /// being monotone) — so each holds a smooth piece whose log falls by a
+    /// bounded amount: the 10-point rule's relative error is 1.5e-14 on
+    /// exp(−3t²) over [0, 1], the first panel from an interior mode, and 1e-15
+    /// on exp(−Dt) for D <= 6, a later panel, whose weight in the sum is at
+    /// most e^-3 — and no longer than two widths s/|ρ| across Q's turn from 1
+    /// to its Gaussian tail ([`KNEE_FROM`]), where the curvature changes by a
+    /// factor of up to 1 + ρ²/s² within a few widths.  A side ends at the interval's end, or
+    /// where the rest is provably below 1e-17 of the sum: beyond a point x
+    /// where the log integrand falls at rate λ, concavity and curvature >= 1
+    /// give f(x + v) <= f(x)·exp(−λv − v²/2), so the rest is at most
+    /// f(x)·min(1/λ, √(π/2)).
+    #[inline(always)]
+    fn integral_with<S: Simd>(&self, simd: S, a: f64, b: f64) -> f64 {
+        let mode = self.mode(a, b);
+        let top = self.value(mode);
+        let knee = KNEE_PANEL * self.s / self.rho.abs();
+        let mut sum = 0.0;
+        for dir in [1.0, -1.0] {
+            let end = if dir > 0.0 { b } else { a };
+            if (end - mode) * dir <= 0.0 {
+                continue;
+            }
+            let mut x = mode;
+            let (mut slope, mut curvature) = self.log_slope_curvature(x);
+            let mut fallen = 0.0;
+            for _ in 0..MAX_PANELS {
+                let fall = (-slope * dir).max(0.0);
+                let drop = FIRST_DROP + fallen;
+                let length = |c: f64| 2.0 * drop / ((fall * fall + 2.0 * c * drop).sqrt() + fall);
+                let mut len = length(curvature);
+                if (x + dir * len - end) * dir < 0.0 {
+                    let far = self.log_slope_curvature(x + dir * len).1;
+                    if far > curvature {
+                        len = length(far);
+                    }
+                }
+                if len > knee {
+                    let (g0, g1) = (self.argument(x), self.argument(x + dir * len));
+                    if g0.min(g1) < KNEE_TO && g0.max(g1) > KNEE_FROM {
+                        len = knee;
+                    }
+                }
+                let next = if (x + dir * len - end) * dir >= 0.0 { end } else { x + dir * len };
+                sum += self.panel(simd, x, next);
+                if next == end {
+                    break;
+                }
+                let edge = self.value(next);
+                (slope, curvature) = self.log_slope_curvature(next);
+                let rest = edge * (1.0 / (-slope * dir).max(0.0)).min(SQRT_HALF_PI);
+                if rest.is_nan() || rest <= 1e-17 * sum {
+                    break;
+                }
+                fallen = (top / edge).ln().max(0.0);
+                x = next;
+            }
+        }
+        sum
+    }
+
+    /// [`Self::integral_with`] at the widest SIMD level the processor has.
     fn integral(&self, a: f64, b: f64) -> f64 {
-        let peak = self.peak(a, b);
-        // Q(g(x)) turns from ~1 to a Gaussian decay where g = 0, over a width
-        // of a few s/|ρ|: a feature the peak's scale need not see.  Breaks at
-        // 2 and 8 widths either side, so that no panel of the adaptive rule
-        // holds the feature's tail unseen between its nodes (with |ρ| near 1
-        // the width is ~1e-3 and a panel ~1 long: 2.5e-8 was lost so).
-        let step = self.k / self.rho;
-        let width = self.s / self.rho.abs();
-        let extra = [step - 8.0 * width, step - 2.0 * width, step, step + 2.0 * width, step + 8.0 * width];
-        let (pts, n) = peak.breakpoints(a, b, &extra);
-        integrate(|x| self.value(x), &pts[..n], REL_TOL)
+        Arch::new().dispatch(Integral { of: self, a, b })
+    }
+}
+
+/// ∫_a^b of a conditional integrand, for [`Arch::dispatch`].
+struct Integral<'a> {
+    of: &'a Conditional,
+    a: f64,
+    b: f64,
+}
+
+impl WithSimd for Integral<'_> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> f64 {
+        self.of.integral_with(simd, self.a, self.b)
     }
 }
 
 /// Where a log-concave integrand peaks, how wide the peak is, and how far
-/// from it the integrand stays above e^-45 of the peak.
+/// from it the integrand stays above e^-45 of the peak (for [`box_stay`]'s
+/// adaptive integral).
 struct Peak {
     at: f64,
     scale: f64,
@@ -176,17 +333,6 @@ struct Peak {
 }
 
 impl Peak {
-    /// A peak at an end of the interval, where the log integrand falls with
-    /// slope `slope` (>= 0) and curvature `curvature` into the interval.
-    /// With curvature >= 1 everywhere, the log integrand at distance u is
-    /// below `-slope·u - u²/2`, which reaches -45 at `sqrt(slope² + 90) - slope`.
-    fn at_end(at: f64, curvature: f64, slope: f64, right_end: bool) -> Peak {
-        let scale = (1.0 / curvature.sqrt()).min(1.0 / slope);
-        let reach = (slope * slope + 2.0 * 45.0).sqrt() - slope;
-        let (reach_left, reach_right) = if right_end { (reach, 0.0) } else { (0.0, reach) };
-        Peak { at, scale, reach_left, reach_right }
-    }
-
     /// Sorted break points inside `[max(a, at - reach_left), min(b, at +
     /// reach_right)]`: the ends, the peak, two and eight scales either side
     /// of it, and the `extra` ones.
@@ -262,9 +408,12 @@ pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
         // P(h < X < -k): an interval of half-width w about c.
         return if h >= -k { 0.0 } else { prob_inside(0.5 * (-k - h), 0.5 * (h - k), 1.0) };
     }
-    let fast = bvnu(h, k, rho);
-    if fast >= FAST_PATH_FLOOR {
-        return fast.clamp(0.0, 1.0);
+    // P(X > h, Y > k) <= Q(h): below the floor, Genz's rule need not be tried.
+    if norm_sf(h) >= FAST_PATH_FLOOR {
+        let fast = bvnu(h, k, rho);
+        if fast >= FAST_PATH_FLOOR {
+            return fast.clamp(0.0, 1.0);
+        }
     }
     Conditional { k, rho, s: conditional_sd(rho) }.integral(h, f64::INFINITY).min(1.0)
 }
@@ -299,9 +448,12 @@ pub fn box_escape(t: f64, rho: f64) -> f64 {
     if t <= 0.0 || t == f64::INFINITY || rho == 1.0 {
         return 0.0;
     }
-    let fast = 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
-    if fast >= 4.0 * FAST_PATH_FLOOR {
-        return fast.clamp(0.0, 1.0);
+    // The value is at most 2·P(Y > t): below the floor, Genz's rule need not be tried.
+    if 2.0 * norm_sf(t) >= 4.0 * FAST_PATH_FLOOR {
+        let fast = 2.0 * (bvnu(-t, t, rho) - bvnu(t, t, rho));
+        if fast >= 4.0 * FAST_PATH_FLOOR {
+            return fast.clamp(0.0, 1.0);
+        }
     }
     (2.0 * Conditional { k: t, rho, s: conditional_sd(rho) }.integral(-t, t)).min(1.0)
 }
@@ -373,6 +525,37 @@ mod tests {
         assert_eq!(box_stay(2.0, -1.0), prob_inside(2.0, 0.0, 1.0));
         assert_eq!(box_stay(f64::INFINITY, 0.3), 1.0);
         assert!(box_stay(1.0, f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn every_simd_level_gives_the_scalar_bits() {
+        // Ends, interior modes, Q's turn near the mode, steep lower limits.
+        let cases =
+            [(5.0, 4.0, 0.5), (7.7, 7.7, 0.99), (37.0, 37.0, 0.999999), (17.75, -17.06, -0.99963), (9.0, 2.0, -0.9)];
+        for (h, k, rho) in cases {
+            let c = Conditional { k, rho, s: conditional_sd(rho) };
+            let scalar = c.integral_with(pulp::Scalar::new(), h, f64::INFINITY);
+            assert_eq!(c.integral(h, f64::INFINITY).to_bits(), scalar.to_bits(), "h = {h}, k = {k}, rho = {rho}");
+            assert!(scalar > 0.0);
+        }
+        for (t, rho) in [(5.0, 0.9), (9.0, 0.999), (30.0, 0.5), (1.0, 0.999999)] {
+            let c = Conditional { k: t, rho, s: conditional_sd(rho) };
+            let scalar = c.integral_with(pulp::Scalar::new(), -t, t);
+            assert_eq!(c.integral(-t, t).to_bits(), scalar.to_bits(), "t = {t}, rho = {rho}");
+        }
+    }
+
+    #[test]
+    fn a_panel_integrates_polynomials_of_degree_19_exactly() {
+        // The rule as a panel applies it: offsets (1 ± t)/2 on [0, 1].
+        for j in 0..=19 {
+            let mut sum = 0.0;
+            for &(t, w) in &GL10 {
+                let (a, b): (f64, f64) = (0.5 * (1.0 + t), 0.5 * (1.0 - t));
+                sum += 0.5 * w * (a.powi(j) + b.powi(j));
+            }
+            assert!((sum - 1.0 / f64::from(j + 1)).abs() < 1e-15, "degree {j}: {sum}");
+        }
     }
 
     #[test]
