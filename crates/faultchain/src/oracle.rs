@@ -7,7 +7,7 @@ use crate::error::FaultChainError;
 use crate::metrics::{Algorithm, Analysis, StepMetrics, p_h1, series, step_metrics};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::Nominal;
-use fdcert_gauss::{prob_inside, prob_outside};
+use fdcert_gauss::{CompensatedSum, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 
 /// The transition matrix of ℓ independent fail-permanent components with
@@ -111,7 +111,9 @@ pub(crate) fn restricted<D: Dynamics>(
     let mut out = Vec::new();
     for &k in steps {
         let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
-        let mut failed = vec![[0.0; 3]; eps.len()];
+        // Compensated: for ℓ = 3 and q ~ 1e-7 there are k³ terms below half an
+        // ulp of the sum, which a plain sum rounds away (3e-10 of P^TP at k = 200).
+        let mut sums = vec![[CompensatedSum::default(); 2]; eps.len()];
         let mut tuple = vec![0usize; l];
         loop {
             if tuple.iter().any(|&o| o > 0) {
@@ -123,9 +125,9 @@ pub(crate) fn restricted<D: Dynamics>(
                     .product();
                 if p > 0.0 {
                     let m = simulated_mean(det, comps, &starts, k)?;
-                    for (a, &e) in failed.iter_mut().zip(&eps) {
-                        a[0] += p * prob_outside(e, m, nom.sd[k]);
-                        a[1] += p * prob_inside(e, m, nom.sd[k]);
+                    for (a, &e) in sums.iter_mut().zip(&eps) {
+                        a[0].add(p * prob_outside(e, m, nom.sd[k]));
+                        a[1].add(p * prob_inside(e, m, nom.sd[k]));
                     }
                 }
             }
@@ -143,6 +145,7 @@ pub(crate) fn restricted<D: Dynamics>(
                 break;
             }
         }
+        let failed: Vec<[f64; 3]> = sums.iter().map(|[tp, fn_]| [tp.value(), fn_.value(), 0.0]).collect();
         let healthy: f64 = comps.iter().map(|c| c.law.survival(k)).product();
         out.push(step_metrics(&eps, nom.mean[k], nom.sd[k], healthy, &failed, p_h1(comps, k)));
     }

@@ -291,3 +291,25 @@ fn the_combined_system_is_the_filter_driven_by_the_plant() {
     }
     assert!(fdcert_faultchain::combined_system(&plant, &filter, 2).is_err());
 }
+
+#[test]
+fn three_rare_components_agree_with_the_enumeration_over_a_long_horizon() {
+    // q = 1e-7 over 60 steps: the triple-failure terms (~1e-21 each) are below
+    // half an ulp of P^FN (~1e-6), so an enumeration that sums them plainly
+    // rounds them away (1.2e-13 relative at k = 30 here, 3e-10 on the pitot at
+    // k = 200); compensated, it agrees with superposition.
+    const K: usize = 60;
+    let sys = common::two_state_ltv(K + 2, 1.0);
+    let det = Detector { known_input: Mat::from_fn(1, K + 1, |_, k| (0.3 * k as f64).cos()), ..detector(&sys) };
+    let rare =
+        |name: &str, signal| FaultComponent { name: name.into(), law: FailureLaw::geometric(1e-7).unwrap(), signal };
+    let comps = vec![
+        rare("bias", FaultSignal::Bias(vec![2.0, 0.0])),
+        rare("ramp", FaultSignal::Ramp(vec![0.0, 0.4])),
+        rare("both", FaultSignal::Bias(vec![-0.7, 0.3])),
+    ];
+    let at = [K / 2, K];
+    let run =
+        |alg| analyze(&det, &comps, &[Threshold::Constant(0.6), Threshold::Constant(1.5)], &at, &opts(alg)).unwrap();
+    assert_same(&run(Algorithm::Restricted), &run(Algorithm::Superposition), "ℓ = 3, q = 1e-7, k = 60");
+}

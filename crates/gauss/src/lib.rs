@@ -13,6 +13,7 @@
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
 //! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
 //! | exact missed detection of an AR(1) residual after each failure frame | [`ar1_detection`] | 002 Sec. 2.2, 4.2 (first-order method) |
+//! | sums of terms of very different sizes (Neumaier) | [`CompensatedSum`], [`compensated_sum`] | beyond the papers |
 //!
 //! Every function documents its domain and accuracy; `tests/reference.rs`
 //! measures the accuracy against mpmath reference values (testdata/gauss/),
@@ -44,6 +45,7 @@ mod lanes;
 mod normal;
 mod quad;
 mod sidak;
+mod sum;
 mod trivariate;
 
 pub use ar1::{Ar1Detection, ar1_detection, ar1_false_alarm};
@@ -53,4 +55,5 @@ pub use error::GaussError;
 pub use interval::{ThresholdSums, prob_inside, prob_inside_batch, prob_outside, prob_outside_batch, threshold_sums};
 pub use normal::{ln_norm_sf, norm_cdf, norm_pdf, norm_sf};
 pub use sidak::{extended_sidak_bound, sidak_bound, third_order_sidak_bound};
+pub use sum::{CompensatedSum, compensated_sum};
 pub use trivariate::box3_escape;

@@ -4,8 +4,9 @@
 //! produced for N0 consecutive frames (seed 002, Definition 2).
 
 use crate::error::ReliabilityError;
-use crate::failure::{FailureTime, check_pmf, compensated_sum};
+use crate::failure::{FailureTime, check_pmf};
 use crate::fdi::{FdiPerformance, sum_over_window};
+use fdcert_gauss::compensated_sum;
 use serde::Serialize;
 
 /// The terms of seed 002 eq. (14): the four mutually exclusive failure events.

@@ -3,6 +3,7 @@
 //! 1..=N, and T = N + 1 means "no failure within the window".
 
 use crate::error::ReliabilityError;
+use fdcert_gauss::compensated_sum;
 use serde::Serialize;
 
 /// Tolerance on the sum of a user pmf.
@@ -210,18 +211,6 @@ pub(crate) fn check_pmf(what: &'static str, p: &[f64]) -> Result<(), Reliability
         return Err(ReliabilityError::NotNormalized { what, sum });
     }
     Ok(())
-}
-
-/// Neumaier's compensated sum: error about one ulp of the result whatever the
-/// number of terms (sums over N = 1e9 frames stay exact to ~1e-16).
-pub(crate) fn compensated_sum(terms: impl Iterator<Item = f64>) -> f64 {
-    let (mut sum, mut comp) = (0.0f64, 0.0f64);
-    for t in terms {
-        let s = sum + t;
-        comp += if sum.abs() >= t.abs() { (sum - s) + t } else { (t - s) + sum };
-        sum = s;
-    }
-    sum + comp
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! detection probabilities `P[T_S >= k + N0 | T_1 = k]`, k = 1..=N.
 
 use crate::error::ReliabilityError;
-use crate::failure::compensated_sum;
+use fdcert_gauss::compensated_sum;
 use serde::Serialize;
 
 /// Single-frame false alarm and detection probabilities of a test.
