@@ -299,8 +299,9 @@ fn chain_sums<D: Dynamics>(
         )));
     }
     let neps = thresholds.len();
-    // sums[k][threshold] = [TN, FP, FN, TP] over all sequences.
-    let mut sums = vec![vec![[0.0f64; 4]; neps]; last + 1];
+    // sums[k][threshold] = [TN, FP, FN, TP] over all sequences, compensated
+    // (sequence probabilities span many orders of magnitude).
+    let mut sums = vec![vec![[CompensatedSum::default(); 4]; neps]; last + 1];
     let mut path = vec![0usize; last + 1];
     let walk = ChainWalk { det, comps, thresholds, nom, chain, last };
     // Sequences from impossible initial modes are skipped (the transitions' zeros are not).
@@ -313,7 +314,7 @@ fn chain_sums<D: Dynamics>(
         .map(|&k| {
             (0..neps)
                 .map(|j| {
-                    let [tn, fp, fn_, tp] = sums[k][j];
+                    let [tn, fp, fn_, tp] = sums[k][j].map(|s| s.value());
                     let p_h1k = fn_ + tp;
                     StepMetrics {
                         p_tn: tn,
@@ -328,7 +329,7 @@ fn chain_sums<D: Dynamics>(
                 .collect()
         })
         .collect();
-    let p_h1 = steps.iter().map(|&k| sums[k].first().map_or(0.0, |s| s[2] + s[3])).collect();
+    let p_h1 = steps.iter().map(|&k| sums[k].first().map_or(0.0, |s| s[2].value() + s[3].value())).collect();
     Ok((metrics, p_h1))
 }
 
@@ -349,7 +350,7 @@ impl<D: Dynamics> ChainWalk<'_, '_, D> {
         prob: f64,
         x: Vec<f64>,
         path: &mut [usize],
-        sums: &mut [Vec<[f64; 4]>],
+        sums: &mut [Vec<[CompensatedSum; 4]>],
     ) -> Result<(), FaultChainError> {
         let ChainWalk { det, comps, thresholds, nom, chain, last } = *self;
         let failed = &chain.failed;
@@ -369,13 +370,9 @@ impl<D: Dynamics> ChainWalk<'_, '_, D> {
         for (t, acc) in thresholds.iter().zip(sums[j].iter_mut()) {
             let e = t.at(j);
             let (inside, outside) = (prob * prob_inside(e, r, nom.sd[j]), prob * prob_outside(e, r, nom.sd[j]));
-            if failed[mode] == 0 {
-                acc[0] += inside;
-                acc[1] += outside;
-            } else {
-                acc[2] += inside;
-                acc[3] += outside;
-            }
+            let first = if failed[mode] == 0 { 0 } else { 2 };
+            acc[first].add(inside);
+            acc[first + 1].add(outside);
         }
         if j == last {
             return Ok(());
