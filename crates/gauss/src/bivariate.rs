@@ -65,8 +65,9 @@ const FIRST_DROP: f64 = 3.0;
 const KNEE_PANEL: f64 = 2.0;
 const KNEE_FROM: f64 = -9.0;
 const KNEE_TO: f64 = 6.0;
-/// A side's panels are far fewer (about 5 to 25 on the tested domain); the
-/// cap only stops a loop that a NaN could otherwise keep going.
+/// A side needs far fewer panels (the bench's tail inputs take about four per
+/// call: 46 integrand values, 11 per panel); the cap only stops a loop that a
+/// NaN could otherwise keep going.
 const MAX_PANELS: usize = 200;
 /// √(π/2) = ∫_0^∞ exp(−v²/2) dv.
 const SQRT_HALF_PI: f64 = 1.253_314_137_315_500_3;
