@@ -42,4 +42,13 @@ pub enum ReliabilityError {
         /// The horizon it has.
         found: u64,
     },
+    /// The inspection chain needs memoryless (geometric) failure times.
+    #[error(
+        "the {what}'s failure law is not geometric: an inspection interval needs memoryless failure times (an ageing \
+         unit's law depends on the flights behind it)"
+    )]
+    NotMemoryless {
+        /// Which unit.
+        what: &'static str,
+    },
 }

@@ -131,6 +131,15 @@ impl FdiPerformance {
         }
     }
 
+    /// 1 − P̂_F = P[T_S > N | T_1 = N + 1], computed directly for IID
+    /// decisions as exp(N ln1p(-P_F)) (full relative accuracy when P̂_F is near 1).
+    pub fn no_false_alarm(&self) -> f64 {
+        match self {
+            FdiPerformance::Iid { single, n, .. } => (*n as f64 * (-single.p_f).ln_1p()).exp(),
+            FdiPerformance::Tabulated { false_alarm, .. } => 1.0 - false_alarm,
+        }
+    }
+
     /// ln of the IID missed-detection probability (1-P_F)^(k-1) (1-P_D)^N0.
     fn ln_missed_iid(single: &SingleFrame, n0: u64, k: u64) -> f64 {
         let before = if k > 1 { (k - 1) as f64 * (-single.p_f).ln_1p() } else { 0.0 }; // 0·ln(0) = 0

@@ -14,6 +14,7 @@
 //! | correlated failures | [`JointFailureTimes`], [`correlated_exact`], [`correlated_regrouped`] | eqs. (A1), (A2) |
 //! | benchmarks | [`single_actuator`], [`triplex`] | Sec. 5.1 |
 //! | threshold design and ROC curves | [`ThresholdDuplex`] | Secs. 5.2-5.4 |
+//! | per flight hour over an inspection interval (latent backup failures) | [`Flight`], [`latent_interval`] | beyond the paper: AC 25.1309-1B |
 //!
 //! Every probability is computed on its small side (log1p/expm1 for the
 //! products over N frames, which reach 1e9), so the terms keep their relative
@@ -34,6 +35,7 @@ mod duplex;
 mod error;
 mod failure;
 mod fdi;
+mod inspection;
 
 pub use design::{
     MAX_OPTIMIZED_FAULT, Optimum, RocPoint, ThresholdDuplex, ThresholdEvaluation, ThresholdMinimum, minimize_threshold,
@@ -45,3 +47,4 @@ pub use duplex::{
 pub use error::ReliabilityError;
 pub use failure::FailureTime;
 pub use fdi::{FdiPerformance, SingleFrame, threshold_test};
+pub use inspection::{Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, latent_interval};
