@@ -19,7 +19,10 @@ use crate::residual::{FaultSignal, ResidualClass, ResidualModel};
 use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
-use fdcert_reliability::{FailureTime, RegroupedTerms, closed_form, minimize_threshold, regrouped};
+use fdcert_reliability::{
+    FailureTime, Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, RegroupedTerms, closed_form, latent_interval,
+    minimize_threshold, regrouped,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -91,8 +94,13 @@ pub struct Duplex {
     /// (T_i = min(A_i, C), Marshall-Olkin): the correlated failures of the
     /// appendix's eq. (A2) in a form with O(N) terms.
     pub common_cause_mtbf_hours: Option<f64>,
-    /// The requirement on P_S,N per hour.
+    /// The requirement on the failure probability per hour.
     pub requirement_per_hour: Option<f64>,
+    /// M, flights (each the window of `timing.hours`) between inspections
+    /// that find a latent backup failure.  With it, the per-hour probability
+    /// is the average per flight hour over the interval
+    /// ([`fdcert_reliability::latent_interval`]); geometric laws only.
+    pub inspection_interval_flights: Option<u64>,
 }
 
 /// Everything one threshold yields.
@@ -110,8 +118,12 @@ pub struct Certification {
     pub terms: RegroupedTerms,
     /// P_S,N over the window.
     pub p_system: Metric,
-    /// P_S,N / hours: the per-hour probability the requirement is stated in.
+    /// The per-hour probability the requirement is stated in: P_S,N / hours,
+    /// or with an inspection interval the average over its flights,
+    /// E_M / (M × hours).
     pub p_per_hour: Metric,
+    /// The inspection interval's terms, when one is given.
+    pub interval: Option<IntervalTerms>,
     /// P[A_i <= N] of the primary's and the backup's independent failure modes.
     pub q_hat: (f64, f64),
     /// P[C <= N] of the common-cause shock (0 without one).
@@ -120,16 +132,25 @@ pub struct Certification {
     pub verdict: Option<Verdict>,
 }
 
-/// The threshold that minimises P_S,N (or its bound).
+impl Certification {
+    /// What the threshold search minimises: the failure probability per
+    /// window, P_S,N, or with an inspection interval its average over the
+    /// interval's flights, E_M / M (the quantity the requirement checks).
+    pub fn objective(&self) -> f64 {
+        self.interval.map_or(self.p_system.value, |t| t.average_per_flight)
+    }
+}
+
+/// The threshold that minimises [`Certification::objective`] (or its bound).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
     /// The certification at H*.
     pub at: Certification,
-    /// Where P_S,N <= 1.01 P*: where it is wide, the argmin alone means little.
+    /// Where the objective is <= 1.01 of its minimum: where it is wide, the argmin alone means little.
     pub flat_interval: (f64, f64),
     /// The searched interval of H.
     pub searched: (f64, f64),
-    /// P_S,N (window) on the search grid: (H, value).
+    /// The objective (per window) on the search grid: (H, value).
     pub curve: Vec<(f64, f64)>,
 }
 
@@ -199,6 +220,17 @@ impl Problem {
         }
         if let Some(r) = duplex.requirement_per_hour {
             require(r > 0.0 && r <= 1.0, "architecture.requirement_per_hour", r, "a probability in (0, 1]")?;
+        }
+        if let Some(m) = duplex.inspection_interval_flights {
+            let name = "architecture.inspection_interval_flights";
+            require((1..=MAX_INSPECTION_FLIGHTS).contains(&m), name, m as f64, "1 to 1e7 flights")?;
+            let beta = duplex.primary.weibull_beta.or(duplex.backup.weibull_beta);
+            require(
+                beta.is_none(),
+                name,
+                m as f64,
+                "used with geometric failure laws only (a discrete Weibull unit's law depends on the flights behind it)",
+            )?;
         }
         if !model.ranges().is_empty() {
             check_options(&options)?;
@@ -366,7 +398,40 @@ impl Problem {
         };
         let method = "Hu & Seiler 2015 eq. (16) with the FDI metrics above (non-decreasing in each)";
         let p_system = Metric { value: terms.p_system(), kind, method: method.into(), rel_error };
-        let p_per_hour = Metric { value: p_system.value / self.timing.hours, ..p_system.clone() };
+        let interval = match self.duplex.inspection_interval_flights {
+            Some(flights) => {
+                let performance = metrics.performance(self.timing.n0, n)?;
+                let flight =
+                    Flight::from_window(&primary, &backup, &performance)?.with_common_cause(common_cause_hat)?;
+                Some((latent_interval(&flight, flights)?, flight))
+            }
+            None => None,
+        };
+        let p_per_hour = match &interval {
+            None => Metric { value: p_system.value / self.timing.hours, ..p_system.clone() },
+            Some((terms, flight)) => {
+                let e = terms.expected_failures;
+                // The chain is non-decreasing in both metrics: at the metrics raised by their error it
+                // bounds the chain at any metrics within that error; add its own rounding.
+                let rel_error = if kind == Kind::Estimate {
+                    f64::NAN
+                } else {
+                    let raised = latent_interval(&flight.with_metrics_raised(rel_error), terms.flights)?;
+                    let chain_rounding = (2 * terms.flights + 8) as f64 * f64::EPSILON / 2.0;
+                    (raised.expected_failures - e) / e + chain_rounding + 1e-13
+                };
+                Metric {
+                    value: terms.average_per_flight / self.timing.hours,
+                    kind,
+                    method: format!(
+                        "average over an inspection interval of {} flights (latent backup failures carried from \
+                         flight to flight), per flight hour",
+                        terms.flights
+                    ),
+                    rel_error,
+                }
+            }
+        };
         let verdict = self.duplex.requirement_per_hour.map(|r| Verdict::of(&p_per_hour, r));
         Ok(Certification {
             threshold,
@@ -376,6 +441,7 @@ impl Problem {
             terms,
             p_system,
             p_per_hour,
+            interval: interval.map(|(terms, _)| terms),
             q_hat: (q1_hat, q2_hat),
             common_cause_hat,
             verdict,
@@ -400,10 +466,11 @@ impl Problem {
         })
     }
 
-    /// The threshold H* that minimises P_S,N (its bound, or its estimate, as
+    /// The threshold H* that minimises [`Certification::objective`] (P_S,N,
+    /// or its average over an inspection interval; a bound or an estimate, as
     /// the metrics are): a grid of 0.25 nominal standard deviations σ on
     /// [0.5σ, min(max|μ| + 12σ, 30σ)], then [`minimize_threshold`] (golden
-    /// sections on ln P_S,N and the flat interval where P_S,N <= 1.01 P*, to 1e-6 σ).  For one uncertain parameter the envelope's
+    /// sections on its log and the flat interval where it is <= 1.01 of the minimum, to 1e-6 σ).  For one uncertain parameter the envelope's
     /// frequency grid is fixed at the search's first threshold and the bound
     /// recomputed with its own convergence test at H*.
     ///
@@ -417,7 +484,7 @@ impl Problem {
         let grid: Vec<f64> = (0..=steps).map(|i| lo + (hi - lo) * i as f64 / steps as f64).collect();
         let envelope = self.envelope(grid[steps / 2])?;
         let env = envelope.as_ref();
-        let value = |h: f64| self.certify_with(h, env).map(|c| c.p_system.value);
+        let value = |h: f64| self.certify_with(h, env).map(|c| c.objective());
         let values = grid.par_iter().map(|&h| value(h)).collect::<Result<Vec<_>, _>>()?;
         let found = minimize_threshold(&grid, &values, value, SEARCH_TOL * sd, FLAT_FACTOR)?;
         Ok(Design {

@@ -218,9 +218,12 @@ pub enum ArchitectureSpec {
         /// MTBF, hours, of a common-cause shock that fails both at once.
         #[serde(default)]
         common_cause_mtbf_hours: Option<f64>,
-        /// The requirement on P_S,N per hour.
+        /// The requirement on the failure probability per hour.
         #[serde(default)]
         requirement_per_hour: Option<f64>,
+        /// Flights (each the window of `timing.hours`) between inspections that find a latent backup failure.
+        #[serde(default)]
+        inspection_interval_flights: Option<u64>,
     },
 }
 
@@ -246,6 +249,7 @@ impl CertifySpec {
             backup_weibull_beta,
             common_cause_mtbf_hours,
             requirement_per_hour,
+            inspection_interval_flights,
         } = self.architecture;
         let options = Options {
             grid_points: self.analysis.grid_points,
@@ -262,6 +266,7 @@ impl CertifySpec {
                 backup: Actuator { mtbf_hours: backup_mtbf_hours, weibull_beta: backup_weibull_beta },
                 common_cause_mtbf_hours,
                 requirement_per_hour,
+                inspection_interval_flights,
             },
             options,
         )

@@ -35,6 +35,7 @@ fn problem(model: ResidualModel, fault: FaultSignal, n0: u64, hours: f64, mtbf: 
             backup: Actuator { mtbf_hours: mtbf.1, weibull_beta: None },
             common_cause_mtbf_hours: None,
             requirement_per_hour: Some(1e-6),
+            inspection_interval_flights: None,
         },
         Options::default(),
     )
@@ -141,7 +142,7 @@ proptest! {
             model.clone(),
             FaultSignal::Bias { size },
             Timing { rate_hz: 100.0, hours: 0.01, n0 },
-            Duplex { primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, common_cause_mtbf_hours: None, requirement_per_hour: None },
+            Duplex { primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, common_cause_mtbf_hours: None, requirement_per_hour: None, inspection_interval_flights: None },
         options,
         ).unwrap();
         let threshold = t_over_sd * p.nominal_sd();
@@ -196,6 +197,7 @@ fn bad_inputs_are_named() {
                 backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
                 common_cause_mtbf_hours: None,
                 requirement_per_hour: req,
+                inspection_interval_flights: None,
             },
             Options::default(),
         )
@@ -223,6 +225,7 @@ fn common_cause_matches_the_correlated_analysis_on_its_joint_table() {
         backup: Actuator { mtbf_hours: 0.08, weibull_beta: None },
         common_cause_mtbf_hours: Some(0.2),
         requirement_per_hour: None,
+        inspection_interval_flights: None,
     };
     let p = Problem::new(
         static_residual(1.0),
@@ -275,6 +278,7 @@ fn weibull_with_shape_one_is_the_geometric_law() {
             backup: Actuator { mtbf_hours: 0.7, weibull_beta: beta },
             common_cause_mtbf_hours: None,
             requirement_per_hour: None,
+            inspection_interval_flights: None,
         };
         let p = Problem::new(
             ResidualModel::new(ar1, &[]).unwrap(),

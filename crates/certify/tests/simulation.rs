@@ -35,6 +35,7 @@ fn exact_p_system_agrees_with_a_simulation_of_the_duplex_system() {
             backup: Actuator { mtbf_hours: mtbf2, weibull_beta: None },
             common_cause_mtbf_hours: None,
             requirement_per_hour: None,
+            inspection_interval_flights: None,
         },
         Options::default(),
     )

@@ -23,6 +23,7 @@ fn problem(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, size: f64) -> Pro
             backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None },
             common_cause_mtbf_hours: None,
             requirement_per_hour: Some(1e-5),
+            inspection_interval_flights: None,
         },
         Options::default(),
     )

@@ -87,10 +87,12 @@ pub fn missed_detection_figure(points: &[(f64, f64)], kind: &str, title: &str) -
     }
 }
 
-/// A certification's N-step false alarm and P_S,N against the threshold,
-/// with the requirement (per window) and the chosen threshold.
+/// A certification's N-step false alarm and its objective (`objective`
+/// names it: P_S,N, or the average per flight over an inspection interval)
+/// against the threshold, with the requirement (per window) and the chosen threshold.
 pub fn threshold_figure(
     sweep: &[(f64, f64, f64)],
+    objective: &str,
     kinds: (&str, &str),
     requirement: Option<f64>,
     chosen: (f64, f64),
@@ -101,7 +103,7 @@ pub fn threshold_figure(
     let floor = sweep.iter().map(|p| p.2).chain(requirement).filter(|v| *v > 0.0).fold(f64::INFINITY, f64::min) / 1e3;
     let mut series = vec![
         Series {
-            name: format!("P_S,N ({})", kinds.1),
+            name: format!("{objective} ({})", kinds.1),
             points: sweep.iter().filter(|p| p.2 > 0.0).map(|p| (p.0, p.2)).collect(),
             color: 0,
             stroke: Stroke::Solid,

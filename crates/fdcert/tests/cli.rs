@@ -650,7 +650,41 @@ fn duplex_takes_weibull_laws_and_a_common_cause_shock() {
     // The geometric-only outputs are refused rather than silently wrong.
     let out = fdcert(&["duplex", "--weibull-beta", "1.5", "--out", "/tmp/never"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("assume geometric laws"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("one window with geometric laws"));
+}
+
+/// An inspection interval: the average per flight hour over 100 one-hour
+/// flights against the chain's closed form in mpmath
+/// (testdata/reliability/inspection.json, the paper's example at H/σ = 5.03),
+/// and the spec form through `certify`.
+#[test]
+fn duplex_and_certify_average_over_an_inspection_interval() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../testdata/reliability/inspection.json");
+    let reference: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let case = &reference["window"][0];
+    assert_eq!((case["threshold"].as_f64(), case["flights"].as_u64()), (Some(5.03), Some(100)));
+    let want = case["expect"]["average_per_flight"][0].as_f64().unwrap();
+    let doc = duplex_json(&["--threshold", "5.03", "--inspection-interval-flights", "100"]);
+    let got = doc["inspection_interval"]["average_per_flight_hour"].as_f64().unwrap();
+    assert!((got / want - 1.0).abs() < 1e-12, "{got:e} vs mpmath {want:e}");
+    assert!(
+        (doc["inspection_interval"]["first_flight"].as_f64().unwrap() / doc["p_system"].as_f64().unwrap() - 1.0).abs()
+            < 1e-14
+    );
+    let out = fdcert(&["certify", &example("certify_inspection.toml"), "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let cert: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((cert["p_per_hour"].as_f64().unwrap() / want - 1.0).abs() < 1e-12);
+    assert_eq!(cert["verdict"]["verdict"], "fails");
+    for (args, key) in [
+        (&["duplex", "--inspection-interval-flights", "0"][..], "--inspection-interval-flights"),
+        (&["duplex", "--inspection-interval-flights", "10", "--weibull-beta", "2"][..], "inspection_interval_flights"),
+    ] {
+        let out = fdcert(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(key) && err.lines().count() == 1, "{args:?}: {err}");
+    }
 }
 
 #[test]

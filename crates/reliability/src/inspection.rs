@@ -137,8 +137,9 @@ impl Flight {
     }
 
     /// The flight of a window analysis without a shock: q̂1, q̂2 and their
-    /// complements from the laws, P[M_N] as in [`crate::exact_sum`] (O(N)),
-    /// P̂_F and its complement from the FDI metrics.
+    /// complements from the laws, P̂_F and its complement from the FDI
+    /// metrics, P[M_N] by [`crate::closed_form`] for IID decisions (O(log N))
+    /// and by [`crate::exact_sum`] otherwise (O(N)).
     ///
     /// # Errors
     /// A law that is not geometric (the chain needs memoryless failure
@@ -154,7 +155,14 @@ impl Flight {
                 return Err(ReliabilityError::NotMemoryless { what });
             }
         }
-        let missed = crate::exact_sum(primary, backup, fdi)?.missed_detection;
+        let missed = match (fdi, primary.per_frame_q(), backup.per_frame_q()) {
+            (FdiPerformance::Iid { single, n0, n }, Some(q1), Some(q2))
+                if primary.horizon() == *n && backup.horizon() == *n =>
+            {
+                crate::closed_form(q1, q2, single.p_f, single.p_d, *n0, *n)?.missed_detection
+            }
+            _ => crate::exact_sum(primary, backup, fdi)?.missed_detection,
+        };
         let flight = Flight::new(primary.fails_within(), backup.fails_within(), missed, fdi.false_alarm(), 0.0)?;
         Ok(Flight {
             complements: Complements {

@@ -88,6 +88,13 @@ fn one_flight_is_the_window_analysis() {
     assert!((one.expected_failures / p - 1.0).abs() < 1e-15, "{:e} vs {p:e}", one.expected_failures);
     assert_eq!(one.first_flight, one.last_flight);
     assert_eq!(one.latent_at_last, 0.0);
+    // The same metrics as a table take the O(N) sum instead of the closed form.
+    let table = FdiPerformance::tabulated(fdi.false_alarm(), (1..=500).map(|k| fdi.missed(k)).collect()).unwrap();
+    let (closed, summed) = (
+        latent_interval(&Flight::from_window(&law, &backup, &fdi).unwrap(), 50).unwrap(),
+        latent_interval(&Flight::from_window(&law, &backup, &table).unwrap(), 50).unwrap(),
+    );
+    assert!((closed.expected_failures / summed.expected_failures - 1.0).abs() < 1e-13);
 }
 
 /// The duplex model of one inspection interval with IID decisions.

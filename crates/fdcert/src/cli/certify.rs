@@ -9,6 +9,7 @@ use fdcert_certify::{
     BATCH, Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation,
     ValidationOptions, ValidationPart, Verdict, merge_validation, validate_observed, validate_shard, validation_work,
 };
+use fdcert_reliability::IntervalTerms;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -253,6 +254,9 @@ pub(super) fn document(o: &Outcome) -> Value {
     if m.missed_detection.rel_error.is_finite() {
         doc["missed_detection"]["rel_error"] = json!(m.missed_detection.rel_error);
     }
+    if let Some(t) = &at.interval {
+        doc["inspection_interval"] = interval_json(t, &at.p_per_hour);
+    }
     if let (Some(r), Some(v)) = (o.problem.requirement_per_hour(), &at.verdict) {
         doc["requirement_per_hour"] = json!(r);
         doc["verdict"] = verdict_json(v);
@@ -413,8 +417,10 @@ pub(super) fn table(o: &Outcome) -> String {
     let _ = writeln!(s, "  {:<44} {:.6e}", "false alarm, backup fails (term 2)", at.terms.false_alarm_backup_fails);
     let _ = writeln!(s, "  {:<44} {:.6e}", "missed detection, backup healthy (term 3)", at.terms.missed_backup_healthy);
     row(&mut s, "P_S,N over the window", &at.p_system);
-    if t.hours != 1.0 {
-        row(&mut s, "P_S,N per hour (window / hours)", &at.p_per_hour);
+    match &at.interval {
+        Some(i) => interval_rows(&mut s, i, &at.p_per_hour),
+        None if t.hours != 1.0 => row(&mut s, "P_S,N per hour (window / hours)", &at.p_per_hour),
+        None => {}
     }
     if let (Some(r), Some(v)) = (o.problem.requirement_per_hour(), &at.verdict) {
         let _ = writeln!(s, "  requirement {r:e} per hour: {}", v.describe());
@@ -422,12 +428,59 @@ pub(super) fn table(o: &Outcome) -> String {
     if let Some(d) = &o.design {
         let _ = writeln!(
             s,
-            "  threshold search on [{:.4}, {:.4}]: P_S,N within 1.01 of its minimum for H in [{:.4}, {:.4}]",
-            d.searched.0, d.searched.1, d.flat_interval.0, d.flat_interval.1
+            "  threshold search on [{:.4}, {:.4}]: {} within 1.01 of its minimum for H in [{:.4}, {:.4}]",
+            d.searched.0,
+            d.searched.1,
+            if at.interval.is_some() { "the interval's average" } else { "P_S,N" },
+            d.flat_interval.0,
+            d.flat_interval.1
         );
     }
     if let Some(v) = &o.validation {
         validation_table(&mut s, v, at);
     }
     s
+}
+
+/// The inspection interval's terms in the JSON document.
+pub(super) fn interval_json(t: &IntervalTerms, per_hour: &Metric) -> serde_json::Value {
+    let mut doc = json!({
+        "flights": t.flights,
+        "expected_failures": t.expected_failures,
+        "average_per_flight": t.average_per_flight,
+        "average_per_flight_hour": per_hour.value,
+        "kind": per_hour.kind.name(),
+        "first_flight": t.first_flight,
+        "last_flight": t.last_flight,
+        "latent_at_last": t.latent_at_last,
+    });
+    if per_hour.rel_error.is_finite() {
+        doc["rel_error"] = json!(per_hour.rel_error);
+    }
+    doc
+}
+
+/// The inspection interval's rows of the text table.
+pub(super) fn interval_rows(s: &mut String, t: &IntervalTerms, per_hour: &Metric) {
+    use std::fmt::Write;
+    let m = t.flights;
+    let _ = writeln!(s, "  inspection every {m} flights (a backup failure without a switch stays latent until then):");
+    let rows = [
+        ("first flight (both units healthy) = P_S,N", t.first_flight),
+        ("last flight before the inspection", t.last_flight),
+        ("backup latently failed at the last flight", t.latent_at_last),
+        ("expected failures over the interval", t.expected_failures),
+        ("average per flight", t.average_per_flight),
+    ];
+    for (name, v) in rows {
+        let _ = writeln!(s, "    {name:<42} {v:.6e}");
+    }
+    let _ = writeln!(
+        s,
+        "  {:<44} {:<30} {:<12} {}",
+        "average per flight hour",
+        with_band(per_hour),
+        per_hour.kind.name(),
+        per_hour.method
+    );
 }

@@ -60,21 +60,26 @@ pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
     let hs: Vec<f64> = (0..SWEEP_POINTS).map(|i| lo + (hi - lo) * i as f64 / (SWEEP_POINTS - 1) as f64).collect();
     let sweep: Vec<(f64, f64, f64)> = hs
         .par_iter()
-        .filter_map(|&h| o.problem.certify(h).ok().map(|c| (h, c.metrics.false_alarm.value, c.p_system.value)))
+        .filter_map(|&h| o.problem.certify(h).ok().map(|c| (h, c.metrics.false_alarm.value, c.objective())))
         .collect();
+    let (column, objective) = match at.interval {
+        Some(t) => ("average_per_flight", format!("average per flight over {} flights", t.flights)),
+        None => ("p_system", "P_S,N".to_string()),
+    };
     write_csv(
         &dir.join("threshold_sweep.csv"),
-        &["threshold", "false_alarm", "p_system"],
+        &["threshold", "false_alarm", column],
         &sweep.iter().map(|p| vec![p.0, p.1, p.2]).collect::<Vec<_>>(),
     )
     .map_err(out)?;
     let window_requirement = o.problem.requirement_per_hour().map(|r| r * o.problem.timing().hours);
     threshold_figure(
         &sweep,
+        &objective,
         (at.metrics.false_alarm.kind.name(), at.p_system.kind.name()),
         window_requirement,
-        (at.threshold, at.p_system.value),
-        "N-step false alarm and P_S,N over the window against the threshold",
+        (at.threshold, at.objective()),
+        &format!("N-step false alarm and {objective} against the threshold"),
     )
     .write(dir, "threshold_sweep")
     .map_err(out)?;
@@ -113,6 +118,14 @@ fn rows(o: &Outcome) -> Vec<[String; 4]> {
             at.p_system.method.clone(),
         ],
     ];
+    if at.interval.is_some() {
+        rows.push([
+            "average per flight hour over the inspection interval".into(),
+            with_band(&at.p_per_hour),
+            at.p_per_hour.kind.name().into(),
+            at.p_per_hour.method.clone(),
+        ]);
+    }
     if let Some(v) = &o.validation {
         for (name, e, against) in [
             ("validation: false alarm", &v.false_alarm, Some(&m.false_alarm)),

@@ -47,6 +47,11 @@ pub struct DuplexArgs {
     /// Correlated failures: a common-cause shock that fails both actuators at once, with this MTBF, hours.
     #[arg(long, value_parser = positive)]
     common_cause_mtbf_hours: Option<f64>,
+    /// Flights (each the window of --hours) between inspections that find a latent backup failure: the
+    /// requirement's per-hour probability becomes the average per flight hour over the interval, and the
+    /// threshold is optimised for it (geometric laws only).
+    #[arg(long, value_name = "FLIGHTS", value_parser = super::count_from_1)]
+    inspection_interval_flights: Option<u64>,
     /// Validate by importance sampling with at most this many samples per estimator (as `certify --validate`).
     #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
     validate: Option<u64>,
@@ -67,7 +72,11 @@ fn input(e: ReliabilityError) -> CliError {
 
 /// Runs the analysis and prints it.
 pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
-    if args.weibull_beta.is_some() || args.backup_weibull_beta.is_some() || args.common_cause_mtbf_hours.is_some() {
+    if args.weibull_beta.is_some()
+        || args.backup_weibull_beta.is_some()
+        || args.common_cause_mtbf_hours.is_some()
+        || args.inspection_interval_flights.is_some()
+    {
         return run_general(args);
     }
     let example = DuplexExample {
@@ -292,6 +301,7 @@ fn static_problem(args: &DuplexArgs) -> Result<fdcert_certify::Problem, CliError
             },
             common_cause_mtbf_hours: args.common_cause_mtbf_hours,
             requirement_per_hour: None,
+            inspection_interval_flights: args.inspection_interval_flights,
         },
         Options::default(),
     )
@@ -312,16 +322,18 @@ fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certifica
     Ok(Some((validate_observed(&problem, h, &options, Some(&report)).map_err(bad)?, at)))
 }
 
-/// Discrete Weibull laws or a common-cause shock: P_S,N by eq. (16) with those
-/// laws (Hu & Seiler 2015, Appendix A for the shock), through the certify
-/// chain with the static residual.  The closed form (22)-(24), its
+/// Discrete Weibull laws, a common-cause shock or an inspection interval:
+/// P_S,N by eq. (16) with those laws (Hu & Seiler 2015, Appendix A for the
+/// shock) and the interval's average per flight, through the certify chain
+/// with the static residual.  The closed form (22)-(24), its
 /// approximation and the triplex benchmark assume geometric laws and are not
 /// given.
 fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     if args.out.is_some() {
         return Err(CliError::Input(
-            "--out: the figures of duplex assume geometric laws; with --weibull-beta or --common-cause-mtbf-hours use \
-             fdcert certify with a static residual (examples/certify_iid.toml) and --out"
+            "--out: the figures of duplex are those of one window with geometric laws; with --weibull-beta, \
+             --common-cause-mtbf-hours or --inspection-interval-flights use fdcert certify with a static residual \
+             (examples/certify_iid.toml) and --out"
                 .into(),
         ));
     }
@@ -359,6 +371,9 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some(cc) = args.common_cause_mtbf_hours {
             doc["common_cause"] = json!({ "mtbf_hours": cc, "q_hat": at.common_cause_hat });
         }
+        if let Some(t) = &at.interval {
+            doc["inspection_interval"] = super::certify::interval_json(t, &at.p_per_hour);
+        }
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
@@ -383,9 +398,10 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
             at.common_cause_hat
         );
     }
+    let objective = if at.interval.is_some() { "the interval's average" } else { "P_S,N" };
     match flat {
         Some((lo, hi)) => println!(
-            "fault f/σ = {}, threshold H/σ = {:.4} (optimised; P_S,N within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
+            "fault f/σ = {}, threshold H/σ = {:.4} (optimised; {objective} within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
             args.f_over_sigma, at.threshold
         ),
         None => println!("fault f/σ = {}, threshold H/σ = {}", args.f_over_sigma, at.threshold),
@@ -401,6 +417,11 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     ];
     for (name, v) in rows {
         println!("  {name:<44} {:>12}", super::probability_cell(v));
+    }
+    if let Some(t) = &at.interval {
+        let mut s = String::new();
+        super::certify::interval_rows(&mut s, t, &at.p_per_hour);
+        print!("{s}");
     }
     if let Some((v, c)) = validation(args, at.threshold)? {
         let mut s = String::new();

@@ -15,7 +15,9 @@ SPEC (TOML, or JSON with a .json extension; start from examples/certify_ar1.toml
   [decision] threshold = H        |r| > H in the residual's units; or optimize = true
   [timing] rate_hz, hours, n0     N = hours·3600·rate_hz frames; n0 bad frames in a row fail the system
   [architecture] kind = \"duplex\", primary_mtbf_hours, backup_mtbf_hours; optional primary_weibull_beta,
-                                  backup_weibull_beta, common_cause_mtbf_hours, requirement_per_hour
+                                  backup_weibull_beta, common_cause_mtbf_hours, requirement_per_hour,
+                                  inspection_interval_flights (M: flights of `hours` between inspections;
+                                  the requirement then applies to the average per flight hour over them)
 docs/certify.md has every key, the methods and their accuracy.";
 
 /// `fdcert analyze --help`.
