@@ -530,10 +530,15 @@ def duplex(*, out=None, **options) -> dict:
     """``fdcert duplex``: the failure probability per window of the duplex actuator
     system of Hu & Seiler 2015 switched by a threshold test.  Options as the command's
     flags: ``mtbf_hours``, ``backup_mtbf_hours``, ``rate_hz``, ``n0``, ``hours``,
-    ``f_over_sigma``, ``threshold`` (or ``optimize=True``).
+    ``f_over_sigma``, ``threshold`` (or ``optimize=True``), ``inspection_interval_flights``
+    (the average per flight hour over that many flights, latent backup failures carried
+    from flight to flight), and the others of ``fdcert duplex --help``.
 
     >>> round(duplex(f_over_sigma=3.5, threshold=5.03)["p_system"], 10)
     0.0004116712
+    >>> doc = duplex(threshold=5.03, inspection_interval_flights=100)
+    >>> round(doc["inspection_interval"]["average_per_flight_hour"], 8)
+    0.00119138
     """
     return _command(["duplex"], out=out, **options)
 
