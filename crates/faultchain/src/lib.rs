@@ -14,6 +14,7 @@
 //! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
+//! | persistence and up-down counter decisions (exact for residuals white given the mode sequence) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
 //! | shards that merge bit-identically | [`Shard`], [`analyze_shard`], [`PartialAnalysis`], [`merge`] | eqs. (5)-(6) |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
@@ -22,6 +23,7 @@
 //! the sums run in parallel (rayon) in fixed chunks combined in a fixed
 //! order, so results are bit-identical whatever the thread count.
 
+mod decision;
 mod error;
 mod failure;
 mod metrics;
@@ -30,6 +32,7 @@ mod oracle;
 mod response;
 mod shard;
 
+pub use decision::{DecisionRule, MAX_RULE_STATES, WHITENESS_TOL, analyze_rule};
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
 pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};

@@ -1,0 +1,384 @@
+//! Decision functions beyond one threshold under the Markov fault chain,
+//! the next step Wheeler et al. name in Sec. V: an m-consecutive
+//! persistence rule and an up-down counter (the F-100 report's Sec. 5.1.3
+//! style), each driven by the exceedances e_k = I(|r_k| > ε_k).  The
+//! metrics are those of eqs. (3)-(8) with the alarm A_k of the rule in
+//! place of the single decision δ_k.
+//!
+//! # Exact where the residual is white given the mode sequence
+//! Given the failure times τ = (τ_1, …, τ_ℓ), the residual is Gaussian with
+//! mean r̂_j + Σ_i g_i(j, τ_i) and variance Q_j.  When its values at
+//! different steps are uncorrelated (the noise reaches the residual through
+//! D only, or through states the residual never sees), they are independent,
+//! and the rule's state is a Markov chain with step-j transition
+//! probabilities p_j(τ) = P(|r_j| > ε_j | τ) and 1 − p_j(τ).  So
+//! P(A_k = 1 | τ) is one forward pass of that chain, and
+//! P^TP_k = Σ_{τ: min τ_i <= k} P(τ) P(A_k = 1 | τ),
+//! P^FP_k = P(no failure by k) P(A_k = 1 | no failure),
+//! with the nominal chain shared by every tuple up to its first failure.
+//! [`analyze_rule`] checks the whiteness on the horizon and refuses a
+//! correlated residual: its rule state is not Markov, and no bound is
+//! implemented for it yet.
+
+use crate::error::FaultChainError;
+use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, p_h1};
+use crate::model::{Detector, FaultComponent, Threshold};
+use crate::response::fault_response;
+use fdcert_gauss::{CompensatedSum, prob_inside, prob_outside};
+use fdcert_linsys::Dynamics;
+use rayon::prelude::*;
+
+/// The most states a rule's chain may have.
+pub const MAX_RULE_STATES: usize = 10_000;
+
+/// Cross-correlations of the residual below this (in absolute value) count
+/// as zero in the whiteness check.
+pub const WHITENESS_TOL: f64 = 1e-12;
+
+/// How the exceedances e_k = I(|r_k| > ε_k) make the alarm A_k.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum DecisionRule {
+    /// A_k = 1 when e_j = 1 for each of the `m` steps j = k−m+1..=k (steps
+    /// before 0 count as quiet); m = 1 is the single threshold test.
+    Persistence {
+        /// Consecutive exceedances needed.
+        m: usize,
+    },
+    /// c_k = min(cap, c_{k−1} + up) after an exceedance and
+    /// max(0, c_{k−1} − down) otherwise, c_{−1} = 0; A_k = 1 while c_k >= trip.
+    UpDown {
+        /// Added per exceedance.
+        up: usize,
+        /// Taken away per quiet step.
+        down: usize,
+        /// The count at which the alarm is on.
+        trip: usize,
+        /// The largest count.
+        cap: usize,
+    },
+}
+
+/// A rule as a finite-state machine: state 0 at the start.
+struct Machine {
+    on_exceed: Vec<usize>,
+    on_quiet: Vec<usize>,
+    alarm: Vec<bool>,
+}
+
+impl DecisionRule {
+    /// Checks the parameters.
+    ///
+    /// # Errors
+    /// m = 0; up = 0 or trip = 0 (the alarm would never or always be on);
+    /// cap < trip; more than [`MAX_RULE_STATES`] states.
+    pub fn check(&self) -> Result<(), FaultChainError> {
+        let bad = |name, value: usize, expected| {
+            Err(FaultChainError::InvalidParameter { name, value: value as f64, expected })
+        };
+        match *self {
+            DecisionRule::Persistence { m } if m == 0 => bad("decision.m", m, "at least 1 step"),
+            DecisionRule::Persistence { m } if m >= MAX_RULE_STATES => bad("decision.m", m, "below 10000 steps"),
+            DecisionRule::UpDown { up, .. } if up == 0 => bad("decision.up", up, "at least 1"),
+            DecisionRule::UpDown { trip, .. } if trip == 0 => bad("decision.trip", trip, "at least 1"),
+            DecisionRule::UpDown { trip, cap, .. } if cap < trip => bad("decision.cap", cap, "at least decision.trip"),
+            DecisionRule::UpDown { cap, .. } if cap >= MAX_RULE_STATES => bad("decision.cap", cap, "below 10000"),
+            _ => Ok(()),
+        }
+    }
+
+    /// In words, for tables.
+    pub fn describe(&self) -> String {
+        match *self {
+            DecisionRule::Persistence { m } => format!("{m} consecutive exceedances"),
+            DecisionRule::UpDown { up, down, trip, cap } => {
+                format!("up-down counter (+{up} per exceedance, −{down} per quiet step, alarm at >= {trip}, cap {cap})")
+            }
+        }
+    }
+
+    fn machine(&self) -> Machine {
+        match *self {
+            // State = the current run of exceedances, capped at m.
+            DecisionRule::Persistence { m } => Machine {
+                on_exceed: (0..=m).map(|s| (s + 1).min(m)).collect(),
+                on_quiet: vec![0; m + 1],
+                alarm: (0..=m).map(|s| s == m).collect(),
+            },
+            DecisionRule::UpDown { up, down, trip, cap } => Machine {
+                on_exceed: (0..=cap).map(|c| (c + up).min(cap)).collect(),
+                on_quiet: (0..=cap).map(|c| c.saturating_sub(down)).collect(),
+                alarm: (0..=cap).map(|c| c >= trip).collect(),
+            },
+        }
+    }
+}
+
+impl Machine {
+    /// One step of the state distribution: exceedance with `p`, quiet with `q`
+    /// (each computed directly, so neither is formed as 1 minus the other).
+    fn step(&self, from: &[f64], p: f64, q: f64, to: &mut [f64]) {
+        to.iter_mut().for_each(|v| *v = 0.0);
+        for (s, &w) in from.iter().enumerate() {
+            if w != 0.0 {
+                to[self.on_exceed[s]] += w * p;
+                to[self.on_quiet[s]] += w * q;
+            }
+        }
+    }
+
+    /// (P(A = 1), P(A = 0)), each a sum of the states' probabilities.
+    fn split(&self, dist: &[f64]) -> (f64, f64) {
+        let (mut on, mut off) = (0.0, 0.0);
+        for (&w, &a) in dist.iter().zip(&self.alarm) {
+            if a { on += w } else { off += w }
+        }
+        (on, off)
+    }
+}
+
+/// The first pair of steps i < j whose residual correlation exceeds
+/// [`WHITENESS_TOL`], with it: cov(r_j, r_i) = C_j Φ(j, i+1) s_i with
+/// s_i = A_i P_i C_iᵀ + B_v,i D_v,iᵀ.  For an LTI system n lags suffice
+/// (Cayley–Hamilton); otherwise every pair up to `last` is checked.
+fn first_correlation<D: Dynamics>(
+    det: &Detector<'_, D>,
+    sd: &[f64],
+    last: usize,
+    lti: bool,
+) -> Result<Option<(usize, usize, f64)>, FaultChainError> {
+    let n = det.system.n_states();
+    let noise = det.noise.clone();
+    let mut cov = vec![0.0; n * n]; // P_i, row-major; P_0 = 0
+    for i in 0..last {
+        let s = det.system.step(i)?;
+        let (a, c) = (s.a, s.c);
+        let (bv, dv) = (s.b.subcols(noise.start, noise.len()), s.d.subcols(noise.start, noise.len()));
+        // s_i = A P C^T + B_v D_v^T.
+        let pc: Vec<f64> = (0..n).map(|r| (0..n).map(|t| cov[r * n + t] * c[(0, t)]).sum()).collect();
+        let mut v: Vec<f64> = (0..n)
+            .map(|r| {
+                (0..n).map(|t| a[(r, t)] * pc[t]).sum::<f64>()
+                    + (0..noise.len()).map(|t| bv[(r, t)] * dv[(0, t)]).sum::<f64>()
+            })
+            .collect();
+        let reach = if lti { (i + n).min(last) } else { last };
+        for j in i + 1..=reach {
+            if v.iter().all(|&x| x == 0.0) {
+                break;
+            }
+            let sj = det.system.step(j)?;
+            let corr = (0..n).map(|t| sj.c[(0, t)] * v[t]).sum::<f64>() / (sd[i] * sd[j]);
+            if corr.abs() > WHITENESS_TOL {
+                return Ok(Some((i, j, corr)));
+            }
+            v = (0..n).map(|r| (0..n).map(|t| sj.a[(r, t)] * v[t]).sum()).collect();
+        }
+        // P_{i+1} = A P A^T + B_v B_v^T.
+        let mut next = vec![0.0; n * n];
+        for r in 0..n {
+            for t in 0..n {
+                let mut acc = (0..noise.len()).map(|u| bv[(r, u)] * bv[(t, u)]).sum::<f64>();
+                for x in 0..n {
+                    for y in 0..n {
+                        acc += a[(r, x)] * cov[x * n + y] * a[(t, y)];
+                    }
+                }
+                next[r * n + t] = acc;
+            }
+        }
+        cov = next;
+    }
+    Ok(None)
+}
+
+/// The g_i(j, τ) of one component for every τ: one response shifted (LTI) or
+/// one simulation per τ (LTV), both from [`fault_response`].
+enum Responses {
+    Shift(Vec<f64>),
+    PerStart(Vec<Vec<f64>>),
+}
+
+impl Responses {
+    fn new<D: Dynamics>(
+        det: &Detector<'_, D>,
+        comp: &FaultComponent,
+        last: usize,
+        lti: bool,
+    ) -> Result<Self, FaultChainError> {
+        if lti {
+            return Ok(Responses::Shift(fault_response(det, comp, 0, last)?));
+        }
+        (1..=last).map(|t| fault_response(det, comp, t, last)).collect::<Result<_, _>>().map(Responses::PerStart)
+    }
+
+    /// g(j, τ), 0 for j < τ.
+    fn at(&self, j: usize, tau: usize) -> f64 {
+        match self {
+            _ if j < tau => 0.0,
+            Responses::Shift(h) => h[j - tau],
+            Responses::PerStart(g) => g[tau - 1][j],
+        }
+    }
+}
+
+/// The metrics of eqs. (3)-(8) for the alarm of `rule`, at the steps `at`
+/// (every step of the horizon when empty), one series per threshold.  The
+/// sum runs over every failure-time tuple with its first failure within the
+/// horizon K = the last step: O(K^ℓ) tuples, each a forward pass of the
+/// rule's chain from its first failure (O(K·S) for S states), in parallel over
+/// the first component's failure time and added in a fixed order, so the
+/// result is the same bits whatever the thread count.
+///
+/// # Errors
+/// Those of [`crate::analyze`]; a bad rule ([`DecisionRule::check`]); a
+/// residual that is not white given the mode sequence (the steps and the
+/// correlation are named).
+///
+/// # Accuracy
+/// Each exceedance and quiet probability has relative error below 1e-13
+/// (fdcert-gauss), and the chain and the sums only add and multiply
+/// non-negative numbers, so every metric is within about K·(1e-13 + 2⁻⁵²)
+/// relative of its value at the computed conditional means (tests/decision.rs:
+/// against an enumeration of every exceedance sequence, against the single
+/// threshold test of [`crate::analyze`] for m = 1, and against Monte Carlo
+/// simulation of the detector).
+pub fn analyze_rule<D: Dynamics + Sync>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    rule: &DecisionRule,
+    thresholds: &[Threshold],
+    at: &[usize],
+) -> Result<Analysis, FaultChainError> {
+    rule.check()?;
+    let plan = Plan::new(det, comps, thresholds, at, &AnalysisOptions::default())?;
+    let last = *plan.steps.last().expect("non-empty steps");
+    let lti = plan.algorithm == Algorithm::Shift;
+    if let Some((i, j, corr)) = first_correlation(det, &plan.nom.sd, last, lti)? {
+        return Err(FaultChainError::Unsupported(format!(
+            "the residual is correlated (corr(r_{j}, r_{i}) = {corr:.3e}): a persistence or counter rule is exact \
+             only for a residual that is white given the mode sequence (noise through D only, or through states \
+             the residual never sees); no bound for correlated residuals is implemented"
+        )));
+    }
+    let responses = comps.iter().map(|c| Responses::new(det, c, last, lti)).collect::<Result<Vec<_>, _>>()?;
+    let machine = rule.machine();
+    let states = machine.alarm.len();
+    let reported: Vec<Option<usize>> = {
+        let mut idx = vec![None; last + 1];
+        plan.steps.iter().enumerate().for_each(|(r, &k)| idx[k] = Some(r));
+        idx
+    };
+    let mut out = vec![Vec::with_capacity(thresholds.len()); plan.steps.len()];
+    for threshold in thresholds {
+        let eps: Vec<f64> = (0..=last).map(|j| threshold.at(j)).collect();
+        // The nominal chain after each step j (index j + 1; index 0 is the start).
+        let mut nominal = vec![vec![0.0; states]; last + 2];
+        nominal[0][0] = 1.0;
+        for j in 0..=last {
+            let (m, s) = (plan.nom.mean[j], plan.nom.sd[j]);
+            let (from, to) = nominal.split_at_mut(j + 1);
+            machine.step(&from[j], prob_outside(eps[j], m, s), prob_inside(eps[j], m, s), &mut to[0]);
+        }
+        let tuples = FailedTuples {
+            comps,
+            responses: &responses,
+            machine: &machine,
+            plan: &plan,
+            eps: &eps,
+            nominal: &nominal,
+            reported: &reported,
+        };
+        let failed = tuples.sums(last);
+        for (r, &k) in plan.steps.iter().enumerate() {
+            let (on, off) = machine.split(&nominal[k + 1]);
+            let healthy: f64 = comps.iter().map(|c| c.law.survival(k)).product();
+            let p_h1 = p_h1(comps, k);
+            let (tp, fn_) = (failed[r][0].value(), failed[r][1].value());
+            out[r].push(StepMetrics {
+                p_tn: healthy * off,
+                p_fp: healthy * on,
+                p_fn: fn_,
+                p_tp: tp,
+                p_d: if p_h1 > 0.0 { Some((tp / p_h1).min(1.0)) } else { None },
+                p_f: on,
+                error_bound: 0.0,
+            });
+        }
+    }
+    Ok(plan.analysis(comps, thresholds, out))
+}
+
+/// The failed side of the sums: every tuple with a failure within the horizon.
+struct FailedTuples<'a> {
+    comps: &'a [FaultComponent],
+    responses: &'a [Responses],
+    machine: &'a Machine,
+    plan: &'a Plan,
+    eps: &'a [f64],
+    nominal: &'a [Vec<f64>],
+    reported: &'a [Option<usize>],
+}
+
+impl FailedTuples<'_> {
+    /// Per reported step, the compensated (P^TP, P^FN) sums over all tuples,
+    /// combined over the first component's options 0..=last in that order.
+    fn sums(&self, last: usize) -> Vec<[CompensatedSum; 2]> {
+        let steps = self.plan.steps.len();
+        let parts: Vec<Vec<[CompensatedSum; 2]>> = (0..=last)
+            .into_par_iter()
+            .map(|first| {
+                let mut acc = vec![[CompensatedSum::default(); 2]; steps];
+                let mut tuple = vec![0usize; self.comps.len()];
+                tuple[0] = first;
+                self.rest(&mut tuple, 1, last, &mut acc);
+                acc
+            })
+            .collect();
+        let mut total = vec![[CompensatedSum::default(); 2]; steps];
+        for part in parts {
+            for (t, p) in total.iter_mut().zip(part) {
+                t[0].add(p[0].value());
+                t[1].add(p[1].value());
+            }
+        }
+        total
+    }
+
+    /// Enumerates components `i..` (option 0: no failure within the horizon;
+    /// option τ >= 1: fails at τ), then runs the tuple.
+    fn rest(&self, tuple: &mut [usize], i: usize, last: usize, acc: &mut [[CompensatedSum; 2]]) {
+        if i < tuple.len() {
+            for o in 0..=last {
+                tuple[i] = o;
+                self.rest(tuple, i + 1, last, acc);
+            }
+            return;
+        }
+        let Some(start) = tuple.iter().filter(|&&o| o > 0).min().copied() else { return };
+        let weight: f64 = self
+            .comps
+            .iter()
+            .zip(tuple.iter())
+            .map(|(c, &o)| if o == 0 { c.law.survival(last) } else { c.law.at(o) })
+            .product();
+        if weight == 0.0 {
+            return;
+        }
+        let states = self.machine.alarm.len();
+        let mut dist = self.nominal[start].clone();
+        let mut next = vec![0.0; states];
+        for j in start..=last {
+            let shift: f64 =
+                self.responses.iter().zip(tuple.iter()).filter(|&(_, &o)| o > 0).map(|(g, &o)| g.at(j, o)).sum();
+            let (m, s) = (self.plan.nom.mean[j] + shift, self.plan.nom.sd[j]);
+            self.machine.step(&dist, prob_outside(self.eps[j], m, s), prob_inside(self.eps[j], m, s), &mut next);
+            std::mem::swap(&mut dist, &mut next);
+            if let Some(r) = self.reported[j] {
+                let (on, off) = self.machine.split(&dist);
+                acc[r][0].add(weight * on);
+                acc[r][1].add(weight * off);
+            }
+        }
+    }
+}

@@ -1,0 +1,272 @@
+//! Persistence and up-down counter rules under the fault chain against three
+//! independent computations: an enumeration of every exceedance sequence
+//! (small horizons), the single threshold test of `analyze` (m = 1), and a
+//! Monte Carlo simulation of the detector's state-space model.
+
+use fdcert_faultchain::{
+    Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal,
+    Threshold, analyze, analyze_rule, fault_response, residual_moments,
+};
+use fdcert_gauss::{prob_inside, prob_outside};
+use fdcert_linsys::faer::Mat;
+use fdcert_linsys::{Dynamics, LtvSystem, StateSpace};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+use rand_distr::StandardNormal;
+
+mod common;
+
+/// Inputs [u, v1, v2, f1, f2]; the noise v1 reaches the residual through D
+/// only, v2 through D and a state the residual never sees: white given the
+/// mode sequence.
+fn white_lti() -> StateSpace {
+    StateSpace::new(
+        Mat::from_fn(3, 3, |i, j| [[0.9, 0.1, 0.0], [0.0, 0.8, 0.0], [0.0, 0.0, 0.5]][i][j]).as_ref(),
+        Mat::from_fn(3, 5, |i, j| {
+            [[0.2, 0.0, 0.0, 0.5, 0.0], [0.0, 0.0, 0.0, 0.2, 0.7], [0.0, 0.0, 1.0, 0.0, 0.0]][i][j]
+        })
+        .as_ref(),
+        Mat::from_fn(1, 3, |_, j| [1.0, -0.5, 0.0][j]).as_ref(),
+        Mat::from_fn(1, 5, |_, j| [0.1, 0.3, 0.2, 0.0, 1.0][j]).as_ref(),
+        0.05,
+    )
+    .unwrap()
+}
+
+/// The same with A_k varying: the superposition path of the responses.
+fn white_ltv(horizon: usize) -> LtvSystem {
+    let lti = white_lti();
+    let steps = (0..=horizon)
+        .map(|k| {
+            let w = 0.1 * (0.7 * k as f64).sin();
+            let mut a = lti.a().to_owned();
+            a[(0, 1)] += w;
+            [a, lti.b().to_owned(), lti.c().to_owned(), lti.d().to_owned()]
+        })
+        .collect();
+    LtvSystem::new(steps).unwrap()
+}
+
+fn detector<D: Dynamics>(sys: &D, horizon: usize) -> Detector<'_, D> {
+    Detector {
+        system: sys,
+        known: 0..1,
+        noise: 1..3,
+        fault: 3..5,
+        x0: vec![0.3, -0.2, 0.0],
+        known_input: Mat::from_fn(1, horizon + 1, |_, k| (0.3 * k as f64).cos()),
+    }
+}
+
+fn components(l: usize) -> Vec<FaultComponent> {
+    let all = vec![
+        FaultComponent {
+            name: "bias".into(),
+            law: FailureLaw::geometric(0.08).unwrap(),
+            signal: FaultSignal::Bias(vec![1.5, 0.0]),
+        },
+        FaultComponent {
+            name: "ramp".into(),
+            law: FailureLaw::geometric(0.12).unwrap(),
+            signal: FaultSignal::Ramp(vec![0.0, 0.3]),
+        },
+    ];
+    all.into_iter().take(l).collect()
+}
+
+const RULES: [DecisionRule; 4] = [
+    DecisionRule::Persistence { m: 1 },
+    DecisionRule::Persistence { m: 3 },
+    DecisionRule::UpDown { up: 2, down: 1, trip: 3, cap: 4 },
+    DecisionRule::UpDown { up: 1, down: 2, trip: 2, cap: 5 },
+];
+
+/// The rule applied to one exceedance sequence, as its definition reads.
+fn alarms(rule: &DecisionRule, exceed: &[bool]) -> Vec<bool> {
+    match *rule {
+        DecisionRule::Persistence { m } => {
+            (0..exceed.len()).map(|j| j + 1 >= m && exceed[j + 1 - m..=j].iter().all(|&e| e)).collect()
+        }
+        DecisionRule::UpDown { up, down, trip, cap } => {
+            let mut c = 0usize;
+            exceed
+                .iter()
+                .map(|&e| {
+                    c = if e { (c + up).min(cap) } else { c.saturating_sub(down) };
+                    c >= trip
+                })
+                .collect()
+        }
+    }
+}
+
+/// (P^TN, P^FP, P^FN, P^TP) at every step 0..=horizon by enumerating every
+/// failure-time tuple and every exceedance sequence.
+fn enumerate<D: Dynamics>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    rule: &DecisionRule,
+    eps: f64,
+) -> Vec<[f64; 4]> {
+    let horizon = det.horizon();
+    let (mean, sd) = residual_moments(det).unwrap();
+    let mut out = vec![[0.0; 4]; horizon + 1];
+    let options = horizon + 1; // 0 = not within the horizon, τ = 1..=horizon
+    for code in 0..options.pow(comps.len() as u32) {
+        let tuple: Vec<usize> = (0..comps.len()).map(|i| code / options.pow(i as u32) % options).collect();
+        let weight: f64 = comps
+            .iter()
+            .zip(&tuple)
+            .map(|(c, &o)| if o == 0 { c.law.survival(horizon) } else { c.law.at(o) })
+            .product();
+        let mut mu = mean.clone();
+        for (c, &o) in comps.iter().zip(&tuple) {
+            if o > 0 {
+                let g = fault_response(det, c, o, horizon).unwrap();
+                mu.iter_mut().zip(&g).for_each(|(m, g)| *m += g);
+            }
+        }
+        let p: Vec<f64> = (0..=horizon).map(|j| prob_outside(eps, mu[j], sd[j])).collect();
+        let q: Vec<f64> = (0..=horizon).map(|j| prob_inside(eps, mu[j], sd[j])).collect();
+        for bits in 0u32..1 << (horizon + 1) {
+            let exceed: Vec<bool> = (0..=horizon).map(|j| bits >> j & 1 == 1).collect();
+            let prob = weight * exceed.iter().enumerate().map(|(j, &e)| if e { p[j] } else { q[j] }).product::<f64>();
+            for (j, &a) in alarms(rule, &exceed).iter().enumerate() {
+                let failed = tuple.iter().any(|&o| o > 0 && o <= j);
+                out[j][2 * usize::from(failed) + usize::from(a)] += prob;
+            }
+        }
+    }
+    out
+}
+
+fn metrics(a: &Analysis, j: usize) -> Vec<[f64; 4]> {
+    a.thresholds[j].steps.iter().map(|s| [s.p_tn, s.p_fp, s.p_fn, s.p_tp]).collect()
+}
+
+fn assert_close(got: &[[f64; 4]], want: &[[f64; 4]], tol: f64, what: &str) {
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        for (i, (&x, &y)) in g.iter().zip(w).enumerate() {
+            let err = (x - y).abs() / y.abs().max(1e-300);
+            assert!(err <= tol || (x - y).abs() < 1e-300, "{what}: step {k} metric {i}: {x:e} vs {y:e} ({err:e})");
+        }
+    }
+}
+
+#[test]
+fn every_rule_matches_the_enumeration_of_exceedance_sequences() {
+    const HORIZON: usize = 8;
+    let (lti, ltv) = (white_lti(), white_ltv(HORIZON));
+    for l in [1, 2] {
+        let comps = components(l);
+        for rule in &RULES {
+            for eps in [0.4, 1.2] {
+                let want = enumerate(&detector(&lti, HORIZON), &comps, rule, eps);
+                let got =
+                    analyze_rule(&detector(&lti, HORIZON), &comps, rule, &[Threshold::Constant(eps)], &[]).unwrap();
+                assert_close(&metrics(&got, 0), &want, 1e-12, &format!("LTI ℓ = {l} {rule:?} ε = {eps}"));
+                let want = enumerate(&detector(&ltv, HORIZON), &comps, rule, eps);
+                let got =
+                    analyze_rule(&detector(&ltv, HORIZON), &comps, rule, &[Threshold::Constant(eps)], &[]).unwrap();
+                assert_close(&metrics(&got, 0), &want, 1e-12, &format!("LTV ℓ = {l} {rule:?} ε = {eps}"));
+            }
+        }
+    }
+}
+
+#[test]
+fn one_step_persistence_is_the_threshold_test() {
+    const HORIZON: usize = 80;
+    let sys = white_lti();
+    let det = detector(&sys, HORIZON);
+    let comps = components(2);
+    let thresholds =
+        [Threshold::Constant(0.9), Threshold::Sequence((0..=HORIZON).map(|k| 0.5 + 0.02 * k as f64).collect())];
+    let at = [0, 1, 5, 20, 79, 80];
+    let single = analyze(&det, &comps, &thresholds, &at, &AnalysisOptions::default()).unwrap();
+    let rule = analyze_rule(&det, &comps, &DecisionRule::Persistence { m: 1 }, &thresholds, &at).unwrap();
+    assert_eq!(rule.k, single.k);
+    for j in 0..thresholds.len() {
+        assert_close(&metrics(&rule, j), &metrics(&single, j), 1e-13, "m = 1 vs analyze");
+    }
+}
+
+/// The detector simulated with noise and sampled failure times (ChaCha20,
+/// fixed seed): P^TP and P^FP within 4.5 binomial standard errors.
+#[test]
+fn monte_carlo_simulation_of_the_detector_agrees() {
+    const HORIZON: usize = 30;
+    const RUNS: usize = 40_000;
+    let sys = white_lti();
+    let det = detector(&sys, HORIZON);
+    let comps = components(2);
+    let eps = 0.8;
+    let at = [5, 12, 30];
+    let mut rng = ChaCha20Rng::seed_from_u64(18);
+    for rule in &RULES[1..] {
+        let exact = analyze_rule(&det, &comps, rule, &[Threshold::Constant(eps)], &at).unwrap();
+        let mut counts = vec![[0usize; 2]; at.len()];
+        for _ in 0..RUNS {
+            let taus: Vec<usize> =
+                [0.08, 0.12].iter().map(|&q| (1..).find(|_| rng.random::<f64>() < q).unwrap()).collect();
+            let mut x = det.x0.clone();
+            let mut exceed = Vec::with_capacity(HORIZON + 1);
+            for j in 0..=HORIZON {
+                let mut input =
+                    [det.known_input[(0, j)], rng.sample(StandardNormal), rng.sample(StandardNormal), 0.0, 0.0];
+                for (c, &t) in comps.iter().zip(&taus) {
+                    if j >= t {
+                        let mut lam = [0.0; 2];
+                        c.signal.value_into(j - t, &mut lam);
+                        input[3] += lam[0];
+                        input[4] += lam[1];
+                    }
+                }
+                let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
+                let r: f64 =
+                    (0..3).map(|t| c[(0, t)] * x[t]).sum::<f64>() + (0..5).map(|t| d[(0, t)] * input[t]).sum::<f64>();
+                exceed.push(r.abs() > eps);
+                x = (0..3)
+                    .map(|i| {
+                        (0..3).map(|t| a[(i, t)] * x[t]).sum::<f64>()
+                            + (0..5).map(|t| b[(i, t)] * input[t]).sum::<f64>()
+                    })
+                    .collect();
+            }
+            let alarm = alarms(rule, &exceed);
+            for (slot, &k) in counts.iter_mut().zip(&at) {
+                if alarm[k] {
+                    slot[usize::from(taus.iter().any(|&t| t <= k))] += 1;
+                }
+            }
+        }
+        for (r, &k) in at.iter().enumerate() {
+            let s = exact.thresholds[0].steps[r];
+            for (p, n) in [(s.p_fp, counts[r][0]), (s.p_tp, counts[r][1])] {
+                let est = n as f64 / RUNS as f64;
+                let se = (p * (1.0 - p) / RUNS as f64).sqrt();
+                assert!((est - p).abs() <= 4.5 * se + 1.0 / RUNS as f64, "{rule:?} k = {k}: Monte Carlo {est} vs {p}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_correlated_residual_and_bad_rules_are_refused() {
+    const HORIZON: usize = 10;
+    let ltv = common::two_state_ltv(HORIZON, 1.0); // noise through B: correlated
+    let det = Detector { x0: vec![0.0, 0.0], ..detector(&ltv, HORIZON) };
+    let e = analyze_rule(&det, &components(1), &RULES[1], &[Threshold::Constant(1.0)], &[]).unwrap_err();
+    assert!(matches!(&e, FaultChainError::Unsupported(m) if m.contains("correlated")), "{e}");
+    let sys = white_lti();
+    let det = detector(&sys, HORIZON);
+    for (rule, name) in [
+        (DecisionRule::Persistence { m: 0 }, "decision.m"),
+        (DecisionRule::UpDown { up: 0, down: 1, trip: 1, cap: 1 }, "decision.up"),
+        (DecisionRule::UpDown { up: 1, down: 1, trip: 0, cap: 1 }, "decision.trip"),
+        (DecisionRule::UpDown { up: 1, down: 1, trip: 3, cap: 2 }, "decision.cap"),
+    ] {
+        let e = analyze_rule(&det, &components(1), &rule, &[Threshold::Constant(1.0)], &[]).unwrap_err();
+        assert!(matches!(e, FaultChainError::InvalidParameter { name: n, .. } if n == name), "{rule:?}: {e}");
+    }
+}
