@@ -97,6 +97,14 @@ impl DecisionRule {
         }
     }
 
+    /// The number of states of the rule's chain.
+    pub fn states(&self) -> usize {
+        match *self {
+            DecisionRule::Persistence { m } => m + 1,
+            DecisionRule::UpDown { cap, .. } => cap + 1,
+        }
+    }
+
     fn machine(&self) -> Machine {
         match *self {
             // State = the current run of exceedances, capped at m.

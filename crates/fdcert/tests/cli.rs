@@ -703,3 +703,37 @@ fn duplex_validates_by_importance_sampling() {
         assert!(lo <= p && p <= hi, "{extra:?}: {p} outside [{lo}, {hi}]");
     }
 }
+
+/// A persistence rule from the spec: at steady state the nominal residual
+/// is 0.3 v, so P^F is the probability of three exceedances in a row,
+/// P(|0.3 v| > 0.6)³, from the normal tail.
+#[test]
+fn analyze_takes_a_persistence_rule() {
+    let out = fdcert(&["analyze", &example("persistence.toml"), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["decision"], "3 consecutive exceedances");
+    let p_f = doc["thresholds"][0]["p_f"].as_array().unwrap();
+    let single = fdcert_gauss::prob_outside(0.6, 0.0, 0.3);
+    let last = p_f.last().unwrap().as_f64().unwrap();
+    assert!((last / single.powi(3) - 1.0).abs() < 1e-13, "{last:e} vs {:e}", single.powi(3));
+    assert_eq!(p_f[0].as_f64(), Some(0.0)); // three steps are needed
+    let text = String::from_utf8_lossy(&fdcert(&["analyze", &example("persistence.toml")]).stdout).to_string();
+    assert!(text.contains("alarm A_k: 3 consecutive exceedances"), "{text}");
+    // A residual with process noise is correlated: refused, one line, exit 2.
+    let spec = std::fs::read_to_string(example("plant_filter.toml")).unwrap();
+    let dir = std::env::temp_dir().join(format!("fdcert-decision-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, extra, needle) in [
+        ("correlated.toml", "[decision]\nkind = \"up-down\"\nup = 1\ndown = 1\ntrip = 2\ncap = 3\n", "correlated"),
+        ("bounded.toml", "bound = 1e-9\n[decision]\nkind = \"persistence\"\nm = 2\n", "remove bound"),
+    ] {
+        let path = dir.join(name);
+        let (head, tail) = spec.split_at(spec.find("[model]").unwrap());
+        std::fs::write(&path, format!("{head}{extra}{tail}")).unwrap();
+        let out = fdcert(&["analyze", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(needle) && err.lines().count() == 1, "{name}: {err}");
+    }
+}

@@ -6,8 +6,8 @@ use crate::examples::pitot::{Discretization, PitotExample};
 use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
-    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, PartialAnalysis,
-    Precision, Shard, Threshold, analyze, analyze_shard, combined_system,
+    Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
+    PartialAnalysis, Precision, Shard, Threshold, analyze, analyze_rule, analyze_shard, combined_system,
 };
 use fdcert_linsys::faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -54,6 +54,9 @@ pub(super) struct Context {
     pub components: usize,
     /// Steps chosen with `--at`: drawn as points, not joined by lines.
     pub chosen_steps: bool,
+    /// The decision rule in words, when it is not the single threshold test.
+    #[serde(default)]
+    pub decision: Option<String>,
 }
 
 /// The partial document of `analyze --shard`.
@@ -179,6 +182,9 @@ struct AnalyzeSpec {
     /// A bound on every metric (bounded mode); exact when absent.
     #[serde(default)]
     bound: Option<f64>,
+    /// A persistence or up-down counter rule on the exceedances; the single threshold test when absent.
+    #[serde(default)]
+    decision: Option<DecisionRule>,
     model: ModelSpec,
     components: Vec<ComponentSpec>,
 }
@@ -206,6 +212,8 @@ fn input(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
 struct Cost {
     algorithm: Algorithm,
     bounded: bool,
+    /// The states of a decision rule's chain (a rule other than the threshold test).
+    rule_states: Option<usize>,
     components: usize,
     thresholds: usize,
     states: usize,
@@ -229,8 +237,12 @@ impl Cost {
                 _ => k1.powi(l),
             }
         };
-        let sums: f64 = steps.iter().map(|&k| per_step(k)).sum::<f64>() * self.thresholds as f64;
         let last = steps.last().map_or(0.0, |&k| k as f64 + 1.0);
+        if let Some(states) = self.rule_states {
+            // Every tuple's forward pass over the horizon, and the whiteness check's lags.
+            return last.powi(l) * last * states as f64 * self.thresholds as f64 + last * last * n2;
+        }
+        let sums: f64 = steps.iter().map(|&k| per_step(k)).sum::<f64>() * self.thresholds as f64;
         let running = if self.algorithm == Algorithm::Superposition {
             self.components as f64 * last * last / 2.0 * n2
         } else {
@@ -274,6 +286,16 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         Some(tol) => Precision::Bounded { tol },
         None => Precision::Exact,
     };
+    if let Some(rule) = &spec.decision {
+        rule.check().map_err(|e| bad(e.to_string()))?;
+        if spec.bound.is_some() || algorithm != Algorithm::Auto || a.shard.is_some() {
+            return Err(bad(
+                "[decision]: a persistence or counter rule runs its own exact sums; remove bound and algorithm, \
+                 and run it without --shard"
+                    .into(),
+            ));
+        }
+    }
     // The sample time, for failure laws given by their MTTF.
     let model_dt = match &spec.model {
         ModelSpec::Lti { system, .. } => system.dt,
@@ -330,6 +352,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             (a, _) => a,
         },
         bounded: spec.bound.is_some(),
+        rule_states: spec.decision.map(|r| r.states()),
         components: components.len(),
         thresholds: thresholds.len(),
         states: match &spec.model {
@@ -363,7 +386,8 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = sums(&det, &components, &thresholds, &steps, &options, a.shard).map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
+                .map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
         }
         ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input } => {
@@ -388,7 +412,8 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = sums(&det, &components, &thresholds, &steps, &options, a.shard).map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
+                .map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time plant and filter)".to_string())
         }
         ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
@@ -410,8 +435,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 ..crate::examples::pitot::PAPER
             };
             let model = ex.model(spec.horizon).map_err(|e| bad(e.to_string()))?;
-            let r = sums(&model.detector(), &components, &thresholds, &steps, &options, a.shard)
-                .map_err(|e| bad(e.to_string()))?;
+            let r =
+                sums(&model.detector(), &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
+                    .map_err(|e| bad(e.to_string()))?;
             (r, *dt, disc.name().to_string())
         }
     };
@@ -422,6 +448,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         dt,
         components: components.len(),
         chosen_steps: a.at.is_some(),
+        decision: spec.decision.map(|r| r.describe()),
     };
     match result {
         Sums::Whole(result) => show(&context, &result, a.json, a.out.as_deref()),
@@ -441,14 +468,16 @@ enum Sums {
 fn sums<D: fdcert_linsys::Dynamics + Sync>(
     det: &Detector<'_, D>,
     components: &[FaultComponent],
+    decision: Option<&DecisionRule>,
     thresholds: &[Threshold],
     steps: &[usize],
     options: &AnalysisOptions<'_>,
     shard: Option<Shard>,
 ) -> Result<Sums, fdcert_faultchain::FaultChainError> {
-    Ok(match shard {
-        None => Sums::Whole(analyze(det, components, thresholds, steps, options)?),
-        Some(s) => Sums::Part(analyze_shard(det, components, thresholds, steps, options, s)?),
+    Ok(match (decision, shard) {
+        (Some(rule), _) => Sums::Whole(analyze_rule(det, components, rule, thresholds, steps)?),
+        (None, None) => Sums::Whole(analyze(det, components, thresholds, steps, options)?),
+        (None, Some(s)) => Sums::Part(analyze_shard(det, components, thresholds, steps, options, s)?),
     })
 }
 
@@ -475,6 +504,7 @@ pub(super) fn show(
             "algorithm": result.algorithm.name(),
             "discretization": discretization,
             "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
+            "decision": context.decision.as_deref().unwrap_or("threshold test |r_k| > ε_k"),
             "thresholds": result.thresholds.iter().map(|s| json!({
                 // A constant ε, or ε_k at the reported steps.
                 "eps": match &s.threshold {
@@ -514,6 +544,9 @@ pub(super) fn show(
             plural(result.k.len(), "step", "steps"),
             bound.map_or(String::new(), |b| format!(", bounded: every number within {b:e}"))
         );
+        if let Some(rule) = &context.decision {
+            println!("  alarm A_k: {rule} of |r_k| > ε_k (P^FP, P^TP, P^D, P^F are of the alarm)");
+        }
         // A probability as a table cell: 0 and 1 plainly, below a bounded run's resolution as "< bound".
         let cell = |p: f64| -> String {
             match bound {
