@@ -5,10 +5,18 @@
 //! votes for it, and the alarm is cleared when every verify SPRT accepts no
 //! failure.  Between the two, the hypotheses not yet excluded form the
 //! ambiguity set.
+//!
+//! By default the SPRTs start at the trigger sample.  With
+//! [`TwoLevel::with_lookback`] they start L samples earlier: at the trigger
+//! they first run over the L residual vectors before it (kept in a ring),
+//! so a failure that began within the trigger's monitoring window counts
+//! from its start (Sec. 5.1.3: the second-level tests may begin "at the
+//! initial point in the monitoring data window").
 
 use crate::error::DetectError;
 use crate::sprt::{Sprt, SprtOutcome};
 use crate::wssr::WssrTrigger;
+use std::collections::VecDeque;
 
 /// A hypothesis: 0 = no failure, i >= 1 = a bias of sensor i.
 pub type Hypothesis = usize;
@@ -51,6 +59,8 @@ pub struct TwoLevel {
     sensors: usize,
     phase: Phase,
     step: usize,
+    lookback: usize,
+    history: VecDeque<Vec<f64>>,
 }
 
 impl TwoLevel {
@@ -72,7 +82,49 @@ impl TwoLevel {
             }
         }
         let votes = vec![None; tests.len()];
-        Ok(TwoLevel { triggers, tests, votes, sensors, phase: Phase::Monitoring, step: 0 })
+        Ok(TwoLevel {
+            triggers,
+            tests,
+            votes,
+            sensors,
+            phase: Phase::Monitoring,
+            step: 0,
+            lookback: 0,
+            history: VecDeque::new(),
+        })
+    }
+
+    /// The same logic whose SPRTs, at a trigger, start `samples` samples
+    /// before it (0: at the trigger sample, the default); fewer at the start
+    /// of the run, when fewer samples exist.
+    pub fn with_lookback(self, samples: usize) -> Self {
+        TwoLevel { lookback: samples, history: VecDeque::with_capacity(samples), ..self }
+    }
+
+    /// Votes of the untriggered tests on one residual vector.
+    fn vote(&mut self, v: &[f64]) -> Result<(), DetectError> {
+        for (t, vote) in self.tests.iter_mut().zip(self.votes.iter_mut()) {
+            if vote.is_some() {
+                continue;
+            }
+            match t.sprt.step(v)? {
+                SprtOutcome::AcceptFirst => *vote = Some(t.first),
+                SprtOutcome::AcceptSecond => *vote = Some(t.second),
+                SprtOutcome::Continue => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Keeps the last `lookback` residual vectors.
+    fn remember(&mut self, v: &[f64]) {
+        if self.lookback == 0 {
+            return;
+        }
+        if self.history.len() == self.lookback {
+            self.history.pop_front();
+        }
+        self.history.push_back(v.to_vec());
     }
 
     /// The hypotheses no SPRT has voted against (all of them while monitoring).
@@ -107,6 +159,12 @@ impl TwoLevel {
     /// # Errors
     /// A residual index beyond `v`.
     pub fn step(&mut self, v: &[f64]) -> Result<Vec<FdiEvent>, DetectError> {
+        let events = self.decide(v);
+        self.remember(v);
+        events
+    }
+
+    fn decide(&mut self, v: &[f64]) -> Result<Vec<FdiEvent>, DetectError> {
         let step = self.step;
         self.step += 1;
         let mut events = Vec::new();
@@ -126,19 +184,14 @@ impl TwoLevel {
                     t.sprt.reset();
                 }
                 self.votes.iter_mut().for_each(|v| *v = None);
+                for past in std::mem::take(&mut self.history) {
+                    self.vote(&past)?;
+                    self.history.push_back(past);
+                }
             }
             Phase::Testing => {}
         }
-        for (t, vote) in self.tests.iter_mut().zip(self.votes.iter_mut()) {
-            if vote.is_some() {
-                continue;
-            }
-            match t.sprt.step(v)? {
-                SprtOutcome::AcceptFirst => *vote = Some(t.first),
-                SprtOutcome::AcceptSecond => *vote = Some(t.second),
-                SprtOutcome::Continue => {}
-            }
-        }
+        self.vote(v)?;
         // Cleared: every verify test (one side 0) voted 0.
         let verify: Vec<&Option<Hypothesis>> =
             self.tests.iter().zip(&self.votes).filter(|(t, _)| t.first == 0 || t.second == 0).map(|(_, v)| v).collect();

@@ -268,3 +268,35 @@ fn open_loop_accommodation_reproduces_a_lost_sensor() {
         x = [0.9 * x[0] + 0.1 * x[1], 0.7 * x[1]];
     }
 }
+
+/// SPRTs that start before the trigger (`with_lookback`): at the trigger
+/// they have run over the buffered samples, so the statistic is the sum of
+/// the LLR increments 2v − 2 (signature 2 against 0, unit variance) over
+/// the lookback and the trigger sample, computed here by hand.
+#[test]
+fn sprts_may_start_before_the_trigger() {
+    let one = mat![[1.0]];
+    let make = |lookback: usize| {
+        let trigger = WssrTrigger::new(vec![0], one.as_ref(), 0.0, 9.0).unwrap(); // s = v²: fires at |v| > 3
+        let sprt = Sprt::new(vec![0], &[2.0], &[0.0], one.as_ref(), (9.2, -9.2)).unwrap();
+        TwoLevel::new(vec![trigger], vec![PairTest { first: 1, second: 0, sprt }], 1).unwrap().with_lookback(lookback)
+    };
+    let samples = [0.5, 1.0, 2.0, 2.5, 3.5];
+    let run = |lookback: usize| {
+        let mut logic = make(lookback);
+        let events: Vec<Vec<FdiEvent>> = samples.iter().map(|&v| logic.step(&[v]).unwrap()).collect();
+        (events, logic.sprt_statistics()[0])
+    };
+    let llr = |vs: &[f64]| vs.iter().map(|v| 2.0 * v - 2.0).sum::<f64>();
+    // At the trigger sample only: s = 5, undecided.
+    let (events, s) = run(0);
+    assert_eq!(s, llr(&samples[4..]));
+    assert_eq!(events[4], vec![FdiEvent::Triggered { step: 4, trigger: 0 }]);
+    // From three samples earlier: s = 10 > 9.2, the failure is isolated at the trigger.
+    let (events, s) = run(3);
+    assert_eq!(s, llr(&samples[1..]));
+    assert_eq!(events[4], vec![FdiEvent::Triggered { step: 4, trigger: 0 }, FdiEvent::Isolated { step: 4, sensor: 1 }]);
+    // A lookback longer than the run so far takes what there is.
+    let (_, s) = run(50);
+    assert_eq!(s, llr(&samples));
+}

@@ -76,4 +76,5 @@ SPEC (TOML or JSON; start from examples/f100_simulate.toml):
   sensor_noise, [[failures]] time, sensor (from 1), size
   [[checks]] order, coefficients  optional kalman_gain
   [logic]                         optional: tau, wssr_threshold, sprt_threshold or sprt_error, bias_sizes,
-                                  covariance or design_ensemble with noise, diagonal_isolation";
+                                  covariance or design_ensemble with noise, diagonal_isolation,
+                                  sprt_lookback (the SPRTs start this many samples before the trigger; 0)";

@@ -64,6 +64,9 @@ struct LogicSpec {
     noise: Option<NoiseDiagonal>,
     #[serde(default = "yes")]
     diagonal_isolation: bool,
+    /// The SPRTs start this many samples before the trigger (0: at the trigger sample).
+    #[serde(default)]
+    sprt_lookback: usize,
 }
 
 fn yes() -> bool {
@@ -305,5 +308,6 @@ fn build_logic(
         sprt_thresholds: thresholds,
         diagonal_isolation: logic.diagonal_isolation,
     })
+    .map(|t| t.with_lookback(logic.sprt_lookback))
     .map_err(bad_d)
 }
