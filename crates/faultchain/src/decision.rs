@@ -16,15 +16,24 @@
 //! P^TP_k = Σ_{τ: min τ_i <= k} P(τ) P(A_k = 1 | τ),
 //! P^FP_k = P(no failure by k) P(A_k = 1 | no failure),
 //! with the nominal chain shared by every tuple up to its first failure.
-//! [`analyze_rule`] checks the whiteness on the horizon and refuses a
-//! correlated residual: its rule state is not Markov, and no bound is
-//! implemented for it yet.
+//! [`analyze_rule`] checks the whiteness on the horizon.
+//!
+//! # Bounds for a correlated residual (persistence)
+//! When the residual is correlated the rule's state is not Markov.  For the
+//! persistence rule, P(A_k = 1 | τ) is the probability that m consecutive
+//! correlated Gaussians all exceed: it is at most every adjacent pair's
+//! P(E_j ∩ E_{j+1}) (exact bivariate normal probabilities), and at least
+//! Σ_j P(E_j ∩ E_{j+1}) − Σ_{interior j} P(E_j) (Hunter's bound on the union
+//! of the complements over the chain of adjacent pairs).  For m <= 2 both
+//! are exact.  Every metric is reported as the midpoint with half the width
+//! as its error bound.  The up-down counter on a correlated residual is
+//! refused: no bound for it is implemented.
 
 use crate::error::FaultChainError;
 use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, p_h1};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::fault_response;
-use fdcert_gauss::{CompensatedSum, prob_inside, prob_outside};
+use fdcert_gauss::{CompensatedSum, bvn_upper, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -145,44 +154,27 @@ impl Machine {
     }
 }
 
-/// The first pair of steps i < j whose residual correlation exceeds
-/// [`WHITENESS_TOL`], with it: cov(r_j, r_i) = C_j Φ(j, i+1) s_i with
-/// s_i = A_i P_i C_iᵀ + B_v,i D_v,iᵀ.  For an LTI system n lags suffice
-/// (Cayley–Hamilton); otherwise every pair up to `last` is checked.
-fn first_correlation<D: Dynamics>(
-    det: &Detector<'_, D>,
-    sd: &[f64],
-    last: usize,
-    lti: bool,
-) -> Result<Option<(usize, usize, f64)>, FaultChainError> {
+/// s_i = cov(x_{i+1}, r_i) = A_i P_i C_iᵀ + B_v,i D_v,iᵀ for i = 0..last, with
+/// P_0 = 0 and P_{i+1} = A_i P_i A_iᵀ + B_v,i B_v,iᵀ: the seeds of every
+/// residual cross-covariance, cov(r_j, r_i) = C_j Φ(j, i+1) s_i for j > i.
+fn cross_covariance_seeds<D: Dynamics>(det: &Detector<'_, D>, last: usize) -> Result<Vec<Vec<f64>>, FaultChainError> {
     let n = det.system.n_states();
     let noise = det.noise.clone();
-    let mut cov = vec![0.0; n * n]; // P_i, row-major; P_0 = 0
+    let mut cov = vec![0.0; n * n]; // P_i, row-major
+    let mut seeds = Vec::with_capacity(last);
     for i in 0..last {
         let s = det.system.step(i)?;
         let (a, c) = (s.a, s.c);
         let (bv, dv) = (s.b.subcols(noise.start, noise.len()), s.d.subcols(noise.start, noise.len()));
-        // s_i = A P C^T + B_v D_v^T.
         let pc: Vec<f64> = (0..n).map(|r| (0..n).map(|t| cov[r * n + t] * c[(0, t)]).sum()).collect();
-        let mut v: Vec<f64> = (0..n)
-            .map(|r| {
-                (0..n).map(|t| a[(r, t)] * pc[t]).sum::<f64>()
-                    + (0..noise.len()).map(|t| bv[(r, t)] * dv[(0, t)]).sum::<f64>()
-            })
-            .collect();
-        let reach = if lti { (i + n).min(last) } else { last };
-        for j in i + 1..=reach {
-            if v.iter().all(|&x| x == 0.0) {
-                break;
-            }
-            let sj = det.system.step(j)?;
-            let corr = (0..n).map(|t| sj.c[(0, t)] * v[t]).sum::<f64>() / (sd[i] * sd[j]);
-            if corr.abs() > WHITENESS_TOL {
-                return Ok(Some((i, j, corr)));
-            }
-            v = (0..n).map(|r| (0..n).map(|t| sj.a[(r, t)] * v[t]).sum()).collect();
-        }
-        // P_{i+1} = A P A^T + B_v B_v^T.
+        seeds.push(
+            (0..n)
+                .map(|r| {
+                    (0..n).map(|t| a[(r, t)] * pc[t]).sum::<f64>()
+                        + (0..noise.len()).map(|t| bv[(r, t)] * dv[(0, t)]).sum::<f64>()
+                })
+                .collect(),
+        );
         let mut next = vec![0.0; n * n];
         for r in 0..n {
             for t in 0..n {
@@ -196,6 +188,34 @@ fn first_correlation<D: Dynamics>(
             }
         }
         cov = next;
+    }
+    Ok(seeds)
+}
+
+/// The first pair of steps i < j whose residual correlation exceeds
+/// [`WHITENESS_TOL`], with it.  For an LTI system n lags suffice
+/// (Cayley–Hamilton); otherwise every pair up to `last` is checked.
+fn first_correlation<D: Dynamics>(
+    det: &Detector<'_, D>,
+    sd: &[f64],
+    seeds: &[Vec<f64>],
+    lti: bool,
+) -> Result<Option<(usize, usize, f64)>, FaultChainError> {
+    let (n, last) = (det.system.n_states(), seeds.len());
+    for (i, seed) in seeds.iter().enumerate() {
+        let mut v = seed.clone();
+        let reach = if lti { (i + n).min(last) } else { last };
+        for j in i + 1..=reach {
+            if v.iter().all(|&x| x == 0.0) {
+                break;
+            }
+            let sj = det.system.step(j)?;
+            let corr = (0..n).map(|t| sj.c[(0, t)] * v[t]).sum::<f64>() / (sd[i] * sd[j]);
+            if corr.abs() > WHITENESS_TOL {
+                return Ok(Some((i, j, corr)));
+            }
+            v = (0..n).map(|r| (0..n).map(|t| sj.a[(r, t)] * v[t]).sum()).collect();
+        }
     }
     Ok(None)
 }
@@ -230,27 +250,69 @@ impl Responses {
     }
 }
 
+/// Relative accuracy allowed for each bivariate normal term of the bounds
+/// (fdcert-gauss documents 1e-12 for `bvn_upper`).
+const BVN_REL_ERROR: f64 = 1e-12;
+
+/// Rigorous bounds [L, U] on P(|r_j| > ε_j for every j in the window) for a
+/// correlated Gaussian residual, from the window's singles p_j and adjacent
+/// pairs o_j = P(both out): U = min_j o_j, and by Hunter's bound on the union
+/// of the complements over the chain of adjacent pairs,
+/// L = Σ_j o_j − Σ_{interior j} p_j (for m <= 2 both are the exact value).
+/// Each term is raised or lowered by its evaluation error.
+fn window_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> (f64, f64) {
+    let m = means.len();
+    let z = |j: usize| ((eps[j] - means[j]) / sds[j], (-eps[j] - means[j]) / sds[j]);
+    if m == 1 {
+        let p = prob_outside(eps[0], means[0], sds[0]);
+        return (p * (1.0 - BVN_REL_ERROR), (p * (1.0 + BVN_REL_ERROR)).min(1.0));
+    }
+    let both_out = |j: usize| {
+        let ((hi_a, lo_a), (hi_b, lo_b), r) = (z(j), z(j + 1), rho[j]);
+        // The four orthants of {|X| > ε} × {|Y| > ε}, each a positive tail.
+        bvn_upper(hi_a, hi_b, r) + bvn_upper(hi_a, -lo_b, -r) + bvn_upper(-lo_a, hi_b, -r) + bvn_upper(-lo_a, -lo_b, r)
+    };
+    let pairs: Vec<f64> = (0..m - 1).map(both_out).collect();
+    let upper = pairs.iter().fold(1.0f64, |u, &o| u.min(o * (1.0 + BVN_REL_ERROR)));
+    let interior: f64 = (1..m - 1).map(|j| prob_outside(eps[j], means[j], sds[j])).sum();
+    let sum: f64 = pairs.iter().sum();
+    let lower =
+        if m == 2 { pairs[0] * (1.0 - BVN_REL_ERROR) } else { sum - interior - BVN_REL_ERROR * (sum + interior) };
+    (lower.max(0.0).min(upper), upper)
+}
+
 /// The metrics of eqs. (3)-(8) for the alarm of `rule`, at the steps `at`
-/// (every step of the horizon when empty), one series per threshold.  The
-/// sum runs over every failure-time tuple with its first failure within the
-/// horizon K = the last step: O(K^ℓ) tuples, each a forward pass of the
-/// rule's chain from its first failure (O(K·S) for S states), in parallel over
-/// the first component's failure time and added in a fixed order, so the
-/// result is the same bits whatever the thread count.
+/// (every step of the horizon when empty), one series per threshold.
+///
+/// - A residual white given the mode sequence: exact.  The sum runs over
+///   every failure-time tuple with its first failure within the horizon
+///   K = the last step: O(K^ℓ) tuples, each a forward pass of the rule's
+///   chain from its first failure (O(K·S) for S states).
+/// - A correlated residual and the persistence rule: rigorous bounds.  Per
+///   tuple and reported step, [`window_bounds`] of the m-step window from
+///   exact bivariate normal probabilities of adjacent steps (exact for
+///   m <= 2); every metric is the midpoint, `error_bound` (P^FN, P^TP) and
+///   `healthy_error_bound` (P^TN, P^FP) half the width.
+/// - A correlated residual and the up-down counter: refused.
+///
+/// The sums run in parallel over the first component's failure time and are
+/// added in a fixed order, so the result is the same bits whatever the
+/// thread count.
 ///
 /// # Errors
-/// Those of [`crate::analyze`]; a bad rule ([`DecisionRule::check`]); a
-/// residual that is not white given the mode sequence (the steps and the
-/// correlation are named).
+/// Those of [`crate::analyze`]; a bad rule ([`DecisionRule::check`]); an
+/// up-down counter on a correlated residual (the steps and the correlation
+/// are named).
 ///
 /// # Accuracy
 /// Each exceedance and quiet probability has relative error below 1e-13
 /// (fdcert-gauss), and the chain and the sums only add and multiply
-/// non-negative numbers, so every metric is within about K·(1e-13 + 2⁻⁵²)
-/// relative of its value at the computed conditional means (tests/decision.rs:
-/// against an enumeration of every exceedance sequence, against the single
-/// threshold test of [`crate::analyze`] for m = 1, and against Monte Carlo
-/// simulation of the detector).
+/// non-negative numbers, so every exact metric is within about
+/// K·(1e-13 + 2⁻⁵²) relative of its value at the computed conditional means.
+/// The bounds allow 1e-12 relative per bivariate term.  Tests
+/// (tests/decision.rs): an enumeration of every exceedance sequence, the
+/// single threshold test of [`crate::analyze`] for m = 1, Monte Carlo
+/// simulation of white and correlated detectors.
 pub fn analyze_rule<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],
@@ -262,16 +324,32 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     let plan = Plan::new(det, comps, thresholds, at, &AnalysisOptions::default())?;
     let last = *plan.steps.last().expect("non-empty steps");
     let lti = plan.algorithm == Algorithm::Shift;
-    if let Some((i, j, corr)) = first_correlation(det, &plan.nom.sd, last, lti)? {
-        return Err(FaultChainError::Unsupported(format!(
-            "the residual is correlated (corr(r_{j}, r_{i}) = {corr:.3e}): a persistence or counter rule is exact \
-             only for a residual that is white given the mode sequence (noise through D only, or through states \
-             the residual never sees); no bound for correlated residuals is implemented"
-        )));
-    }
+    let seeds = cross_covariance_seeds(det, last)?;
+    let correlated = first_correlation(det, &plan.nom.sd, &seeds, lti)?;
+    let persistence = match (*rule, correlated) {
+        (_, None) => None,
+        (DecisionRule::Persistence { m }, Some(_)) => Some(m),
+        (DecisionRule::UpDown { .. }, Some((i, j, corr))) => {
+            return Err(FaultChainError::Unsupported(format!(
+                "the residual is correlated (corr(r_{j}, r_{i}) = {corr:.3e}): an up-down counter is exact only for \
+                 a residual that is white given the mode sequence (noise through D only, or through states the \
+                 residual never sees), and no bound for it is implemented; a persistence rule gives bounds"
+            )));
+        }
+    };
+    // Lag-one correlations of the noise part, cov(r_{j+1}, r_j) / (σ_j σ_{j+1}).
+    let rho: Vec<f64> = match persistence {
+        None => Vec::new(),
+        Some(_) => (0..last)
+            .map(|j| {
+                let c = det.system.step(j + 1)?.c;
+                let cov: f64 = (0..seeds[j].len()).map(|t| c[(0, t)] * seeds[j][t]).sum();
+                Ok((cov / (plan.nom.sd[j] * plan.nom.sd[j + 1])).clamp(-1.0, 1.0))
+            })
+            .collect::<Result<_, FaultChainError>>()?,
+    };
     let responses = comps.iter().map(|c| Responses::new(det, c, last, lti)).collect::<Result<Vec<_>, _>>()?;
     let machine = rule.machine();
-    let states = machine.alarm.len();
     let reported: Vec<Option<usize>> = {
         let mut idx = vec![None; last + 1];
         plan.steps.iter().enumerate().for_each(|(r, &k)| idx[k] = Some(r));
@@ -280,82 +358,120 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     let mut out = vec![Vec::with_capacity(thresholds.len()); plan.steps.len()];
     for threshold in thresholds {
         let eps: Vec<f64> = (0..=last).map(|j| threshold.at(j)).collect();
-        // The nominal chain after each step j (index j + 1; index 0 is the start).
-        let mut nominal = vec![vec![0.0; states]; last + 2];
-        nominal[0][0] = 1.0;
-        for j in 0..=last {
-            let (m, s) = (plan.nom.mean[j], plan.nom.sd[j]);
-            let (from, to) = nominal.split_at_mut(j + 1);
-            machine.step(&from[j], prob_outside(eps[j], m, s), prob_inside(eps[j], m, s), &mut to[0]);
-        }
-        let tuples = FailedTuples {
-            comps,
-            responses: &responses,
-            machine: &machine,
-            plan: &plan,
-            eps: &eps,
-            nominal: &nominal,
-            reported: &reported,
+        let leaf = match persistence {
+            None => Leaf::Chain { machine: &machine, nominal: nominal_chain(&machine, &plan, &eps, last) },
+            Some(m) => Leaf::Window { m, rho: &rho },
         };
+        let tuples = FailedTuples { comps, responses: &responses, plan: &plan, eps: &eps, reported: &reported, leaf };
         let failed = tuples.sums(last);
         for (r, &k) in plan.steps.iter().enumerate() {
-            let (on, off) = machine.split(&nominal[k + 1]);
             let healthy: f64 = comps.iter().map(|c| c.law.survival(k)).product();
+            // The nominal alarm probability, as [lo, hi] (lo = hi when exact), and its complement.
+            let ((on_lo, on_hi), (off_lo, off_hi)) = match &tuples.leaf {
+                Leaf::Chain { machine, nominal } => {
+                    let (on, off) = machine.split(&nominal[k + 1]);
+                    ((on, on), (off, off))
+                }
+                Leaf::Window { m, rho } => {
+                    let (lo, hi) = tuples.window(k, *m, rho, &[]);
+                    ((lo, hi), (1.0 - hi, 1.0 - lo))
+                }
+            };
             let p_h1 = p_h1(comps, k);
-            let (tp, fn_) = (failed[r][0].value(), failed[r][1].value());
+            let [tp_lo, tp_hi, fn_lo, fn_hi] = failed[r].map(|s| s.value());
+            let tp = 0.5 * (tp_lo + tp_hi);
+            let mid = |lo: f64, hi: f64| 0.5 * (lo + hi);
             out[r].push(StepMetrics {
-                p_tn: healthy * off,
-                p_fp: healthy * on,
-                p_fn: fn_,
+                p_tn: healthy * mid(off_lo, off_hi),
+                p_fp: healthy * mid(on_lo, on_hi),
+                p_fn: mid(fn_lo, fn_hi),
                 p_tp: tp,
                 p_d: if p_h1 > 0.0 { Some((tp / p_h1).min(1.0)) } else { None },
-                p_f: on,
-                error_bound: 0.0,
+                p_f: mid(on_lo, on_hi),
+                error_bound: 0.5 * (tp_hi - tp_lo).max(fn_hi - fn_lo),
+                healthy_error_bound: 0.5 * healthy * (on_hi - on_lo).max(off_hi - off_lo),
             });
         }
     }
     Ok(plan.analysis(comps, thresholds, out))
 }
 
+/// The nominal chain after each step j (index j + 1; index 0 is the start).
+fn nominal_chain(machine: &Machine, plan: &Plan, eps: &[f64], last: usize) -> Vec<Vec<f64>> {
+    let mut nominal = vec![vec![0.0; machine.alarm.len()]; last + 2];
+    nominal[0][0] = 1.0;
+    for j in 0..=last {
+        let (m, s) = (plan.nom.mean[j], plan.nom.sd[j]);
+        let (from, to) = nominal.split_at_mut(j + 1);
+        machine.step(&from[j], prob_outside(eps[j], m, s), prob_inside(eps[j], m, s), &mut to[0]);
+    }
+    nominal
+}
+
+/// What each failure-time tuple contributes.
+enum Leaf<'a> {
+    /// White residual: the rule's chain from the nominal one at the first failure.
+    Chain { machine: &'a Machine, nominal: Vec<Vec<f64>> },
+    /// Correlated residual, persistence over `m` steps: bounds per reported step.
+    Window { m: usize, rho: &'a [f64] },
+}
+
 /// The failed side of the sums: every tuple with a failure within the horizon.
 struct FailedTuples<'a> {
     comps: &'a [FaultComponent],
     responses: &'a [Responses],
-    machine: &'a Machine,
     plan: &'a Plan,
     eps: &'a [f64],
-    nominal: &'a [Vec<f64>],
     reported: &'a [Option<usize>],
+    leaf: Leaf<'a>,
 }
 
 impl FailedTuples<'_> {
-    /// Per reported step, the compensated (P^TP, P^FN) sums over all tuples,
-    /// combined over the first component's options 0..=last in that order.
-    fn sums(&self, last: usize) -> Vec<[CompensatedSum; 2]> {
+    /// Per reported step, the compensated sums [TP lower, TP upper, FN lower,
+    /// FN upper] over all tuples, combined over the first component's options
+    /// 0..=last in that order (lower = upper when exact).
+    fn sums(&self, last: usize) -> Vec<[CompensatedSum; 4]> {
         let steps = self.plan.steps.len();
-        let parts: Vec<Vec<[CompensatedSum; 2]>> = (0..=last)
+        let parts: Vec<Vec<[CompensatedSum; 4]>> = (0..=last)
             .into_par_iter()
             .map(|first| {
-                let mut acc = vec![[CompensatedSum::default(); 2]; steps];
+                let mut acc = vec![[CompensatedSum::default(); 4]; steps];
                 let mut tuple = vec![0usize; self.comps.len()];
                 tuple[0] = first;
                 self.rest(&mut tuple, 1, last, &mut acc);
                 acc
             })
             .collect();
-        let mut total = vec![[CompensatedSum::default(); 2]; steps];
+        let mut total = vec![[CompensatedSum::default(); 4]; steps];
         for part in parts {
             for (t, p) in total.iter_mut().zip(part) {
-                t[0].add(p[0].value());
-                t[1].add(p[1].value());
+                for (a, b) in t.iter_mut().zip(p) {
+                    a.add(b.value());
+                }
             }
         }
         total
     }
 
+    /// The conditional mean at step j given the tuple.
+    fn mean(&self, j: usize, tuple: &[usize]) -> f64 {
+        let shift: f64 = self.responses.iter().zip(tuple).filter(|&(_, &o)| o > 0).map(|(g, &o)| g.at(j, o)).sum();
+        self.plan.nom.mean[j] + shift
+    }
+
+    /// [`window_bounds`] of the window ending at k given the tuple (empty: nominal).
+    fn window(&self, k: usize, m: usize, rho: &[f64], tuple: &[usize]) -> (f64, f64) {
+        if k + 1 < m {
+            return (0.0, 0.0); // fewer than m steps so far: no alarm
+        }
+        let js = k + 1 - m..=k;
+        let means: Vec<f64> = js.clone().map(|j| self.mean(j, tuple)).collect();
+        window_bounds(&means, &self.plan.nom.sd[js.clone()], &self.eps[js.clone()], &rho[*js.start()..k])
+    }
+
     /// Enumerates components `i..` (option 0: no failure within the horizon;
-    /// option τ >= 1: fails at τ), then runs the tuple.
-    fn rest(&self, tuple: &mut [usize], i: usize, last: usize, acc: &mut [[CompensatedSum; 2]]) {
+    /// option τ >= 1: fails at τ), then adds the tuple's terms.
+    fn rest(&self, tuple: &mut [usize], i: usize, last: usize, acc: &mut [[CompensatedSum; 4]]) {
         if i < tuple.len() {
             for o in 0..=last {
                 tuple[i] = o;
@@ -373,20 +489,69 @@ impl FailedTuples<'_> {
         if weight == 0.0 {
             return;
         }
-        let states = self.machine.alarm.len();
-        let mut dist = self.nominal[start].clone();
-        let mut next = vec![0.0; states];
-        for j in start..=last {
-            let shift: f64 =
-                self.responses.iter().zip(tuple.iter()).filter(|&(_, &o)| o > 0).map(|(g, &o)| g.at(j, o)).sum();
-            let (m, s) = (self.plan.nom.mean[j] + shift, self.plan.nom.sd[j]);
-            self.machine.step(&dist, prob_outside(self.eps[j], m, s), prob_inside(self.eps[j], m, s), &mut next);
-            std::mem::swap(&mut dist, &mut next);
-            if let Some(r) = self.reported[j] {
-                let (on, off) = self.machine.split(&dist);
-                acc[r][0].add(weight * on);
-                acc[r][1].add(weight * off);
+        let mut add = |r: usize, (on_lo, on_hi): (f64, f64), (off_lo, off_hi): (f64, f64)| {
+            for (a, v) in acc[r].iter_mut().zip([on_lo, on_hi, off_lo, off_hi]) {
+                a.add(weight * v);
             }
+        };
+        match &self.leaf {
+            Leaf::Chain { machine, nominal } => {
+                let mut dist = nominal[start].clone();
+                let mut next = vec![0.0; dist.len()];
+                for j in start..=last {
+                    let (m, s) = (self.mean(j, tuple), self.plan.nom.sd[j]);
+                    machine.step(&dist, prob_outside(self.eps[j], m, s), prob_inside(self.eps[j], m, s), &mut next);
+                    std::mem::swap(&mut dist, &mut next);
+                    if let Some(r) = self.reported[j] {
+                        let (on, off) = machine.split(&dist);
+                        add(r, (on, on), (off, off));
+                    }
+                }
+            }
+            Leaf::Window { m, rho } => {
+                for (r, &k) in self.plan.steps.iter().enumerate().filter(|&(_, &k)| k >= start) {
+                    let (lo, hi) = self.window(k, *m, rho, tuple);
+                    add(r, (lo, hi), (1.0 - hi, 1.0 - lo));
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With ρ = 0 the window's steps are independent: the exact value Π p_j
+    /// lies within the bounds, which are exact for m <= 2, and the upper one
+    /// is the smallest adjacent pair's product.
+    #[test]
+    fn window_bounds_contain_the_independent_product() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..2000 {
+            let m = 1 + case % 6;
+            let means: Vec<f64> = (0..m).map(|_| 4.0 * uniform() - 2.0).collect();
+            let sds: Vec<f64> = (0..m).map(|_| 0.2 + uniform()).collect();
+            let eps: Vec<f64> = (0..m).map(|_| 0.1 + 2.0 * uniform()).collect();
+            let exact: f64 = (0..m).map(|j| prob_outside(eps[j], means[j], sds[j])).product();
+            let (lo, hi) = window_bounds(&means, &sds, &eps, &vec![0.0; m - 1]);
+            assert!(
+                lo <= exact * (1.0 + 1e-12) && exact <= hi * (1.0 + 1e-12),
+                "m = {m}: {exact:e} not in [{lo:e}, {hi:e}]"
+            );
+            if m <= 2 {
+                assert!(hi - lo <= 3e-12 * exact, "m = {m}: [{lo:e}, {hi:e}] around {exact:e}");
+            }
+            // The upper bound is the smallest adjacent pair, here a product of two singles.
+            let p: Vec<f64> = (0..m).map(|j| prob_outside(eps[j], means[j], sds[j])).collect();
+            let pair = (1..m).map(|j| p[j - 1] * p[j]).fold(p[0], f64::min);
+            assert!(hi <= pair * (1.0 + 3e-12), "m = {m}: upper {hi:e} above the smallest pair {pair:e}");
         }
     }
 }

@@ -120,9 +120,13 @@ pub struct StepMetrics {
     /// P^F_k = P^FP/(P^TN + P^FP), eq. (8).
     pub p_f: f64,
     /// A rigorous bound on |error| of P^FN and of P^TP from what the bounded
-    /// mode skipped or interpolated (0 in exact mode); P^D's bound is this
-    /// over P(H_1,k).
+    /// mode skipped or interpolated, or half the width of a decision rule's
+    /// bounds (0 when exact); P^D's bound is this over P(H_1,k).
     pub error_bound: f64,
+    /// A rigorous bound on |error| of P^TN and of P^FP (a decision rule's
+    /// bounds on a correlated residual; 0 otherwise); P^F's is this over
+    /// P(H_0,k).
+    pub healthy_error_bound: f64,
 }
 
 /// The metric series of one threshold.
@@ -598,6 +602,7 @@ pub(crate) fn step_metrics(
                 p_d: if p_h1 > 0.0 { Some((tp / p_h1).min(1.0)) } else { None },
                 p_f,
                 error_bound,
+                healthy_error_bound: 0.0,
             }
         })
         .collect()

@@ -324,6 +324,7 @@ fn chain_sums<D: Dynamics>(
                         p_d: if p_h1k > 0.0 { Some((tp / p_h1k).min(1.0)) } else { None },
                         p_f: fp / (tn + fp),
                         error_bound: 0.0,
+                        healthy_error_bound: 0.0,
                     }
                 })
                 .collect()

@@ -1,7 +1,8 @@
 //! Persistence and up-down counter rules under the fault chain against three
 //! independent computations: an enumeration of every exceedance sequence
 //! (small horizons), the single threshold test of `analyze` (m = 1), and a
-//! Monte Carlo simulation of the detector's state-space model.
+//! Monte Carlo simulation of the detector's state-space model (white, and
+//! correlated for the persistence rule's bounds).
 
 use fdcert_faultchain::{
     Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal,
@@ -191,8 +192,70 @@ fn one_step_persistence_is_the_threshold_test() {
     }
 }
 
-/// The detector simulated with noise and sampled failure times (ChaCha20,
-/// fixed seed): P^TP and P^FP within 4.5 binomial standard errors.
+/// Alarms of `rule` at the steps `at` over `runs` simulations of the
+/// detector (ChaCha20, seeded): noise ~ N(0, I), failure times sampled from
+/// the components' geometric laws.  Returns [alarms without a failure by k,
+/// alarms with one] per step.
+fn simulate_alarms(
+    det: &Detector<'_, StateSpace>,
+    comps: &[FaultComponent],
+    rule: &DecisionRule,
+    eps: f64,
+    at: &[usize],
+    runs: usize,
+    seed: u64,
+) -> Vec<[usize; 2]> {
+    let sys = det.system;
+    let (n, inputs, last) = (sys.n_states(), sys.n_inputs(), *at.last().unwrap());
+    let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
+    let q: Vec<f64> = comps.iter().map(|c| c.law.per_step().expect("geometric laws")).collect();
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
+    let mut counts = vec![[0usize; 2]; at.len()];
+    for _ in 0..runs {
+        let taus: Vec<usize> = q.iter().map(|&q| (1..).find(|_| rng.random::<f64>() < q).unwrap()).collect();
+        let mut x = det.x0.clone();
+        let mut exceed = Vec::with_capacity(last + 1);
+        for j in 0..=last {
+            let mut input = vec![0.0; inputs];
+            input[det.known.start] = det.known_input[(0, j)];
+            det.noise.clone().for_each(|i| input[i] = rng.sample(StandardNormal));
+            for (comp, &t) in comps.iter().zip(&taus) {
+                if j >= t {
+                    let mut lam = vec![0.0; det.fault.len()];
+                    comp.signal.value_into(j - t, &mut lam);
+                    det.fault.clone().zip(&lam).for_each(|(i, l)| input[i] += l);
+                }
+            }
+            let r: f64 =
+                (0..n).map(|t| c[(0, t)] * x[t]).sum::<f64>() + (0..inputs).map(|t| d[(0, t)] * input[t]).sum::<f64>();
+            exceed.push(r.abs() > eps);
+            x = (0..n)
+                .map(|i| {
+                    (0..n).map(|t| a[(i, t)] * x[t]).sum::<f64>()
+                        + (0..inputs).map(|t| b[(i, t)] * input[t]).sum::<f64>()
+                })
+                .collect();
+        }
+        let alarm = alarms(rule, &exceed);
+        for (slot, &k) in counts.iter_mut().zip(at) {
+            if alarm[k] {
+                slot[usize::from(taus.iter().any(|&t| t <= k))] += 1;
+            }
+        }
+    }
+    counts
+}
+
+/// Whether the Monte Carlo count lies within 4.5 binomial standard errors
+/// of [value − bound, value + bound].
+fn within(count: usize, runs: usize, value: f64, bound: f64) -> bool {
+    let est = count as f64 / runs as f64;
+    let p = value.clamp(1e-12, 1.0 - 1e-12);
+    let slack = 4.5 * (p * (1.0 - p) / runs as f64).sqrt() + 1.0 / runs as f64;
+    est >= value - bound - slack && est <= value + bound + slack
+}
+
+/// The white detector simulated: P^TP and P^FP within 4.5 standard errors.
 #[test]
 fn monte_carlo_simulation_of_the_detector_agrees() {
     const HORIZON: usize = 30;
@@ -200,64 +263,65 @@ fn monte_carlo_simulation_of_the_detector_agrees() {
     let sys = white_lti();
     let det = detector(&sys, HORIZON);
     let comps = components(2);
-    let eps = 0.8;
     let at = [5, 12, 30];
-    let mut rng = ChaCha20Rng::seed_from_u64(18);
-    for rule in &RULES[1..] {
-        let exact = analyze_rule(&det, &comps, rule, &[Threshold::Constant(eps)], &at).unwrap();
-        let mut counts = vec![[0usize; 2]; at.len()];
-        for _ in 0..RUNS {
-            let taus: Vec<usize> =
-                [0.08, 0.12].iter().map(|&q| (1..).find(|_| rng.random::<f64>() < q).unwrap()).collect();
-            let mut x = det.x0.clone();
-            let mut exceed = Vec::with_capacity(HORIZON + 1);
-            for j in 0..=HORIZON {
-                let mut input =
-                    [det.known_input[(0, j)], rng.sample(StandardNormal), rng.sample(StandardNormal), 0.0, 0.0];
-                for (c, &t) in comps.iter().zip(&taus) {
-                    if j >= t {
-                        let mut lam = [0.0; 2];
-                        c.signal.value_into(j - t, &mut lam);
-                        input[3] += lam[0];
-                        input[4] += lam[1];
-                    }
-                }
-                let (a, b, c, d) = (sys.a(), sys.b(), sys.c(), sys.d());
-                let r: f64 =
-                    (0..3).map(|t| c[(0, t)] * x[t]).sum::<f64>() + (0..5).map(|t| d[(0, t)] * input[t]).sum::<f64>();
-                exceed.push(r.abs() > eps);
-                x = (0..3)
-                    .map(|i| {
-                        (0..3).map(|t| a[(i, t)] * x[t]).sum::<f64>()
-                            + (0..5).map(|t| b[(i, t)] * input[t]).sum::<f64>()
-                    })
-                    .collect();
-            }
-            let alarm = alarms(rule, &exceed);
-            for (slot, &k) in counts.iter_mut().zip(&at) {
-                if alarm[k] {
-                    slot[usize::from(taus.iter().any(|&t| t <= k))] += 1;
-                }
-            }
-        }
+    for (i, rule) in RULES[1..].iter().enumerate() {
+        let exact = analyze_rule(&det, &comps, rule, &[Threshold::Constant(0.8)], &at).unwrap();
+        let counts = simulate_alarms(&det, &comps, rule, 0.8, &at, RUNS, 18 + i as u64);
         for (r, &k) in at.iter().enumerate() {
             let s = exact.thresholds[0].steps[r];
-            for (p, n) in [(s.p_fp, counts[r][0]), (s.p_tp, counts[r][1])] {
-                let est = n as f64 / RUNS as f64;
-                let se = (p * (1.0 - p) / RUNS as f64).sqrt();
-                assert!((est - p).abs() <= 4.5 * se + 1.0 / RUNS as f64, "{rule:?} k = {k}: Monte Carlo {est} vs {p}");
+            assert_eq!((s.error_bound, s.healthy_error_bound), (0.0, 0.0));
+            assert!(within(counts[r][0], RUNS, s.p_fp, 0.0), "{rule:?} k = {k}: P^FP {} vs {}", counts[r][0], s.p_fp);
+            assert!(within(counts[r][1], RUNS, s.p_tp, 0.0), "{rule:?} k = {k}: P^TP {} vs {}", counts[r][1], s.p_tp);
+        }
+    }
+}
+
+/// A correlated residual (noise through B): the persistence rule's bounds,
+/// exact for m = 2, hold against Monte Carlo simulation for m = 2, 3, 4.
+#[test]
+fn persistence_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
+    const HORIZON: usize = 30;
+    const RUNS: usize = 40_000;
+    let ltv = common::two_state_ltv(0, 1.0);
+    let m = fdcert_linsys::Dynamics::step(&ltv, 0).unwrap();
+    let sys = StateSpace::new(m.a, m.b, m.c, m.d, 0.05).unwrap();
+    let det = Detector { x0: vec![0.3, -0.2], ..detector(&sys, HORIZON) };
+    let comps = components(2);
+    let at = [1, 5, 12, 30];
+    for (i, m) in [2, 3, 4].into_iter().enumerate() {
+        let rule = DecisionRule::Persistence { m };
+        let bounds = analyze_rule(&det, &comps, &rule, &[Threshold::Constant(0.8)], &at).unwrap();
+        let counts = simulate_alarms(&det, &comps, &rule, 0.8, &at, RUNS, 40 + i as u64);
+        for (r, &k) in at.iter().enumerate() {
+            let s = bounds.thresholds[0].steps[r];
+            if m == 2 {
+                assert!(s.error_bound <= 2e-12 * s.p_tp.max(1e-300) + 1e-300, "m = 2 is exact: ± {:e}", s.error_bound);
             }
+            println!(
+                "m = {m}, k = {k}: P^TP {:.4e} ± {:.1e}, P^FP {:.4e} ± {:.1e}",
+                s.p_tp, s.error_bound, s.p_fp, s.healthy_error_bound
+            );
+            assert!(
+                within(counts[r][0], RUNS, s.p_fp, s.healthy_error_bound),
+                "m = {m} k = {k}: P^FP {} vs {s:?}",
+                counts[r][0]
+            );
+            assert!(
+                within(counts[r][1], RUNS, s.p_tp, s.error_bound),
+                "m = {m} k = {k}: P^TP {} vs {s:?}",
+                counts[r][1]
+            );
         }
     }
 }
 
 #[test]
-fn a_correlated_residual_and_bad_rules_are_refused() {
+fn a_counter_on_a_correlated_residual_and_bad_rules_are_refused() {
     const HORIZON: usize = 10;
     let ltv = common::two_state_ltv(HORIZON, 1.0); // noise through B: correlated
     let det = Detector { x0: vec![0.0, 0.0], ..detector(&ltv, HORIZON) };
-    let e = analyze_rule(&det, &components(1), &RULES[1], &[Threshold::Constant(1.0)], &[]).unwrap_err();
-    assert!(matches!(&e, FaultChainError::Unsupported(m) if m.contains("correlated")), "{e}");
+    let e = analyze_rule(&det, &components(1), &RULES[2], &[Threshold::Constant(1.0)], &[]).unwrap_err();
+    assert!(matches!(&e, FaultChainError::Unsupported(m) if m.contains("correlated") && m.contains("up-down")), "{e}");
     let sys = white_lti();
     let det = detector(&sys, HORIZON);
     for (rule, name) in [

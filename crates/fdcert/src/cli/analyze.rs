@@ -522,6 +522,7 @@ pub(super) fn show(
                 "p_d_k": result.k.iter().zip(&s.steps).filter(|(_, m)| m.p_d.is_some()).map(|(k, _)| k).collect::<Vec<_>>(),
                 "p_f": s.steps.iter().map(|m| m.p_f).collect::<Vec<_>>(),
                 "error_bound": s.steps.iter().map(|m| m.error_bound).collect::<Vec<_>>(),
+                "error_bound_healthy": s.steps.iter().map(|m| m.healthy_error_bound).collect::<Vec<_>>(),
                 "mean": result.mean,
                 "std": result.std,
             })).collect::<Vec<_>>(),
@@ -546,6 +547,19 @@ pub(super) fn show(
         );
         if let Some(rule) = &context.decision {
             println!("  alarm A_k: {rule} of |r_k| > ε_k (P^FP, P^TP, P^D, P^F are of the alarm)");
+            let widest = result
+                .thresholds
+                .iter()
+                .flat_map(|s| &s.steps)
+                .map(|m| m.error_bound.max(m.healthy_error_bound))
+                .fold(0.0, f64::max);
+            if widest > 0.0 {
+                println!(
+                    "  the residual is correlated: each number is the midpoint of rigorous lower and upper bounds, \
+                     at most {widest:.1e} from either (--json: error_bound for P^FN, P^TP and error_bound_healthy \
+                     for P^TN, P^FP, per step)"
+                );
+            }
         }
         // A probability as a table cell: 0 and 1 plainly, below a bounded run's resolution as "< bound".
         let cell = |p: f64| -> String {
@@ -600,7 +614,7 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
             Threshold::Constant(e) => format!("{e}"),
             Threshold::Sequence(_) => format!("seq{j}"),
         };
-        for n in ["p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "error_bound"] {
+        for n in ["p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f", "error_bound", "error_bound_healthy"] {
             header.push(format!("{n}_eps_{eps}"));
         }
     }
@@ -611,7 +625,16 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
                 let mut r = vec![k as f64, k as f64 * dt, a.mean[i], a.std[i], a.p_h1[i]];
                 for s in &a.thresholds {
                     let m = s.steps[i];
-                    r.extend([m.p_tn, m.p_fp, m.p_fn, m.p_tp, m.p_d.unwrap_or(f64::NAN), m.p_f, m.error_bound]);
+                    r.extend([
+                        m.p_tn,
+                        m.p_fp,
+                        m.p_fn,
+                        m.p_tp,
+                        m.p_d.unwrap_or(f64::NAN),
+                        m.p_f,
+                        m.error_bound,
+                        m.healthy_error_bound,
+                    ]);
                 }
                 r
             })

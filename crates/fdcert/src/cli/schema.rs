@@ -29,7 +29,8 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
   bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
   [decision] kind = \"persistence\", m   optional: alarm after m exceedances in a row; or kind = \"up-down\",
                                   up, down, trip, cap (a counter; alarm while it is >= trip); exact for a
-                                  residual white given the mode sequence, refused otherwise
+                                  residual white given the mode sequence; otherwise bounds (persistence)
+                                  or refused (counter)
   [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))
                                   or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs
   [model] kind = \"plant-filter\"   plant (inputs [u, v, f]) and filter (inputs [u, y]), each {a, b, c, d, dt};
