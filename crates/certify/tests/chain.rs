@@ -13,16 +13,11 @@ use fdcert_linsys::faer::mat;
 use fdcert_reliability::{FailureTime, FdiPerformance, ThresholdDuplex, regrouped};
 use proptest::prelude::*;
 
+mod common;
+
+/// r = σ n + f: independent frames.
 fn static_residual(sigma: f64) -> ResidualModel {
-    let m = StateSpace::new(
-        mat![[0.0]].as_ref(),
-        mat![[0.0, 0.0]].as_ref(),
-        mat![[0.0]].as_ref(),
-        mat![[sigma, 1.0]].as_ref(),
-        0.01,
-    )
-    .unwrap();
-    ResidualModel::new(m, &[]).unwrap()
+    common::scalar_residual(0.0, [0.0, 0.0], 0.0, [sigma, 1.0])
 }
 
 fn problem(model: ResidualModel, fault: FaultSignal, n0: u64, hours: f64, mtbf: (f64, f64)) -> Problem {

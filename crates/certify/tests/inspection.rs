@@ -4,33 +4,17 @@
 //! enumeration); here, that the chain is wired to the window analysis.
 
 use fdcert_certify::{Actuator, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, worst_case::Options};
-use fdcert_linsys::StateSpace;
-use fdcert_linsys::faer::mat;
+
+mod common;
 
 /// r = n + f, σ = 1, at 100 Hz: Hu & Seiler's static residual.
 fn static_residual() -> ResidualModel {
-    let m = StateSpace::new(
-        mat![[0.0]].as_ref(),
-        mat![[0.0, 0.0]].as_ref(),
-        mat![[0.0]].as_ref(),
-        mat![[1.0, 1.0]].as_ref(),
-        0.01,
-    )
-    .unwrap();
-    ResidualModel::new(m, &[]).unwrap()
+    common::scalar_residual(0.0, [0.0, 0.0], 0.0, [1.0, 1.0])
 }
 
 /// A first-order residual r(k+1) = 0.6 r(k) + n: its metrics are exact, and a ramp tabulates M(k).
 fn first_order_residual() -> ResidualModel {
-    let m = StateSpace::new(
-        mat![[0.6]].as_ref(),
-        mat![[1.0, 1.0]].as_ref(),
-        mat![[1.0]].as_ref(),
-        mat![[0.0, 0.0]].as_ref(),
-        0.01,
-    )
-    .unwrap();
-    ResidualModel::new(m, &[]).unwrap()
+    common::scalar_residual(0.6, [1.0, 1.0], 1.0, [0.0, 0.0])
 }
 
 fn duplex(inspection: Option<u64>) -> Duplex {
