@@ -418,7 +418,9 @@ impl Problem {
                 } else {
                     let raised = latent_interval(&flight.with_metrics_raised(rel_error), terms.flights)?;
                     let chain_rounding = (2 * terms.flights + 8) as f64 * f64::EPSILON / 2.0;
-                    (raised.expected_failures - e) / e + chain_rounding + 1e-13
+                    // E_M = 0 only where no failure can happen, and then the raised chain is 0 too.
+                    let raise = if e > 0.0 { (raised.expected_failures - e) / e } else { 0.0 };
+                    raise + chain_rounding + 1e-13
                 };
                 Metric {
                     value: terms.average_per_flight / self.timing.hours,

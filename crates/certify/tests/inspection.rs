@@ -116,3 +116,20 @@ fn bad_inputs_are_named() {
     let e = mk(weibull);
     assert!(e.contains("architecture.inspection_interval_flights") && e.contains("geometric"), "{e}");
 }
+
+/// Units that never fail within a flight (q underflows to 0): E_M = 0, and its error band is a number, not NaN.
+#[test]
+fn an_interval_without_failures_has_a_finite_error_band() {
+    let never = Actuator { mtbf_hours: 1e308, weibull_beta: None };
+    let p = Problem::new(
+        static_residual(),
+        FaultSignal::Bias { size: 3.5 },
+        Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
+        Duplex { primary: never, backup: never, ..duplex(Some(10)) },
+        Options::default(),
+    )
+    .unwrap();
+    let c = p.certify(5.0).unwrap();
+    assert_eq!(c.p_per_hour.value, 0.0);
+    assert!(c.p_per_hour.rel_error.is_finite(), "{}", c.p_per_hour.rel_error);
+}

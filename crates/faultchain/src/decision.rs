@@ -108,10 +108,7 @@ impl DecisionRule {
 
     /// The number of states of the rule's chain.
     pub fn states(&self) -> usize {
-        match *self {
-            DecisionRule::Persistence { m } => m + 1,
-            DecisionRule::UpDown { cap, .. } => cap + 1,
-        }
+        self.machine().alarm.len()
     }
 
     fn machine(&self) -> Machine {

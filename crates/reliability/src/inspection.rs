@@ -65,14 +65,13 @@ pub const MAX_INSPECTION_FLIGHTS: u64 = 10_000_000;
 
 /// What one flight contributes to the inspection chain (module doc): five
 /// probabilities and the complements of three of them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Flight {
     primary_fails: f64,
     backup_fails: f64,
     missed_detection: f64,
     false_alarm: f64,
     common_cause: f64,
-    #[serde(skip)]
     complements: Complements,
 }
 
@@ -150,15 +149,10 @@ impl Flight {
         backup: &FailureTime,
         fdi: &FdiPerformance,
     ) -> Result<Self, ReliabilityError> {
-        for (what, law) in [("primary", primary), ("backup", backup)] {
-            if law.per_frame_q().is_none() {
-                return Err(ReliabilityError::NotMemoryless { what });
-            }
-        }
-        let missed = match (fdi, primary.per_frame_q(), backup.per_frame_q()) {
-            (FdiPerformance::Iid { single, n0, n }, Some(q1), Some(q2))
-                if primary.horizon() == *n && backup.horizon() == *n =>
-            {
+        let q = |what, law: &FailureTime| law.per_frame_q().ok_or(ReliabilityError::NotMemoryless { what });
+        let (q1, q2) = (q("primary", primary)?, q("backup", backup)?);
+        let missed = match fdi {
+            FdiPerformance::Iid { single, n0, n } if primary.horizon() == *n && backup.horizon() == *n => {
                 crate::closed_form(q1, q2, single.p_f, single.p_d, *n0, *n)?.missed_detection
             }
             _ => crate::exact_sum(primary, backup, fdi)?.missed_detection,
@@ -288,13 +282,14 @@ pub struct IntervalTerms {
 /// # Examples
 /// ```
 /// use fdcert_reliability::{Flight, latent_interval};
-/// // Hu & Seiler's example per one-hour flight: q̂ = 1e-3, P̂_F = 0.16, P[M_N] = 2.7e-4.
-/// let flight = Flight::new(1e-3, 1e-3, 2.7e-4, 0.16, 0.0).unwrap();
+/// // Hu & Seiler's example per one-hour flight at H/σ = 5.03 (`fdcert duplex
+/// // --threshold 5.03`): q̂ = 9.995e-4, P̂_F = 0.16186, P[M_N] = 2.4930e-4.
+/// let flight = Flight::new(9.995e-4, 9.995e-4, 2.4930e-4, 0.16186, 0.0).unwrap();
 /// let interval = latent_interval(&flight, 100).unwrap();
-/// assert!(interval.first_flight < 5e-4);
+/// assert!((interval.first_flight / 4.1167e-4 - 1.0).abs() < 1e-4);
 /// // A latent backup turns every false alarm into a system failure:
-/// // over 100 flights the average is 2.7 times the first flight's.
-/// assert!(interval.average_per_flight > 2.5 * interval.first_flight);
+/// // over 100 flights the average is 2.9 times the first flight's.
+/// assert!((interval.average_per_flight / interval.first_flight - 2.894).abs() < 1e-3);
 /// ```
 pub fn latent_interval(flight: &Flight, flights: u64) -> Result<IntervalTerms, ReliabilityError> {
     if flights == 0 || flights > MAX_INSPECTION_FLIGHTS {
