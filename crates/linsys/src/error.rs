@@ -114,6 +114,12 @@ pub enum LinsysError {
         /// Which result.
         what: &'static str,
     },
+    /// A result that rounding leaves without a correct digit.
+    #[error("{what} is lost to rounding: the system's states are excited and observed on scales too far apart")]
+    Unresolved {
+        /// Which result.
+        what: &'static str,
+    },
     /// A time-varying system was asked for a step beyond its horizon.
     #[error("step {step} is beyond the horizon of {horizon} steps")]
     BeyondHorizon {

@@ -153,7 +153,12 @@ pub(crate) fn require_semidefinite(
 
 /// (M + Mᵀ)/2.
 pub(crate) fn symmetrize(m: &Mat<f64>) -> Mat<f64> {
-    Mat::from_fn(m.nrows(), m.ncols(), |i, j| 0.5 * (m[(i, j)] + m[(j, i)]))
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| {
+        let (a, b) = (m[(i, j)], m[(j, i)]);
+        // The sum overflows for entries above half the range; halving first
+        // would round subnormal entries, so only there.
+        if (a + b).is_finite() { 0.5 * (a + b) } else { 0.5 * a + 0.5 * b }
+    })
 }
 
 /// Block matrix from a 2×2 arrangement of blocks with consistent sizes.

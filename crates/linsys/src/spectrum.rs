@@ -7,7 +7,7 @@ use crate::lyapunov::dlyap;
 use crate::matrix::{max_abs, require_schur_stable};
 use crate::statespace::StateSpace;
 use faer::linalg::solvers::Solve;
-use faer::{Mat, c64};
+use faer::{Mat, MatRef, c64};
 
 /// T(e^{jω}) = C (e^{jω} I - A)⁻¹ B + D at each ω (rad/sample) of `omegas`.
 ///
@@ -49,7 +49,21 @@ pub fn output_spectrum(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c64>>
 /// (seed 001 eq. (6), seed 003 eqs. (A-2-45)-(A-2-47)).
 ///
 /// # Errors
-/// [`LinsysError::NotStable`] if A is not Schur stable.
+/// [`LinsysError::NotStable`] if A is not Schur stable;
+/// [`LinsysError::Overflow`] if a β_l does not fit in double precision;
+/// [`LinsysError::Unresolved`] if an output variance is lost to rounding.
+///
+/// # Accuracy
+/// β_0,ii = C_i X C_iᵀ + D_i D_iᵀ is formed from the computed X, whose error is
+/// relative to ‖X‖, so rounding alone can move it by about
+/// e_i = 2n²·u·‖C_i‖²·max|X| (u = 2⁻⁵³).  Where some β_0,ii < e_i — states
+/// excited and observed on wildly different scales, such as B_1 = 1e-196 and
+/// C_1 = 1e283, where X_11 underflows — the computation is repeated in the
+/// coordinates x̃ = T⁻¹x, T = diag(2^{s_i}), that give each state's input and
+/// output the same scale (a power of two: exact, and β_l is invariant under
+/// it).  If a variance is still below its e_i, the answer is refused rather
+/// than returned with no correct digit.  On systems that pass the first test
+/// the result is the unscaled computation, bit for bit.
 ///
 /// # Examples
 /// ```
@@ -60,18 +74,85 @@ pub fn output_spectrum(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c64>>
 /// assert!((beta[3][(0, 0)] - 0.729 / 0.19).abs() < 1e-13);
 /// ```
 pub fn autocovariances(sys: &StateSpace, max_lag: usize) -> Result<Vec<Mat<f64>>, LinsysError> {
-    let x = dlyap(sys.a(), (sys.b() * sys.b().transpose()).as_ref())?;
+    match covariances_if_resolved(sys.a(), sys.b(), sys.c(), sys.d(), max_lag)? {
+        Some(beta) => Ok(beta),
+        None => {
+            let (a, b, c) = balanced(sys)?;
+            covariances_if_resolved(a.as_ref(), b.as_ref(), c.as_ref(), sys.d(), max_lag)?
+                .ok_or(LinsysError::Unresolved { what: "an output variance C X Cᵀ + D Dᵀ" })
+        }
+    }
+}
+
+/// β_0 … β_max_lag of [`autocovariances`] in the given coordinates, or `None`
+/// when X overflows or a variance β_0,ii is below its rounding level e_i.
+fn covariances_if_resolved(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    d: MatRef<'_, f64>,
+    max_lag: usize,
+) -> Result<Option<Vec<Mat<f64>>>, LinsysError> {
+    let x = match dlyap(a, (b * b.transpose()).as_ref()) {
+        Ok(x) => x,
+        Err(LinsysError::Overflow { .. }) => return Ok(None),
+        Err(e) => return Err(e),
+    };
     let mut out = Vec::with_capacity(max_lag + 1);
-    out.push(sys.c() * &x * sys.c().transpose() + sys.d() * sys.d().transpose());
-    let mut g = sys.a() * &x * sys.c().transpose() + sys.b() * sys.d().transpose();
+    out.push(c * &x * c.transpose() + d * d.transpose());
+    let n = a.nrows() as f64;
+    let x_max = max_abs(x.as_ref());
+    let resolved = (0..c.nrows()).all(|i| {
+        let c_norm2: f64 = (0..c.ncols()).map(|j| c[(i, j)] * c[(i, j)]).sum();
+        let level = if x_max == 0.0 { 0.0 } else { n * n * f64::EPSILON * c_norm2 * x_max };
+        out[0][(i, i)] >= level
+    });
+    if !resolved {
+        return Ok(None);
+    }
+    let mut g = a * &x * c.transpose() + b * d.transpose();
     for _ in 0..max_lag {
-        out.push(sys.c() * &g);
-        g = sys.a() * &g;
+        out.push(c * &g);
+        g = a * &g;
     }
     if out.iter().any(|m| !max_abs(m.as_ref()).is_finite()) {
         return Err(LinsysError::Overflow { what: "the output autocovariance" });
     }
-    Ok(out)
+    Ok(Some(out))
+}
+
+/// (T⁻¹AT, T⁻¹B, CT) for T = diag(2^{s_i}), s_i = round(½ log2(max|B_i,:| / max|C_:,i|)):
+/// each state's input and output gains on one scale (s_i = 0 for a state
+/// with no direct input or output).
+fn balanced(sys: &StateSpace) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), LinsysError> {
+    let (a, b, c) = (sys.a(), sys.b(), sys.c());
+    let s: Vec<i32> = (0..a.nrows())
+        .map(|i| {
+            let bi = (0..b.ncols()).fold(0.0f64, |m, j| m.max(b[(i, j)].abs()));
+            let ci = (0..c.nrows()).fold(0.0f64, |m, j| m.max(c[(j, i)].abs()));
+            if bi > 0.0 && ci > 0.0 { (0.5 * (bi.log2() - ci.log2())).round() as i32 } else { 0 }
+        })
+        .collect();
+    let a = Mat::from_fn(a.nrows(), a.ncols(), |i, j| times_pow2(a[(i, j)], s[j] - s[i]));
+    let b = Mat::from_fn(b.nrows(), b.ncols(), |i, j| times_pow2(b[(i, j)], -s[i]));
+    let c = Mat::from_fn(c.nrows(), c.ncols(), |i, j| times_pow2(c[(i, j)], s[j]));
+    if [&a, &b, &c].iter().any(|m| !max_abs(m.as_ref()).is_finite()) {
+        return Err(LinsysError::Overflow { what: "the balanced state space" });
+    }
+    Ok((a, b, c))
+}
+
+/// x·2^k, exact unless it leaves the normal range, for any k (2^k itself
+/// need not be representable).
+fn times_pow2(x: f64, k: i32) -> f64 {
+    let step = |k: i32| if k > 0 { 1000.min(k) } else { (-1000).max(k) };
+    let (mut x, mut k) = (x, k);
+    while k != 0 && x != 0.0 && x.is_finite() {
+        let e = step(k);
+        x *= 2f64.powi(e);
+        k -= e;
+    }
+    x
 }
 
 /// Autocovariances by integrating the spectrum, β_l = (1/2π) ∫ Φ(ω) e^{jωl} dω
@@ -113,8 +194,13 @@ pub fn autocovariances_from_spectrum(
 /// of seed 001 eqs. (13)-(14) (docs/papers/seed001.md R1).
 ///
 /// # Errors
-/// [`LinsysError::NotStable`] if A is not Schur stable.
+/// As [`autocovariances`]; [`LinsysError::Overflow`] if the sum of the
+/// variances does not fit in double precision.
+///
+/// # Accuracy
+/// As [`autocovariances`]' variances, halved by the square root.
 pub fn h2_norm(sys: &StateSpace) -> Result<f64, LinsysError> {
     let b0 = &autocovariances(sys, 0)?[0];
-    Ok((0..b0.nrows()).map(|i| b0[(i, i)]).sum::<f64>().sqrt())
+    let square = (0..b0.nrows()).map(|i| b0[(i, i)]).sum::<f64>();
+    if square.is_finite() { Ok(square.sqrt()) } else { Err(LinsysError::Overflow { what: "the H2 norm" }) }
 }

@@ -52,3 +52,21 @@ proptest! {
         }
     }
 }
+
+/// The case proptest found: X_11 = B_1² underflows while C_1 = 3.6e283, so
+/// C X Cᵀ formed from the computed X lost every digit (it came out negative,
+/// and the H2 norm NaN; with B_1's sign flipped it came out positive and 88
+/// orders of magnitude too small).  The balanced computation gives
+/// |C_1 B_1 + C_2 B_2|: the terms k ≥ 1 of Σ‖C A^k B‖² are below 1e-200 of it.
+#[test]
+fn badly_scaled_states_give_the_true_h2_norm() {
+    for b1 in [-7.23958139331496e-196, 7.23958139331496e-196] {
+        let a = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 0) { -2.54070379632273e-192 } else { 0.0 });
+        let b = Mat::from_fn(2, 1, |i, _| [b1, 0.6313752305989119][i]);
+        let c = Mat::from_fn(1, 2, |_, j| [3.613093786936298e283, 0.7326289379442688][j]);
+        let sys = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), Mat::zeros(1, 1).as_ref(), 1.0).unwrap();
+        let exact = (c[(0, 0)] * b[(0, 0)] + c[(0, 1)] * b[(1, 0)]).abs();
+        let h = h2_norm(&sys).unwrap();
+        assert!((h - exact).abs() <= 1e-14 * exact, "B_1 = {b1}: h2 = {h:e}, exact {exact:e}");
+    }
+}
