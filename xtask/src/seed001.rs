@@ -29,7 +29,7 @@ fn fact(r: &mut Report, claim: &str, published: &str, computed: String, toleranc
 /// Fig. 4: the sampled Sidak and extended Sidak bounds over Δ ∈ [-1, 1] and α_N^(2).
 pub fn fig4(r: &mut Report) {
     let wc = analyse(PAPER_READING, 201);
-    let env = wc.envelope.as_ref().expect("one uncertain parameter");
+    let env = &wc.envelope;
     let out = r.dir().join(DIR);
     let header = wc.grid_header();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
@@ -147,7 +147,7 @@ pub fn readings(r: &mut Report) {
     let mut at_one = Vec::new();
     for entry in DisturbanceEntry::ALL {
         let wc = analyse(entry, 101);
-        let env = wc.envelope.as_ref().expect("one parameter");
+        let env = &wc.envelope;
         let _ = writeln!(
             table,
             "| {}{} | {:.6} | {:.4e} | {:.4e} | {:.4e} | {:.5} |",

@@ -9,7 +9,7 @@
 //! | first order (AR(1)) | exact, [`fdcert_gauss::ar1_false_alarm`] | exact, [`fdcert_gauss::ar1_detection`] |
 //! | general | upper bound: min of the extended Sidak (eq. (20)) and third-order bounds | upper bound: [`halfspace_miss_bound`] |
 //! | uncertain, one parameter | upper bound over Δ: the spectral envelope α_N^(2) | upper bound over Δ: [`crate::robust_miss`] |
-//! | uncertain, several | estimate: worst extended Sidak bound on the Δ grid | estimate: as above |
+//! | uncertain, several | upper bound over Δ: the spectral envelope α_N^(2) (branch-and-bound envelope) | estimate: worst per-Δ bound on the Δ grid |
 
 use crate::error::CertifyError;
 use crate::miss_bound::{MissBound, halfspace_miss_bound};
@@ -225,8 +225,8 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
 }
 
 /// Both metrics worst case over an uncertainty grid: the missed detection
-/// from the per-Δ bounds, the false alarm from the envelope (one parameter)
-/// or the grid.
+/// from the per-Δ bounds (or the interval cells), the false alarm from the
+/// envelope (or, without one, the grid).
 pub(crate) fn metrics_over(
     grid: &[PointData],
     bounds: &[MissBound],

@@ -329,10 +329,10 @@ impl Problem {
         ))
     }
 
-    /// The envelope bound at a threshold (one uncertain parameter only).
+    /// The envelope bound at a threshold (for an uncertain residual).
     fn envelope(&self, threshold: f64) -> Result<Option<EnvelopeBound>, CertifyError> {
         match self.model.uncertain_noise() {
-            Some(sys) if sys.ranges().len() == 1 => {
+            Some(sys) => {
                 let test = Test { threshold, frames: self.frames };
                 Ok(Some(envelope_bound(&sys, test, &self.options)?))
             }
@@ -472,7 +472,7 @@ impl Problem {
     /// or its average over an inspection interval; a bound or an estimate, as
     /// the metrics are): a grid of 0.25 nominal standard deviations σ on
     /// [0.5σ, min(max|μ| + 12σ, 30σ)], then [`minimize_threshold`] (golden
-    /// sections on its log and the flat interval where it is <= 1.01 of the minimum, to 1e-6 σ).  For one uncertain parameter the envelope's
+    /// sections on its log and the flat interval where it is <= 1.01 of the minimum, to 1e-6 σ).  For an uncertain residual the envelope's
     /// frequency grid is fixed at the search's first threshold and the bound
     /// recomputed with its own convergence test at H*.
     ///

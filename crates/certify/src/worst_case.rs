@@ -133,6 +133,10 @@ pub struct EnvelopeBound {
     pub panels: usize,
     /// Relative change of α_N^(2) from the grid with half as many panels.
     pub last_change: f64,
+    /// The largest relative width (upper − attained)/upper of the φ2
+    /// bracket at any frequency node: how far the envelope used may lie above
+    /// the true φ2 (0 for one parameter, where φ2 is exact).
+    pub envelope_bracket: f64,
     /// The accepted grid's boundary points, M⁻ and M⁺ at every c.
     pub boundary: Vec<BoundaryPoint>,
 }
@@ -157,8 +161,8 @@ pub struct WorstCase {
     pub grid: Vec<BoundsAtDelta>,
     /// The Δ with the largest extended bound (refined when asked).
     pub worst: BoundsAtDelta,
-    /// The envelope bound (one uncertain parameter only).
-    pub envelope: Option<EnvelopeBound>,
+    /// The envelope bound, for every number of uncertain parameters.
+    pub envelope: EnvelopeBound,
 }
 
 /// The most grid points per uncertain parameter.
@@ -239,8 +243,8 @@ fn refine_along(
 
 /// The worst case over the uncertainty set: the bounds on a grid of Δ, the
 /// grid point with the largest extended bound refined between its
-/// neighbours (one golden-section pass per parameter), and, for one
-/// uncertain parameter, the envelope bound α_N^(2).
+/// neighbours (one golden-section pass per parameter), and the envelope
+/// bound α_N^(2).
 ///
 /// The gridded worst case is a lower estimate of max_Δ of the extended bound;
 /// α_N^(2) is an upper bound on P_N* (Lemmas 2-4), up to the frequency
@@ -298,7 +302,7 @@ pub fn worst_case_observed(
             worst = refine_along(sys, &worst, i, ((x - step).max(lo), (x + step).min(hi)), test)?;
         }
     }
-    let envelope = if sys.ranges().len() == 1 { Some(envelope_bound(sys, test, options)?) } else { None };
+    let envelope = envelope_bound(sys, test, options)?;
     Ok(WorstCase { grid, worst, envelope })
 }
 
@@ -317,15 +321,32 @@ fn envelope_on(sys: &UncertainSystem, panels: usize, test: Test) -> Result<Envel
     let (alpha_n2, attained_at) = best.expect("a grid has boundary points");
     let beta0_range = env.beta0_range();
     let robust_sidak = sidak_bound(prob_outside(test.threshold, 0.0, beta0_range.1.sqrt()), test.frames)?;
-    Ok(EnvelopeBound { alpha_n2, attained_at, beta0_range, robust_sidak, panels, last_change: f64::NAN, boundary })
+    let envelope_bracket = env
+        .nodes
+        .iter()
+        .map(|r| if r.upper > 0.0 { (r.upper - r.upper_attained) / r.upper } else { 0.0 })
+        .fold(0.0, f64::max);
+    Ok(EnvelopeBound {
+        alpha_n2,
+        attained_at,
+        beta0_range,
+        robust_sidak,
+        panels,
+        last_change: f64::NAN,
+        envelope_bracket,
+        boundary,
+    })
 }
 
 /// The spectral-envelope bound α_N^(2) (seed 001 Sec. IV-B, Lemmas 2-4):
-/// φ1, φ2 exact at each frequency, the boundary of Υ̃1 traced by M⁻ and M⁺
-/// on the panel ends, the grid doubled until α changes by less than the tolerance.
+/// φ1, φ2 at each frequency (exact for one uncertain parameter; for several,
+/// the verified bounds of [`UncertainSystem::spectrum_range`], which only
+/// enlarge Υ̃1, so α_N^(2) stays an upper bound), the boundary of Υ̃1 traced
+/// by M⁻ and M⁺ on the panel ends, the grid doubled until α changes by less
+/// than the tolerance.
 ///
 /// # Errors
-/// More than one uncertain parameter; those of [`worst_case`].
+/// Those of [`worst_case`].
 pub fn envelope_bound(sys: &UncertainSystem, test: Test, options: &Options) -> Result<EnvelopeBound, WorstCaseError> {
     check_options(options)?;
     let mut last = envelope_on(sys, options.envelope_panels, test)?;

@@ -24,15 +24,13 @@ pub fn worst_case_figure(wc: &WorstCase, title: &str) -> Figure {
         },
     ];
     let mut values: Vec<f64> = sidak.iter().chain(&extended).map(|p| p.1).collect();
-    if let Some(env) = &wc.envelope {
-        series.push(Series {
-            name: "α_N^(2), spectral envelope".into(),
-            points: vec![(x0, env.alpha_n2), (x1, env.alpha_n2)],
-            color: 2,
-            stroke: Stroke::Solid,
-        });
-        values.push(env.alpha_n2);
-    }
+    series.push(Series {
+        name: "α_N^(2), spectral envelope".into(),
+        points: vec![(x0, wc.envelope.alpha_n2), (x1, wc.envelope.alpha_n2)],
+        color: 2,
+        stroke: Stroke::Solid,
+    });
+    values.push(wc.envelope.alpha_n2);
     let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
     let lo = if lo.is_finite() { lo / 2.0 } else { 1e-300 };
     Figure {

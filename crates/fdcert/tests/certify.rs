@@ -107,7 +107,7 @@ fn bad_specs_exit_2_with_one_line() {
 }
 
 #[test]
-fn several_uncertain_parameters_give_estimates_and_no_verdict() {
+fn several_uncertain_parameters_bound_the_false_alarm_and_estimate_the_missed_detection() {
     // x⁺ = 0.5 x + w1 + w2 + n + f, z1 = z2 = r = x: two gain perturbations of the pole.
     let spec = r#"
 [residual]
@@ -143,6 +143,13 @@ requirement_per_hour = 1e-2
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(!text.contains("null") && !text.contains("NaN"), "{text}");
     let c: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // The false alarm: the envelope bound over the whole box, at least the grid's worst case.
+    assert_eq!(c["false_alarm"]["kind"], "upper bound", "{text}");
+    assert!(
+        c["false_alarm"]["value"].as_f64().unwrap() >= c["false_alarm"]["gridded_worst"]["value"].as_f64().unwrap()
+    );
+    // The missed detection stays a grid estimate, and so does the system probability.
+    assert_eq!(c["missed_detection"]["kind"], "estimate");
     assert_eq!(c["p_system_kind"], "estimate");
     assert_eq!(c["meets_requirement"], false);
     assert_eq!(c["verdict"]["verdict"], "estimate-only");

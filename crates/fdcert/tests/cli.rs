@@ -170,6 +170,26 @@ fn worst_case_json_has_every_documented_key_and_out_writes_files() {
     }
 }
 
+/// Two uncertain parameters: the envelope bound is computed (branch and
+/// bound over the box at each frequency) and lies above every grid point's
+/// extended Sidak bound and variance, as a bound over the whole box must.
+#[test]
+fn two_parameter_worst_case_has_an_envelope_bound_above_the_grid() {
+    let out = fdcert(&["false-alarm", "worst-case", &example("two_parameter.toml"), "--grid-points", "21", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let alpha = doc["alpha_n2"].as_f64().expect("alpha_n2");
+    let beta0_max = doc["envelope"]["beta0_range"][1].as_f64().unwrap();
+    let grid = doc["grid"].as_array().expect("grid");
+    assert_eq!(grid.len(), 21 * 21);
+    for row in grid {
+        assert_eq!(row["delta"].as_array().map(Vec::len), Some(2), "{row}");
+        assert!(alpha >= row["extended_sidak"].as_f64().unwrap(), "{row}");
+        assert!(beta0_max >= row["beta0"].as_f64().unwrap(), "{row}");
+    }
+    assert!(doc["envelope"]["robust_h2_method"].as_str().unwrap().contains("branch-and-bound"));
+}
+
 #[test]
 fn worst_case_bad_specs_exit_2_with_one_line() {
     let dir = tempfile::tempdir().unwrap();

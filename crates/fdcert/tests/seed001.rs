@@ -75,7 +75,7 @@ fn the_paper_reading_is_the_one_with_worst_case_at_delta_one() {
         let wc = worst_case(&PAPER.system(entry).unwrap(), test, &options).unwrap();
         let at_one = (wc.worst.delta[0] - 1.0).abs() < 1e-9;
         assert_eq!(at_one, entry == PAPER_READING, "{entry:?}: worst δ = {}", wc.worst.delta[0]);
-        let env = wc.envelope.unwrap();
+        let env = wc.envelope;
         for g in &wc.grid {
             assert!(
                 env.alpha_n2 >= g.extended_sidak,

@@ -18,6 +18,7 @@
 //! whatever the thread count.  Bad shapes, NaN entries, unstable matrices for
 //! steady-state solves and ill-posed loops are typed [`LinsysError`]s.
 
+mod box_extremes;
 mod discretize;
 mod error;
 mod lft;
@@ -40,5 +41,8 @@ pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_
 pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};
 pub use statespace::{SignalGroup, StateSpace};
-pub use uncertain::{BoundaryOperator, BoundaryPoint, SpectralEnvelope, SpectrumRange, UncertainSystem};
+pub use uncertain::{
+    BoundaryOperator, BoundaryPoint, MAX_SPECTRUM_RANGE_CELLS, SPECTRUM_RANGE_GAP, SpectralEnvelope, SpectrumRange,
+    UncertainSystem,
+};
 pub use window::{augmented_observability, input_toeplitz, noise_toeplitz, observability};

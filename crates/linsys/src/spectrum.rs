@@ -77,8 +77,8 @@ pub fn autocovariances(sys: &StateSpace, max_lag: usize) -> Result<Vec<Mat<f64>>
     match covariances_if_resolved(sys.a(), sys.b(), sys.c(), sys.d(), max_lag)? {
         Some(beta) => Ok(beta),
         None => {
-            let (a, b, c) = balanced(sys)?;
-            covariances_if_resolved(a.as_ref(), b.as_ref(), c.as_ref(), sys.d(), max_lag)?
+            let t = balanced(sys)?;
+            covariances_if_resolved(t.a(), t.b(), t.c(), t.d(), max_lag)?
                 .ok_or(LinsysError::Unresolved { what: "an output variance C X Cᵀ + D Dᵀ" })
         }
     }
@@ -121,10 +121,10 @@ fn covariances_if_resolved(
     Ok(Some(out))
 }
 
-/// (T⁻¹AT, T⁻¹B, CT) for T = diag(2^{s_i}), s_i = round(½ log2(max|B_i,:| / max|C_:,i|)):
+/// (T⁻¹AT, T⁻¹B, CT, D) for T = diag(2^{s_i}), s_i = round(½ log2(max|B_i,:| / max|C_:,i|)):
 /// each state's input and output gains on one scale (s_i = 0 for a state
 /// with no direct input or output).
-fn balanced(sys: &StateSpace) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), LinsysError> {
+fn balanced(sys: &StateSpace) -> Result<StateSpace, LinsysError> {
     let (a, b, c) = (sys.a(), sys.b(), sys.c());
     let s: Vec<i32> = (0..a.nrows())
         .map(|i| {
@@ -139,7 +139,7 @@ fn balanced(sys: &StateSpace) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>), LinsysEr
     if [&a, &b, &c].iter().any(|m| !max_abs(m.as_ref()).is_finite()) {
         return Err(LinsysError::Overflow { what: "the balanced state space" });
     }
-    Ok((a, b, c))
+    StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), sys.d(), sys.dt())
 }
 
 /// x·2^k, exact unless it leaves the normal range, for any k (2^k itself

@@ -1,10 +1,11 @@
 //! Uncertain systems Δ ⋆ M with real, diagonal, bounded Δ and one residual
 //! output (seed 001 Secs. II and IV-B): the residual's autocovariances at a
-//! given Δ, and, for one uncertain parameter, the exact pointwise envelope of
-//! the residual spectrum over the uncertainty interval and the boundary
-//! operators M⁻ and M⁺ that map it to the edge of the set of attainable
-//! (β0, β1) pairs.
+//! given Δ, the pointwise envelope of the residual spectrum over the
+//! uncertainty box (exact for one parameter, verified bounds by branch and
+//! bound for several) and the boundary operators M⁻ and M⁺ that map it to
+//! the edge of a set that contains every attainable (β0, β1) pair.
 
+use crate::box_extremes::{Partitioned, extremes};
 use crate::error::LinsysError;
 use crate::lft::upper_lft;
 use crate::matrix::require_schur_stable;
@@ -23,22 +24,35 @@ pub struct UncertainSystem {
     ranges: Vec<(f64, f64)>,
 }
 
-/// The smallest and largest residual spectrum over the uncertainty interval
-/// at one frequency, and where they are attained: φ1(ω) and φ2(ω) of seed 001
-/// Sec. IV-B.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The smallest and largest residual spectrum over the uncertainty box at
+/// one frequency: φ1(ω) and φ2(ω) of seed 001 Sec. IV-B, each bracketed by a
+/// bound and a value attained at a point of the box (the two are equal for
+/// one parameter, where the extremes are exact).
+#[derive(Debug, Clone, PartialEq)]
 pub struct SpectrumRange {
     /// Frequency, rad/sample.
     pub omega: f64,
-    /// φ1(ω) = min over δ of Φ_R(ω, δ).
+    /// A lower bound on φ1(ω) = min over Δ of Φ_R(ω, Δ).
     pub lower: f64,
-    /// The δ that attains `lower`.
-    pub lower_at: f64,
-    /// φ2(ω) = max over δ of Φ_R(ω, δ).
+    /// Φ_R at `lower_at` (>= φ1(ω) >= `lower`).
+    pub lower_attained: f64,
+    /// The Δ of `lower_attained`.
+    pub lower_at: Vec<f64>,
+    /// An upper bound on φ2(ω) = max over Δ of Φ_R(ω, Δ).
     pub upper: f64,
-    /// The δ that attains `upper`.
-    pub upper_at: f64,
+    /// Φ_R at `upper_at` (<= φ2(ω) <= `upper`).
+    pub upper_attained: f64,
+    /// The Δ of `upper_attained`.
+    pub upper_at: Vec<f64>,
 }
+
+/// The relative gap to which [`UncertainSystem::spectrum_range`] brackets
+/// φ1 and φ2 for several parameters (of φ2, for both).
+pub const SPECTRUM_RANGE_GAP: f64 = 1e-7;
+
+/// The most sub-boxes [`UncertainSystem::spectrum_range`] splits per extreme
+/// and frequency; where it is reached the bounds stand, wider than the gap.
+pub const MAX_SPECTRUM_RANGE_CELLS: usize = 2_000;
 
 /// Which boundary operator produced a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -178,18 +192,10 @@ impl UncertainSystem {
             .collect())
     }
 
-    fn single_range(&self) -> Result<(f64, f64), LinsysError> {
-        match self.ranges.as_slice() {
-            [r] => Ok(*r),
-            _ => Err(LinsysError::Signals(format!(
-                "the exact spectral envelope needs one uncertain parameter, this system has {}",
-                self.ranges.len()
-            ))),
-        }
-    }
-
-    /// φ1(ω) and φ2(ω), exactly, for one uncertain parameter.
+    /// φ1(ω) and φ2(ω): exactly for one uncertain parameter, bracketed to
+    /// [`SPECTRUM_RANGE_GAP`] by a verified branch and bound for several.
     ///
+    /// # Formula (one parameter)
     /// # Formula
     /// With M's frequency response partitioned by the Δ channel,
     /// T(δ) = (M22 + (M21 M12 - M22 M11) δ)/(1 - M11 δ), so Φ_R(ω, δ) is a
@@ -198,12 +204,37 @@ impl UncertainSystem {
     /// or at its real roots inside, where Φ_R is evaluated directly as
     /// Σ|α_i + β_i δ|² / |1 - M11 δ|².
     ///
+    ///
+    /// # Several parameters
+    /// The branch and bound of the crate's `box_extremes` module: on each
+    /// sub-box Φ_R is bounded by a second-order expansion of T(Δ) about the
+    /// centre with a proven remainder; the sub-box with the weakest bound is
+    /// split until the bound is within [`SPECTRUM_RANGE_GAP`] of φ2 of a
+    /// value attained at a point.  `lower` and `upper` are bounds on every
+    /// input (up to the rounding of M's frequency response); only their
+    /// tightness depends on the gap and the cell budget.
+    ///
     /// # Errors
-    /// [`LinsysError::Signals`] for more than one uncertain parameter;
-    /// [`LinsysError::IllPosed`] if 1 - M11(e^{jω}) δ vanishes in the range.
+    /// [`LinsysError::IllPosed`] if I − M11(e^{jω}) Δ is singular in the box.
     pub fn spectrum_range(&self, omega: f64) -> Result<SpectrumRange, LinsysError> {
-        let (lo, hi) = self.single_range()?;
         let t = frequency_response(&self.m, &[omega])?.remove(0);
+        let [(lo, hi)] = self.ranges[..] else {
+            let e = extremes(
+                &Partitioned::new(&t, self.ranges.len()),
+                &self.ranges,
+                SPECTRUM_RANGE_GAP,
+                MAX_SPECTRUM_RANGE_CELLS,
+            )?;
+            return Ok(SpectrumRange {
+                omega,
+                lower: e.lower,
+                lower_attained: e.lower_attained.0,
+                lower_at: e.lower_attained.1,
+                upper: e.upper,
+                upper_attained: e.upper_attained.0,
+                upper_at: e.upper_attained.1,
+            });
+        };
         let m11 = t[(0, 0)];
         let m21 = t[(1, 0)];
         let noise = 1..t.ncols();
@@ -232,38 +263,47 @@ impl UncertainSystem {
         let (q0, q1, q2) = (n1 - n0 * d1, 2.0 * (n2 - n0 * d2), n2 * d1 - n1 * d2);
         let mut candidates = vec![lo, hi];
         candidates.extend(quadratic_roots(q2, q1, q0).into_iter().filter(|&d| d > lo && d < hi));
-        let mut out =
-            SpectrumRange { omega, lower: f64::INFINITY, lower_at: lo, upper: f64::NEG_INFINITY, upper_at: lo };
+        let (mut lower, mut upper) = ((f64::INFINITY, lo), (f64::NEG_INFINITY, lo));
         for d in candidates {
             let v = value(d);
-            if v < out.lower {
-                (out.lower, out.lower_at) = (v, d);
+            if v < lower.0 {
+                lower = (v, d);
             }
-            if v > out.upper {
-                (out.upper, out.upper_at) = (v, d);
+            if v > upper.0 {
+                upper = (v, d);
             }
         }
-        Ok(out)
+        Ok(SpectrumRange {
+            omega,
+            lower: lower.0,
+            lower_attained: lower.0,
+            lower_at: vec![lower.1],
+            upper: upper.0,
+            upper_attained: upper.0,
+            upper_at: vec![upper.1],
+        })
     }
 
     /// φ1 and φ2 on `panels` panels of [0, π] with 8 Gauss-Legendre nodes
-    /// each.  The panel ends equidistribute a density with a Lorentzian of
-    /// width 1 - |p| at the angle of every pole p of Δ ⋆ M at the two ends
-    /// and the middle of the range, so lightly damped modes get the
-    /// resolution their narrow spectral peaks need.
+    /// each (the bounds of [`UncertainSystem::spectrum_range`]: the lower and
+    /// upper envelopes are never inside the true ones).  The panel ends
+    /// equidistribute a density with a Lorentzian of width 1 - |p| at the
+    /// angle of every pole p of Δ ⋆ M at the centre of the box and its
+    /// corners (for more than four parameters: the ends of each axis through
+    /// the centre), so lightly damped modes get the resolution their narrow
+    /// spectral peaks need.
     ///
     /// # Errors
     /// [`LinsysError::InvalidParameter`] for fewer than 2 panels; those of
     /// [`UncertainSystem::spectrum_range`]; [`LinsysError::NotStable`] if
     /// Δ ⋆ M is unstable at an end or the middle of the range.
     pub fn spectral_envelope(&self, panels: usize) -> Result<SpectralEnvelope, LinsysError> {
-        let (lo, hi) = self.single_range()?;
         if panels < 2 {
             return Err(LinsysError::InvalidParameter { name: "panels", value: panels as f64, expected: "at least 2" });
         }
         let mut peaks = Vec::new();
-        for d in [lo, 0.5 * (lo + hi), hi] {
-            let sys = self.at(&[d])?;
+        for d in self.mesh_points() {
+            let sys = self.at(&d)?;
             require_schur_stable("A of Δ ⋆ M", sys.a())?;
             if sys.n_states() > 0 {
                 let eig = sys.a().eigenvalues().map_err(|_| LinsysError::Decomposition {
@@ -296,6 +336,28 @@ impl UncertainSystem {
             cumulative.push(acc);
         }
         Ok(SpectralEnvelope { breaks, nodes, cumulative })
+    }
+
+    /// The box's centre and corners (for more than four parameters, the
+    /// centre and the two ends of each axis through it).
+    fn mesh_points(&self) -> Vec<Vec<f64>> {
+        let k = self.ranges.len();
+        let center: Vec<f64> = self.ranges.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect();
+        let mut points = vec![center.clone()];
+        if k <= 4 {
+            points.extend((0..1usize << k).map(|bits| {
+                self.ranges.iter().enumerate().map(|(i, &(lo, hi))| if bits >> i & 1 == 1 { hi } else { lo }).collect()
+            }));
+        } else {
+            for (i, &(lo, hi)) in self.ranges.iter().enumerate() {
+                for end in [lo, hi] {
+                    let mut p = center.clone();
+                    p[i] = end;
+                    points.push(p);
+                }
+            }
+        }
+        points
     }
 }
 

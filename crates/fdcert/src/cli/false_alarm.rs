@@ -213,7 +213,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             "worst_delta": if wc.worst.delta.len() == 1 { json!(wc.worst.delta[0]) } else { json!(wc.worst.delta) },
             "worst": row(&wc.worst),
             "grid": grid,
-            "alpha_n2": wc.envelope.as_ref().map(|e| e.alpha_n2),
+            "alpha_n2": wc.envelope.alpha_n2,
         });
         if let Some((delta, v)) = &third_worst {
             doc["third_order_worst"] = json!({
@@ -222,17 +222,24 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 "kind": "gridded worst case of the third-order bound (an estimate of the sup over Δ)",
             });
         }
-        if let Some(env) = &wc.envelope {
+        {
+            let env = &wc.envelope;
+            let method = if wc.worst.delta.len() == 1 {
+                "spectral envelope, eq. (30): exact sup over Δ at each frequency, adaptive frequency grid"
+            } else {
+                "spectral envelope, eq. (30): verified branch-and-bound bound on the sup over the Δ box at each frequency, adaptive frequency grid"
+            };
             doc["envelope"] = json!({
                 "alpha_n2": env.alpha_n2,
                 "attained_at": { "operator": operator_name(env.attained_at.operator), "c": env.attained_at.c,
                                   "beta0": env.attained_at.beta0, "beta1": env.attained_at.beta1 },
                 "beta0_range": [env.beta0_range.0, env.beta0_range.1],
                 "robust_h2_beta0_bound": env.beta0_range.1,
-                "robust_h2_method": "spectral envelope, eq. (30): exact sup over Δ at each frequency, adaptive frequency grid",
+                "robust_h2_method": method,
                 "robust_sidak": env.robust_sidak,
                 "panels": env.panels,
                 "last_change": env.last_change,
+                "envelope_bracket": env.envelope_bracket,
             });
         }
         super::session::emit_json(&doc)?;
@@ -263,12 +270,14 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
         "worst-case false alarm (Hu & Seiler): threshold T = {}, N = {} frames, {} grid points per parameter",
         spec.threshold, spec.frames, options.grid_points
     );
-    println!("  {:>10} {:>12} {:>12} {:>12} {:>12} {:>12}", "delta", "beta0", "beta1", "P1", "Sidak", "ext. Sidak");
+    let delta_text = |d: &[f64]| d.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(", ");
+    let width = 10.max(8 * wc.worst.delta.len());
+    println!("  {:>width$} {:>12} {:>12} {:>12} {:>12} {:>12}", "delta", "beta0", "beta1", "P1", "Sidak", "ext. Sidak");
     let step = wc.grid.len().div_ceil(21).max(1);
     for g in wc.grid.iter().step_by(step) {
         println!(
-            "  {:>10} {:>12.6} {:>12.6} {:>12.4e} {:>12.4e} {:>12.4e}",
-            format!("{:.4}", g.delta[0]),
+            "  {:>width$} {:>12.6} {:>12.6} {:>12.4e} {:>12.4e} {:>12.4e}",
+            delta_text(&g.delta),
             g.beta0,
             g.beta1,
             g.p1,
@@ -284,7 +293,8 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
         "  worst case: delta = {:?}, extended Sidak bound {:.6e} (Sidak {:.6e})",
         w.delta, w.extended_sidak, w.sidak
     );
-    if let Some(env) = &wc.envelope {
+    {
+        let env = &wc.envelope;
         println!(
             "  spectral-envelope bound α_N^(2) = {:.6e}, attained on the {} edge of the (β0, β1) set at the switching frequency c = {:.4} rad/frame ({} frequency panels, last change {:.1e}); ratio to the gridded worst case {:.5}",
             env.alpha_n2,
@@ -298,8 +308,13 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
             "  robust H2: the worst-case variance β0* <= {:.6} (envelope, eq. (30)); the worst-case Sidak bound from it {:.6e}",
             env.beta0_range.1, env.robust_sidak
         );
-    } else {
-        println!("  (the spectral-envelope bound needs a single uncertain parameter)");
+        if wc.worst.delta.len() > 1 {
+            println!(
+                "  the envelope over the {}-parameter box is a verified bound at each frequency, at most {:.1e} (relative) above the largest spectrum found there",
+                wc.worst.delta.len(),
+                env.envelope_bracket
+            );
+        }
     }
 }
 
@@ -309,10 +324,8 @@ fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase)
     let header = wc.grid_header();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     write_csv(&dir.join("worst_case_grid.csv"), &header, &wc.grid_rows()).map_err(out)?;
-    if let Some(env) = &wc.envelope {
-        write_csv(&dir.join("envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &env.boundary_rows())
-            .map_err(out)?;
-    }
+    write_csv(&dir.join("envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &wc.envelope.boundary_rows())
+        .map_err(out)?;
     if wc.worst.delta.len() == 1 {
         let title =
             if spec.title.is_empty() { "Worst-case false alarm bounds".to_string() } else { spec.title.clone() };
