@@ -36,6 +36,6 @@ pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Pro
 pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
 pub use validation::{
     BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart,
-    merge_validation, validate, validate_observed, validate_shard, validation_work,
+    estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard, validation_work, window_of,
 };
 pub use verdict::Verdict;

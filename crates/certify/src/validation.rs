@@ -17,7 +17,10 @@
 //!   (N p1)², p1 = P(A_1) (the correlation beyond L being below 1e-8): the
 //!   interval's lower end is lowered by that allowance, negligible for rare
 //!   alarms and large when N p1 is not small.  Its relative error stays
-//!   bounded as H grows.
+//!   bounded as H grows.  Where no sample sees a second alarm (every weight
+//!   N p1, zero sample variance: a high threshold), the normal interval
+//!   would be a point; the lower end is then N p1 · 0.025^(1/n), from the
+//!   Clopper–Pearson bound on P(C >= 2) with none seen.
 //! - **Missed detection** Σ_k M(k) P[T1=k] = q̂1 E[M(K)], K drawn from the
 //!   primary's failure law given T1 <= N: the frames K-L … K+N0-1 by
 //!   sequential conditional sampling (the Geweke–Hajivassiliou–Keane
@@ -195,15 +198,17 @@ struct Sampling<'a> {
     options: &'a ValidationOptions,
     draws: &'a Draws<'a>,
     progress: BatchProgress<'a>,
+    /// How many estimators share the progress count.
+    estimators: u64,
     done: std::sync::atomic::AtomicU64,
 }
 
 impl Sampling<'_> {
-    /// One batch done, of three estimators' batches.
+    /// One batch done, of all the estimators' batches.
     fn tick(&self, batches: u64) {
         if let Some(report) = self.progress {
             let done = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            report(done, 3 * batches);
+            report(done, self.estimators * batches);
         }
     }
 }
@@ -258,35 +263,49 @@ fn lower_times(l: &[Vec<f64>], u: &[f64]) -> Vec<f64> {
     l.iter().enumerate().map(|(i, row)| (0..=i).map(|k| row[k] * u[k]).sum()).collect()
 }
 
-/// The window L: the last lag with |β_l| > 1e-8 β_0 (checked up to MAX_WINDOW + 1).
+/// The window L of the nominal residual, and its autocovariances.
 fn correlation_window(problem: &Problem) -> Result<(usize, Vec<f64>), CertifyError> {
     let r = problem.model().at(&problem.model().nominal_delta())?;
     let max = MAX_WINDOW + problem.timing().n0 as usize + 1;
     let beta = r.autocovariances(max)?;
+    Ok((window_of(&beta)?, beta))
+}
+
+/// The correlation window L of [`estimate_false_alarm`]: the last lag with
+/// |β_l| > 1e-8 β_0 (checked up to [`MAX_WINDOW`] + 1 or the last lag given).
+///
+/// # Errors
+/// A correlation longer than [`MAX_WINDOW`] or than the lags given.
+pub fn window_of(beta: &[f64]) -> Result<usize, CertifyError> {
     let cut = WINDOW_CORRELATION * beta[0];
-    let last = (0..=MAX_WINDOW + 1).rev().find(|&l| beta[l].abs() > cut).unwrap_or(0);
+    let top = (MAX_WINDOW + 1).min(beta.len() - 1);
+    let last = (0..=top).rev().find(|&l| beta[l].abs() > cut).unwrap_or(0);
     if last > MAX_WINDOW {
         return Err(CertifyError::Validation(format!(
             "the residual's correlation lasts more than {MAX_WINDOW} frames (|β_l/β_0| > 1e-8 at lag {last}); \
              the window estimators would need dense covariances of that size"
         )));
     }
-    Ok((last, beta))
+    if last == top && top > 0 && top <= MAX_WINDOW {
+        return Err(CertifyError::Validation(format!(
+            "the residual's correlation has not decayed by the last lag given ({top}: |β_l/β_0| > 1e-8); give more lags"
+        )));
+    }
+    Ok(last)
 }
 
 fn standard_normals(rng: &mut ChaCha20Rng, n: usize) -> Vec<f64> {
     (0..n).map(|_| StandardNormal.sample(rng)).collect()
 }
 
-/// The false alarm estimator (see the module doc).
+/// The false alarm estimator (see the module doc) over `n` frames.
 fn false_alarm(
-    problem: &Problem,
+    n: u64,
     beta: &[f64],
     window: usize,
     threshold: f64,
     s: &Sampling<'_>,
 ) -> Result<(Estimate, BatchRun), CertifyError> {
-    let n = problem.frames();
     let sd = beta[0].sqrt();
     let t = threshold / sd;
     let p1 = prob_outside(threshold, 0.0, sd);
@@ -325,6 +344,13 @@ fn false_alarm(
     };
     let (mut e, batches) = run(s, 1, &sample);
     widen_by_numerical_error(&mut e, 1); // the weight N p1 / C
+    // No sample saw a second alarm (every weight N p1): the sample variance is 0, but a cluster
+    // rarer than 1/samples may exist.  P(C >= 2) <= 1 - 0.025^(1/n) at 97.5 % (Clopper–Pearson with
+    // none seen), and E[N p1 / C] >= N p1 (1 - P(C >= 2)), so the lower end is at most N p1 · 0.025^(1/n).
+    // (A weight N p1 / 2 among n lowers the mean by N p1 / 2n; rounding of the mean is far below N p1 / 4n.)
+    if e.value >= n as f64 * p1 * (1.0 - 0.25 / e.samples as f64) {
+        e.ci_low = e.ci_low.min(e.value * 0.025f64.powf(1.0 / e.samples as f64));
+    }
     // Alarms beyond the window are missed in C: E[C - C_W | A_J] <= about (N - |W|) p1.
     e.bias_allowance = (n as f64 * p1).powi(2).min(e.value);
     e.ci_low = (e.ci_low - e.bias_allowance).max(0.0);
@@ -537,6 +563,36 @@ pub fn validate_observed(
     Ok(validation(problem, threshold, options, &Draws::All, progress)?.0)
 }
 
+/// The false alarm estimator of [`validate`] alone, for any zero-mean
+/// stationary Gaussian residual given by its autocovariances β_0, β_1, …:
+/// P(|r_j| > threshold for some j in 1..=frames), with its 95 % interval,
+/// and the correlation window L it used.  Give β_l up to lag
+/// [`MAX_WINDOW`] + 1, or up to a lag where |β_l| has fallen below 1e-8 β_0.
+/// Reports its batches to `progress`; the result does not depend on it.
+///
+/// # Errors
+/// A threshold that is not positive and finite, β_0 not positive, fewer
+/// than 2 frames' worth of lags, a correlation longer than the lags given
+/// (or than [`MAX_WINDOW`]), a singular window covariance.
+pub fn estimate_false_alarm(
+    beta: &[f64],
+    frames: u64,
+    threshold: f64,
+    options: &ValidationOptions,
+    progress: BatchProgress<'_>,
+) -> Result<(Estimate, usize), CertifyError> {
+    use crate::error::require;
+    require(threshold > 0.0 && threshold.is_finite(), "threshold", threshold, "positive and finite")?;
+    require(frames >= 1, "frames", frames as f64, "at least 1")?;
+    require(options.samples >= 1, "validation samples", options.samples as f64, "at least 1")?;
+    require(beta.len() >= 2, "autocovariance lags", beta.len() as f64, "at least 2 (β_0 and β_1)")?;
+    require(beta[0] > 0.0 && beta[0].is_finite(), "β_0", beta[0], "positive and finite")?;
+    let window = window_of(beta)?;
+    let s =
+        Sampling { options, draws: &Draws::All, progress, estimators: 1, done: std::sync::atomic::AtomicU64::new(0) };
+    Ok((false_alarm(frames, beta, window, threshold, &s)?.0, window))
+}
+
 /// One shard of what [`validate`] samples: a contiguous part (shard `index`
 /// of `count`, from 0) of every estimator's batches, each batch drawn from
 /// its own ChaCha20 stream as in the whole run.
@@ -638,8 +694,8 @@ fn validation(
     let n = problem.frames();
     let (primary, backup) = problem.failure_times()?;
     let frames = FailureFrames::new(&primary, n);
-    let s = Sampling { options, draws, progress, done: std::sync::atomic::AtomicU64::new(0) };
-    let (fa, fa_runs) = false_alarm(problem, &beta, window, threshold, &s)?;
+    let s = Sampling { options, draws, progress, estimators: 3, done: std::sync::atomic::AtomicU64::new(0) };
+    let (fa, fa_runs) = false_alarm(n, &beta, window, threshold, &s)?;
     let (m1, m1_runs) = missed(problem, &beta, window, threshold, None, &s, 2)?;
     let (avg, avg_runs) = missed(problem, &beta, window, threshold, Some(&frames), &s, 3)?;
     // Eq. (16): exact hardware terms, the estimated metrics with their (independent) variances.

@@ -6,8 +6,8 @@
 //! result does not depend on the thread count.
 
 use fdcert_certify::{
-    Actuator, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, ValidationOptions, validate,
-    worst_case::Options,
+    Actuator, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, ValidationOptions, estimate_false_alarm,
+    validate, worst_case::Options,
 };
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::{Mat, mat};
@@ -160,4 +160,29 @@ fn a_zero_variance_interval_still_holds_the_exact_value() {
     assert!(e.ci_low <= exact && exact <= e.ci_high, "{exact} outside [{}, {}]", e.ci_low, e.ci_high);
     // The interval is no wider than the numerical error of 20 interval probabilities.
     assert!(e.ci_high - e.ci_low <= 2.0 * 20.0 * 1e-13 * e.value * (1.0 + 1e-9));
+}
+
+/// A threshold so high that no sample sees a second alarm in the window
+/// (every weight is N p1, the sample variance is 0): the exact AR(1) false
+/// alarm, N p1 less the clustering, must still be inside the interval.
+/// Before the Clopper–Pearson lower end the interval was a point at N p1,
+/// above the truth.
+#[test]
+fn a_false_alarm_whose_alarms_never_cluster_in_the_samples_keeps_a_valid_interval() {
+    let (rho, threshold, frames) = (0.3f64, 7.0, 100u64);
+    let beta: Vec<f64> = (0..200).map(|l| rho.powi(l) / (1.0 - rho * rho)).collect();
+    let options = ValidationOptions { samples: 4_000, seed: 3, rel_target: None };
+    let (e, window) = estimate_false_alarm(&beta, frames, threshold, &options, None).unwrap();
+    assert!(window > 5 && window < 199, "window {window}");
+    assert!(e.max_weight_share * 4000.0 - 1.0 < 1e-9, "a second alarm was sampled: {e:?}");
+    let exact = fdcert_gauss::ar1_false_alarm(beta[0], beta[1], threshold, frames).unwrap();
+    assert!(e.ci_low <= exact && exact <= e.ci_high, "{exact:e} outside [{:e}, {:e}]", e.ci_low, e.ci_high);
+    // And lags that stop before the correlation has decayed are refused.
+    let short = &beta[..10];
+    assert!(
+        estimate_false_alarm(short, frames, threshold, &options, None)
+            .unwrap_err()
+            .to_string()
+            .contains("give more lags")
+    );
 }

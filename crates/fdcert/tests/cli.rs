@@ -175,7 +175,16 @@ fn worst_case_json_has_every_documented_key_and_out_writes_files() {
 /// extended Sidak bound and variance, as a bound over the whole box must.
 #[test]
 fn two_parameter_worst_case_has_an_envelope_bound_above_the_grid() {
-    let out = fdcert(&["false-alarm", "worst-case", &example("two_parameter.toml"), "--grid-points", "21", "--json"]);
+    let out = fdcert(&[
+        "false-alarm",
+        "worst-case",
+        &example("two_parameter.toml"),
+        "--grid-points",
+        "21",
+        "--json",
+        "--validate",
+        "4000",
+    ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
     let alpha = doc["alpha_n2"].as_f64().expect("alpha_n2");
@@ -188,6 +197,13 @@ fn two_parameter_worst_case_has_an_envelope_bound_above_the_grid() {
         assert!(beta0_max >= row["beta0"].as_f64().unwrap(), "{row}");
     }
     assert!(doc["envelope"]["robust_h2_method"].as_str().unwrap().contains("branch-and-bound"));
+    // The importance-sampling estimate at the worst grid point: the bounds there lie above its
+    // interval's lower end (no sample sees a second alarm at 8.9 σ, so that end is the
+    // Clopper–Pearson one, not the zero-variance point).
+    let v = &doc["validation"];
+    let (low, value) = (v["ci_low"].as_f64().unwrap(), v["false_alarm"].as_f64().unwrap());
+    assert_eq!(v["bound_above_interval_low"], true, "{v}");
+    assert!(low < value && alpha >= low && v["window"].as_u64().unwrap() > 10, "{v}");
 }
 
 #[test]

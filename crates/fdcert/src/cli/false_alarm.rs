@@ -8,6 +8,7 @@ use super::{CliError, positive};
 use crate::figure::write_csv;
 use crate::spec::WorstCaseSpec;
 use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case_observed};
+use fdcert_certify::{BATCH, Estimate, MAX_WINDOW, ValidationOptions, estimate_false_alarm, window_of};
 use fdcert_gauss::{
     GaussError, ar1_false_alarm, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
 };
@@ -48,6 +49,13 @@ pub struct WorstCaseArgs {
     /// Write CSV tables and SVG/PNG figures into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Estimate the false alarm at the worst grid point by importance sampling with at most
+    /// this many samples (e.g. 2e4), beside the bounds there (as `certify --validate`).
+    #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
+    validate: Option<u64>,
+    /// The validation's seed.
+    #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
+    seed: u64,
 }
 
 /// Arguments of `fdcert false-alarm bounds`.
@@ -187,6 +195,12 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     let third_worst = third.as_ref().and_then(|t| {
         t.iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1)).map(|(i, &v)| (wc.grid[i].delta.clone(), v))
     });
+    let validation = match a.validate {
+        None => None,
+        Some(samples) => {
+            Some(validate_worst(&sys, &wc, test, samples, a.seed, a.json).map_err(|e| spec_error(&a.spec, e))?)
+        }
+    };
     if let Some(dir) = &a.out {
         write_worst_case(dir, &spec, &wc)?;
     }
@@ -242,9 +256,33 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 "envelope_bracket": env.envelope_bracket,
             });
         }
+        if let Some((e, window)) = &validation {
+            doc["validation"] = json!({
+                "delta": wc.worst.delta,
+                "false_alarm": e.value, "ci_low": e.ci_low, "ci_high": e.ci_high,
+                "samples": e.samples, "cv": e.cv, "ess": e.ess, "bias_allowance": e.bias_allowance,
+                "window": window, "seed": a.seed,
+                "method": "importance sampling (Adler, Blanchet & Liu union estimator), 95 % interval",
+                "extended_sidak_at_delta": wc.worst.extended_sidak,
+                "bound_above_interval_low": wc.worst.extended_sidak >= e.ci_low,
+            });
+        }
         super::session::emit_json(&doc)?;
     } else {
         print_worst_case(&spec, &options, &wc);
+        if let Some((e, window)) = &validation {
+            println!(
+                "  validation at the worst grid point (importance sampling, {} samples, seed {}, window {window} frames): \
+                 P_N = {:.4e}, 95 % interval [{:.4e}, {:.4e}]; the extended Sidak bound there ({:.4e}) is {} its lower end",
+                e.samples,
+                a.seed,
+                e.value,
+                e.ci_low,
+                e.ci_high,
+                wc.worst.extended_sidak,
+                if wc.worst.extended_sidak >= e.ci_low { "above" } else { "BELOW" }
+            );
+        }
         if let Some((delta, v)) = &third_worst {
             println!(
                 "  third-order bound: gridded worst case {v:.6e} at delta = {delta:?} (ratio to the extended Sidak worst case {:.5})",
@@ -253,6 +291,26 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// `--validate`: the false alarm at the worst grid point by importance sampling.
+fn validate_worst(
+    sys: &fdcert_linsys::UncertainSystem,
+    wc: &WorstCase,
+    test: Test,
+    samples: u64,
+    seed: u64,
+    quiet: bool,
+) -> Result<(Estimate, usize), String> {
+    let beta = sys.residual_autocovariances(&wc.worst.delta, MAX_WINDOW + 1).map_err(|e| e.to_string())?;
+    let options = ValidationOptions { samples, seed, rel_target: None };
+    let w = window_of(&beta).map_err(|e| e.to_string())? as f64;
+    let draws = samples.div_ceil(BATCH).max(2) as f64 * BATCH as f64;
+    let work = (2.0 * w).powi(3) / 3.0 + draws * (2.0 * w + 1.0).powi(2) / 2.0;
+    super::budget::check("the validation", work, 8.0 * (2.0 * w + 1.0).powi(2)).map_err(|e| e.to_string())?;
+    let bar = super::progress::Progress::new("validation batches", samples.div_ceil(BATCH).max(2), quiet);
+    let report = |done: u64, total: u64| bar.set(done, total);
+    estimate_false_alarm(&beta, test.frames, test.threshold, &options, Some(&report)).map_err(|e| e.to_string())
 }
 
 fn operator_name(op: BoundaryOperator) -> &'static str {
