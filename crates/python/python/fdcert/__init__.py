@@ -544,16 +544,28 @@ def duplex(*, out=None, **options) -> dict:
 
 
 def worst_case(
-    spec, *, grid_points: int | None = None, envelope_tol: float | None = None, third_order: bool = False, out=None
+    spec,
+    *,
+    grid_points: int | None = None,
+    envelope_tol: float | None = None,
+    third_order: bool = False,
+    validate: int | None = None,
+    seed: int | None = None,
+    out=None,
 ) -> dict:
     """``fdcert false-alarm worst-case``: the worst-case false alarm probability of an
     uncertain system (Hu & Seiler): per-Δ bounds, the gridded worst case and the
-    spectral-envelope bound; ``third_order=True`` adds the third-order bound at every
-    grid point and its gridded worst case.
+    spectral-envelope bound (for any number of uncertain parameters);
+    ``third_order=True`` adds the third-order bound at every grid point and its gridded
+    worst case; ``validate=SAMPLES`` (and ``seed``) an importance-sampling estimate at
+    the worst grid point.
 
     >>> doc = worst_case("examples/aileron.toml", grid_points=11)
     >>> bool(doc["worst"]["extended_sidak"] <= doc["worst"]["sidak"])
     True
+    >>> two = worst_case("examples/two_parameter.toml", grid_points=5, validate=2000)
+    >>> bool(two["alpha_n2"] >= two["worst"]["extended_sidak"]), two["validation"]["bound_above_interval_low"]
+    (True, True)
     """
     return _command(
         ["false-alarm", "worst-case"],
@@ -561,6 +573,8 @@ def worst_case(
         grid_points=grid_points,
         envelope_tol=envelope_tol,
         third_order=third_order,
+        validate=validate,
+        seed=seed,
         out=out,
     )
 
