@@ -165,10 +165,14 @@ pub fn third_order_sidak_bound(beta0: f64, beta1: f64, beta2: f64, threshold: f6
         return Ok(1.0);
     }
     let escape3 = box3_escape(t, rho1, rho2);
+    // Q3 = Q2 − P(two inside, third out) >= 0; where the two round to within an ulp of each
+    // other Q3 is below Q2's rounding and may come out negative: it is taken as 0, which can
+    // only raise the bound.
+    let q3 = (q2 - escape3).max(0.0);
     let e = escape3 / q2;
-    let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { ((q2 - escape3) / q2).ln() };
+    let ln_ratio = if e < 0.5 { (-e).ln_1p() } else { (q3 / q2).ln() };
     let not_q3 = prob_outside(t, 0.0, 1.0) + box_escape(t, rho1) + escape3;
-    let ln_q3 = if not_q3 < 0.5 { (-not_q3).ln_1p() } else { (q2 - escape3).ln() };
+    let ln_q3 = if not_q3 < 0.5 { (-not_q3).ln_1p() } else { q3.ln() };
     Ok(bound_from_logs(n - 3, ln_ratio, ln_q3))
 }
 

@@ -86,3 +86,13 @@ proptest! {
         prop_assert!((0.0..=1.0).contains(&v), "box3_escape({t}, {rho1}, {rho2}) = {v}");
     }
 }
+/// The case proptest found: t = 5.3e-118 σ with ρ1 = ρ2 = 1 − 2.2e-16.  Three
+/// frames all inside is ~1e-337, and P(two inside) − P(two inside, third out)
+/// came out one ulp negative, so the bound was ln of a negative: NaN.  The
+/// true Q3 underflows, so the bound is 1.
+#[test]
+fn a_third_frame_that_rounds_past_the_second_gives_a_bound_of_one() {
+    let (beta0, rho) = (3.5424244701817455e234, 0.9999999999999998);
+    assert_eq!(third_order_sidak_bound(beta0, rho * beta0, rho * beta0, 1.0, 3), Ok(1.0));
+    assert_eq!(third_order_sidak_bound(beta0, rho * beta0, rho * beta0, 1.0, 1000), Ok(1.0));
+}
