@@ -251,8 +251,9 @@ impl Search<'_> {
         let point = inside(center.iter().zip(&offset).map(|(x, d)| x + d).collect());
         let extreme = self.extreme;
         let better = |v: f64, best: f64| if extreme == Extreme::Max { v > best } else { v < best };
+        // T at the centre is the expansion's own T(Δc): no second solve for it.
         let middle = inside(center.clone());
-        for (value, at) in [(self.sys.value(&middle), middle), (self.sys.value(&point), point)] {
+        for (value, at) in [(Some(norm_sqr(&local.t)), middle), (self.sys.value(&point), point)] {
             if let Some(value) = value
                 && better(value, self.best.0)
             {
