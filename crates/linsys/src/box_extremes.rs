@@ -19,9 +19,11 @@
 //! beyond) and its smallest is bounded below by the tangent plane at an
 //! approximate minimiser (coordinate descent): Φ over the sub-box lies in
 //! [(ℓ − ρ̄)₊², (u + ρ̄)²] for the linear part's bounds ℓ, u.  The search
-//! splits the sub-box with the largest (smallest) bound along the parameter
-//! with the largest |w_i| r_i ‖v_i‖ until the bound is within the gap of the
-//! best value Φ takes at a point evaluated.  Each bound is widened by
+//! splits the sub-box with the largest (smallest) bound until the bound is
+//! within the gap of the best value Φ takes at a point evaluated.  It splits
+//! along the parameter where halving r_i lowers ρ̄ most (largest r_i ∂ρ̄/∂r_i),
+//! because the gap between a cell's bound and its vertex values is the
+//! remainder's; cells without a remainder split along the largest ‖a_i‖ r_i.  Each bound is widened by
 //! 64(k + m) unit roundoffs of its size for the rounding of this algebra;
 //! the rounding of M's frequency response itself is that of
 //! [`crate::frequency_response`].
@@ -146,8 +148,18 @@ impl Partitioned {
         }
         let remainder = if gr == 0.0 { 0.0 } else { wr * gr * v_norm / (1.0 - gr) };
         let a = Mat::from_fn(k, m, |i, j| w[(0, i)] * v[(i, j)]);
-        let row_norm = |i: usize| (0..m).map(|j| a[(i, j)].norm_sqr()).sum::<f64>().sqrt();
-        let axis = (0..k).fold(0, |best, i| if row_norm(i) * half[i] > row_norm(best) * half[best] { i } else { best });
+        // The gap between the bound and the best value is the remainder's:
+        // split where halving r_i lowers ρ̄ most, r_i ∂ρ̄/∂r_i (the linear
+        // coefficients' spread ‖a_i‖ r_i where there is no remainder).
+        let score = |i: usize| {
+            if remainder == 0.0 || wr == 0.0 {
+                return (0..m).map(|j| a[(i, j)].norm_sqr()).sum::<f64>().sqrt() * half[i];
+            }
+            let w_i = (w[(0, i)] * half[i]).norm_sqr();
+            let g_i: f64 = (0..k).map(|r| (g[(r, i)] * half[i]).norm_sqr()).sum();
+            v_norm * (w_i / wr * gr / (1.0 - gr) + wr * g_i / gr / (1.0 - gr).powi(2))
+        };
+        let axis = (0..k).fold(0, |best, i| if score(i) > score(best) { i } else { best });
         Some(Local { t, a, remainder, axis })
     }
 

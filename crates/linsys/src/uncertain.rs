@@ -52,7 +52,7 @@ pub const SPECTRUM_RANGE_GAP: f64 = 1e-7;
 
 /// The most sub-boxes [`UncertainSystem::spectrum_range`] splits per extreme
 /// and frequency; where it is reached the bounds stand, wider than the gap.
-pub const MAX_SPECTRUM_RANGE_CELLS: usize = 2_000;
+pub const MAX_SPECTRUM_RANGE_CELLS: usize = 20_000;
 
 /// Which boundary operator produced a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

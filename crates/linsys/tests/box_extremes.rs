@@ -6,7 +6,7 @@
 //! documented gap.
 
 use fdcert_linsys::faer::Mat;
-use fdcert_linsys::{SPECTRUM_RANGE_GAP, StateSpace, UncertainSystem};
+use fdcert_linsys::{SPECTRUM_RANGE_GAP, StateSpace, UncertainSystem, frequency_response};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -46,8 +46,8 @@ proptest! {
 
     /// Two or three parameters, random systems, boxes and frequencies: every
     /// sampled Φ_R lies in [lower, upper], each attained value is Φ_R at its
-    /// point, and the bracket is within the gap (or the budget ran out, which
-    /// the small systems here never reach).
+    /// point, and the bracket is within the gap: the search settles within
+    /// `MAX_SPECTRUM_RANGE_CELLS` splits on these small systems.
     #[test]
     fn every_sampled_spectrum_lies_in_the_bounds(
         k in 2usize..=3,
@@ -57,7 +57,16 @@ proptest! {
         omega in 0.0f64..PI,
     ) {
         let m = interconnection(k, noise, &e);
-        let ranges: Vec<(f64, f64)> = widths[..k].iter().enumerate().map(|(i, &w)| (-w, w * (0.5 + 0.25 * i as f64))).collect();
+        // The box shrunk, where needed, until ‖M11(e^{jω})‖_F max|δ| <= 0.9: by the
+        // small-gain theorem every Δ in it is then well posed (the dynamics can make
+        // M11 large at ω even with a small feedthrough, and a box with a singular
+        // I − M11 Δ inside is rightly refused as ill posed).
+        let response = frequency_response(&m, &[omega]).unwrap();
+        let m11 = (0..k).flat_map(|i| (0..k).map(move |j| (i, j))).map(|(i, j)| response[0][(i, j)].norm_sqr()).sum::<f64>().sqrt();
+        let widest = widths[..k].iter().copied().fold(0.0, f64::max);
+        let shrink = (0.9 / (m11 * widest)).min(1.0);
+        let ranges: Vec<(f64, f64)> =
+            widths[..k].iter().enumerate().map(|(i, &w)| (-w * shrink, w * shrink * (0.5 + 0.25 * i as f64))).collect();
         let sys = UncertainSystem::new(m, &ranges).unwrap();
         let r = sys.spectrum_range(omega).unwrap();
         let points = if k == 2 { 41 } else { 13 };
