@@ -30,9 +30,10 @@
 //! refused: no bound for it is implemented.
 
 use crate::error::FaultChainError;
-use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, p_h1};
+use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, analyze, p_h1};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::fault_response;
+use crate::windowed::{MAX_LR_WINDOW, WindowedDetector};
 use fdcert_gauss::{CompensatedSum, bvn_upper, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
@@ -66,6 +67,14 @@ pub enum DecisionRule {
         /// The largest count.
         cap: usize,
     },
+    /// A_k = 1 when |b̂_k| > ε_k, b̂_k the mean of the last `window` residuals:
+    /// the windowed likelihood-ratio test for a constant shift of unknown
+    /// size ([`crate::WindowedDetector`] has the derivation).  It acts on the
+    /// residual, not on the exceedances, and is exact for any residual.
+    WindowedLikelihoodRatio {
+        /// L, the steps in the window.
+        window: usize,
+    },
 }
 
 /// A rule as a finite-state machine: state 0 at the start.
@@ -80,7 +89,8 @@ impl DecisionRule {
     ///
     /// # Errors
     /// m = 0; up = 0 or trip = 0 (the alarm would never or always be on);
-    /// cap < trip; more than [`MAX_RULE_STATES`] states.
+    /// cap < trip; more than [`MAX_RULE_STATES`] states; a window of 0 or
+    /// more than [`MAX_LR_WINDOW`] steps.
     pub fn check(&self) -> Result<(), FaultChainError> {
         let bad = |name, value: usize, expected| {
             Err(FaultChainError::InvalidParameter { name, value: value as f64, expected })
@@ -92,27 +102,35 @@ impl DecisionRule {
             DecisionRule::UpDown { trip, .. } if trip == 0 => bad("decision.trip", trip, "at least 1"),
             DecisionRule::UpDown { trip, cap, .. } if cap < trip => bad("decision.cap", cap, "at least decision.trip"),
             DecisionRule::UpDown { cap, .. } if cap >= MAX_RULE_STATES => bad("decision.cap", cap, "below 10000"),
+            DecisionRule::WindowedLikelihoodRatio { window } if window == 0 || window > MAX_LR_WINDOW => {
+                bad("decision.window", window, "between 1 and 1000 steps")
+            }
             _ => Ok(()),
         }
     }
 
-    /// In words, for tables.
+    /// The alarm in words, for tables and documents.
     pub fn describe(&self) -> String {
         match *self {
-            DecisionRule::Persistence { m } => format!("{m} consecutive exceedances"),
-            DecisionRule::UpDown { up, down, trip, cap } => {
-                format!("up-down counter (+{up} per exceedance, −{down} per quiet step, alarm at >= {trip}, cap {cap})")
+            DecisionRule::Persistence { m } => format!("{m} consecutive exceedances of |r_k| > ε_k"),
+            DecisionRule::UpDown { up, down, trip, cap } => format!(
+                "up-down counter on |r_k| > ε_k (+{up} per exceedance, −{down} per quiet step, alarm at >= {trip}, \
+                 cap {cap})"
+            ),
+            DecisionRule::WindowedLikelihoodRatio { window } => {
+                format!("windowed likelihood-ratio test |b̂_k| > ε_k, b̂_k the mean of the last {window} residuals")
             }
         }
     }
 
-    /// The number of states of the rule's chain.
-    pub fn states(&self) -> usize {
-        self.machine().alarm.len()
+    /// The number of states of the rule's chain; `None` for the windowed
+    /// likelihood-ratio test, which is a threshold test on another residual.
+    pub fn states(&self) -> Option<usize> {
+        self.machine().map(|m| m.alarm.len())
     }
 
-    fn machine(&self) -> Machine {
-        match *self {
+    fn machine(&self) -> Option<Machine> {
+        Some(match *self {
             // State = the current run of exceedances, capped at m.
             DecisionRule::Persistence { m } => Machine {
                 on_exceed: (0..=m).map(|s| (s + 1).min(m)).collect(),
@@ -124,7 +142,8 @@ impl DecisionRule {
                 on_quiet: (0..=cap).map(|c| c.saturating_sub(down)).collect(),
                 alarm: (0..=cap).map(|c| c >= trip).collect(),
             },
-        }
+            DecisionRule::WindowedLikelihoodRatio { .. } => return None,
+        })
     }
 }
 
@@ -291,6 +310,8 @@ fn window_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> (f64, 
 ///   m <= 2); every metric is the midpoint, `error_bound` (P^FN, P^TP) and
 ///   `healthy_error_bound` (P^TN, P^FP) half the width.
 /// - A correlated residual and the up-down counter: refused.
+/// - The windowed likelihood-ratio test: [`crate::analyze`] (exact, default
+///   options) on the [`WindowedDetector`], for any residual.
 ///
 /// The sums run in parallel over the first component's failure time and are
 /// added in a fixed order, so the result is the same bits whatever the
@@ -318,6 +339,16 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     at: &[usize],
 ) -> Result<Analysis, FaultChainError> {
     rule.check()?;
+    if let DecisionRule::WindowedLikelihoodRatio { window } = *rule {
+        return analyze(
+            &WindowedDetector::new(det, window)?.detector(),
+            comps,
+            thresholds,
+            at,
+            &AnalysisOptions::default(),
+        );
+    }
+    let machine = rule.machine().expect("every rule but the window has a chain");
     let plan = Plan::new(det, comps, thresholds, at, &AnalysisOptions::default())?;
     let last = *plan.steps.last().expect("non-empty steps");
     let lti = plan.algorithm == Algorithm::Shift;
@@ -326,7 +357,7 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     let persistence = match (*rule, correlated) {
         (_, None) => None,
         (DecisionRule::Persistence { m }, Some(_)) => Some(m),
-        (DecisionRule::UpDown { .. }, Some((i, j, corr))) => {
+        (_, Some((i, j, corr))) => {
             return Err(FaultChainError::Unsupported(format!(
                 "the residual is correlated (corr(r_{j}, r_{i}) = {corr:.3e}): an up-down counter is exact only for \
                  a residual that is white given the mode sequence (noise through D only, or through states the \
@@ -346,7 +377,6 @@ pub fn analyze_rule<D: Dynamics + Sync>(
             .collect::<Result<_, FaultChainError>>()?,
     };
     let responses = comps.iter().map(|c| Responses::new(det, c, last, lti)).collect::<Result<Vec<_>, _>>()?;
-    let machine = rule.machine();
     let reported: Vec<Option<usize>> = {
         let mut idx = vec![None; last + 1];
         plan.steps.iter().enumerate().for_each(|(r, &k)| idx[k] = Some(r));

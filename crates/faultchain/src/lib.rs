@@ -15,6 +15,7 @@
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
 //! | persistence and up-down counter decisions (exact for residuals white given the mode sequence) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
+//! | the windowed likelihood-ratio test (exact for any residual: a threshold test on the window mean) | [`DecisionRule::WindowedLikelihoodRatio`], [`WindowedDetector`] | Sec. V (the next step) |
 //! | shards that merge bit-identically | [`Shard`], [`analyze_shard`], [`PartialAnalysis`], [`merge`] | eqs. (5)-(6) |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
@@ -31,6 +32,7 @@ mod model;
 mod oracle;
 mod response;
 mod shard;
+mod windowed;
 
 pub use decision::{DecisionRule, MAX_RULE_STATES, WHITENESS_TOL, analyze_rule};
 pub use error::FaultChainError;
@@ -40,3 +42,4 @@ pub use model::{Detector, FaultComponent, FaultSignal, Threshold, combined_syste
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};
 pub use shard::{PartialAnalysis, Shard, analyze_shard, merge};
+pub use windowed::{MAX_LR_WINDOW, WindowedDetector, WindowedSystem};

@@ -41,14 +41,7 @@ fn components() -> Vec<FaultComponent> {
 }
 
 fn detector<D: fdcert_linsys::Dynamics>(sys: &D) -> Detector<'_, D> {
-    Detector {
-        system: sys,
-        known: 0..1,
-        noise: 1..3,
-        fault: 3..5,
-        x0: vec![0.3, -0.2],
-        known_input: Mat::from_fn(1, T + 1, |_, k| (0.3 * k as f64).cos()),
-    }
+    common::detector(sys, T)
 }
 
 fn thresholds() -> Vec<Threshold> {

@@ -5,8 +5,8 @@
 //! correlated for the persistence rule's bounds).
 
 use fdcert_faultchain::{
-    Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal,
-    Threshold, analyze, analyze_rule, fault_response, residual_moments,
+    Analysis, AnalysisOptions, DecisionRule, Detector, FaultChainError, FaultComponent, Threshold, analyze,
+    analyze_rule, fault_response, residual_moments,
 };
 use fdcert_gauss::{prob_inside, prob_outside};
 use fdcert_linsys::faer::Mat;
@@ -59,21 +59,7 @@ fn detector<D: Dynamics>(sys: &D, horizon: usize) -> Detector<'_, D> {
     }
 }
 
-fn components(l: usize) -> Vec<FaultComponent> {
-    let all = vec![
-        FaultComponent {
-            name: "bias".into(),
-            law: FailureLaw::geometric(0.08).unwrap(),
-            signal: FaultSignal::Bias(vec![1.5, 0.0]),
-        },
-        FaultComponent {
-            name: "ramp".into(),
-            law: FailureLaw::geometric(0.12).unwrap(),
-            signal: FaultSignal::Ramp(vec![0.0, 0.3]),
-        },
-    ];
-    all.into_iter().take(l).collect()
-}
+use common::components;
 
 const RULES: [DecisionRule; 4] = [
     DecisionRule::Persistence { m: 1 },
@@ -98,6 +84,7 @@ fn alarms(rule: &DecisionRule, exceed: &[bool]) -> Vec<bool> {
                 })
                 .collect()
         }
+        DecisionRule::WindowedLikelihoodRatio { .. } => unreachable!("a test on the residual (tests/windowed.rs)"),
     }
 }
 

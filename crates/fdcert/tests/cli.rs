@@ -740,6 +740,52 @@ fn duplex_validates_by_importance_sampling() {
     }
 }
 
+/// The windowed likelihood-ratio test from the spec, on a correlated residual
+/// (process noise): exact. Near steady state P^F is P(|b̂| > ε) for the window
+/// mean of the stationary residual r = e + 0.3 v, e⁺ = 0.9 e + 0.2 v, whose
+/// autocovariances are written out here; bounded mode and shards run as for
+/// the threshold test.
+#[test]
+fn analyze_takes_a_windowed_likelihood_ratio_test() {
+    let spec = example("windowed_lr.toml");
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = fdcert(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let doc = json(&["analyze", &spec, "--json"]);
+    assert_eq!(doc["decision"], "windowed likelihood-ratio test |b̂_k| > ε_k, b̂_k the mean of the last 5 residuals");
+    assert_eq!(doc["precision"], "exact");
+    let var_e = 0.04 / (1.0 - 0.81);
+    let beta =
+        |l: usize| if l == 0 { var_e + 0.09 } else { 0.9f64.powi(l as i32) * var_e + 0.9f64.powi(l as i32 - 1) * 0.06 };
+    let var_mean = (0..5).flat_map(|i: usize| (0..5).map(move |j: usize| beta(i.abs_diff(j)))).sum::<f64>() / 25.0;
+    let want = fdcert_gauss::prob_outside(1.2, 0.0, var_mean.sqrt());
+    let p_f = doc["thresholds"][0]["p_f"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    assert!((p_f / want - 1.0).abs() < 1e-9, "P^F {p_f:e} vs stationary {want:e}");
+    // Two shards merged are the whole run; bounded mode is within its bound of it.
+    let dir = std::env::temp_dir().join(format!("fdcert-window-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let parts: Vec<String> = (0..2)
+        .map(|i| {
+            let path = dir.join(format!("part{i}.json"));
+            std::fs::write(&path, fdcert(&["analyze", &spec, "--shard", &format!("{i}/2")]).stdout).unwrap();
+            path.to_str().unwrap().to_string()
+        })
+        .collect();
+    let merged = json(&["merge", &parts[0], &parts[1], "--json"]);
+    assert_eq!(merged, doc);
+    let bounded_spec = dir.join("bounded.toml");
+    std::fs::write(&bounded_spec, format!("bound = 1e-9\n{}", std::fs::read_to_string(&spec).unwrap())).unwrap();
+    let bounded = json(&["analyze", bounded_spec.to_str().unwrap(), "--json"]);
+    for key in ["p_tn", "p_fp", "p_fn", "p_tp"] {
+        let (e, b) = (doc["thresholds"][0][key].as_array().unwrap(), bounded["thresholds"][0][key].as_array().unwrap());
+        for (e, b) in e.iter().zip(b) {
+            assert!((e.as_f64().unwrap() - b.as_f64().unwrap()).abs() <= 1e-9, "{key}: {e} vs {b}");
+        }
+    }
+}
+
 /// A persistence rule from the spec: at steady state the nominal residual
 /// is 0.3 v, so P^F is the probability of three exceedances in a row,
 /// P(|0.3 v| > 0.6)³, from the normal tail.
@@ -748,7 +794,7 @@ fn analyze_takes_a_persistence_rule() {
     let out = fdcert(&["analyze", &example("persistence.toml"), "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(doc["decision"], "3 consecutive exceedances");
+    assert_eq!(doc["decision"], "3 consecutive exceedances of |r_k| > ε_k");
     let p_f = doc["thresholds"][0]["p_f"].as_array().unwrap();
     let single = fdcert_gauss::prob_outside(0.6, 0.0, 0.3);
     let last = p_f.last().unwrap().as_f64().unwrap();

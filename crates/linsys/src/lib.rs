@@ -9,6 +9,7 @@
 //! | continuous → discrete | [`expm`], [`c2d_zoh`], [`van_loan`] | 000 Sec. IV |
 //! | Lyapunov | [`dlyap`], [`lyapunov_residual`] | 001 eq. (6), 003 (A-2-45)-(A-2-47) |
 //! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
+//! | a weighted window over one output (windowed likelihood-ratio tests) | [`StateSpace::with_output_window`], [`windowed_output_step`] | 000 Sec. V |
 //! | parity windows | [`observability`], [`input_toeplitz`], [`noise_toeplitz`], [`augmented_observability`] | 003 (4-4)-(4-7) |
 //! | spectra, autocovariances, H2 | [`frequency_response`], [`output_spectrum`], [`autocovariances`], [`autocovariances_from_spectrum`], [`h2_norm`] | 001 (4)-(6), (13)-(14) |
 //! | uncertain systems | [`upper_lft`], [`UncertainSystem`] (autocovariances at Δ, exact spectral envelope, boundary operators M⁻/M⁺) | 001 eqs. (3), (28)-(30) |
@@ -24,6 +25,7 @@ mod error;
 mod lft;
 mod lyapunov;
 mod matrix;
+mod output_window;
 mod riccati;
 mod simulate;
 mod spectrum;
@@ -37,6 +39,7 @@ pub use faer;
 pub use lft::upper_lft;
 pub use lyapunov::{dlyap, lyapunov_residual};
 pub use matrix::{mat_from_rows, require_schur_stable};
+pub use output_window::windowed_output_step;
 pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
 pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};

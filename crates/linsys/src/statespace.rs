@@ -106,6 +106,12 @@ impl StateSpace {
         })
     }
 
+    /// Replaces the group partitions (crate-internal: the caller keeps the sizes).
+    pub(crate) fn set_groups(&mut self, inputs: Vec<SignalGroup>, outputs: Vec<SignalGroup>) {
+        self.inputs = inputs;
+        self.outputs = outputs;
+    }
+
     /// A static gain y = D u (no states).
     ///
     /// # Errors

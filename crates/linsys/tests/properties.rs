@@ -50,6 +50,35 @@ proptest! {
     }
 
     #[test]
+    fn an_output_window_is_the_weighted_sum_of_past_outputs(
+        n in 1usize..4,
+        window in 1usize..7,
+        output in 0usize..3,
+        e in prop::collection::vec(-1.0..1.0f64, 64),
+    ) {
+        let g = system(n, 2, 3, &e, 0.9);
+        let weights: Vec<f64> = (0..window).map(|i| e[(5 * i + 3) % 64]).collect();
+        let u = inputs(2, 20, &e);
+        let x0: Vec<f64> = (0..n).map(|i| e[i + 40]).collect();
+        let y = simulate(&g, &x0, u.as_ref()).unwrap().outputs;
+        let w = g.with_output_window(output, &weights).unwrap();
+        prop_assert_eq!(w.input_groups(), g.input_groups());
+        let mut wx0 = x0.clone();
+        wx0.resize(n + window - 1, 0.0);
+        let yw = simulate(&w, &wx0, u.as_ref()).unwrap().outputs;
+        for k in 0..20 {
+            for o in 0..3 {
+                let want = if o == output {
+                    (0..window.min(k + 1)).map(|i| weights[i] * y[(o, k - i)]).sum::<f64>()
+                } else {
+                    y[(o, k)]
+                };
+                prop_assert!((yw[(o, k)] - want).abs() <= 1e-12 * (1.0 + want.abs()), "k = {k}, output {o}: {} vs {want}", yw[(o, k)]);
+            }
+        }
+    }
+
+    #[test]
     fn feedback_equals_step_by_step(n1 in 1usize..4, n2 in 1usize..4, e in prop::collection::vec(-1.0..1.0f64, 64)) {
         // Forward g (2 in, 1 out), feedback k (1 in, 2 out), small feedthrough: well posed.
         let g = system(n1, 2, 1, &e, 0.5);
@@ -124,4 +153,11 @@ fn bad_input_is_a_typed_error() {
     let unobservable =
         fdcert_linsys::kalman_steady_state(mat![[1.5]].as_ref(), mat![[0.0]].as_ref(), one.as_ref(), one.as_ref());
     assert!(matches!(unobservable, Err(LinsysError::NoStabilizingSolution { .. })), "{unobservable:?}");
+    let g = StateSpace::gain(two.as_ref(), 1.0).unwrap();
+    for (output, weights, name) in
+        [(0, vec![], "window length"), (0, vec![1.0, f64::NAN], "window weight"), (1, vec![1.0], "windowed output")]
+    {
+        let e = g.with_output_window(output, &weights).unwrap_err();
+        assert!(matches!(e, LinsysError::InvalidParameter { name: n, .. } if n == name), "{e}");
+    }
 }

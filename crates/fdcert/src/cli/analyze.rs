@@ -7,7 +7,8 @@ use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
     Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
-    PartialAnalysis, Precision, Shard, Threshold, analyze, analyze_rule, analyze_shard, combined_system,
+    PartialAnalysis, Precision, Shard, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
+    combined_system,
 };
 use fdcert_linsys::faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -182,7 +183,8 @@ struct AnalyzeSpec {
     /// A bound on every metric (bounded mode); exact when absent.
     #[serde(default)]
     bound: Option<f64>,
-    /// A persistence or up-down counter rule on the exceedances; the single threshold test when absent.
+    /// A persistence or up-down counter rule on the exceedances, or the windowed
+    /// likelihood-ratio test; the single threshold test when absent.
     #[serde(default)]
     decision: Option<DecisionRule>,
     model: ModelSpec,
@@ -288,7 +290,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     };
     if let Some(rule) = &spec.decision {
         rule.check().map_err(|e| bad(e.to_string()))?;
-        if spec.bound.is_some() || algorithm != Algorithm::Auto || a.shard.is_some() {
+        if rule.states().is_some() && (spec.bound.is_some() || algorithm != Algorithm::Auto || a.shard.is_some()) {
             return Err(bad(
                 "[decision]: a persistence or counter rule runs its own exact sums; remove bound and algorithm, \
                  and run it without --shard"
@@ -352,13 +354,16 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             (a, _) => a,
         },
         bounded: spec.bound.is_some(),
-        rule_states: spec.decision.map(|r| r.states()),
+        rule_states: spec.decision.and_then(|r| r.states()),
         components: components.len(),
         thresholds: thresholds.len(),
         states: match &spec.model {
             ModelSpec::Lti { system, .. } => system.a.len(),
             ModelSpec::PlantFilter { plant, filter, .. } => plant.a.len() + filter.a.len(),
             ModelSpec::Pitot { .. } => 2,
+        } + match spec.decision {
+            Some(DecisionRule::WindowedLikelihoodRatio { window }) => window - 1,
+            _ => 0,
         },
         // Inputs of the combined system: [u, v, f] (the filter's y is internal).
         inputs: match &spec.model {
@@ -474,6 +479,11 @@ fn sums<D: fdcert_linsys::Dynamics + Sync>(
     options: &AnalysisOptions<'_>,
     shard: Option<Shard>,
 ) -> Result<Sums, fdcert_faultchain::FaultChainError> {
+    if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = decision {
+        // A threshold test on the window mean: every option of the threshold analysis applies.
+        let windowed = WindowedDetector::new(det, window)?;
+        return sums(&windowed.detector(), components, None, thresholds, steps, options, shard);
+    }
     Ok(match (decision, shard) {
         (Some(rule), _) => Sums::Whole(analyze_rule(det, components, rule, thresholds, steps)?),
         (None, None) => Sums::Whole(analyze(det, components, thresholds, steps, options)?),
@@ -546,14 +556,14 @@ pub(super) fn show(
             bound.map_or(String::new(), |b| format!(", bounded: every number within {b:e}"))
         );
         if let Some(rule) = &context.decision {
-            println!("  alarm A_k: {rule} of |r_k| > ε_k (P^FP, P^TP, P^D, P^F are of the alarm)");
+            println!("  alarm A_k: {rule} (P^FP, P^TP, P^D, P^F are of the alarm)");
             let widest = result
                 .thresholds
                 .iter()
                 .flat_map(|s| &s.steps)
                 .map(|m| m.error_bound.max(m.healthy_error_bound))
                 .fold(0.0, f64::max);
-            if widest > 0.0 {
+            if widest > 0.0 && bound.is_none() {
                 println!(
                     "  the residual is correlated: each number is the midpoint of rigorous lower and upper bounds, \
                      at most {widest:.1e} from either (--json: error_bound for P^FN, P^TP and error_bound_healthy \
