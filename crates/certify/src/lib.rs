@@ -11,6 +11,7 @@
 //! | N-step false alarm, worst case over Δ | [`worst_case`], [`FdiMetrics`] | Hu & Seiler (worst-case false alarm) eqs. (17)-(20), Sec. IV |
 //! | missed detection after each failure frame | [`FdiMetrics`], [`halfspace_miss_bound`] | Hu & Seiler 2015 Sec. 2.2 item 3, Sec. 4.2 |
 //! | P_S,N of the duplex architecture | [`Certification`] | Hu & Seiler 2015 eqs. (14), (16) |
+//! | the windowed likelihood-ratio test (a threshold test on the window mean) | [`ResidualModel::with_window_mean`] | Wheeler et al. 2011 Sec. V (the next step) |
 //! | threshold design | [`Problem::optimize`] | Hu & Seiler 2015 Sec. 5.3 |
 //! | requirement verdict | [`Verdict`] | |
 //! | rare-event validation | [`validate`] | Hu & Seiler 2015 Sec. 4.2 (importance sampling) |
@@ -33,7 +34,7 @@ pub use error::CertifyError;
 pub use metrics::{FdiMetrics, Kind, Metric};
 pub use miss_bound::{MissBound, halfspace_miss_bound};
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
-pub use residual::{FaultSignal, Residual, ResidualClass, ResidualModel};
+pub use residual::{FaultSignal, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel};
 pub use validation::{
     BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart,
     estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard, validation_work, window_of,

@@ -178,6 +178,9 @@ impl Residual {
     }
 }
 
+/// The longest window of [`ResidualModel::with_window_mean`], frames.
+pub const MAX_WINDOW_MEAN: usize = 1000;
+
 /// The residual generator with its optional real uncertain parameters: M's
 /// first inputs and outputs are the uncertainty channels (one per parameter,
 /// Δ = diag(δ_i)), then the noise inputs, the fault input last; the residual
@@ -203,6 +206,40 @@ impl ResidualModel {
         model.at(&model.nominal_delta())?;
         fault_column_check(&model.m, ranges.len())?;
         Ok(model)
+    }
+
+    /// The windowed likelihood-ratio test as a threshold test: the model
+    /// whose residual is the mean of the last `window` frames of this one's,
+    /// b̂_k = (1/L) Σ_{i<L} r_{k−i} (the generalised likelihood-ratio statistic
+    /// for a constant shift of unknown size in the window, as in
+    /// fdcert-faultchain's `DecisionRule::WindowedLikelihoodRatio`).  The
+    /// delay line of L − 1 frames is part of the state, so the residual is
+    /// correlated for L > 1 and every method of the metrics applies to b̂
+    /// unchanged; the uncertainty channels are kept.
+    ///
+    /// # Errors
+    /// `decision.window` of 0 or above 1000 frames.
+    ///
+    /// # Examples
+    /// ```
+    /// use fdcert_certify::ResidualModel;
+    /// use fdcert_linsys::{StateSpace, faer::mat};
+    /// // r = 2 n + f, averaged over 4 frames: σ halves.
+    /// let r = StateSpace::gain(mat![[2.0, 1.0]].as_ref(), 0.01).unwrap();
+    /// let model = ResidualModel::new(r, &[]).unwrap().with_window_mean(4).unwrap();
+    /// let beta = model.at(&[]).unwrap().autocovariances(0).unwrap();
+    /// assert!((beta[0] - 1.0).abs() < 1e-15);
+    /// ```
+    pub fn with_window_mean(&self, window: usize) -> Result<Self, CertifyError> {
+        if window == 0 || window > MAX_WINDOW_MEAN {
+            return Err(CertifyError::InvalidParameter {
+                name: "decision.window",
+                value: window as f64,
+                expected: "between 1 and 1000 frames",
+            });
+        }
+        let weights = vec![1.0 / window as f64; window];
+        ResidualModel::new(self.m.with_output_window(self.m.n_outputs() - 1, &weights)?, &self.ranges)
     }
 
     /// The interconnection M (without uncertainty: the residual generator itself).

@@ -175,13 +175,17 @@ pub enum FaultSpec {
     },
 }
 
-/// `[decision]`: the threshold test |r| > H.
+/// `[decision]`: the threshold test |r| > H, or with `window` the windowed
+/// likelihood-ratio test |b̂| > H on the mean b̂ of the last `window` frames.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DecisionSpec {
     /// H, in the residual's units.
     #[serde(default)]
     pub threshold: Option<f64>,
+    /// L: test the mean of the last L frames ([`ResidualModel::with_window_mean`]).
+    #[serde(default)]
+    pub window: Option<usize>,
     /// Choose the H that minimises P_S,N (or its bound).
     #[serde(default)]
     pub optimize: bool,
@@ -237,6 +241,10 @@ impl CertifySpec {
         let ranges: Vec<(f64, f64)> =
             self.uncertainty.as_ref().map_or(Vec::new(), |u| u.ranges.iter().map(|r| (r[0], r[1])).collect());
         let model = ResidualModel::new(m, &ranges)?;
+        let model = match self.decision.window {
+            Some(window) => model.with_window_mean(window)?,
+            None => model,
+        };
         let fault = match self.fault {
             FaultSpec::Bias { size } => FaultSignal::Bias { size },
             FaultSpec::Ramp { slope } => FaultSignal::Ramp { slope },

@@ -95,6 +95,7 @@ fn bad_specs_exit_2_with_one_line() {
         (("size = 3.5", "size = nan"), "fault.size"),
         (("kind = \"bias\"", "kind = \"step\""), "line"),
         (("requirement_per_hour = 1e-5", "requirement_per_hour = -1"), "requirement_per_hour"),
+        (("threshold = 5.0", "threshold = 5.0\nwindow = 0"), "decision.window"),
     ] {
         let path = dir.path().join("spec.toml");
         std::fs::write(&path, base.replace(edit.0, edit.1)).unwrap();
@@ -156,4 +157,28 @@ requirement_per_hour = 1e-2
     // Validation is for one fixed system.
     let v = fdcert(&["certify", path.to_str().unwrap(), "--validate", "1000"]);
     assert_eq!(v.status.code(), Some(2));
+}
+
+/// `[decision] window = L` certifies the windowed likelihood-ratio test: the
+/// JSON names it, the table says what σ and H are of, the metrics become
+/// bounds, and σ is the window mean's (for L = 1 the run is the plain one).
+#[test]
+fn a_windowed_test_certifies_the_window_mean() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(example("certify_ar1.toml")).unwrap();
+    let run = |window: usize| {
+        let path = dir.path().join(format!("window{window}.toml"));
+        std::fs::write(&path, base.replace("threshold = 5.0", &format!("threshold = 2.0\nwindow = {window}"))).unwrap();
+        (json(&["certify", path.to_str().unwrap(), "--json"]), fdcert(&["certify", path.to_str().unwrap()]))
+    };
+    let plain = json(&["certify", &example("certify_ar1.toml"), "--json"]);
+    assert_eq!(plain["decision"]["kind"], "threshold");
+    let (one, _) = run(1);
+    let (five, text) = run(5);
+    assert_eq!(five["decision"], serde_json::json!({ "kind": "windowed-likelihood-ratio", "window": 5 }));
+    assert_eq!(one["false_alarm"]["kind"], "exact");
+    assert_eq!(five["false_alarm"]["kind"], "upper bound");
+    assert!(five["sigma"].as_f64().unwrap() < one["sigma"].as_f64().unwrap());
+    let text = String::from_utf8_lossy(&text.stdout).to_string();
+    assert!(text.contains("windowed likelihood-ratio test: r is the mean of the last 5 frames"), "{text}");
 }

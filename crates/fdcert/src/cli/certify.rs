@@ -217,6 +217,10 @@ pub(super) fn document(o: &Outcome) -> Value {
         "assumption": "at frame 1 the residual's state is at its stationary distribution with no fault",
         "residual_class": class_name(at.class),
         "fault": o.problem.fault(),
+        "decision": match o.spec.decision.window {
+            Some(window) => json!({ "kind": "windowed-likelihood-ratio", "window": window }),
+            None => json!({ "kind": "threshold" }),
+        },
         "threshold": at.threshold,
         "threshold_over_sigma": at.threshold / o.problem.nominal_sd(),
         "sigma": o.problem.nominal_sd(),
@@ -363,6 +367,13 @@ pub(super) fn table(o: &Outcome) -> String {
         at.threshold / sd,
         if o.design.is_some() { ", optimised" } else { "" }
     );
+    if let Some(window) = o.spec.decision.window {
+        let _ = writeln!(
+            s,
+            "  windowed likelihood-ratio test: r is the mean of the last {window} frames of the residual generator's output, \
+             and σ, H and every metric are of that mean"
+        );
+    }
     let _ = writeln!(
         s,
         "  window N = {} frames ({} h at {} Hz), N0 = {}; the residual is stationary at frame 1 (no fault before the failure frame)",
