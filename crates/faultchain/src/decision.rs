@@ -34,7 +34,7 @@ use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, an
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::fault_response;
 use crate::windowed::{MAX_LR_WINDOW, WindowedDetector};
-use fdcert_gauss::{CompensatedSum, bvn_upper, prob_inside, prob_outside};
+use fdcert_gauss::{CompensatedSum, all_outside_bounds, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -266,37 +266,6 @@ impl Responses {
     }
 }
 
-/// Relative accuracy allowed for each bivariate normal term of the bounds
-/// (fdcert-gauss documents 1e-12 for `bvn_upper`).
-const BVN_REL_ERROR: f64 = 1e-12;
-
-/// Rigorous bounds [L, U] on P(|r_j| > ε_j for every j in the window) for a
-/// correlated Gaussian residual, from the window's singles p_j and adjacent
-/// pairs o_j = P(both out): U = min_j o_j, and by Hunter's bound on the union
-/// of the complements over the chain of adjacent pairs,
-/// L = Σ_j o_j − Σ_{interior j} p_j (for m <= 2 both are the exact value).
-/// Each term is raised or lowered by its evaluation error.
-fn window_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> (f64, f64) {
-    let m = means.len();
-    let z = |j: usize| ((eps[j] - means[j]) / sds[j], (-eps[j] - means[j]) / sds[j]);
-    if m == 1 {
-        let p = prob_outside(eps[0], means[0], sds[0]);
-        return (p * (1.0 - BVN_REL_ERROR), (p * (1.0 + BVN_REL_ERROR)).min(1.0));
-    }
-    let both_out = |j: usize| {
-        let ((hi_a, lo_a), (hi_b, lo_b), r) = (z(j), z(j + 1), rho[j]);
-        // The four orthants of {|X| > ε} × {|Y| > ε}, each a positive tail.
-        bvn_upper(hi_a, hi_b, r) + bvn_upper(hi_a, -lo_b, -r) + bvn_upper(-lo_a, hi_b, -r) + bvn_upper(-lo_a, -lo_b, r)
-    };
-    let pairs: Vec<f64> = (0..m - 1).map(both_out).collect();
-    let upper = pairs.iter().fold(1.0f64, |u, &o| u.min(o * (1.0 + BVN_REL_ERROR)));
-    let interior: f64 = (1..m - 1).map(|j| prob_outside(eps[j], means[j], sds[j])).sum();
-    let sum: f64 = pairs.iter().sum();
-    let lower =
-        if m == 2 { pairs[0] * (1.0 - BVN_REL_ERROR) } else { sum - interior - BVN_REL_ERROR * (sum + interior) };
-    (lower.max(0.0).min(upper), upper)
-}
-
 /// The metrics of eqs. (3)-(8) for the alarm of `rule`, at the steps `at`
 /// (every step of the horizon when empty), one series per threshold.
 ///
@@ -305,7 +274,7 @@ fn window_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> (f64, 
 ///   K = the last step: O(K^ℓ) tuples, each a forward pass of the rule's
 ///   chain from its first failure (O(K·S) for S states).
 /// - A correlated residual and the persistence rule: rigorous bounds.  Per
-///   tuple and reported step, [`window_bounds`] of the m-step window from
+///   tuple and reported step, [`all_outside_bounds`] of the m-step window from
 ///   exact bivariate normal probabilities of adjacent steps (exact for
 ///   m <= 2); every metric is the midpoint, `error_bound` (P^FN, P^TP) and
 ///   `healthy_error_bound` (P^TN, P^FP) half the width.
@@ -486,14 +455,14 @@ impl FailedTuples<'_> {
         self.plan.nom.mean[j] + shift
     }
 
-    /// [`window_bounds`] of the window ending at k given the tuple (empty: nominal).
+    /// [`all_outside_bounds`] of the window ending at k given the tuple (empty: nominal).
     fn window(&self, k: usize, m: usize, rho: &[f64], tuple: &[usize]) -> (f64, f64) {
         if k + 1 < m {
             return (0.0, 0.0); // fewer than m steps so far: no alarm
         }
         let js = k + 1 - m..=k;
         let means: Vec<f64> = js.clone().map(|j| self.mean(j, tuple)).collect();
-        window_bounds(&means, &self.plan.nom.sd[js.clone()], &self.eps[js.clone()], &rho[*js.start()..k])
+        all_outside_bounds(&means, &self.plan.nom.sd[js.clone()], &self.eps[js.clone()], &rho[*js.start()..k])
     }
 
     /// Enumerates components `i..` (option 0: no failure within the horizon;
@@ -541,44 +510,6 @@ impl FailedTuples<'_> {
                     add(r, (lo, hi), (1.0 - hi, 1.0 - lo));
                 }
             }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// With ρ = 0 the window's steps are independent: the exact value Π p_j
-    /// lies within the bounds, which are exact for m <= 2, and the upper one
-    /// is the smallest adjacent pair's product.
-    #[test]
-    fn window_bounds_contain_the_independent_product() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for case in 0..2000 {
-            let m = 1 + case % 6;
-            let means: Vec<f64> = (0..m).map(|_| 4.0 * uniform() - 2.0).collect();
-            let sds: Vec<f64> = (0..m).map(|_| 0.2 + uniform()).collect();
-            let eps: Vec<f64> = (0..m).map(|_| 0.1 + 2.0 * uniform()).collect();
-            let exact: f64 = (0..m).map(|j| prob_outside(eps[j], means[j], sds[j])).product();
-            let (lo, hi) = window_bounds(&means, &sds, &eps, &vec![0.0; m - 1]);
-            assert!(
-                lo <= exact * (1.0 + 1e-12) && exact <= hi * (1.0 + 1e-12),
-                "m = {m}: {exact:e} not in [{lo:e}, {hi:e}]"
-            );
-            if m <= 2 {
-                assert!(hi - lo <= 3e-12 * exact, "m = {m}: [{lo:e}, {hi:e}] around {exact:e}");
-            }
-            // The upper bound is the smallest adjacent pair, here a product of two singles.
-            let p: Vec<f64> = (0..m).map(|j| prob_outside(eps[j], means[j], sds[j])).collect();
-            let pair = (1..m).map(|j| p[j - 1] * p[j]).fold(p[0], f64::min);
-            assert!(hi <= pair * (1.0 + 3e-12), "m = {m}: upper {hi:e} above the smallest pair {pair:e}");
         }
     }
 }
