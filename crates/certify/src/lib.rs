@@ -12,6 +12,7 @@
 //! | missed detection after each failure frame | [`FdiMetrics`], [`halfspace_miss_bound`] | Hu & Seiler 2015 Sec. 2.2 item 3, Sec. 4.2 |
 //! | P_S,N of the duplex architecture | [`Certification`] | Hu & Seiler 2015 eqs. (14), (16) |
 //! | the windowed likelihood-ratio test (a threshold test on the window mean) | [`ResidualModel::with_window_mean`] | Wheeler et al. 2011 Sec. V (the next step) |
+//! | the m-consecutive persistence rule (exact for independent frames, bounds otherwise) | [`Problem::with_persistence`] | Wheeler et al. 2011 Sec. V (the next step) |
 //! | threshold design | [`Problem::optimize`] | Hu & Seiler 2015 Sec. 5.3 |
 //! | requirement verdict | [`Verdict`] | |
 //! | rare-event validation | [`validate`] | Hu & Seiler 2015 Sec. 4.2 (importance sampling) |
@@ -22,6 +23,7 @@
 mod error;
 mod metrics;
 mod miss_bound;
+mod persistence;
 mod problem;
 mod residual;
 mod robust_miss;
@@ -31,8 +33,9 @@ mod verdict;
 pub mod worst_case;
 
 pub use error::CertifyError;
-pub use metrics::{FdiMetrics, Kind, Metric};
+pub use metrics::{FdiMetrics, Kind, Metric, Missed};
 pub use miss_bound::{MissBound, halfspace_miss_bound};
+pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel};
 pub use validation::{

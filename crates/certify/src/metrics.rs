@@ -99,6 +99,19 @@ pub struct FdiMetrics {
 }
 
 impl FdiMetrics {
+    /// The metrics of one residual (no uncertainty, so no Δ fields).
+    pub(crate) fn of_one_residual(false_alarm: Metric, missed_detection: Metric, missed: Missed) -> Self {
+        FdiMetrics {
+            false_alarm,
+            missed_detection,
+            missed,
+            worst_missed_delta: None,
+            gridded_missed: None,
+            worst_false_alarm_delta: None,
+            gridded_false_alarm: None,
+        }
+    }
+
     /// The metrics in the form the duplex analysis takes.
     ///
     /// # Errors
@@ -133,7 +146,7 @@ fn metric(value: f64, kind: Kind, method: &str, rel_error: f64) -> Metric {
 }
 
 /// The false alarm of one residual (no uncertainty).
-fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, CertifyError> {
+pub(crate) fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, CertifyError> {
     let sd = p.beta[0].sqrt();
     let p1 = prob_outside(threshold, 0.0, sd);
     Ok(match p.class {
@@ -171,15 +184,7 @@ fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Metric, Certi
 /// Both metrics of one residual (no uncertainty).
 pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMetrics, CertifyError> {
     let sd = p.beta[0].sqrt();
-    let with = |false_alarm: Metric, missed_detection: Metric, missed: Missed| FdiMetrics {
-        false_alarm,
-        missed_detection,
-        missed,
-        worst_missed_delta: None,
-        gridded_missed: None,
-        worst_false_alarm_delta: None,
-        gridded_false_alarm: None,
-    };
+    let with = FdiMetrics::of_one_residual;
     match p.class {
         ResidualClass::Independent => {
             let false_alarm = false_alarm_at(p, threshold, n)?;

@@ -15,6 +15,7 @@
 use crate::error::{CertifyError, require};
 use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
 use crate::miss_bound::halfspace_miss_bound;
+use crate::persistence::{MAX_PERSISTENCE, persistence_metrics};
 use crate::residual::{FaultSignal, ResidualClass, ResidualModel};
 use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
@@ -166,6 +167,7 @@ pub struct Problem {
     nominal: PointData,
     grid: Vec<PointData>,
     robust: Option<RobustMiss>,
+    persistence: Option<usize>,
 }
 
 /// The flat interval is where P_S,N is within this factor of its minimum.
@@ -245,6 +247,7 @@ impl Problem {
             nominal: PointData { delta: vec![], class: ResidualClass::General, beta: vec![], means: vec![] },
             grid: Vec::new(),
             robust: None,
+            persistence: None,
         };
         problem.nominal = problem.point(&problem.model.nominal_delta())?;
         let tabulated = !(problem.nominal.class == ResidualClass::Independent
@@ -285,6 +288,39 @@ impl Problem {
             });
         }
         Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, means: r.fault_means(&self.fault, n0) })
+    }
+
+    /// The decision becomes the m-consecutive persistence rule: the alarm
+    /// once |r| > H in `m` frames in a row (exact for independent frames,
+    /// upper bounds otherwise; the crate's `persistence` module has the
+    /// derivation).  m = 1 is the threshold test.
+    ///
+    /// # Errors
+    /// m of 0 or above 1000; a residual with uncertain parameters (not
+    /// implemented: the rule is certified for one residual); a window above
+    /// [`MAX_TABLE_FRAMES`] (the missed detection is tabulated per failure frame).
+    pub fn with_persistence(mut self, m: usize) -> Result<Self, CertifyError> {
+        let name = "decision.persistence";
+        require((1..=MAX_PERSISTENCE).contains(&m), name, m as f64, "between 1 and 1000 frames")?;
+        require(
+            self.model.ranges().is_empty(),
+            name,
+            m as f64,
+            "used without [uncertainty] (the rule is certified for one residual)",
+        )?;
+        require(
+            m == 1 || self.frames <= MAX_TABLE_FRAMES,
+            "timing.hours × 3600 × rate_hz",
+            self.frames as f64,
+            "at most 1e8 frames with a persistence rule (its missed detection is tabulated per failure frame)",
+        )?;
+        self.persistence = Some(m);
+        Ok(self)
+    }
+
+    /// m of the persistence rule, when one is set ([`Problem::with_persistence`]).
+    pub fn persistence(&self) -> Option<usize> {
+        self.persistence
     }
 
     /// N, frames in the window.
@@ -354,7 +390,10 @@ impl Problem {
     fn certify_with(&self, threshold: f64, envelope: Option<&EnvelopeBound>) -> Result<Certification, CertifyError> {
         let n = self.frames;
         let metrics = if self.grid.is_empty() {
-            metrics_at(&self.nominal, threshold, n)?
+            match self.persistence {
+                Some(m) if m > 1 => persistence_metrics(&self.nominal, threshold, n, m)?,
+                _ => metrics_at(&self.nominal, threshold, n)?,
+            }
         } else {
             let bounds = self
                 .grid

@@ -186,6 +186,9 @@ pub struct DecisionSpec {
     /// L: test the mean of the last L frames ([`ResidualModel::with_window_mean`]).
     #[serde(default)]
     pub window: Option<usize>,
+    /// m: the alarm once the test is exceeded in m frames in a row ([`Problem::with_persistence`]).
+    #[serde(default)]
+    pub persistence: Option<usize>,
     /// Choose the H that minimises P_S,N (or its bound).
     #[serde(default)]
     pub optimize: bool,
@@ -265,7 +268,7 @@ impl CertifySpec {
             envelope_tol: self.analysis.envelope_tol,
             ..Options::default()
         };
-        Problem::new(
+        let problem = Problem::new(
             model,
             fault,
             timing,
@@ -277,6 +280,10 @@ impl CertifySpec {
                 inspection_interval_flights,
             },
             options,
-        )
+        )?;
+        match self.decision.persistence {
+            Some(m) => problem.with_persistence(m),
+            None => Ok(problem),
+        }
     }
 }

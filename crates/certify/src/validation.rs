@@ -680,6 +680,12 @@ fn validation(
             "the residual has uncertain parameters; validation estimates one fixed system (drop [uncertainty] or fix Δ)".into(),
         ));
     }
+    if problem.persistence().is_some_and(|m| m > 1) {
+        return Err(CertifyError::Validation(
+            "the estimators are of the threshold test; a persistence rule is not validated (drop decision.persistence)"
+                .into(),
+        ));
+    }
     crate::error::require(
         threshold > 0.0 && threshold.is_finite(),
         "decision.threshold",

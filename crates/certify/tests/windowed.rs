@@ -4,14 +4,14 @@
 //! Monte Carlo simulation of the original residual generator, whose window
 //! means are formed here (not by the delay line under test).
 
-use fdcert_certify::{
-    Actuator, CertifyError, Duplex, FaultSignal, Kind, Problem, ResidualModel, Timing, worst_case::Options,
-};
+use fdcert_certify::{CertifyError, FaultSignal, Kind, Problem, ResidualModel, Timing, worst_case::Options};
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::{Mat, mat};
 use rand::SeedableRng;
 use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, StandardNormal};
+
+mod common;
 
 /// 360 frames (0.001 h at 100 Hz), N0 = 10.
 const TIMING: Timing = Timing { rate_hz: 100.0, hours: 0.001, n0: 10 };
@@ -22,15 +22,7 @@ fn residual(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>) -> ResidualModel
 }
 
 fn problem(model: ResidualModel, size: f64) -> Problem {
-    let actuator = Actuator { mtbf_hours: 1000.0, weibull_beta: None };
-    let duplex = Duplex {
-        primary: actuator,
-        backup: actuator,
-        common_cause_mtbf_hours: None,
-        requirement_per_hour: None,
-        inspection_interval_flights: None,
-    };
-    Problem::new(model, FaultSignal::Bias { size }, TIMING, duplex, Options::default()).unwrap()
+    Problem::new(model, FaultSignal::Bias { size }, TIMING, common::plain_duplex(), Options::default()).unwrap()
 }
 
 /// A first-order residual r = x + D_w w + f, x⁺ = a x + b w (a = 0: IID),

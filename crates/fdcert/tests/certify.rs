@@ -96,6 +96,7 @@ fn bad_specs_exit_2_with_one_line() {
         (("kind = \"bias\"", "kind = \"step\""), "line"),
         (("requirement_per_hour = 1e-5", "requirement_per_hour = -1"), "requirement_per_hour"),
         (("threshold = 5.0", "threshold = 5.0\nwindow = 0"), "decision.window"),
+        (("threshold = 5.0", "threshold = 5.0\npersistence = 0"), "decision.persistence"),
     ] {
         let path = dir.path().join("spec.toml");
         std::fs::write(&path, base.replace(edit.0, edit.1)).unwrap();
@@ -181,4 +182,34 @@ fn a_windowed_test_certifies_the_window_mean() {
     assert!(five["sigma"].as_f64().unwrap() < one["sigma"].as_f64().unwrap());
     let text = String::from_utf8_lossy(&text.stdout).to_string();
     assert!(text.contains("windowed likelihood-ratio test: r is the mean of the last 5 frames"), "{text}");
+}
+
+/// `[decision] persistence = m`: on independent frames both metrics stay
+/// exact; at H = 5.03 σ the false alarm of 3 in a row is p³ + (N − 3)(1 − p)p³
+/// to first order in N p³ (a run starts at frame 1 or after a quiet frame),
+/// where the threshold test's is 0.16; the JSON and the table name the rule,
+/// and `--validate` (which estimates the threshold test) is refused in one line.
+#[test]
+fn a_persistence_rule_certifies_m_exceedances_in_a_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("persistence.toml");
+    let base = std::fs::read_to_string(example("certify_iid.toml")).unwrap();
+    std::fs::write(&path, base.replace("threshold = 10.06", "threshold = 10.06\npersistence = 3")).unwrap();
+    let spec = path.to_str().unwrap();
+    let rule = json(&["certify", spec, "--json"]);
+    assert_eq!(rule["decision"], serde_json::json!({ "kind": "threshold", "persistence": 3 }));
+    assert_eq!(rule["false_alarm"]["kind"], "exact");
+    assert_eq!(rule["missed_detection"]["kind"], "exact");
+    let p = fdcert_gauss::prob_outside(10.06, 0.0, 2.0);
+    let first_order = p.powi(3) + (360_000.0 - 3.0) * (1.0 - p) * p.powi(3);
+    let fa = rule["false_alarm"]["value"].as_f64().unwrap();
+    assert!((fa / first_order - 1.0).abs() < 1e-6, "{fa:e} vs {first_order:e}");
+    let plain = json(&["certify", &example("certify_iid.toml"), "--json"]);
+    assert!(plain["false_alarm"]["value"].as_f64().unwrap() > 0.1);
+    let text = String::from_utf8_lossy(&fdcert(&["certify", spec]).stdout).to_string();
+    assert!(text.contains("persistence: the alarm once |r| > H in 3 frames in a row"), "{text}");
+    let out = fdcert(&["certify", spec, "--validate", "100"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("persistence") && err.trim_end().lines().count() == 1, "{err}");
 }

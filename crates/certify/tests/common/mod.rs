@@ -1,6 +1,8 @@
-//! The one-state residual generators the integration tests share.
+//! The one-state residual generators and the duplex the integration tests share.
+//! Each test binary uses a part of this module.
+#![allow(dead_code)]
 
-use fdcert_certify::ResidualModel;
+use fdcert_certify::{Actuator, Duplex, ResidualModel};
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::mat;
 
@@ -16,4 +18,16 @@ pub fn scalar_residual(a: f64, b: [f64; 2], c: f64, d: [f64; 2]) -> ResidualMode
     )
     .unwrap();
     ResidualModel::new(m, &[]).unwrap()
+}
+
+/// Two actuators of MTBF 1000 h, geometric laws, no common cause, no requirement, no inspection.
+pub fn plain_duplex() -> Duplex {
+    let actuator = Actuator { mtbf_hours: 1000.0, weibull_beta: None };
+    Duplex {
+        primary: actuator,
+        backup: actuator,
+        common_cause_mtbf_hours: None,
+        requirement_per_hour: None,
+        inspection_interval_flights: None,
+    }
 }

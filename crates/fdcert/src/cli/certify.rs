@@ -206,6 +206,18 @@ fn verdict_json(v: &Verdict) -> Value {
     serde_json::to_value(v).unwrap_or(Value::Null)
 }
 
+/// `decision`: the statistic tested (the residual, or its window mean) and the persistence rule.
+fn decision_json(d: &fdcert_certify::spec::DecisionSpec) -> Value {
+    let mut doc = match d.window {
+        Some(window) => json!({ "kind": "windowed-likelihood-ratio", "window": window }),
+        None => json!({ "kind": "threshold" }),
+    };
+    if let Some(m) = d.persistence {
+        doc["persistence"] = json!(m);
+    }
+    doc
+}
+
 /// The `--json` document.
 pub(super) fn document(o: &Outcome) -> Value {
     let at = &o.at;
@@ -217,10 +229,7 @@ pub(super) fn document(o: &Outcome) -> Value {
         "assumption": "at frame 1 the residual's state is at its stationary distribution with no fault",
         "residual_class": class_name(at.class),
         "fault": o.problem.fault(),
-        "decision": match o.spec.decision.window {
-            Some(window) => json!({ "kind": "windowed-likelihood-ratio", "window": window }),
-            None => json!({ "kind": "threshold" }),
-        },
+        "decision": decision_json(&o.spec.decision),
         "threshold": at.threshold,
         "threshold_over_sigma": at.threshold / o.problem.nominal_sd(),
         "sigma": o.problem.nominal_sd(),
@@ -367,6 +376,9 @@ pub(super) fn table(o: &Outcome) -> String {
         at.threshold / sd,
         if o.design.is_some() { ", optimised" } else { "" }
     );
+    if let Some(m) = o.spec.decision.persistence {
+        let _ = writeln!(s, "  persistence: the alarm once |r| > H in {m} frames in a row");
+    }
     if let Some(window) = o.spec.decision.window {
         let _ = writeln!(
             s,

@@ -13,7 +13,8 @@ SPEC (TOML, or JSON with a .json extension; start from examples/certify_ar1.toml
   [analysis]                      optional: grid_points (101), refine (true), envelope_tol (1e-6)
   [fault] kind = \"bias\", size     or kind = \"ramp\", slope (f = slope·(i+1) in frame i after the failure)
   [decision] threshold = H        |r| > H in the residual's units; or optimize = true; optional window = L:
-                                  the windowed likelihood-ratio test, |mean of the last L frames of r| > H
+                                  the windowed likelihood-ratio test, |mean of the last L frames of r| > H;
+                                  optional persistence = m: the alarm after m exceedances in a row
   [timing] rate_hz, hours, n0     N = hours·3600·rate_hz frames; n0 bad frames in a row fail the system
   [architecture] kind = \"duplex\", primary_mtbf_hours, backup_mtbf_hours; optional primary_weibull_beta,
                                   backup_weibull_beta, common_cause_mtbf_hours, requirement_per_hour,
