@@ -830,3 +830,41 @@ fn analyze_takes_a_persistence_rule() {
     let text = String::from_utf8_lossy(&fdcert(&["analyze", path.to_str().unwrap()]).stdout).to_string();
     assert!(text.contains("the residual is correlated: each number is the midpoint"), "{text}");
 }
+
+/// `parity design` with `method = "minimum-entropy"` on the F-100 (ACF C₀):
+/// three orthonormal checks of the highest order, the entropy no higher than
+/// its Gaussian-sum start; with the null-space C₀ it is refused in one line.
+#[test]
+fn parity_design_takes_the_minimum_entropy_method() {
+    let dir = std::env::temp_dir().join(format!("fdcert-entropy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(example("f100_design.toml")).unwrap();
+    let spec = base
+        .replace("method = \"robust-detection\"", "method = \"minimum-entropy\"")
+        .replace("checks = 10", "checks = 3");
+    let path = dir.join("entropy.toml");
+    std::fs::write(&path, spec.replace("gram = \"null-space\"", "gram = \"acf\"")).unwrap();
+    let out = fdcert(&["parity", "design", path.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = &doc["entropy"];
+    assert!(e["average_entropy"].as_f64().unwrap() <= e["gaussian_sum_start"].as_f64().unwrap(), "{e}");
+    let checks = doc["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 3);
+    let w: Vec<Vec<f64>> = checks
+        .iter()
+        .map(|c| c["coefficients"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+        .collect();
+    for (i, a) in w.iter().enumerate() {
+        assert_eq!(checks[i]["order"], 1);
+        for (j, b) in w.iter().enumerate() {
+            let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+            assert!((dot - if i == j { 1.0 } else { 0.0 }).abs() < 1e-12, "checks {i}, {j}: {dot}");
+        }
+    }
+    std::fs::write(&path, spec).unwrap();
+    let out = fdcert(&["parity", "design", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("gram = acf") && err.trim_end().lines().count() == 1, "{err}");
+}

@@ -3,13 +3,16 @@
 //! detection, on the null-space or ACF C₀, with their signal-to-noise ratios.
 
 use crate::ensemble::Ensemble;
+use crate::entropy::{EntropyOptions, MinimumEntropy, minimum_entropy_parity};
 use crate::error::{ParityError, invalid};
-use crate::linalg::quadratic;
+use crate::linalg::{quadratic, symmetric_eigen};
 use crate::redundancy::{
-    GramMethod, ParityCheck, gram, gram_eigenvalues, robust_detection, robust_residual, signal_to_noise,
+    GramMethod, ParityCheck, column_check, gram, gram_eigenvalues, model_grams, robust_detection, robust_residual,
+    signal_to_noise,
 };
 use crate::statistics::{Noise, acf};
 use crate::window::Window;
+use fdcert_linsys::faer::{Mat, MatRef};
 
 /// How the checks are chosen from C₀.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,6 +21,13 @@ pub enum CheckMethod {
     RobustResidual,
     /// One check per sensor and order, w ∝ C₀⁻¹ b_j (RD_FLAG = T, eqs. (C-9)-(C-10)).
     RobustDetection,
+    /// The `checks` relations G of the highest order that minimise the
+    /// average entropy Σ p_ℓ H_ℓ(G) over the models (eqs. (A-2-31)-(A-2-34),
+    /// [`minimum_entropy_parity`]); the highest order's window contains every
+    /// lower order's, so `all_orders` does not apply.  G is rotated so that
+    /// Gᵀ C₀ G is diagonal, each column a check with metric wᵀ C₀ w.  It needs
+    /// the ACF C₀ (noise makes every Ĉ_ℓ positive definite).
+    MinimumEntropy,
 }
 
 /// DESIGN's settings (Fig. C-2), the ensemble aside.
@@ -71,6 +81,8 @@ pub struct Design {
     pub checks: Vec<DesignedCheck>,
     /// One summary per order used.
     pub orders: Vec<OrderSummary>,
+    /// The descent's result, for [`CheckMethod::MinimumEntropy`].
+    pub entropy: Option<MinimumEntropy>,
 }
 
 /// The highest parity order [`design`] accepts.
@@ -95,11 +107,18 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
              decompositions as p³)",
         ));
     }
+    if options.method == CheckMethod::MinimumEntropy && options.gram == GramMethod::NullSpace {
+        return Err(ParityError::Unsupported(
+            "design.method = minimum-entropy needs gram = acf: each model's null-space C₀ is singular on its own \
+             parity relations, so the average entropy is unbounded below there",
+        ));
+    }
     if let Some(&b) = options.bias_sizes.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
         return Err(invalid("bias size", b, "positive and finite"));
     }
-    let orders: Vec<usize> =
-        if options.all_orders { (0..=options.max_order).collect() } else { vec![options.max_order] };
+    let pooled = options.all_orders && options.method != CheckMethod::MinimumEntropy;
+    let orders: Vec<usize> = if pooled { (0..=options.max_order).collect() } else { vec![options.max_order] };
+    let mut entropy = None;
     let mut candidates: Vec<(ParityCheck, Window)> = Vec::new();
     let mut summaries = Vec::new();
     let mut acfs = Vec::new();
@@ -118,6 +137,14 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
                 for j in 0..no {
                     candidates.push((robust_detection(c0.as_ref(), &window, j)?, window));
                 }
+            }
+            CheckMethod::MinimumEntropy => {
+                let covariances = model_grams(ensemble, p, options.gram, &options.noise)?;
+                let found = minimum_entropy_parity(&covariances, options.checks, &EntropyOptions::default())?;
+                for check in diagonalised(&found.g, c0.as_ref(), &window)? {
+                    candidates.push((check, window));
+                }
+                entropy = Some(found);
             }
         }
         acfs.push(acf(ensemble, &options.noise, &window)?);
@@ -143,5 +170,15 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
             })
         })
         .collect::<Result<_, ParityError>>()?;
-    Ok(Design { checks, orders: summaries })
+    Ok(Design { checks, orders: summaries, entropy })
+}
+
+/// The columns of G, its span rotated so that Gᵀ C₀ G is diagonal, ascending,
+/// each as a check (metric wᵀ C₀ w, largest coefficient positive): the
+/// entropy depends on the span only, so this picks one basis of it.
+fn diagonalised(g: &Mat<f64>, c0: MatRef<'_, f64>, window: &Window) -> Result<Vec<ParityCheck>, ParityError> {
+    let reduced = g.transpose() * c0 * g;
+    let (values, vectors) = symmetric_eigen("Gᵀ C₀ G", reduced.as_ref())?;
+    let rotated = g * &vectors;
+    Ok(values.iter().enumerate().map(|(k, &metric)| column_check(rotated.as_ref(), k, metric, window)).collect())
 }

@@ -217,17 +217,32 @@ impl Ensemble {
         (m.n_states(), m.n_inputs(), m.n_outputs())
     }
 
+    /// (p_ℓ, f(model ℓ)) for every model, in model order; an error names the model.
+    pub(crate) fn per_model<F>(&self, f: F) -> Result<Vec<(f64, Mat<f64>)>, ParityError>
+    where
+        F: Fn(&StateSpace) -> Result<Mat<f64>, ParityError>,
+    {
+        self.models
+            .iter()
+            .zip(&self.weights)
+            .enumerate()
+            .map(|(index, (model, &w))| {
+                let value = f(model).map_err(|e| match e {
+                    ParityError::System(source) => ParityError::Model { index, source },
+                    other => other,
+                })?;
+                Ok((w, value))
+            })
+            .collect()
+    }
+
     /// E_ℓ{f(model ℓ)} = Σ p_ℓ f(ℓ), summed in model order; an error names the model.
     pub(crate) fn expectation<F>(&self, f: F) -> Result<Mat<f64>, ParityError>
     where
         F: Fn(&StateSpace) -> Result<Mat<f64>, ParityError>,
     {
         let mut total: Option<Mat<f64>> = None;
-        for (index, (model, &w)) in self.models.iter().zip(&self.weights).enumerate() {
-            let value = f(model).map_err(|e| match e {
-                ParityError::System(source) => ParityError::Model { index, source },
-                other => other,
-            })?;
+        for (w, value) in self.per_model(f)? {
             match total.as_mut() {
                 None => total = Some(value * w),
                 Some(t) => *t += value * w,

@@ -63,6 +63,9 @@ pub enum ParityError {
         /// Norm of the last gradient.
         gradient_norm: f64,
     },
+    /// A combination of settings the method does not support (named in the message).
+    #[error("{0}")]
+    Unsupported(&'static str),
 }
 
 pub(crate) fn invalid(name: &'static str, value: f64, expected: &'static str) -> ParityError {

@@ -72,8 +72,8 @@ pub use kalman::{
 };
 pub use redundancy::{
     GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,
-    gram_eigenvalues, parity_matrix, parity_space, robust_detection, robust_redundancy_function, robust_residual,
-    signal_to_noise,
+    gram_eigenvalues, model_grams, parity_matrix, parity_space, robust_detection, robust_redundancy_function,
+    robust_residual, signal_to_noise,
 };
 pub use separation::{CovarianceSeparation, Divergence, MeanSeparation, covariance_separation, mean_separation};
 pub use statistics::{Noise, acf, ensemble_window_lag_covariance, signal_lag_covariances, window_lag_covariance};

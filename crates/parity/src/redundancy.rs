@@ -9,7 +9,7 @@
 use crate::ensemble::{Ensemble, Perturbation};
 use crate::error::{ParityError, invalid, require_len};
 use crate::linalg::{cholesky, cholesky_solve, column, left_null_space, quadratic, symmetric_eigen};
-use crate::statistics::{Noise, acf};
+use crate::statistics::{Noise, window_lag_covariance};
 use crate::window::Window;
 use fdcert_linsys::faer::{Mat, MatRef};
 use fdcert_linsys::{StateSpace, augmented_observability};
@@ -79,14 +79,32 @@ pub fn parity_space(model: &StateSpace, order: usize) -> Result<Mat<f64>, Parity
 /// # Errors
 /// An unstable model (ACF method), or Q/R of the wrong size.
 pub fn gram(ensemble: &Ensemble, order: usize, method: GramMethod, noise: &Noise) -> Result<Mat<f64>, ParityError> {
+    ensemble.expectation(|m| model_gram(m, order, method, noise))
+}
+
+/// The Ĉ_ℓ whose weighted sum is [`gram`], one per model with its weight p_ℓ:
+/// what the minimum-entropy design of eqs. (A-2-31)-(A-2-34) averages over.
+///
+/// # Errors
+/// As [`gram`], the model named by index.
+pub fn model_grams(
+    ensemble: &Ensemble,
+    order: usize,
+    method: GramMethod,
+    noise: &Noise,
+) -> Result<Vec<(f64, Mat<f64>)>, ParityError> {
+    ensemble.per_model(|m| model_gram(m, order, method, noise))
+}
+
+/// One model's C₀ term: M̄_p M̄_pᵀ (null space) or E[Z Zᵀ] (ACF).
+fn model_gram(model: &StateSpace, order: usize, method: GramMethod, noise: &Noise) -> Result<Mat<f64>, ParityError> {
     match method {
-        GramMethod::NullSpace => ensemble.expectation(|m| {
-            let n = augmented_window_matrix(m, order)?;
+        GramMethod::NullSpace => {
+            let n = augmented_window_matrix(model, order)?;
             Ok(&n * n.transpose())
-        }),
+        }
         GramMethod::Acf => {
-            let (_, nc, no) = ensemble.dims();
-            acf(ensemble, noise, &Window::new(order, no, nc))
+            window_lag_covariance(model, noise, &Window::new(order, model.n_outputs(), model.n_inputs()), 0)
         }
     }
 }
@@ -160,16 +178,17 @@ pub fn robust_residual(c0: MatRef<'_, f64>, window: &Window, t: usize) -> Result
     if t > values.len() {
         return Err(ParityError::TooManyChecks { requested: t, available: values.len() });
     }
-    Ok((0..t)
-        .map(|k| {
-            let mut w: Vec<f64> = (0..vectors.nrows()).map(|i| vectors[(i, k)]).collect();
-            let big = w.iter().copied().fold(0.0_f64, |a, x| if x.abs() > a.abs() { x } else { a });
-            if big < 0.0 {
-                w.iter_mut().for_each(|x| *x = -*x);
-            }
-            ParityCheck { window: *window, coefficients: w, metric: values[k] }
-        })
-        .collect())
+    Ok((0..t).map(|k| column_check(vectors.as_ref(), k, values[k], window)).collect())
+}
+
+/// Column k of `vectors` as a check with `metric`, its largest coefficient positive.
+pub(crate) fn column_check(vectors: MatRef<'_, f64>, k: usize, metric: f64, window: &Window) -> ParityCheck {
+    let mut w: Vec<f64> = (0..vectors.nrows()).map(|i| vectors[(i, k)]).collect();
+    let big = w.iter().copied().fold(0.0_f64, |a, x| if x.abs() > a.abs() { x } else { a });
+    if big < 0.0 {
+        w.iter_mut().for_each(|x| *x = -*x);
+    }
+    ParityCheck { window: *window, coefficients: w, metric }
 }
 
 fn eigen_of_gram(c0: MatRef<'_, f64>, window: &Window) -> Result<(Vec<f64>, Mat<f64>), ParityError> {

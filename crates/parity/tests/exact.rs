@@ -5,7 +5,7 @@ mod common;
 
 use common::f100_nominal;
 use fdcert_linsys::StateSpace;
-use fdcert_linsys::faer::{Mat, mat};
+use fdcert_linsys::faer::{Mat, MatRef, mat};
 use fdcert_parity::*;
 
 fn static_sensors(c: Mat<f64>) -> StateSpace {
@@ -216,4 +216,81 @@ fn unstable_models_are_skipped_only_on_request_and_counted() {
     assert_eq!(stable.weights(), &[0.5, 0.5]);
     assert!(acf(&stable, &noise, &Window::new(0, 5, 5)).is_ok());
     assert!(Ensemble::uniform(vec![unstable]).unwrap().without_unstable().is_err());
+}
+
+/// DESIGN with the minimum-entropy method on a perturbed two-state model
+/// (ACF C₀): the reported entropy is the average entropy of the designed
+/// checks over the models' Ĉ_ℓ, no higher than the robust residual checks'
+/// (the Gaussian-sum start of Theorem 2.2), the checks diagonalise C₀, H is
+/// stationary along tangent directions (central differences), and the
+/// null-space C₀ is refused.
+#[test]
+fn minimum_entropy_design_checks_are_a_stationary_minimum_of_the_average_entropy() {
+    let nominal = StateSpace::new(
+        mat![[0.8, 0.2], [-0.1, 0.6]].as_ref(),
+        mat![[1.0], [0.5]].as_ref(),
+        mat![[1.0, 0.0], [0.3, 1.0], [0.5, -0.4]].as_ref(),
+        mat![[0.0], [0.0], [0.1]].as_ref(),
+        1.0,
+    )
+    .unwrap();
+    let spread = |m: MatRef<'_, f64>| Mat::from_fn(m.nrows(), m.ncols(), |i, j| 0.15 * m[(i, j)].abs());
+    let perturbation = Perturbation::new(
+        &nominal,
+        spread(nominal.a()).as_ref(),
+        spread(nominal.b()).as_ref(),
+        spread(nominal.c()).as_ref(),
+        spread(nominal.d()).as_ref(),
+    )
+    .unwrap();
+    let ensemble = Ensemble::perturbed(&nominal, &perturbation, 12, 7, true).unwrap();
+    let noise = Noise::diagonal(&[0.2], &[0.01, 0.02, 0.015]).unwrap();
+    let options = DesignOptions {
+        max_order: 1,
+        all_orders: true,
+        checks: 2,
+        gram: GramMethod::Acf,
+        method: CheckMethod::MinimumEntropy,
+        noise: noise.clone(),
+        bias_sizes: vec![0.1; 3],
+    };
+    let result = design(&ensemble, &options).unwrap();
+    let found = result.entropy.as_ref().unwrap();
+    assert_eq!(result.checks.len(), 2);
+    let grams = model_grams(&ensemble, 1, GramMethod::Acf, &noise).unwrap();
+    let n = grams[0].1.nrows();
+    let g = Mat::from_fn(n, 2, |i, j| result.checks[j].check.coefficients[i]);
+    let h = |g: &Mat<f64>| average_entropy(&grams, g.as_ref()).unwrap();
+    assert!((h(&g) - found.entropy).abs() <= 1e-12 * found.entropy.abs(), "{} vs {}", h(&g), found.entropy);
+    // The robust residual checks of the same order (the two smallest eigenvectors of C₀).
+    let c0 = gram(&ensemble, 1, GramMethod::Acf, &noise).unwrap();
+    let window = Window::new(1, 3, 1);
+    let rr = robust_residual(c0.as_ref(), &window, 2).unwrap();
+    let g_rr = Mat::from_fn(n, 2, |i, j| rr[j].coefficients[i]);
+    assert!((h(&g_rr) - found.start_entropy).abs() <= 1e-12 * found.start_entropy.abs());
+    assert!(found.entropy <= found.start_entropy, "{} > {}", found.entropy, found.start_entropy);
+    // Orthonormal checks that diagonalise C₀, ascending.
+    let gtg = g.transpose() * &g;
+    let gcg = g.transpose() * &c0 * &g;
+    assert!((gtg[(0, 0)] - 1.0).abs() < 1e-12 && (gtg[(1, 1)] - 1.0).abs() < 1e-12 && gtg[(0, 1)].abs() < 1e-12);
+    assert!(gcg[(0, 1)].abs() <= 1e-12 * gcg[(1, 1)] && gcg[(0, 0)] <= gcg[(1, 1)]);
+    assert!((result.checks[0].check.metric - gcg[(0, 0)]).abs() <= 1e-12 * gcg[(0, 0)]);
+    // Stationary: along tangent directions Δ = (I − G Gᵀ) E the slope of H is far below the start's.
+    let slope = |g: &Mat<f64>, e: &Mat<f64>| {
+        let tangent = e - g * (g.transpose() * e);
+        let step = 1e-5;
+        let moved = |s: f64| {
+            let q = (g + &tangent * s).qr().compute_thin_Q();
+            h(&q)
+        };
+        (moved(step) - moved(-step)) / (2.0 * step)
+    };
+    for seed in 0..4 {
+        let e = Mat::from_fn(n, 2, |i, j| ((i * 7 + j * 3 + seed * 11) % 13) as f64 / 13.0 - 0.5);
+        let (at_min, at_start) = (slope(&g, &e), slope(&g_rr, &e));
+        println!("direction {seed}: slope {at_min:.3e} at the minimum, {at_start:.3e} at the start");
+        assert!(at_min.abs() <= 1e-4 * at_start.abs().max(1.0), "direction {seed}: slope {at_min:e}");
+    }
+    let null_space = DesignOptions { gram: GramMethod::NullSpace, ..options };
+    assert!(matches!(design(&ensemble, &null_space), Err(ParityError::Unsupported(_))));
 }

@@ -37,7 +37,7 @@ struct DesignSpec {
     /// "null-space" or "acf".
     #[serde(default = "null_space")]
     gram: String,
-    /// "robust-detection" or "robust-residual".
+    /// "robust-detection", "robust-residual" or "minimum-entropy".
     method: String,
     bias_sizes: Vec<f64>,
 }
@@ -81,10 +81,13 @@ fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
     let method = match spec.design.method.as_str() {
         "robust-detection" => CheckMethod::RobustDetection,
         "robust-residual" => CheckMethod::RobustResidual,
+        "minimum-entropy" => CheckMethod::MinimumEntropy,
         other => {
             return Err(input(
                 path,
-                format!("design.method = {other:?}: must be \"robust-detection\" or \"robust-residual\""),
+                format!(
+                    "design.method = {other:?}: must be \"robust-detection\", \"robust-residual\" or \"minimum-entropy\""
+                ),
             ));
         }
     };
@@ -125,6 +128,12 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
             "title": spec.title,
             "ensemble": setup.ensemble_json,
             "orders": result.orders.iter().map(|o| json!({"order": o.order, "trace": o.trace, "eigenvalues": o.eigenvalues})).collect::<Vec<_>>(),
+            "entropy": result.entropy.as_ref().map(|e| json!({
+                "average_entropy": e.entropy,
+                "gaussian_sum_start": e.start_entropy,
+                "iterations": e.iterations,
+                "gradient_norm": e.gradient_norm,
+            })),
             "checks": result.checks.iter().map(|c| json!({
                 "order": c.check.window.order,
                 "metric": c.check.metric,
@@ -145,6 +154,13 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
             o.trace,
             o.eigenvalues.first().copied().unwrap_or(f64::NAN),
             o.eigenvalues.last().copied().unwrap_or(f64::NAN)
+        );
+    }
+    if let Some(e) = &result.entropy {
+        println!(
+            "minimum average entropy {:.6} (the Gaussian-sum start, the robust residual checks: {:.6}), \
+             {} descent steps, Riemannian gradient norm {:.1e}",
+            e.entropy, e.start_entropy, e.iterations, e.gradient_norm
         );
     }
     println!(

@@ -61,7 +61,8 @@ SPEC (TOML or JSON; start from examples/f100_design.toml or examples/parity_user
   [ensemble] kind = \"perturbed\"   size, seed, true_model; or \"nominal\"; or \"given\" with models, weights
   [noise] q, r                    diagonals of the control and sensor noise covariances
   [design]                        max_order, all_orders, checks, gram (\"null-space\" or \"acf\"),
-                                  method (\"robust-detection\" or \"robust-residual\"), bias_sizes
+                                  method (\"robust-detection\", \"robust-residual\" or \"minimum-entropy\"),
+                                  bias_sizes
   [[checks]]                      evaluate only, optional: order, coefficients over [y(k−p)…y(k), u(k−p)…u(k)]";
 
 /// `fdcert kf evaluate --help`.
