@@ -334,6 +334,25 @@ pub fn ensemble_residuals(
     biases: &[Vec<f64>],
     base_points: Option<(&[BasePointError], BasePointEquations)>,
 ) -> Result<Vec<Gaussian>, ParityError> {
+    ensemble_residuals_observed(filter, ensemble, noise, biases, base_points, None)
+}
+
+/// `(models done, models)` after each truth model, for a progress bar.
+pub type ModelProgress<'p> = Option<&'p dyn Fn(usize, usize)>;
+
+/// [`ensemble_residuals`], reporting each model to `progress`; the result
+/// does not depend on it.
+///
+/// # Errors
+/// As [`ensemble_residuals`].
+pub fn ensemble_residuals_observed(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    biases: &[Vec<f64>],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+    progress: ModelProgress<'_>,
+) -> Result<Vec<Gaussian>, ParityError> {
     let l = ensemble.models().len();
     if let Some((all, _)) = base_points {
         require_len("base-point errors (one per model)", l, all.len())?;
@@ -349,6 +368,9 @@ pub fn ensemble_residuals(
         for (bias, out) in biases.iter().zip(components.iter_mut()) {
             let mean = steady.mean(filter, model, bias, bp).map_err(named)?;
             out.push((w, Gaussian::new(mean, steady.lags[0].as_ref())?));
+        }
+        if let Some(report) = progress {
+            report(index + 1, l);
         }
     }
     components.iter().map(|c| Gaussian::moment_match(c)).collect()
@@ -367,6 +389,22 @@ pub fn kalman_separability(
     bias_sizes: &[f64],
     base_points: Option<(&[BasePointError], BasePointEquations)>,
 ) -> Result<SeparabilityTable, ParityError> {
+    kalman_separability_observed(filter, ensemble, noise, bias_sizes, base_points, None)
+}
+
+/// [`kalman_separability`], reporting each truth model to `progress` (the
+/// work is one steady-state solve per model); the result does not depend on it.
+///
+/// # Errors
+/// As [`kalman_separability`].
+pub fn kalman_separability_observed(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    bias_sizes: &[f64],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+    progress: ModelProgress<'_>,
+) -> Result<SeparabilityTable, ParityError> {
     let (_, _, no) = ensemble.dims();
     require_len("bias failure magnitudes (one per sensor)", no, bias_sizes.len())?;
     let no_i = no as i32;
@@ -382,6 +420,6 @@ pub fn kalman_separability(
             bias
         })
         .collect();
-    let gaussians = ensemble_residuals(filter, ensemble, noise, &biases, base_points)?;
+    let gaussians = ensemble_residuals_observed(filter, ensemble, noise, &biases, base_points, progress)?;
     pairwise_table(hypotheses, gaussians)
 }

@@ -67,8 +67,8 @@ pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entro
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
 pub use kalman::{
-    BasePointEquations, BasePointError, KalmanFilter, ResidualStatistics, ensemble_residuals, kalman_separability,
-    residual_statistics,
+    BasePointEquations, BasePointError, KalmanFilter, ModelProgress, ResidualStatistics, ensemble_residuals,
+    ensemble_residuals_observed, kalman_separability, kalman_separability_observed, residual_statistics,
 };
 pub use redundancy::{
     GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,

@@ -205,3 +205,17 @@ fn base_point_errors_have_the_printed_spread() {
     assert!(BasePointError::draw(&state, &control, &output, -1.0, 2, 1).is_err());
     assert!(BasePointError::draw(&state, &control, &output, f64::NAN, 2, 1).is_err());
 }
+
+/// The observed evaluation reports every truth model once, in order, and
+/// gives the same table bit for bit.
+#[test]
+fn the_observed_kfres_reports_every_model_and_changes_nothing() {
+    let (filter, ensemble, noise, bfm, _) = setup();
+    let seen = std::cell::RefCell::new(Vec::new());
+    let report = |done: usize, total: usize| seen.borrow_mut().push((done, total));
+    let observed = kalman_separability_observed(&filter, &ensemble, &noise, &bfm, None, Some(&report)).unwrap();
+    let plain = kalman_separability(&filter, &ensemble, &noise, &bfm, None).unwrap();
+    assert_eq!(observed.distance, plain.distance);
+    let l = ensemble.models().len();
+    assert_eq!(*seen.borrow(), (1..=l).map(|i| (i, l)).collect::<Vec<_>>());
+}

@@ -9,7 +9,9 @@ use super::spec_parts::{
 };
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::mat_from_rows;
-use fdcert_parity::{BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability};
+use fdcert_parity::{
+    BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability_observed,
+};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -128,14 +130,18 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
             Some((BasePointError::draw(&bp.x, &bp.u, &bp.y, bp.percent, n, bp.seed).map_err(bad)?, eq))
         }
     };
-    let table = kalman_separability(
+    let bar = super::progress::Progress::new("truth models", built.ensemble.models().len() as u64, a.json);
+    let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
+    let table = kalman_separability_observed(
         &filter,
         &built.ensemble,
         &noise,
         &spec.bias_sizes,
         errors.as_ref().map(|(e, eq)| (e.as_slice(), *eq)),
+        Some(&report),
     )
     .map_err(bad)?;
+    drop(bar);
     let eig = filter.continuous_eigenvalues().map_err(bad)?;
     if let Some(dir) = &a.out {
         write_table_csv(dir, &table)?;
