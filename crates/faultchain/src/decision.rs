@@ -78,7 +78,7 @@ pub enum DecisionRule {
 }
 
 /// A rule as a finite-state machine: state 0 at the start.
-struct Machine {
+pub(crate) struct Machine {
     on_exceed: Vec<usize>,
     on_quiet: Vec<usize>,
     alarm: Vec<bool>,
@@ -129,7 +129,7 @@ impl DecisionRule {
         self.machine().map(|m| m.alarm.len())
     }
 
-    fn machine(&self) -> Option<Machine> {
+    pub(crate) fn machine(&self) -> Option<Machine> {
         Some(match *self {
             // State = the current run of exceedances, capped at m.
             DecisionRule::Persistence { m } => Machine {
@@ -148,6 +148,16 @@ impl DecisionRule {
 }
 
 impl Machine {
+    /// The state after `state` on an exceedance or a quiet step.
+    pub(crate) fn next(&self, state: usize, exceed: bool) -> usize {
+        if exceed { self.on_exceed[state] } else { self.on_quiet[state] }
+    }
+
+    /// Whether the alarm is on in `state`.
+    pub(crate) fn alarm(&self, state: usize) -> bool {
+        self.alarm[state]
+    }
+
     /// One step of the state distribution: exceedance with `p`, quiet with `q`
     /// (each computed directly, so neither is formed as 1 minus the other).
     fn step(&self, from: &[f64], p: f64, q: f64, to: &mut [f64]) {

@@ -16,6 +16,7 @@
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
 //! | persistence and up-down counter decisions (exact for residuals white given the mode sequence) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
 //! | the windowed likelihood-ratio test (exact for any residual: a threshold test on the window mean) | [`DecisionRule::WindowedLikelihoodRatio`], [`WindowedDetector`] | Sec. V (the next step) |
+//! | a Monte Carlo estimate of the metrics (an independent check where they are not rare) | [`simulate_metrics`], [`Simulation`] | eqs. (3)-(6) |
 //! | shards that merge bit-identically | [`Shard`], [`analyze_shard`], [`PartialAnalysis`], [`merge`] | eqs. (5)-(6) |
 //!
 //! Time is discrete, k = 0, 1, …, the chain starts nominal (θ_0 = 0) and a
@@ -32,6 +33,7 @@ mod model;
 mod oracle;
 mod response;
 mod shard;
+mod simulation;
 mod windowed;
 
 pub use decision::{DecisionRule, MAX_RULE_STATES, WHITENESS_TOL, analyze_rule};
@@ -42,4 +44,5 @@ pub use model::{Detector, FaultComponent, FaultSignal, Threshold, combined_syste
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};
 pub use shard::{PartialAnalysis, Shard, analyze_shard, merge};
+pub use simulation::{SIMULATION_BATCH, SimulatedProbability, SimulatedStep, Simulation, simulate_metrics};
 pub use windowed::{MAX_LR_WINDOW, WindowedDetector, WindowedSystem};

@@ -868,3 +868,30 @@ fn parity_design_takes_the_minimum_entropy_method() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("gram = acf") && err.trim_end().lines().count() == 1, "{err}");
 }
+
+/// `analyze --validate RUNS` simulates the detector and checks every metric:
+/// on the persistence and windowed examples every one lies in its interval;
+/// the table says so; and it cannot be combined with --shard.
+#[test]
+fn analyze_validates_the_metrics_by_simulation() {
+    for name in ["persistence.toml", "windowed_lr.toml"] {
+        let out = fdcert(&["analyze", &example(name), "--validate", "5000", "--seed", "3", "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = &doc["validation"];
+        assert_eq!((v["runs"].as_u64(), v["seed"].as_u64()), (Some(5000), Some(3)), "{v}");
+        assert_eq!(v["agrees"], true, "{name}: {v}");
+        let (lo, hi) = (&v["thresholds"][0]["p_tp"]["ci_low"], &v["thresholds"][0]["p_tp"]["ci_high"]);
+        let exact = doc["thresholds"][0]["p_tp"].as_array().unwrap();
+        for (i, p) in exact.iter().enumerate() {
+            let p = p.as_f64().unwrap();
+            assert!(lo[i].as_f64().unwrap() <= p && p <= hi[i].as_f64().unwrap(), "{name} step {i}: {p} outside");
+        }
+    }
+    let text =
+        String::from_utf8_lossy(&fdcert(&["analyze", &example("persistence.toml"), "--validate", "2000"]).stdout)
+            .to_string();
+    assert!(text.contains("Monte Carlo check (2000 runs, seed 1") && text.contains("(agrees)"), "{text}");
+    let out = fdcert(&["analyze", &example("persistence.toml"), "--validate", "2000", "--shard", "0/2"]);
+    assert_eq!(out.status.code(), Some(2));
+}

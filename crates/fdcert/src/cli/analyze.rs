@@ -7,8 +7,8 @@ use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
     Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
-    PartialAnalysis, Precision, Shard, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
-    combined_system,
+    PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
+    combined_system, simulate_metrics,
 };
 use fdcert_linsys::faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -34,6 +34,15 @@ pub struct AnalyzeArgs {
     /// partial JSON document; `fdcert merge` joins the N parts bit for bit.
     #[arg(long, value_name = "I/N", value_parser = shard, conflicts_with_all = ["json", "out"])]
     shard: Option<Shard>,
+    /// Check the metrics against a Monte Carlo simulation of the detector with
+    /// this many runs (e.g. 2e4): each metric at each reported step must lie
+    /// in its interval (simultaneous 95 %).  It resolves about 1/RUNS, so it
+    /// checks the metrics where they are not rare.
+    #[arg(long, value_name = "RUNS", value_parser = super::count_from_1, conflicts_with = "shard")]
+    validate: Option<u64>,
+    /// The simulation's seed.
+    #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
+    seed: u64,
 }
 
 /// `I/N`, 0 <= I < N.
@@ -377,7 +386,26 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     {
         super::budget::check("this analysis", cost.work(&steps), cost.bytes(spec.horizon, steps.len()))?;
     }
-    let (result, dt, discretization) = match &spec.model {
+    let request = Request {
+        components: &components,
+        decision: spec.decision.as_ref(),
+        thresholds: &thresholds,
+        steps: &steps,
+        options: &options,
+        shard: a.shard,
+        validate: a.validate.map(|runs| (runs, a.seed)),
+    };
+    if let Some(runs) = a.validate {
+        // Per run and step: a state update and the residual (n (n + m) products each), per threshold a decision.
+        let per_step = (cost.states * (cost.states + cost.inputs) + cost.thresholds) as f64;
+        let last = steps.last().map_or(0.0, |&k| k as f64 + 1.0);
+        super::budget::check(
+            "the validation",
+            runs as f64 * last * per_step,
+            32.0 * (steps.len() * cost.thresholds) as f64,
+        )?;
+    }
+    let ((result, simulation), dt, discretization) = match &spec.model {
         ModelSpec::Lti { system, known, noise, fault, x0, known_input } => {
             let sys = system.build().map_err(|e| bad(e.to_string()))?;
             let u = Mat::from_fn(known[1].saturating_sub(known[0]), spec.horizon + 1, |i, _| {
@@ -391,8 +419,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = sums(&det, &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
-                .map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
         }
         ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input } => {
@@ -417,8 +444,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0: x0.clone(),
                 known_input: u,
             };
-            let r = sums(&det, &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
-                .map_err(|e| bad(e.to_string()))?;
+            let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time plant and filter)".to_string())
         }
         ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
@@ -440,9 +466,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 ..crate::examples::pitot::PAPER
             };
             let model = ex.model(spec.horizon).map_err(|e| bad(e.to_string()))?;
-            let r =
-                sums(&model.detector(), &components, spec.decision.as_ref(), &thresholds, &steps, &options, a.shard)
-                    .map_err(|e| bad(e.to_string()))?;
+            let r = sums(&model.detector(), &request).map_err(|e| bad(e.to_string()))?;
             (r, *dt, disc.name().to_string())
         }
     };
@@ -456,7 +480,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         decision: spec.decision.map(|r| r.describe()),
     };
     match result {
-        Sums::Whole(result) => show(&context, &result, a.json, a.out.as_deref()),
+        Sums::Whole(result) => show(&context, &result, simulation.as_ref(), a.json, a.out.as_deref()),
         Sums::Part(partial) => {
             let doc = PartialDocument { fdcert_partial: "analyze".into(), context, partial };
             super::session::emit_json(&serde_json::to_value(doc).map_err(|e| CliError::Internal(e.to_string()))?)
@@ -470,24 +494,66 @@ enum Sums {
     Part(PartialAnalysis),
 }
 
+/// What every model's analysis is asked for, besides the detector.
+struct Request<'r> {
+    components: &'r [FaultComponent],
+    decision: Option<&'r DecisionRule>,
+    thresholds: &'r [Threshold],
+    steps: &'r [usize],
+    options: &'r AnalysisOptions<'r>,
+    shard: Option<Shard>,
+    /// `--validate`: runs and seed of the simulation.
+    validate: Option<(u64, u64)>,
+}
+
 fn sums<D: fdcert_linsys::Dynamics + Sync>(
     det: &Detector<'_, D>,
-    components: &[FaultComponent],
-    decision: Option<&DecisionRule>,
-    thresholds: &[Threshold],
-    steps: &[usize],
-    options: &AnalysisOptions<'_>,
-    shard: Option<Shard>,
-) -> Result<Sums, fdcert_faultchain::FaultChainError> {
-    if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = decision {
+    r: &Request<'_>,
+) -> Result<(Sums, Option<Simulation>), fdcert_faultchain::FaultChainError> {
+    let simulation = r
+        .validate
+        .map(|(runs, seed)| simulate_metrics(det, r.components, r.decision, r.thresholds, r.steps, runs, seed))
+        .transpose()?;
+    if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = r.decision {
         // A threshold test on the window mean: every option of the threshold analysis applies.
         let windowed = WindowedDetector::new(det, window)?;
-        return sums(&windowed.detector(), components, None, thresholds, steps, options, shard);
+        let (whole, _) = sums(&windowed.detector(), &Request { decision: None, validate: None, ..*r })?;
+        return Ok((whole, simulation));
     }
-    Ok(match (decision, shard) {
-        (Some(rule), _) => Sums::Whole(analyze_rule(det, components, rule, thresholds, steps)?),
-        (None, None) => Sums::Whole(analyze(det, components, thresholds, steps, options)?),
-        (None, Some(s)) => Sums::Part(analyze_shard(det, components, thresholds, steps, options, s)?),
+    let whole = match (r.decision, r.shard) {
+        (Some(rule), _) => Sums::Whole(analyze_rule(det, r.components, rule, r.thresholds, r.steps)?),
+        (None, None) => Sums::Whole(analyze(det, r.components, r.thresholds, r.steps, r.options)?),
+        (None, Some(s)) => Sums::Part(analyze_shard(det, r.components, r.thresholds, r.steps, r.options, s)?),
+    };
+    Ok((whole, simulation))
+}
+
+/// `validation`: the simulated intervals beside the metrics, and whether every metric lies in its interval.
+fn validation_json(sim: &Simulation, result: &Analysis) -> serde_json::Value {
+    let series =
+        |steps: &[fdcert_faultchain::SimulatedStep],
+         pick: fn(&fdcert_faultchain::SimulatedStep) -> fdcert_faultchain::SimulatedProbability| {
+            let p: Vec<_> = steps.iter().map(pick).collect();
+            json!({
+                "value": p.iter().map(|x| x.value).collect::<Vec<_>>(),
+                "ci_low": p.iter().map(|x| x.ci_low).collect::<Vec<_>>(),
+                "ci_high": p.iter().map(|x| x.ci_high).collect::<Vec<_>>(),
+            })
+        };
+    let misses = sim.misses(result);
+    json!({
+        "method": "Monte Carlo simulation of the detector: failure times from their laws, noise N(0, I), Wilson intervals",
+        "runs": sim.runs,
+        "seed": sim.seed,
+        "confidence_each": sim.confidence,
+        "outside": misses,
+        "agrees": misses == 0,
+        "thresholds": sim.thresholds.iter().map(|steps| json!({
+            "p_tn": series(steps, |s| s.p_tn),
+            "p_fp": series(steps, |s| s.p_fp),
+            "p_fn": series(steps, |s| s.p_fn),
+            "p_tp": series(steps, |s| s.p_tp),
+        })).collect::<Vec<_>>(),
     })
 }
 
@@ -495,6 +561,7 @@ fn sums<D: fdcert_linsys::Dynamics + Sync>(
 pub(super) fn show(
     context: &Context,
     result: &Analysis,
+    simulation: Option<&Simulation>,
     json: bool,
     out: Option<&std::path::Path>,
 ) -> Result<(), CliError> {
@@ -538,6 +605,10 @@ pub(super) fn show(
             })).collect::<Vec<_>>(),
             "p_h1": result.p_h1,
         });
+        let mut doc = doc;
+        if let Some(sim) = simulation {
+            doc["validation"] = validation_json(sim, result);
+        }
         super::session::emit_json(&doc)?;
     } else {
         if !context.title.is_empty() {
@@ -555,6 +626,22 @@ pub(super) fn show(
             plural(result.k.len(), "step", "steps"),
             bound.map_or(String::new(), |b| format!(", bounded: every number within {b:e}"))
         );
+        if let Some(sim) = simulation {
+            let checked = 4 * sim.k.len() * sim.thresholds.len();
+            let misses = sim.misses(result);
+            println!(
+                "  Monte Carlo check ({} runs, seed {}, intervals holding together with 95 %): {}",
+                sim.runs,
+                sim.seed,
+                if misses == 0 {
+                    format!("all {checked} metrics inside their intervals (agrees)")
+                } else {
+                    format!(
+                        "{misses} of {checked} metrics outside their intervals (DISAGREES; --json has the intervals)"
+                    )
+                }
+            );
+        }
         if let Some(rule) = &context.decision {
             println!("  alarm A_k: {rule} (P^FP, P^TP, P^D, P^F are of the alarm)");
             let widest = result

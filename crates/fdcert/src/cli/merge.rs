@@ -63,5 +63,5 @@ pub fn run(a: &MergeArgs) -> Result<(), CliError> {
     }
     let partials: Vec<PartialAnalysis> = parts.into_iter().map(|d| d.partial).collect();
     let result = merge(&partials).map_err(|e| CliError::Input(format!("merge: {e}")))?;
-    show(&context, &result, a.json, a.out.as_deref())
+    show(&context, &result, None, a.json, a.out.as_deref())
 }

@@ -448,23 +448,35 @@ def _command(words: Sequence[str], spec=None, json_flag: bool = True, **options)
     return _document(args, inputs)
 
 
-def analyze(spec, *, at: Sequence[int] | None = None, shard: tuple[int, int] | None = None, out=None, **limits) -> dict:
+def analyze(
+    spec,
+    *,
+    at: Sequence[int] | None = None,
+    shard: tuple[int, int] | None = None,
+    out=None,
+    validate: int | None = None,
+    seed: int | None = None,
+    **limits,
+) -> dict:
     """``fdcert analyze``: the time-varying detection metrics of Wheeler, Seiler, Packard
     & Balas for a threshold detector under a Markov chain of fail-permanent components.
 
     ``spec`` is the analyze spec (dict or path; see examples/pitot.toml); ``at`` the
     steps to report instead of the spec's sampling; ``shard=(i, n)`` returns shard i of
-    n as a partial document for :func:`merge`.  Keys as ``fdcert analyze --json``.
-    ``limits``: ``max_work``, ``max_memory_gib``.
+    n as a partial document for :func:`merge`; ``validate=RUNS`` (and ``seed``) adds a
+    Monte Carlo check of every metric (``doc["validation"]``).  Keys as
+    ``fdcert analyze --json``.  ``limits``: ``max_work``, ``max_memory_gib``.
 
     >>> doc = analyze("examples/pitot.toml", at=[0, 600])   # run from the repository's root
     >>> doc["thresholds"][0]["p_tp"]
     array([0.00000000e+00, 8.33365331e-05])
+    >>> analyze("examples/persistence.toml", validate=2000, seed=5)["validation"]["agrees"]
+    True
     """
     if shard is not None:
         i, n = shard
         return _command(["analyze"], spec, json_flag=False, at=at, shard=f"{int(i)}/{int(n)}", **limits)
-    return _command(["analyze"], spec, at=at, out=out, **limits)
+    return _command(["analyze"], spec, at=at, out=out, validate=validate, seed=seed, **limits)
 
 
 def merge(parts: Sequence[Any], *, out=None) -> dict:
