@@ -895,3 +895,47 @@ fn analyze_validates_the_metrics_by_simulation() {
     let out = fdcert(&["analyze", &example("persistence.toml"), "--validate", "2000", "--shard", "0/2"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// A time-varying plant-filter model by `[[model.segments]]`: before the
+/// first switch the metrics are the LTI model's (to 1e-12; superposition
+/// against shifting), after it they differ, a simulation agrees with them, and
+/// a bad segment is refused in one line.
+#[test]
+fn analyze_takes_a_time_varying_plant_filter_model_by_segments() {
+    let dir = std::env::temp_dir().join(format!("fdcert-segments-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(example("plant_filter.toml")).unwrap();
+    let segment = "\n[[model.segments]]\nfrom = 100\n[model.segments.plant]\na = [[0.8]]\nb = [[1.0, 0.3, 0.5]]\n\
+                   c = [[1.0]]\nd = [[0.0, 0.3, 1.0]]\ndt = 0.1\n[model.segments.filter]\na = [[0.9]]\n\
+                   b = [[-1.0, 0.0]]\nc = [[1.0]]\nd = [[0.0, 1.0]]\ndt = 0.1\n";
+    let (head, tail) = base.split_at(base.find("[[components]]").unwrap());
+    let path = dir.join("segments.toml");
+    std::fs::write(&path, format!("{head}{segment}{tail}")).unwrap();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = fdcert(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let spec = path.to_str().unwrap();
+    let varying = json(&["analyze", spec, "--validate", "5000", "--json"]);
+    let lti = json(&["analyze", &example("plant_filter.toml"), "--json"]);
+    assert_eq!(varying["algorithm"], "superposition");
+    assert_eq!(varying["validation"]["agrees"], true, "{}", varying["validation"]);
+    let k: Vec<u64> = varying["thresholds"][0]["k"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    for key in ["p_tn", "p_fp", "p_fn", "p_tp"] {
+        let (v, l) = (&varying["thresholds"][0][key], &lti["thresholds"][0][key]);
+        for (i, &step) in k.iter().enumerate() {
+            let (v, l) = (v[i].as_f64().unwrap(), l[i].as_f64().unwrap());
+            if step < 100 {
+                assert!((v - l).abs() <= 1e-12 * l.abs().max(1e-300), "{key} k = {step}: {v} vs {l}");
+            } else if step > 100 {
+                assert!((v - l).abs() > 1e-6 * l.abs(), "{key} k = {step}: the switch changed nothing");
+            }
+        }
+    }
+    std::fs::write(&path, format!("{head}{}{tail}", segment.replace("from = 100", "from = 0"))).unwrap();
+    let out = fdcert(&["analyze", spec]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("segment") && err.trim_end().lines().count() == 1, "{err}");
+}

@@ -5,7 +5,7 @@
 //! | piece | items | seeds |
 //! |---|---|---|
 //! | LTI systems, named signal groups, interconnection | [`StateSpace`] (`series`, `parallel`, `feedback`, `append`, `select_inputs`) | 000 eq. (11) |
-//! | LTV systems, simulation, moments | [`LtvSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
+//! | LTV systems, simulation, moments | [`LtvSystem`], [`PiecewiseSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
 //! | continuous → discrete | [`expm`], [`c2d_zoh`], [`van_loan`] | 000 Sec. IV |
 //! | Lyapunov | [`dlyap`], [`lyapunov_residual`] | 001 eq. (6), 003 (A-2-45)-(A-2-47) |
 //! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
@@ -41,7 +41,9 @@ pub use lyapunov::{dlyap, lyapunov_residual};
 pub use matrix::{mat_from_rows, require_schur_stable};
 pub use output_window::windowed_output_step;
 pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
-pub use simulate::{Dynamics, LtvSystem, Moments, StepMatrices, Trajectory, propagate_moments, simulate};
+pub use simulate::{
+    Dynamics, LtvSystem, Moments, PiecewiseSystem, StepMatrices, Trajectory, propagate_moments, simulate,
+};
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};
 pub use statespace::{SignalGroup, StateSpace};
 pub use uncertain::{

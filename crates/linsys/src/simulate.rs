@@ -101,6 +101,85 @@ impl Dynamics for LtvSystem {
     }
 }
 
+/// An LTV system that is constant between switching steps: segment i's
+/// (A, B, C, D) holds for steps k with starts[i] <= k < starts[i+1], the
+/// last one for ever (a gain-scheduled or phase-dependent model).  Only the
+/// segments are stored, so a long horizon costs nothing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PiecewiseSystem {
+    starts: Vec<usize>,
+    systems: Vec<StateSpace>,
+}
+
+impl PiecewiseSystem {
+    /// Segments as (first step, system), the first at step 0, starts strictly
+    /// increasing, every system of the first one's sizes and sample time.
+    ///
+    /// # Errors
+    /// No segments, a first start other than 0, starts not increasing, or a
+    /// system of other sizes or sample time (named by its position).
+    pub fn new(segments: Vec<(usize, StateSpace)>) -> Result<Self, LinsysError> {
+        let Some((first_start, first)) = segments.first() else {
+            return Err(LinsysError::InvalidParameter {
+                name: "number of segments",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        };
+        if *first_start != 0 {
+            return Err(LinsysError::InvalidParameter {
+                name: "first segment's start",
+                value: *first_start as f64,
+                expected: "0 (the system must be defined from step 0)",
+            });
+        }
+        let sizes = (first.n_states(), first.n_inputs(), first.n_outputs());
+        for (i, pair) in segments.windows(2).enumerate() {
+            let (prev, next) = (&pair[0], &pair[1]);
+            if next.0 <= prev.0 {
+                return Err(LinsysError::InvalidParameter {
+                    name: "segment start",
+                    value: next.0 as f64,
+                    expected: "above the previous segment's start",
+                });
+            }
+            let s = &next.1;
+            if (s.n_states(), s.n_inputs(), s.n_outputs()) != sizes || s.dt() != first.dt() {
+                return Err(LinsysError::Signals(format!(
+                    "segment {} has (states, inputs, outputs, dt) = ({}, {}, {}, {}), the first ({}, {}, {}, {})",
+                    i + 2,
+                    s.n_states(),
+                    s.n_inputs(),
+                    s.n_outputs(),
+                    s.dt(),
+                    sizes.0,
+                    sizes.1,
+                    sizes.2,
+                    first.dt()
+                )));
+            }
+        }
+        let (starts, systems) = segments.into_iter().unzip();
+        Ok(PiecewiseSystem { starts, systems })
+    }
+}
+
+impl Dynamics for PiecewiseSystem {
+    fn n_states(&self) -> usize {
+        self.systems[0].n_states()
+    }
+    fn n_inputs(&self) -> usize {
+        self.systems[0].n_inputs()
+    }
+    fn n_outputs(&self) -> usize {
+        self.systems[0].n_outputs()
+    }
+    fn step(&self, k: usize) -> Result<StepMatrices<'_>, LinsysError> {
+        let i = self.starts.partition_point(|&s| s <= k) - 1;
+        self.systems[i].step(k)
+    }
+}
+
 /// A deterministic trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {

@@ -122,6 +122,30 @@ proptest! {
     }
 }
 
+/// A piecewise-constant system simulates bit for bit as its expansion into
+/// per-step matrices; bad segments are refused.
+#[test]
+fn a_piecewise_system_is_its_expansion() {
+    let e: Vec<f64> = (0..64).map(|i| ((i * 37 % 101) as f64 / 50.0) - 1.0).collect();
+    let segments: Vec<(usize, StateSpace)> =
+        [0, 7, 19].iter().enumerate().map(|(i, &from)| (from, system(3, 2, 1, &e[5 * i..], 0.9))).collect();
+    let piecewise = fdcert_linsys::PiecewiseSystem::new(segments.clone()).unwrap();
+    let steps = (0..30)
+        .map(|k| {
+            let s = &segments.iter().rev().find(|(from, _)| *from <= k).unwrap().1;
+            [s.a().to_owned(), s.b().to_owned(), s.c().to_owned(), s.d().to_owned()]
+        })
+        .collect();
+    let ltv = fdcert_linsys::LtvSystem::new(steps).unwrap();
+    let u = inputs(2, 30, &e);
+    let x0 = [0.3, -0.1, 0.2];
+    assert_eq!(simulate(&piecewise, &x0, u.as_ref()).unwrap(), simulate(&ltv, &x0, u.as_ref()).unwrap());
+    let s = |n| system(n, 2, 1, &e, 0.9);
+    for bad in [vec![], vec![(1, s(3))], vec![(0, s(3)), (0, s(3))], vec![(0, s(3)), (4, s(2))]] {
+        assert!(fdcert_linsys::PiecewiseSystem::new(bad).is_err());
+    }
+}
+
 #[test]
 fn bad_input_is_a_typed_error() {
     let one = mat![[1.0]];

@@ -10,6 +10,7 @@ use fdcert_faultchain::{
     PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
     combined_system, simulate_metrics,
 };
+use fdcert_linsys::PiecewiseSystem;
 use fdcert_linsys::faer::Mat;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -112,6 +113,10 @@ enum ModelSpec {
         /// u_k held constant (one value per known input); zero if absent.
         #[serde(default)]
         known_input: Vec<f64>,
+        /// A time-varying model: from step `from` on, another plant and filter
+        /// (of the same sizes); `plant` and `filter` hold before the first.
+        #[serde(default)]
+        segments: Vec<SegmentSpec>,
     },
     /// The pitot-static probe of Wheeler et al., Sec. IV.
     Pitot {
@@ -198,6 +203,15 @@ struct AnalyzeSpec {
     decision: Option<DecisionRule>,
     model: ModelSpec,
     components: Vec<ComponentSpec>,
+}
+
+/// `[[model.segments]]`: the plant and filter from step `from` on.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentSpec {
+    from: usize,
+    plant: StateSpaceSpec,
+    filter: StateSpaceSpec,
 }
 
 /// A constant threshold or one per step.
@@ -359,6 +373,9 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     let cost = Cost {
         algorithm: match (algorithm, &spec.model) {
             (Algorithm::Auto, ModelSpec::Pitot { .. }) => Algorithm::Superposition,
+            (Algorithm::Auto, ModelSpec::PlantFilter { segments, .. }) if !segments.is_empty() => {
+                Algorithm::Superposition
+            }
             (Algorithm::Auto, _) => Algorithm::Shift,
             (a, _) => a,
         },
@@ -422,19 +439,29 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
         }
-        ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input } => {
-            let (p, f) = (
-                plant.build().map_err(|e| bad(format!("plant: {e}")))?,
-                filter.build().map_err(|e| bad(format!("filter: {e}")))?,
-            );
-            if known + noise + fault != p.n_inputs() {
-                return Err(bad(format!(
-                    "known + noise + fault = {} but the plant has {} inputs",
-                    known + noise + fault,
-                    p.n_inputs()
-                )));
+        ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input, segments } => {
+            // Eq. (11) for one plant and filter; `name` says which in an error.
+            let combined = |plant: &StateSpaceSpec, filter: &StateSpaceSpec, name: &str| {
+                let (p, f) = (
+                    plant.build().map_err(|e| bad(format!("{name}plant: {e}")))?,
+                    filter.build().map_err(|e| bad(format!("{name}filter: {e}")))?,
+                );
+                if known + noise + fault != p.n_inputs() {
+                    return Err(bad(format!(
+                        "{name}known + noise + fault = {} but the plant has {} inputs",
+                        known + noise + fault,
+                        p.n_inputs()
+                    )));
+                }
+                combined_system(&p, &f, *known).map_err(|e| bad(format!("{name}{e}")))
+            };
+            // One segment is an LTI system, analysed by shifting as before.
+            let mut pieces = vec![(0, combined(plant, filter, "")?)];
+            for (i, seg) in segments.iter().enumerate() {
+                pieces.push((seg.from, combined(&seg.plant, &seg.filter, &format!("segments[{i}]: "))?));
             }
-            let sys = combined_system(&p, &f, *known).map_err(|e| bad(e.to_string()))?;
+            let dt = pieces[0].1.dt();
+            let sys = PiecewiseSystem::new(pieces).map_err(|e| bad(format!("segments: {e}")))?;
             let u = Mat::from_fn(*known, spec.horizon + 1, |i, _| known_input.get(i).copied().unwrap_or(0.0));
             let det = Detector {
                 system: &sys,
@@ -445,7 +472,12 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 known_input: u,
             };
             let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
-            (r, sys.dt(), "given (discrete-time plant and filter)".to_string())
+            let what = if segments.is_empty() {
+                "given (discrete-time plant and filter)"
+            } else {
+                "given (discrete-time plant and filter, time-varying by segments)"
+            };
+            (r, dt, what.to_string())
         }
         ModelSpec::Pitot { dt, airspeed, gamma_deg, h0, washout, noise_variance, discretization } => {
             let disc = match discretization.as_str() {

@@ -38,7 +38,9 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
   [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))
                                   or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs
   [model] kind = \"plant-filter\"   plant (inputs [u, v, f]) and filter (inputs [u, y]), each {a, b, c, d, dt};
-                                  known, noise, fault (input counts), x0, optional known_input
+                                  known, noise, fault (input counts), x0, optional known_input; optional
+                                  [[model.segments]] from = k, plant, filter: another plant and filter from
+                                  step k on (a time-varying model, analysed by superposition)
           kind = \"lti\"            system {a, b, c, d, dt} with known, noise, fault = [start, end), x0
           kind = \"pitot\"          the pitot-static probe of Wheeler et al. Sec. IV: washout, optional dt,
                                   airspeed, gamma_deg, h0, noise_variance, discretization";
