@@ -14,17 +14,17 @@ use crate::error::FaultChainError;
 use crate::metrics::Analysis;
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::windowed::WindowedDetector;
-use fdcert_gauss::norm_sf;
 use fdcert_linsys::Dynamics;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
+use statrs::distribution::{Beta, ContinuousCDF};
 
 /// Runs per random stream.
 pub const SIMULATION_BATCH: u64 = 1000;
 
-/// A simulated probability: the fraction of runs and its Wilson interval.
+/// A simulated probability: the fraction of runs and its Clopper–Pearson interval.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SimulatedProbability {
     /// Runs in which the event happened.
@@ -96,7 +96,8 @@ impl Simulation {
 /// Those of [`Detector::check`]; a bad rule; runs = 0; a step beyond the horizon.
 ///
 /// # Accuracy
-/// Each interval is Wilson's score interval at the stated confidence; the
+/// Each interval is the exact (Clopper–Pearson) binomial interval at the
+/// stated confidence, so it covers at least that often at every p; the
 /// counts are exact for the drawn runs.  Tested against the exact sums
 /// (tests/simulation.rs).
 pub fn simulate_metrics<D: Dynamics + Sync>(
@@ -168,8 +169,7 @@ pub fn simulate_metrics<D: Dynamics + Sync>(
             total
         });
     let confidence = 1.0 - 0.05 / (4 * steps.len() * thresholds.len()) as f64;
-    let z = two_sided_z(confidence);
-    let estimate = |count: u64| wilson(count, runs, z);
+    let estimate = |count: u64| clopper_pearson(count, runs, confidence);
     let thresholds = counts
         .into_iter()
         .map(|per_step| {
@@ -293,23 +293,54 @@ impl<'a, D: Dynamics> Run<'a, D> {
     }
 }
 
-/// z with P(|Z| > z) = 1 − confidence, by bisection on the normal tail.
-fn two_sided_z(confidence: f64) -> f64 {
-    let target = 0.5 * (1.0 - confidence);
-    let (mut lo, mut hi) = (0.0f64, 40.0f64);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if norm_sf(mid) > target { lo = mid } else { hi = mid }
-    }
-    hi
+/// The exact (Clopper–Pearson) interval of `count` in `runs` at two-sided
+/// `confidence`: Beta quantiles, conservative at every count (Wilson's
+/// interval is not near 0: one event in 2000 runs put its lower end above a
+/// true 3.5e-5 at the confidence used here).
+fn clopper_pearson(count: u64, runs: u64, confidence: f64) -> SimulatedProbability {
+    let (k, n) = (count as f64, runs as f64);
+    let a = 0.5 * (1.0 - confidence);
+    let quantile = |shape_a: f64, shape_b: f64, p: f64| {
+        Beta::new(shape_a, shape_b).expect("positive shapes for 0 < count < runs").inverse_cdf(p)
+    };
+    let ci_low = match count {
+        0 => 0.0,
+        c if c == runs => a.powf(1.0 / n),
+        _ => quantile(k, n - k + 1.0, a),
+    };
+    let ci_high = match count {
+        c if c == runs => 1.0,
+        0 => -(a.ln() / n).exp_m1(),
+        _ => quantile(k + 1.0, n - k, 1.0 - a),
+    };
+    SimulatedProbability { count, value: k / n, ci_low, ci_high }
 }
 
-/// Wilson's score interval of `count` in `runs` at the two-sided `z`.
-fn wilson(count: u64, runs: u64, z: f64) -> SimulatedProbability {
-    let (k, n) = (count as f64, runs as f64);
-    let p = k / n;
-    let den = 1.0 + z * z / n;
-    let centre = (p + z * z / (2.0 * n)) / den;
-    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / den;
-    SimulatedProbability { count, value: p, ci_low: (centre - half).max(0.0), ci_high: (centre + half).min(1.0) }
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact coverage Σ_k P(k) [p in CI(k)] of the interval is at least
+    /// its confidence, near 0 too (Wilson's failed here: 6.8 % of runs with
+    /// p = 3.5e-5, n = 2000 see one event, and its lower end at one event
+    /// was above p).
+    #[test]
+    fn the_intervals_cover_at_least_their_confidence_at_every_p() {
+        let confidence = 1.0 - 0.05 / 44.0;
+        for n in [50u64, 2000] {
+            for p in [3.5e-5f64, 1e-3, 0.05, 0.3, 0.9] {
+                // ln P(k), carried in logs: (1 − p)^n underflows for p = 0.9.
+                let mut ln_pmf = n as f64 * (-p).ln_1p();
+                let mut covered = 0.0;
+                for k in 0..=n {
+                    let ci = clopper_pearson(k, n, confidence);
+                    if ci.ci_low <= p && p <= ci.ci_high {
+                        covered += ln_pmf.exp();
+                    }
+                    ln_pmf += ((n - k) as f64 / (k + 1) as f64).ln() + (p / (1.0 - p)).ln();
+                }
+                assert!(covered >= confidence - 1e-9, "n = {n}, p = {p}: coverage {covered}");
+            }
+        }
+    }
 }

@@ -574,7 +574,7 @@ fn validation_json(sim: &Simulation, result: &Analysis) -> serde_json::Value {
         };
     let misses = sim.misses(result);
     json!({
-        "method": "Monte Carlo simulation of the detector: failure times from their laws, noise N(0, I), Wilson intervals",
+        "method": "Monte Carlo simulation of the detector: failure times from their laws, noise N(0, I), Clopper–Pearson intervals",
         "runs": sim.runs,
         "seed": sim.seed,
         "confidence_each": sim.confidence,
