@@ -862,6 +862,10 @@ fn parity_design_takes_the_minimum_entropy_method() {
             assert!((dot - if i == j { 1.0 } else { 0.0 }).abs() < 1e-12, "checks {i}, {j}: {dot}");
         }
     }
+    // Other methods have no descent to report: the key is absent, not null.
+    let out = fdcert(&["parity", "design", &example("f100_design.toml"), "--json"]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc.get("entropy").is_none(), "{}", doc["entropy"]);
     std::fs::write(&path, spec).unwrap();
     let out = fdcert(&["parity", "design", path.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);

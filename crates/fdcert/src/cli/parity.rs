@@ -124,16 +124,10 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
         write_design_csv(dir, &result)?;
     }
     if a.json {
-        return print_json(&json!({
+        let mut doc = json!({
             "title": spec.title,
             "ensemble": setup.ensemble_json,
             "orders": result.orders.iter().map(|o| json!({"order": o.order, "trace": o.trace, "eigenvalues": o.eigenvalues})).collect::<Vec<_>>(),
-            "entropy": result.entropy.as_ref().map(|e| json!({
-                "average_entropy": e.entropy,
-                "gaussian_sum_start": e.start_entropy,
-                "iterations": e.iterations,
-                "gradient_norm": e.gradient_norm,
-            })),
             "checks": result.checks.iter().map(|c| json!({
                 "order": c.check.window.order,
                 "metric": c.check.metric,
@@ -142,7 +136,17 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
                 "sensitivities": c.sensitivities,
                 "signal_to_noise": c.signal_to_noise,
             })).collect::<Vec<_>>(),
-        }));
+        });
+        // Only the minimum-entropy method has a descent to report (no null in the document).
+        if let Some(e) = &result.entropy {
+            doc["entropy"] = json!({
+                "average_entropy": e.entropy,
+                "gaussian_sum_start": e.start_entropy,
+                "iterations": e.iterations,
+                "gradient_norm": e.gradient_norm,
+            });
+        }
+        return print_json(&doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);
