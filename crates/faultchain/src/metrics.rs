@@ -652,6 +652,29 @@ pub fn analyze<D: Dynamics + Sync>(
 
 /// What an analysis does, checked and decided before any sum: the steps,
 /// the algorithm that runs, the fault-free moments.
+/// The steps to report: `at`, or every step 0..=horizon when empty.
+///
+/// # Errors
+/// A step beyond the horizon, or steps not strictly increasing.
+pub(crate) fn reported_steps(horizon: usize, at: &[usize]) -> Result<Vec<usize>, FaultChainError> {
+    let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
+    if let Some(&bad) = steps.iter().find(|&&k| k > horizon) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "step",
+            value: bad as f64,
+            expected: "within the horizon of the known input",
+        });
+    }
+    if steps.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(FaultChainError::InvalidParameter {
+            name: "steps",
+            value: f64::NAN,
+            expected: "strictly increasing",
+        });
+    }
+    Ok(steps)
+}
+
 pub(crate) struct Plan {
     pub steps: Vec<usize>,
     pub algorithm: Algorithm,
@@ -675,22 +698,7 @@ impl Plan {
         if comps.is_empty() {
             return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });
         }
-        let horizon = det.horizon();
-        let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
-        if let Some(&bad) = steps.iter().find(|&&k| k > horizon) {
-            return Err(FaultChainError::InvalidParameter {
-                name: "step",
-                value: bad as f64,
-                expected: "within the horizon of the known input",
-            });
-        }
-        if steps.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(FaultChainError::InvalidParameter {
-                name: "steps",
-                value: f64::NAN,
-                expected: "strictly increasing",
-            });
-        }
+        let steps = reported_steps(det.horizon(), at)?;
         let last = *steps.last().expect("non-empty");
         let lti = is_time_invariant(det.system, last)?;
         let algorithm = match options.algorithm {

@@ -11,7 +11,7 @@
 
 use crate::decision::{DecisionRule, Machine};
 use crate::error::FaultChainError;
-use crate::metrics::Analysis;
+use crate::metrics::{Analysis, reported_steps};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::windowed::WindowedDetector;
 use fdcert_linsys::Dynamics;
@@ -93,7 +93,8 @@ impl Simulation {
 /// metrics at the steps `at` (every step of the horizon when empty).
 ///
 /// # Errors
-/// Those of [`Detector::check`]; a bad rule; runs = 0; a step beyond the horizon.
+/// Those of [`Detector::check`]; a bad rule; runs = 0; a step beyond the
+/// horizon or steps not strictly increasing (as [`crate::analyze`]).
 ///
 /// # Accuracy
 /// Each interval is the exact (Clopper–Pearson) binomial interval at the
@@ -121,16 +122,8 @@ pub fn simulate_metrics<D: Dynamics + Sync>(
     if runs == 0 {
         return Err(FaultChainError::InvalidParameter { name: "runs", value: 0.0, expected: "at least 1" });
     }
-    let horizon = det.horizon();
-    let steps: Vec<usize> = if at.is_empty() { (0..=horizon).collect() } else { at.to_vec() };
-    if let Some(&k) = steps.iter().find(|&&k| k > horizon) {
-        return Err(FaultChainError::InvalidParameter {
-            name: "step",
-            value: k as f64,
-            expected: "within the detector's horizon",
-        });
-    }
-    let last = steps.iter().copied().max().unwrap_or(0);
+    let steps = reported_steps(det.horizon(), at)?;
+    let last = *steps.last().expect("non-empty");
     // P(τ <= j) for j = 0..=last, for drawing τ by inversion.
     let cdfs: Vec<Vec<f64>> = comps
         .iter()

@@ -67,3 +67,16 @@ fn the_counts_do_not_depend_on_the_thread_count_and_the_check_has_power() {
     let sim = simulate_metrics(&det, &comps, None, &[Threshold::Constant(0.8)], &at, 20_000, 4).unwrap();
     assert!(sim.misses(&other) > 0);
 }
+
+/// Reported steps are checked as `analyze` checks them: a repeated or
+/// decreasing step would otherwise leave a row of the counts empty.
+#[test]
+fn steps_out_of_order_are_refused() {
+    let sys = correlated_lti();
+    let det = common::detector(&sys, 10);
+    let comps = common::components(1);
+    for at in [&[3usize, 3][..], &[5, 2], &[11]] {
+        let e = simulate_metrics(&det, &comps, None, &[Threshold::Constant(0.8)], at, 100, 1).unwrap_err();
+        assert!(matches!(e, fdcert_faultchain::FaultChainError::InvalidParameter { .. }), "{at:?}: {e}");
+    }
+}
