@@ -5,7 +5,7 @@
 use crate::report::{Report, Verdict};
 use fdcert::examples::pitot::{PAPER, PitotExample};
 use fdcert::faultchain::{
-    Algorithm, Analysis, AnalysisOptions, Precision, Threshold, analyze, fault_response, residual_moments,
+    Activity, Algorithm, Analysis, AnalysisOptions, Precision, Threshold, analyze, fault_response, residual_moments,
 };
 use fdcert::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use serde_json::Value;
@@ -476,6 +476,7 @@ pub fn table1(r: &mut Report) {
         name: format!("c{i}"),
         law: FailureLaw::geometric(0.01).expect("valid"),
         signal: FaultSignal::Bias((0..3).map(|j| if j == i { 1.0 } else { 0.0 }).collect()),
+        activity: Activity::Permanent,
     };
     let time_at = |l: usize, t: usize, alg: Algorithm| -> f64 {
         let comps: Vec<FaultComponent> = (0..l).map(comp).collect();

@@ -16,6 +16,7 @@
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
 //! | persistence and up-down counter decisions (exact for residuals white given the mode sequence) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
 //! | the windowed likelihood-ratio test (exact for any residual: a threshold test on the window mean) | [`DecisionRule::WindowedLikelihoodRatio`], [`WindowedDetector`] | Sec. V (the next step) |
+//! | intermittent faults: on/off by their own two-state chain (exact over a window of activity, bounded before it) | [`Activity`], [`analyze_intermittent`] | eqs. (3)-(8); Hu and Seiler Sec. 6 |
 //! | a Monte Carlo estimate of the metrics (an independent check where they are not rare) | [`simulate_metrics`], [`Simulation`] | eqs. (3)-(6) |
 //! | shards that merge bit-identically | [`Shard`], [`analyze_shard`], [`PartialAnalysis`], [`merge`] | eqs. (5)-(6) |
 //!
@@ -28,6 +29,7 @@
 mod decision;
 mod error;
 mod failure;
+mod intermittent;
 mod metrics;
 mod model;
 mod oracle;
@@ -39,8 +41,9 @@ mod windowed;
 pub use decision::{DecisionRule, MAX_RULE_STATES, WHITENESS_TOL, analyze_rule};
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
+pub use intermittent::{MAX_ACTIVITY_WINDOW, MAX_INTERMITTENT_TERMS, analyze_intermittent};
 pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};
-pub use model::{Detector, FaultComponent, FaultSignal, Threshold, combined_system};
+pub use model::{Activity, Detector, FaultComponent, FaultSignal, Threshold, combined_system};
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};
 pub use shard::{PartialAnalysis, Shard, analyze_shard, merge};

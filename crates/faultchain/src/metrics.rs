@@ -4,7 +4,7 @@
 //! probability, so P^FN and P^TP keep their relative accuracy when tiny.
 
 use crate::error::FaultChainError;
-use crate::model::{Detector, FaultComponent, Threshold};
+use crate::model::{Detector, FaultComponent, Threshold, require_permanent};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
 use crate::shard::Shard;
@@ -690,6 +690,7 @@ impl Plan {
         options: &AnalysisOptions<'_>,
     ) -> Result<Plan, FaultChainError> {
         det.check(comps, thresholds)?;
+        require_permanent(comps)?;
         if let Precision::Bounded { tol } = options.precision
             && !(tol > 0.0 && tol < 1.0)
         {
@@ -835,6 +836,7 @@ pub fn mixture<D: Dynamics>(
     mut visit: impl FnMut(f64, f64, &[Option<usize>]),
 ) -> Result<f64, FaultChainError> {
     det.check(comps, &[Threshold::Constant(1.0)])?;
+    require_permanent(comps)?;
     if k > det.horizon() {
         return Err(FaultChainError::InvalidParameter {
             name: "step",

@@ -51,7 +51,45 @@ impl FaultSignal {
     }
 }
 
-/// One fail-permanent component: its failure-time law and fault signal.
+/// Whether a failed component's fault signal is present at every step after
+/// its failure.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Activity {
+    /// Present at every step from the failure on (seed 000's fail-permanent faults).
+    #[default]
+    Permanent,
+    /// Present at the failure step τ, then switching by its own two-state
+    /// Markov chain: active → dormant with probability `p_off` per step,
+    /// dormant → active with `p_on`.  While dormant the fault input is zero;
+    /// λ(s − τ) keeps counting from τ.  The component stays failed (H_1)
+    /// throughout; only [`crate::analyze_intermittent`] and
+    /// [`crate::simulate_metrics`] accept it.
+    Intermittent {
+        /// P(active at s+1 | active at s) = 1 − p_off.
+        p_off: f64,
+        /// P(active at s+1 | dormant at s) = p_on.
+        p_on: f64,
+    },
+}
+
+impl Activity {
+    fn check(self) -> Result<(), FaultChainError> {
+        if let Activity::Intermittent { p_off, p_on } = self {
+            for (name, p) in [("p_off", p_off), ("p_on", p_on)] {
+                if !(0.0..=1.0).contains(&p) {
+                    return Err(FaultChainError::InvalidParameter {
+                        name,
+                        value: p,
+                        expected: "a probability in [0, 1]",
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One failing component: its failure-time law, fault signal and activity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaultComponent {
     /// A name for tables.
@@ -60,6 +98,22 @@ pub struct FaultComponent {
     pub law: FailureLaw,
     /// What it does to the fault inputs once failed.
     pub signal: FaultSignal,
+    /// Whether that signal is present at every step after the failure.
+    pub activity: Activity,
+}
+
+/// Refuses intermittent components in the analyses of fail-permanent ones.
+///
+/// # Errors
+/// [`FaultChainError::Unsupported`] naming the first intermittent component.
+pub(crate) fn require_permanent(components: &[FaultComponent]) -> Result<(), FaultChainError> {
+    match components.iter().find(|c| c.activity != Activity::Permanent) {
+        Some(c) => Err(FaultChainError::Unsupported(format!(
+            "component {:?} is intermittent: analyse it with analyze_intermittent (threshold tests only)",
+            c.name
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// ε_k of the decision δ_k(r) = I(|r| > ε_k).
@@ -178,6 +232,7 @@ impl<D: Dynamics> Detector<'_, D> {
         }
         for c in components {
             c.law.check()?;
+            c.activity.check()?;
             let values: Vec<f64> = match &c.signal {
                 FaultSignal::Bias(b) | FaultSignal::Ramp(b) => b.clone(),
                 FaultSignal::Samples(v) => v.concat(),

@@ -5,7 +5,7 @@
 
 use crate::error::FaultChainError;
 use crate::metrics::{Algorithm, Analysis, StepMetrics, p_h1, series, step_metrics};
-use crate::model::{Detector, FaultComponent, Threshold};
+use crate::model::{Detector, FaultComponent, Threshold, require_permanent};
 use crate::response::Nominal;
 use fdcert_gauss::{CompensatedSum, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
@@ -254,6 +254,7 @@ pub fn analyze_chain<D: Dynamics>(
     at: &[usize],
 ) -> Result<Analysis, FaultChainError> {
     det.check(comps, thresholds)?;
+    require_permanent(comps)?;
     if let Some(&bad) = chain.failed.iter().find(|&&f| f >> comps.len() != 0) {
         return Err(FaultChainError::Dimension {
             what: "failed mask bits (components)",

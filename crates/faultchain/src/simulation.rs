@@ -1,6 +1,7 @@
 //! A Monte Carlo estimate of the metrics of eqs. (3)-(8), independent of the
 //! exact sums: each run draws the components' failure times from their laws
-//! and the noise v ~ N(0, I), simulates the detector's state-space model
+//! and the noise v ~ N(0, I) (and an intermittent fault's on/off steps from its
+//! chain), simulates the detector's state-space model
 //! step by step, applies the decision, and counts the four outcomes at every
 //! reported step.  It resolves probabilities down to about 1/runs only, so
 //! it checks the sums where the metrics are not rare (`fdcert analyze
@@ -12,7 +13,7 @@
 use crate::decision::{DecisionRule, Machine};
 use crate::error::FaultChainError;
 use crate::metrics::{Analysis, reported_steps};
-use crate::model::{Detector, FaultComponent, Threshold};
+use crate::model::{Activity, Detector, FaultComponent, Threshold};
 use crate::windowed::WindowedDetector;
 use fdcert_linsys::Dynamics;
 use rand::{Rng, SeedableRng};
@@ -193,6 +194,8 @@ struct Run<'a, D: Dynamics> {
     input: Vec<f64>,
     fault: Vec<f64>,
     taus: Vec<Option<usize>>,
+    /// Whether each failed component's fault is present at the current step.
+    active: Vec<bool>,
     states: Vec<usize>,
 }
 
@@ -221,6 +224,7 @@ impl<'a, D: Dynamics> Run<'a, D> {
             input: vec![0.0; m],
             fault: vec![0.0; det.fault.len()],
             taus: vec![None; comps.len()],
+            active: vec![false; comps.len()],
             states: vec![0; thresholds.len()],
         }
     }
@@ -249,10 +253,20 @@ impl<'a, D: Dynamics> Run<'a, D> {
             for col in self.det.noise.clone() {
                 self.input[col] = rng.sample(StandardNormal);
             }
-            for (comp, tau) in self.comps.iter().zip(&self.taus) {
+            for ((comp, tau), active) in self.comps.iter().zip(&self.taus).zip(&mut self.active) {
                 if let Some(t) = *tau
                     && j >= t
                 {
+                    // Active at the failure step; an intermittent fault then switches by its chain.
+                    if j == t {
+                        *active = true;
+                    } else if let Activity::Intermittent { p_off, p_on } = comp.activity {
+                        let u: f64 = rng.random();
+                        *active = if *active { u >= p_off } else { u < p_on };
+                    }
+                    if !*active {
+                        continue;
+                    }
                     comp.signal.value_into(j - t, &mut self.fault);
                     for (col, f) in self.det.fault.clone().zip(&self.fault) {
                         self.input[col] += f;

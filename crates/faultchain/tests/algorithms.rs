@@ -4,8 +4,8 @@
 //! in ε hold.
 
 use fdcert_faultchain::{
-    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
-    analyze,
+    Activity, Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision,
+    Threshold, analyze,
 };
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{LtvSystem, StateSpace};
@@ -31,11 +31,13 @@ fn components() -> Vec<FaultComponent> {
             name: "bias".into(),
             law: FailureLaw::geometric(0.08).unwrap(),
             signal: FaultSignal::Bias(vec![2.0, 0.0]),
+            activity: Activity::Permanent,
         },
         FaultComponent {
             name: "ramp".into(),
             law: FailureLaw::geometric(0.15).unwrap(),
             signal: FaultSignal::Ramp(vec![0.0, 0.4]),
+            activity: Activity::Permanent,
         },
     ]
 }
@@ -105,6 +107,7 @@ fn three_components_agree_with_restricted_enumeration() {
         name: "both channels".into(),
         law: FailureLaw::geometric(0.05).unwrap(),
         signal: FaultSignal::Bias(vec![-0.7, 0.3]),
+        activity: Activity::Permanent,
     });
     let (ltv_sys, lti_sys) = (ltv(), lti());
     let on_ltv = |alg| analyze(&detector(&ltv_sys), &comps, &thresholds(), &[], &opts(alg)).unwrap();
@@ -294,8 +297,12 @@ fn three_rare_components_agree_with_the_enumeration_over_a_long_horizon() {
     const K: usize = 60;
     let sys = common::two_state_ltv(K + 2, 1.0);
     let det = Detector { known_input: Mat::from_fn(1, K + 1, |_, k| (0.3 * k as f64).cos()), ..detector(&sys) };
-    let rare =
-        |name: &str, signal| FaultComponent { name: name.into(), law: FailureLaw::geometric(1e-7).unwrap(), signal };
+    let rare = |name: &str, signal| FaultComponent {
+        name: name.into(),
+        law: FailureLaw::geometric(1e-7).unwrap(),
+        signal,
+        activity: Activity::Permanent,
+    };
     let comps = vec![
         rare("bias", FaultSignal::Bias(vec![2.0, 0.0])),
         rare("ramp", FaultSignal::Ramp(vec![0.0, 0.4])),

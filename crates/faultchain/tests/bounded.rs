@@ -6,7 +6,8 @@
 //! of the last component's sum runs.
 
 use fdcert_faultchain::{
-    Algorithm, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold, analyze,
+    Activity, Algorithm, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Precision, Threshold,
+    analyze,
 };
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::Mat;
@@ -76,6 +77,7 @@ fn check(c: &Case) -> Result<(), TestCaseError> {
                 name: format!("c{i}"),
                 law: FailureLaw::geometric(c.q[i]).unwrap(),
                 signal: if c.ramp[i] { FaultSignal::Ramp(f) } else { FaultSignal::Bias(f) },
+                activity: Activity::Permanent,
             }
         })
         .collect();

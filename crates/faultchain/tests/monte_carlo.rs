@@ -6,7 +6,9 @@
 //! the fixed seed the outcome is deterministic.
 
 use fdcert_detect::Proportion;
-use fdcert_faultchain::{AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Threshold, analyze};
+use fdcert_faultchain::{
+    Activity, AnalysisOptions, Detector, FailureLaw, FaultComponent, FaultSignal, Threshold, analyze,
+};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{Dynamics, LtvSystem};
 use rand::{Rng, SeedableRng};
@@ -29,11 +31,13 @@ fn simulated_frequencies_contain_the_analytic_metrics() {
             name: "bias".into(),
             law: FailureLaw::geometric(0.03).unwrap(),
             signal: FaultSignal::Bias(vec![1.5, 0.0]),
+            activity: Activity::Permanent,
         },
         FaultComponent {
             name: "ramp".into(),
             law: FailureLaw::geometric(0.02).unwrap(),
             signal: FaultSignal::Ramp(vec![0.0, 0.2]),
+            activity: Activity::Permanent,
         },
     ];
     let u = Mat::from_fn(1, T + 1, |_, k| (0.3 * k as f64).cos());

@@ -6,7 +6,7 @@
 mod common;
 
 use fdcert_faultchain::{
-    Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal,
+    Activity, Algorithm, Analysis, AnalysisOptions, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal,
     PartialAnalysis, Precision, Shard, Threshold, analyze, analyze_shard, merge,
 };
 use fdcert_linsys::faer::Mat;
@@ -50,6 +50,7 @@ fn components(l: usize, fault_inputs: usize, k: usize) -> Vec<FaultComponent> {
                 } else {
                     FaultSignal::Bias(f)
                 },
+                activity: Activity::Permanent,
             }
         })
         .collect()

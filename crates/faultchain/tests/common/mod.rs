@@ -3,7 +3,7 @@
 //! Each test binary uses a part of this module.
 #![allow(dead_code)]
 
-use fdcert_faultchain::{Detector, FailureLaw, FaultComponent, FaultSignal};
+use fdcert_faultchain::{Activity, Detector, FailureLaw, FaultComponent, FaultSignal};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{Dynamics, LtvSystem};
 
@@ -41,11 +41,13 @@ pub fn components(l: usize) -> Vec<FaultComponent> {
             name: "bias".into(),
             law: FailureLaw::geometric(0.08).unwrap(),
             signal: FaultSignal::Bias(vec![1.5, 0.0]),
+            activity: Activity::Permanent,
         },
         FaultComponent {
             name: "ramp".into(),
             law: FailureLaw::geometric(0.12).unwrap(),
             signal: FaultSignal::Ramp(vec![0.0, 0.3]),
+            activity: Activity::Permanent,
         },
     ];
     all.into_iter().take(l).collect()

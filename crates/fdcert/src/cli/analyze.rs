@@ -6,7 +6,7 @@ use crate::examples::pitot::{Discretization, PitotExample};
 use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
-    Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
+    Activity, Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
     PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
     combined_system, simulate_metrics,
 };
@@ -343,7 +343,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 _ => return Err(bad(format!("component {:?}: give exactly one of q, mttf_hours or pmf", c.name))),
             }
             .map_err(|e| bad(format!("component {:?}: {e}", c.name)))?;
-            Ok(FaultComponent { name: c.name.clone(), law, signal })
+            Ok(FaultComponent { name: c.name.clone(), law, signal, activity: Activity::Permanent })
         })
         .collect::<Result<Vec<_>, _>>()?;
     // The list of reported steps itself, before it is built (the analysis is estimated below).

@@ -16,7 +16,7 @@
 //!   (exact for them; the default) or forward Euler; they differ in P^D by up
 //!   to ~1e-2 at 20 min (docs/papers/seed000.md R5), so every output records which.
 
-use fdcert_faultchain::{Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal};
+use fdcert_faultchain::{Activity, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal};
 use fdcert_linsys::{LinsysError, LtvSystem, faer::Mat};
 
 /// Troposphere constants of φ (seed 000 Sec. IV-A).
@@ -215,11 +215,13 @@ impl PitotExample {
                 name: "total pressure (f_t)".into(),
                 law: FailureLaw::geometric(self.q)?,
                 signal: FaultSignal::Bias(vec![self.bias_total, 0.0]),
+                activity: Activity::Permanent,
             },
             FaultComponent {
                 name: "static pressure (f_s)".into(),
                 law: FailureLaw::geometric(self.q)?,
                 signal: FaultSignal::Bias(vec![0.0, self.bias_static]),
+                activity: Activity::Permanent,
             },
         ])
     }
