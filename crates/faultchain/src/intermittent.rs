@@ -33,8 +33,13 @@ use rayon::prelude::*;
 pub const MAX_ACTIVITY_WINDOW: usize = 20;
 
 /// The most (failure-time, pattern) combinations of all components one step
-/// may sum (ℓ ≥ 2 multiplies the components' term counts).
+/// may sum (ℓ ≥ 2 multiplies the components' term counts, after terms that
+/// shift the mean alike are merged).
 pub const MAX_INTERMITTENT_TERMS: f64 = 1e9;
+
+/// The most terms one component may make at one step before merging (2^25:
+/// 1 GiB).
+const MAX_COMPONENT_TERMS: f64 = 33_554_432.0;
 
 /// The part of the fault-shifted mean one failure time and one activity
 /// pattern of the window contribute: `known` exactly, plus an unknown part
@@ -60,7 +65,8 @@ struct Term {
 /// # Errors
 /// Those of [`Detector::check`]; no components; `window` outside
 /// 1..=[`MAX_ACTIVITY_WINDOW`]; a step beyond the horizon or steps not
-/// increasing; more than [`MAX_INTERMITTENT_TERMS`] combinations at a step.
+/// increasing; more than 2^25 terms of one component or
+/// [`MAX_INTERMITTENT_TERMS`] combinations at a step.
 ///
 /// # Accuracy
 /// Exact sums (relative error below 1e-12, as [`crate::analyze`]) at every
@@ -113,11 +119,12 @@ pub fn analyze_intermittent<D: Dynamics + Sync>(
     let steps = reported_steps(det.horizon(), at)?;
     let last = *steps.last().expect("non-empty");
     for &k in &steps {
-        let combinations: f64 = comps.iter().map(|c| 1.0 + term_count(c, k, window)).product();
-        if combinations > MAX_INTERMITTENT_TERMS {
+        if let Some(c) = comps.iter().find(|c| term_count(c, k, window) > MAX_COMPONENT_TERMS) {
             return Err(FaultChainError::Unsupported(format!(
-                "step {k} would sum {combinations:.2e} failure-time and activity combinations (at most 1e9): \
-                 shorten the activity window or the horizon"
+                "component {:?} would make {:.2e} failure-time and activity terms at step {k} (at most 2^25): \
+                 shorten the activity window or the horizon",
+                c.name,
+                term_count(c, k, window)
             )));
         }
     }
@@ -129,11 +136,18 @@ pub fn analyze_intermittent<D: Dynamics + Sync>(
         .map(|(&k, rows)| {
             let eps: Vec<f64> = thresholds.iter().map(|t| t.at(k)).collect();
             let per_component: Vec<Vec<Term>> = comps.iter().map(|c| component_terms(c, k, rows, window)).collect();
+            let combinations: f64 = per_component.iter().map(|t| 1.0 + t.len() as f64).product();
+            if combinations > MAX_INTERMITTENT_TERMS {
+                return Err(FaultChainError::Unsupported(format!(
+                    "step {k} would sum {combinations:.2e} failure-time and activity combinations (at most 1e9): \
+                     shorten the activity window or the horizon"
+                )));
+            }
             let healthy: f64 = comps.iter().map(|c| c.law.survival(k)).product();
             let failed = failed_sums(&per_component, comps, k, &eps, nom.mean[k], nom.sd[k]);
-            step_metrics(&eps, nom.mean[k], nom.sd[k], healthy, &failed, p_h1(comps, k))
+            Ok(step_metrics(&eps, nom.mean[k], nom.sd[k], healthy, &failed, p_h1(comps, k)))
         })
-        .collect();
+        .collect::<Result<_, FaultChainError>>()?;
     Ok(Analysis {
         mean: steps.iter().map(|&k| nom.mean[k]).collect(),
         std: steps.iter().map(|&k| nom.sd[k]).collect(),
@@ -216,6 +230,16 @@ fn component_terms(c: &FaultComponent, k: usize, rows: &[Vec<f64>], window: usiz
             _ => terms.push(Term { weight, known: contributions.iter().sum(), lo: 0.0, hi: 0.0 }),
         }
     }
+    // Terms that shift the mean alike are one term (a fault on a direct
+    // feed-through shifts it alike for every failure time and most patterns).
+    terms.sort_by(|a, b| a.known.total_cmp(&b.known).then(a.lo.total_cmp(&b.lo)).then(a.hi.total_cmp(&b.hi)));
+    terms.dedup_by(|next, kept| {
+        let same = (next.known, next.lo, next.hi) == (kept.known, kept.lo, kept.hi);
+        if same {
+            kept.weight += next.weight;
+        }
+        same
+    });
     terms
 }
 

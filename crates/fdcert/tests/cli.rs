@@ -786,6 +786,67 @@ fn analyze_takes_a_windowed_likelihood_ratio_test() {
     }
 }
 
+/// Intermittent components from the spec: the healthy metrics are those of
+/// the same spec with every fault permanent (no fault is present before a
+/// failure), P^TP is smaller (the fault is absent part of the time), the
+/// bounds are zero up to the activity window and small after it; what the
+/// windowed sums cannot do is refused in one line.
+#[test]
+fn analyze_takes_intermittent_faults() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = example("intermittent.toml");
+    let text = std::fs::read_to_string(&spec).unwrap();
+    let line = "intermittent = { p_off = 0.2, p_on = 0.1 }\n";
+    assert!(text.contains(line));
+    let doc = analyze_json(&spec);
+    assert_eq!(
+        doc["activity"],
+        "intermittent: \"actuator\" (off 0.2, on 0.1 per step); the on/off activity of the last 12 steps is \
+         enumerated, the older bounded"
+    );
+    let permanent_path = dir.path().join("permanent.toml");
+    std::fs::write(&permanent_path, text.replace(line, "").replace("activity_window = 12\n", "")).unwrap();
+    let permanent = analyze_json(permanent_path.to_str().unwrap());
+    assert_eq!(permanent["activity"], "every fault permanent");
+    let series = |d: &serde_json::Value, key: &str| -> Vec<f64> {
+        d["thresholds"][0][key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+    };
+    for key in ["p_tn", "p_fp", "p_f"] {
+        for (a, b) in series(&doc, key).iter().zip(series(&permanent, key)) {
+            assert!((a - b).abs() <= 1e-12 * b, "{key}: {a} vs {b}");
+        }
+    }
+    let (tp, tp_permanent) = (series(&doc, "p_tp"), series(&permanent, "p_tp"));
+    assert!(tp.last().unwrap() < &(0.5 * tp_permanent.last().unwrap()), "{tp:?} vs {tp_permanent:?}");
+    let bounds = series(&doc, "error_bound");
+    let k = series(&doc, "k");
+    for (k, b) in k.iter().zip(&bounds) {
+        assert!(if *k <= 12.0 { *b == 0.0 } else { *b > 0.0 && *b < 1e-3 }, "k = {k}: bound {b}");
+    }
+    let refused = |name: &str, body: String, args: &[&str], needle: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, body).unwrap();
+        let mut line = vec!["analyze", path.to_str().unwrap()];
+        line.extend_from_slice(args);
+        let out = fdcert(&line);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(needle), "{name}: {err}");
+    };
+    refused("p_off.toml", text.replace("p_off = 0.2", "p_off = 2"), &[], "p_off = 2");
+    refused("window.toml", text.replace("activity_window = 12", "activity_window = 0"), &[], "activity window = 0");
+    refused("rule.toml", format!("{text}[decision]\nkind = \"persistence\"\nm = 2\n"), &[], "threshold tests only");
+    refused("shard.toml", text.clone(), &["--shard", "0/2"], "--shard");
+    let lr = std::fs::read_to_string(example("windowed_lr.toml")).unwrap();
+    refused(
+        "none.toml",
+        format!("activity_window = 4\n{lr}"),
+        &[],
+        "activity_window = 4: no component is intermittent",
+    );
+}
+
 /// A persistence rule from the spec: at steady state the nominal residual
 /// is 0.3 v, so P^F is the probability of three exceedances in a row,
 /// P(|0.3 v| > 0.6)³, from the normal tail.
@@ -878,7 +939,7 @@ fn parity_design_takes_the_minimum_entropy_method() {
 /// the table says so; and it cannot be combined with --shard.
 #[test]
 fn analyze_validates_the_metrics_by_simulation() {
-    for name in ["persistence.toml", "windowed_lr.toml"] {
+    for name in ["persistence.toml", "windowed_lr.toml", "intermittent.toml"] {
         let out = fdcert(&["analyze", &example(name), "--validate", "5000", "--seed", "3", "--json"]);
         assert_eq!(out.status.code(), Some(0), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

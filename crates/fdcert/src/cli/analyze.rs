@@ -7,8 +7,8 @@ use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
     Activity, Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
-    PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_rule, analyze_shard,
-    combined_system, simulate_metrics,
+    PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_intermittent,
+    analyze_rule, analyze_shard, combined_system, simulate_metrics,
 };
 use fdcert_linsys::PiecewiseSystem;
 use fdcert_linsys::faer::Mat;
@@ -68,6 +68,9 @@ pub(super) struct Context {
     /// The decision rule in words, when it is not the single threshold test.
     #[serde(default)]
     pub decision: Option<String>,
+    /// Which components are intermittent, and the activity window, in words.
+    #[serde(default)]
+    pub activity: Option<String>,
 }
 
 /// The partial document of `analyze --shard`.
@@ -176,6 +179,17 @@ struct ComponentSpec {
     /// A ramp (per step) on the fault inputs once failed.
     #[serde(default)]
     ramp: Option<Vec<f64>>,
+    /// An intermittent fault: on at the failure step, then off and on by its own chain.
+    #[serde(default)]
+    intermittent: Option<IntermittentSpec>,
+}
+
+/// `intermittent = { p_off, p_on }`: per-step probabilities of switching off and back on.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntermittentSpec {
+    p_off: f64,
+    p_on: f64,
 }
 
 /// The spec of `fdcert analyze`.
@@ -201,6 +215,10 @@ struct AnalyzeSpec {
     /// likelihood-ratio test; the single threshold test when absent.
     #[serde(default)]
     decision: Option<DecisionRule>,
+    /// With intermittent components: the steps whose on/off activity is
+    /// enumerated (the older activity is bounded); 12 when absent.
+    #[serde(default)]
+    activity_window: Option<usize>,
     model: ModelSpec,
     components: Vec<ComponentSpec>,
 }
@@ -240,6 +258,8 @@ struct Cost {
     /// The states of a decision rule's chain (a rule other than the threshold test).
     rule_states: Option<usize>,
     components: usize,
+    /// Intermittent components and the activity window.
+    intermittent: Option<(usize, usize)>,
     thresholds: usize,
     states: usize,
     inputs: usize,
@@ -263,6 +283,11 @@ impl Cost {
             }
         };
         let last = steps.last().map_or(0.0, |&k| k as f64 + 1.0);
+        if let Some((count, window)) = self.intermittent {
+            // Per step: (k+1)^ℓ failure times, 2^min(W, k) patterns per intermittent one; the Markov parameters.
+            let per_step = |k: usize| (k as f64 + 1.0).powi(l) * 2f64.powi((window.min(k) * count) as i32) * 4.0;
+            return steps.iter().map(|&k| per_step(k)).sum::<f64>() * self.thresholds as f64 + last * last * n2;
+        }
         if let Some(states) = self.rule_states {
             // Every tuple's forward pass over the horizon, and the whiteness check's lags.
             return last.powi(l) * last * states as f64 * self.thresholds as f64 + last * last * n2;
@@ -287,6 +312,9 @@ impl Cost {
             + reported as f64 * (self.thresholds as f64 * 8.0 + 4.0))
     }
 }
+
+/// The activity window when the spec gives none: 2^12 on/off patterns per failure time.
+const DEFAULT_ACTIVITY_WINDOW: usize = 12;
 
 /// Runs the command.
 pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
@@ -343,9 +371,27 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 _ => return Err(bad(format!("component {:?}: give exactly one of q, mttf_hours or pmf", c.name))),
             }
             .map_err(|e| bad(format!("component {:?}: {e}", c.name)))?;
-            Ok(FaultComponent { name: c.name.clone(), law, signal, activity: Activity::Permanent })
+            let activity = match &c.intermittent {
+                Some(i) => Activity::Intermittent { p_off: i.p_off, p_on: i.p_on },
+                None => Activity::Permanent,
+            };
+            Ok(FaultComponent { name: c.name.clone(), law, signal, activity })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let intermittent = components.iter().filter(|c| c.activity != Activity::Permanent).count();
+    let activity_window = match (intermittent, spec.activity_window) {
+        (0, Some(w)) => return Err(bad(format!("activity_window = {w}: no component is intermittent"))),
+        (0, None) => None,
+        (_, w) => Some(w.unwrap_or(DEFAULT_ACTIVITY_WINDOW)),
+    };
+    if intermittent > 0 && (spec.decision.is_some() || spec.bound.is_some() || algorithm != Algorithm::Auto) {
+        return Err(bad("intermittent components: threshold tests only, by their own windowed sums; remove \
+             [decision], bound and algorithm"
+            .into()));
+    }
+    if intermittent > 0 && a.shard.is_some() {
+        return Err(bad("intermittent components: --shard is not supported; run the analysis whole".into()));
+    }
     // The list of reported steps itself, before it is built (the analysis is estimated below).
     let reported = spec.horizon as f64 / spec.every as f64 + 2.0;
     super::budget::check("the reported steps", 0.0, 8.0 * reported)?;
@@ -382,6 +428,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         bounded: spec.bound.is_some(),
         rule_states: spec.decision.and_then(|r| r.states()),
         components: components.len(),
+        intermittent: activity_window.map(|w| (intermittent, w)),
         thresholds: thresholds.len(),
         states: match &spec.model {
             ModelSpec::Lti { system, .. } => system.a.len(),
@@ -409,6 +456,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         thresholds: &thresholds,
         steps: &steps,
         options: &options,
+        activity_window,
         shard: a.shard,
         validate: a.validate.map(|runs| (runs, a.seed)),
     };
@@ -510,6 +558,21 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         components: components.len(),
         chosen_steps: a.at.is_some(),
         decision: spec.decision.map(|r| r.describe()),
+        activity: activity_window.map(|w| {
+            let named: Vec<String> = components
+                .iter()
+                .filter_map(|c| match c.activity {
+                    Activity::Intermittent { p_off, p_on } => {
+                        Some(format!("{:?} (off {p_off}, on {p_on} per step)", c.name))
+                    }
+                    Activity::Permanent => None,
+                })
+                .collect();
+            format!(
+                "intermittent: {}; the on/off activity of the last {w} steps is enumerated, the older bounded",
+                named.join(", ")
+            )
+        }),
     };
     match result {
         Sums::Whole(result) => show(&context, &result, simulation.as_ref(), a.json, a.out.as_deref()),
@@ -533,6 +596,8 @@ struct Request<'r> {
     thresholds: &'r [Threshold],
     steps: &'r [usize],
     options: &'r AnalysisOptions<'r>,
+    /// With intermittent components: the activity window of `analyze_intermittent`.
+    activity_window: Option<usize>,
     shard: Option<Shard>,
     /// `--validate`: runs and seed of the simulation.
     validate: Option<(u64, u64)>,
@@ -551,6 +616,10 @@ fn sums<D: fdcert_linsys::Dynamics + Sync>(
         let windowed = WindowedDetector::new(det, window)?;
         let (whole, _) = sums(&windowed.detector(), &Request { decision: None, validate: None, ..*r })?;
         return Ok((whole, simulation));
+    }
+    if let Some(window) = r.activity_window {
+        let whole = analyze_intermittent(det, r.components, r.thresholds, r.steps, window)?;
+        return Ok((Sums::Whole(whole), simulation));
     }
     let whole = match (r.decision, r.shard) {
         (Some(rule), _) => Sums::Whole(analyze_rule(det, r.components, rule, r.thresholds, r.steps)?),
@@ -614,6 +683,7 @@ pub(super) fn show(
             "discretization": discretization,
             "precision": match precision { Precision::Exact => json!("exact"), Precision::Bounded { tol } => json!({ "bound": tol }) },
             "decision": context.decision.as_deref().unwrap_or("threshold test |r_k| > ε_k"),
+            "activity": context.activity.as_deref().unwrap_or("every fault permanent"),
             "thresholds": result.thresholds.iter().map(|s| json!({
                 // A constant ε, or ε_k at the reported steps.
                 "eps": match &s.threshold {
@@ -673,6 +743,16 @@ pub(super) fn show(
                     )
                 }
             );
+        }
+        if let Some(activity) = &context.activity {
+            let widest = result.thresholds.iter().flat_map(|s| &s.steps).map(|m| m.error_bound).fold(0.0, f64::max);
+            println!("  {activity}");
+            if widest > 0.0 {
+                println!(
+                    "  P^FN and P^TP are midpoints of rigorous bounds, at most {widest:.1e} from either \
+                     (--json: error_bound per step; a longer activity_window narrows them)"
+                );
+            }
         }
         if let Some(rule) = &context.decision {
             println!("  alarm A_k: {rule} (P^FP, P^TP, P^D, P^F are of the alarm)");

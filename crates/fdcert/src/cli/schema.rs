@@ -36,7 +36,12 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
                                   alarm when the mean of the last L residuals is beyond ε, exact for any
                                   residual, with bound, algorithm and --shard as for the threshold test
   [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))
-                                  or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs
+                                  or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs;
+                                  optional intermittent = { p_off, p_on }: the fault is present at the failure
+                                  step, then switches off and back on with these per-step probabilities
+                                  (threshold tests only; see examples/intermittent.toml)
+  activity_window = 12            with intermittent components: the steps whose on/off activity is enumerated;
+                                  the older activity is bounded (P^FN, P^TP midpoints of rigorous bounds)
   [model] kind = \"plant-filter\"   plant (inputs [u, v, f]) and filter (inputs [u, y]), each {a, b, c, d, dt};
                                   known, noise, fault (input counts), x0, optional known_input; optional
                                   [[model.segments]] from = k, plant, filter: another plant and filter from
