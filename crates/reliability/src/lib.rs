@@ -14,6 +14,7 @@
 //! | correlated failures | [`JointFailureTimes`], [`correlated_exact`], [`correlated_regrouped`] | eqs. (A1), (A2) |
 //! | benchmarks | [`single_actuator`], [`triplex`] | Sec. 5.1 |
 //! | threshold design and ROC curves | [`ThresholdDuplex`] | Secs. 5.2-5.4 |
+//! | intermittent actuator faults (bad, dormant, bad again by their own chain) | [`Intermittency`], [`intermittent_duplex`] | Definition 2; Sec. 6 (future work) |
 //! | per flight hour over an inspection interval (latent backup failures) | [`Flight`], [`latent_interval`] | beyond the paper: AC 25.1309-1B |
 //!
 //! Every probability is computed on its small side (log1p/expm1 for the
@@ -36,6 +37,7 @@ mod error;
 mod failure;
 mod fdi;
 mod inspection;
+mod intermittent;
 
 pub use design::{
     MAX_OPTIMIZED_FAULT, Optimum, RocPoint, ThresholdDuplex, ThresholdEvaluation, ThresholdMinimum, minimize_threshold,
@@ -48,3 +50,4 @@ pub use error::ReliabilityError;
 pub use failure::FailureTime;
 pub use fdi::{FdiPerformance, SingleFrame, threshold_test};
 pub use inspection::{Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, latent_interval};
+pub use intermittent::{Intermittency, IntermittentDuplex, intermittent_duplex};
