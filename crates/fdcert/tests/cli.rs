@@ -11,6 +11,44 @@ fn fdcert_line(line: &str) -> std::process::Output {
     fdcert(&line.split_whitespace().collect::<Vec<_>>())
 }
 
+/// `duplex --intermittent`: the permanent chain is eq. (14) of the plain
+/// command at the same threshold; a primary fault that is bad in bursts
+/// shorter than it takes to fail the system lowers P_S,N; what the chain does
+/// not take is refused in one line.
+#[test]
+fn duplex_takes_intermittent_faults() {
+    let json = |line: &str| -> serde_json::Value {
+        let out = fdcert_line(line);
+        assert!(out.status.success(), "{line}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let doc = json("duplex --threshold 5.03 --intermittent 0.05,0.025 --json");
+    let plain = json("duplex --threshold 5.03 --json");
+    let (p, permanent, paper) = (
+        doc["p_system"].as_f64().unwrap(),
+        doc["p_system_permanent"].as_f64().unwrap(),
+        plain["p_system"].as_f64().unwrap(),
+    );
+    assert!((permanent / paper - 1.0).abs() < 1e-10, "{permanent} vs eq. (14) {paper}");
+    assert!(p < 0.8 * permanent, "{p} vs {permanent}");
+    assert_eq!(doc["faults"]["primary"], serde_json::json!({ "p_off": 0.05, "p_on": 0.025 }));
+    assert_eq!(doc["faults"]["backup"], "permanent");
+    let split = doc["primary_selected"].as_f64().unwrap() + doc["backup_selected"].as_f64().unwrap();
+    assert!((split / p - 1.0).abs() < 1e-15);
+    for (line, needle) in [
+        ("duplex --intermittent 0.05,0.025", "--threshold"),
+        ("duplex --threshold 5 --intermittent 0.05", "P_OFF,P_ON"),
+        ("duplex --threshold 5 --intermittent 1.5,0.1", "P_OFF,P_ON"),
+        ("duplex --threshold 5 --backup-intermittent 0.1,0.1 --weibull-beta 2", "--weibull-beta"),
+    ] {
+        let out = fdcert_line(line);
+        assert_eq!(out.status.code(), Some(2), "{line}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{line}: {err}");
+        assert!(err.contains(needle), "{line}: {err}");
+    }
+}
+
 #[test]
 fn duplex_json_has_every_documented_key() {
     let out = fdcert(&["duplex", "--optimize", "--f-over-sigma", "3.5", "--json"]);

@@ -5,7 +5,8 @@ use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
 use fdcert_certify::{BATCH, Certification, Validation, ValidationOptions, validate_observed, validation_work};
 use fdcert_reliability::{
-    FailureTime, FdiPerformance, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
+    FailureTime, FdiPerformance, Intermittency, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
+    intermittent_duplex, threshold_test,
 };
 use serde_json::json;
 use std::path::PathBuf;
@@ -58,6 +59,15 @@ pub struct DuplexArgs {
     /// The validation's seed.
     #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
     seed: u64,
+    /// The primary's failure is intermittent: P_OFF,P_ON, the per-frame probabilities that the failed
+    /// actuator turns dormant (works, for now) and bad again; needs --threshold.
+    #[arg(long, value_name = "P_OFF,P_ON", value_parser = intermittency, requires = "threshold",
+          conflicts_with_all = INTERMITTENT_CONFLICTS)]
+    intermittent: Option<Intermittency>,
+    /// The backup's failure is intermittent: P_OFF,P_ON as for --intermittent.
+    #[arg(long, value_name = "P_OFF,P_ON", value_parser = intermittency, requires = "threshold",
+          conflicts_with_all = INTERMITTENT_CONFLICTS)]
+    backup_intermittent: Option<Intermittency>,
     /// Print a JSON document instead of a table.
     #[arg(long)]
     json: bool,
@@ -66,12 +76,37 @@ pub struct DuplexArgs {
     out: Option<PathBuf>,
 }
 
+/// What the intermittent-fault chain does not take (geometric laws, one window, no figures).
+const INTERMITTENT_CONFLICTS: [&str; 6] = [
+    "weibull_beta",
+    "backup_weibull_beta",
+    "common_cause_mtbf_hours",
+    "inspection_interval_flights",
+    "validate",
+    "out",
+];
+
+/// `P_OFF,P_ON`: two probabilities.
+fn intermittency(s: &str) -> Result<Intermittency, String> {
+    let bad = || format!("'{s}' is not P_OFF,P_ON (two probabilities in [0, 1])");
+    let (off, on) = s.split_once(',').ok_or_else(bad)?;
+    let (p_off, p_on): (f64, f64) = (off.trim().parse().map_err(|_| bad())?, on.trim().parse().map_err(|_| bad())?);
+    if (0.0..=1.0).contains(&p_off) && (0.0..=1.0).contains(&p_on) {
+        Ok(Intermittency { p_off, p_on })
+    } else {
+        Err(bad())
+    }
+}
+
 fn input(e: ReliabilityError) -> CliError {
     CliError::Input(e.to_string())
 }
 
 /// Runs the analysis and prints it.
 pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
+    if args.intermittent.is_some() || args.backup_intermittent.is_some() {
+        return run_intermittent(args);
+    }
     if args.weibull_beta.is_some()
         || args.backup_weibull_beta.is_some()
         || args.common_cause_mtbf_hours.is_some()
@@ -428,5 +463,75 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         super::certify::validation_table(&mut s, &v, &c);
         print!("{s}");
     }
+    Ok(())
+}
+
+/// `--intermittent` / `--backup-intermittent`: P_S,N of Definition 2 with
+/// intermittent faults at the given threshold, beside the permanent faults'.
+fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
+    let example = DuplexExample {
+        mtbf_hours: args.mtbf_hours,
+        backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
+        rate_hz: args.rate_hz,
+        n0: args.n0,
+        hours: args.hours,
+    };
+    let system = example.system().map_err(input)?;
+    let frames = (system.n + system.n0) as f64;
+    super::budget::check("the intermittent-fault chain", frames * system.n0 as f64 * 200.0, frames * 16.0)?;
+    let h = args.threshold.expect("clap requires --threshold");
+    let frame = threshold_test(h, args.f_over_sigma).map_err(input)?;
+    let primary = FailureTime::geometric(system.q1, system.n).map_err(input)?;
+    let backup = FailureTime::geometric(system.q2, system.n).map_err(input)?;
+    let activity = [
+        args.intermittent.unwrap_or(Intermittency::PERMANENT),
+        args.backup_intermittent.unwrap_or(Intermittency::PERMANENT),
+    ];
+    let got = intermittent_duplex(&primary, &backup, activity, frame, system.n0).map_err(input)?;
+    let permanent =
+        intermittent_duplex(&primary, &backup, [Intermittency::PERMANENT; 2], frame, system.n0).map_err(input)?;
+    let describe = |a: Option<Intermittency>| match a {
+        Some(a) => format!("intermittent (off {}, on {} per frame)", a.p_off, a.p_on),
+        None => "permanent".to_string(),
+    };
+    if args.json {
+        let activity_json = |a: Option<Intermittency>| a.map_or(json!("permanent"), |a| json!(a));
+        return super::session::emit_json(&json!({
+            "reference": crate::papers::HU_SEILER_2015.json(),
+            "inputs": example,
+            "f_over_sigma": args.f_over_sigma,
+            "n": system.n,
+            "n0": system.n0,
+            "q": system.q1,
+            "q_backup": system.q2,
+            "threshold": h,
+            "p_f": frame.p_f,
+            "p_d": frame.p_d,
+            "faults": { "primary": activity_json(args.intermittent), "backup": activity_json(args.backup_intermittent) },
+            "p_system": got.p_system(),
+            "primary_selected": got.primary_selected,
+            "backup_selected": got.backup_selected,
+            "p_system_permanent": permanent.p_system(),
+        }));
+    }
+    println!(
+        "duplex actuator system (Hu & Seiler 2015, Definition 2) with intermittent faults: primary {}, backup {}; \
+         MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames",
+        describe(args.intermittent),
+        describe(args.backup_intermittent),
+        example.mtbf_hours,
+        example.backup_mtbf_hours,
+        args.rate_hz,
+        system.n0,
+        system.n
+    );
+    println!("  H/σ = {h}, f/σ = {}: P_F = {:.4e}, P_D = {:.4e} per frame", args.f_over_sigma, frame.p_f, frame.p_d);
+    println!(
+        "  P_S,N = {:.4e} (primary selected {:.4e}, backup selected {:.4e})",
+        got.p_system(),
+        got.primary_selected,
+        got.backup_selected
+    );
+    println!("  with both faults permanent (eq. (14)): P_S,N = {:.4e}", permanent.p_system());
     Ok(())
 }
