@@ -464,7 +464,8 @@ def analyze(
     ``spec`` is the analyze spec (dict or path; see examples/pitot.toml); ``at`` the
     steps to report instead of the spec's sampling; ``shard=(i, n)`` returns shard i of
     n as a partial document for :func:`merge`; ``validate=RUNS`` (and ``seed``) adds a
-    Monte Carlo check of every metric (``doc["validation"]``).  Keys as
+    Monte Carlo check of every metric (``doc["validation"]``).  Components may be
+    intermittent (``intermittent = {p_off, p_on}``, examples/intermittent.toml).  Keys as
     ``fdcert analyze --json``.  ``limits``: ``max_work``, ``max_memory_gib``.
 
     >>> doc = analyze("examples/pitot.toml", at=[0, 600])   # run from the repository's root
@@ -544,13 +545,17 @@ def duplex(*, out=None, **options) -> dict:
     flags: ``mtbf_hours``, ``backup_mtbf_hours``, ``rate_hz``, ``n0``, ``hours``,
     ``f_over_sigma``, ``threshold`` (or ``optimize=True``), ``inspection_interval_flights``
     (the average per flight hour over that many flights, latent backup failures carried
-    from flight to flight), and the others of ``fdcert duplex --help``.
+    from flight to flight), ``intermittent=(p_off, p_on)`` and ``backup_intermittent``
+    (a failure that turns dormant and bad again; needs ``threshold``), and the others of
+    ``fdcert duplex --help``.
 
     >>> round(duplex(f_over_sigma=3.5, threshold=5.03)["p_system"], 10)
     0.0004116712
     >>> doc = duplex(threshold=5.03, inspection_interval_flights=100)
     >>> round(doc["inspection_interval"]["average_per_flight_hour"], 8)
     0.00119138
+    >>> round(duplex(threshold=5.03, intermittent=(0.05, 0.025))["p_system"], 8)
+    0.00031412
     """
     return _command(["duplex"], out=out, **options)
 
