@@ -446,6 +446,14 @@ fn kf_evaluate_reproduces_table_5_5_for_a_known_model() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(doc["ensemble"]["skipped_unstable"].as_u64(), Some(0));
+    // Sec. 5.2.4: the WSSR statistic's table, over 3 samples by default; a quadratic statistic
+    // does not see a bias's sign, so ±1 are one hypothesis (B = 0) when the no-failure mean is 0.
+    let w = &doc["wssr"];
+    assert_eq!(w["window"].as_u64(), Some(3));
+    let b = w["bhattacharyya"].as_array().unwrap();
+    assert_eq!(b.len(), 11);
+    assert!(b[6][4].as_f64().unwrap().abs() < 1e-12, "{}", b[6][4]);
+    assert!(b[9][5].as_f64().unwrap() > 1.0, "sensor 4 stands out: {}", b[9][5]);
 }
 
 #[test]

@@ -405,11 +405,22 @@ pub fn kalman_separability_observed(
     base_points: Option<(&[BasePointError], BasePointEquations)>,
     progress: ModelProgress<'_>,
 ) -> Result<SeparabilityTable, ParityError> {
+    let (hypotheses, biases) = sensor_bias_hypotheses(ensemble, bias_sizes)?;
+    let gaussians = ensemble_residuals_observed(filter, ensemble, noise, &biases, base_points, progress)?;
+    pairwise_table(hypotheses, gaussians)
+}
+
+/// Hypotheses −NO … NO and their bias vectors: none for 0, ± the design size
+/// on sensor |h| for h ≠ 0 (PARCEV's order).
+fn sensor_bias_hypotheses(
+    ensemble: &Ensemble,
+    bias_sizes: &[f64],
+) -> Result<(Vec<Hypothesis>, Vec<Vec<f64>>), ParityError> {
     let (_, _, no) = ensemble.dims();
     require_len("bias failure magnitudes (one per sensor)", no, bias_sizes.len())?;
     let no_i = no as i32;
     let hypotheses: Vec<Hypothesis> = (-no_i..=no_i).collect();
-    let biases: Vec<Vec<f64>> = hypotheses
+    let biases = hypotheses
         .iter()
         .map(|&h| {
             let mut bias = vec![0.0; no];
@@ -420,6 +431,65 @@ pub fn kalman_separability_observed(
             bias
         })
         .collect();
-    let gaussians = ensemble_residuals_observed(filter, ensemble, noise, &biases, base_points, progress)?;
+    Ok((hypotheses, biases))
+}
+
+/// The distinguishability of the sensor-bias failures in the WSSR statistic
+/// of the filter's residuals (seed 003 Sec. 5.2.4): d = Σ_{j<N} v(k+j)ᵀ W⁻¹
+/// v(k+j) over `window` = N samples (eq. (5-36)), W the residual covariance
+/// the filter expects (C_v⁰ of its nominal model, eq. (5-31)).  Under each
+/// hypothesis and truth model d has the corrected moments of
+/// [`crate::wssr_moments`] (eqs. (5-37), (5-38) with the residual's mean and
+/// correlation); each hypothesis is the ensemble's moment-matched mixture,
+/// taken as Gaussian as Sec. 5.2.4 does for 15 degrees of freedom and more,
+/// and the table holds the pairwise distances of those scalar Gaussians.
+///
+/// # Errors
+/// As [`kalman_separability`], and N = 0.
+///
+/// # Accuracy
+/// The moments are exact for the Gaussian residual (tests/kalman.rs checks
+/// them against a simulation of the plant and the filter); the distances are
+/// those of the Gaussian approximation of d, whose error the table does not
+/// bound (d is a weighted sum of non-central χ² terms).
+pub fn wssr_separability(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    bias_sizes: &[f64],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+    window: usize,
+    progress: ModelProgress<'_>,
+) -> Result<SeparabilityTable, ParityError> {
+    if window == 0 {
+        return Err(invalid("WSSR window N", 0.0, "at least 1"));
+    }
+    let (hypotheses, biases) = sensor_bias_hypotheses(ensemble, bias_sizes)?;
+    let l = ensemble.models().len();
+    if let Some((all, _)) = base_points {
+        require_len("base-point errors (one per model)", l, all.len())?;
+    }
+    let expected = SteadyState::new(filter, filter.nominal(), noise, 0)?;
+    let factor = crate::linalg::cholesky("nominal residual covariance W", expected.lags[0].as_ref())?;
+    let eye = Mat::<f64>::identity(factor.nrows(), factor.nrows());
+    let w_inv = crate::linalg::symmetrized(crate::linalg::cholesky_solve(factor.as_ref(), eye.as_ref()).as_ref());
+    let mut components: Vec<Vec<(f64, Gaussian)>> = vec![Vec::with_capacity(l); biases.len()];
+    for (index, (model, &w)) in ensemble.models().iter().zip(ensemble.weights()).enumerate() {
+        let named = |e: ParityError| match e {
+            ParityError::System(source) => ParityError::Model { index, source },
+            other => other,
+        };
+        let steady = SteadyState::new(filter, model, noise, window - 1).map_err(named)?;
+        let bp = base_points.map(|(all, eq)| (&all[index], eq));
+        for (bias, out) in biases.iter().zip(components.iter_mut()) {
+            let mean = steady.mean(filter, model, bias, bp).map_err(named)?;
+            let d = crate::wssr_moments(&steady.lags, &mean, w_inv.as_ref(), window)?;
+            out.push((w, Gaussian::new(vec![d.mean], Mat::from_fn(1, 1, |_, _| d.variance).as_ref())?));
+        }
+        if let Some(report) = progress {
+            report(index + 1, l);
+        }
+    }
+    let gaussians = components.iter().map(|c| Gaussian::moment_match(c)).collect::<Result<_, _>>()?;
     pairwise_table(hypotheses, gaussians)
 }

@@ -19,7 +19,7 @@
 //! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
 //! | programs DESIGN and PARCEV | [`design`], [`evaluate`], [`residual_lag_covariances`] | Appendix C.1-C.2 |
 //! | Kalman-filter residuals under mismatch, bias, base-point error (KFRES) | [`KalmanFilter`], [`residual_statistics`], [`ensemble_residuals`], [`kalman_separability`], [`BasePointError`] | eqs. (5-20)-(5-35), (C-16)-(C-22) |
-//! | WSSR moments (corrected) | [`wssr_moments`] | eqs. (5-36)-(5-38), Theorem 3.3 |
+//! | WSSR moments (corrected), and the failures' distinguishability in the WSSR statistic | [`wssr_moments`], [`wssr_separability`] | eqs. (5-36)-(5-38), Theorem 3.3, Sec. 5.2.4 |
 //! | robust ARMA (MISO) and AR models | [`miso_arma`], [`robust_ar_predictor`] | Table 5-8, eqs. (B-9)-(B-18) |
 //!
 //! Where the printed mathematics is wrong the functions implement the
@@ -69,6 +69,7 @@ pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covaria
 pub use kalman::{
     BasePointEquations, BasePointError, KalmanFilter, ModelProgress, ResidualStatistics, ensemble_residuals,
     ensemble_residuals_observed, kalman_separability, kalman_separability_observed, residual_statistics,
+    wssr_separability,
 };
 pub use redundancy::{
     GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,

@@ -7,6 +7,7 @@ mod common;
 
 use common::{f100_nominal, mat, model, rel_max_diff, vec_f64};
 use fdcert_linsys::faer::Mat;
+use fdcert_linsys::faer::linalg::solvers::Solve;
 use fdcert_parity::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha20Rng;
@@ -96,19 +97,48 @@ fn monte_carlo_residual_mean_and_covariance() {
     let mut bias = vec![0.0; 5];
     bias[1] = 2.0 * bfm[1];
     let stats = residual_statistics(&filter, truth, &noise, &bias, None, 0).unwrap();
+    let (batches, per) = (80usize, 5_000usize);
+    let v = simulated_residuals(&filter, truth, &noise, &bias, batches * per, 0x5eed_0008);
+    for i in 0..5 {
+        let mean = v.chunks(per).map(|b| b.iter().map(|v| v[i]).sum::<f64>() / per as f64).collect();
+        check_batches(mean, stats.mean[i], format!("mean {i}"));
+        for j in i..5 {
+            let centred = |v: &Vec<f64>| (v[i] - stats.mean[i]) * (v[j] - stats.mean[j]);
+            let cov = v.chunks(per).map(|b| b.iter().map(centred).sum::<f64>() / per as f64).collect();
+            check_batches(cov, stats.lag_covariances[0][(i, j)], format!("cov {i},{j}"));
+        }
+    }
+}
+
+/// The mean of batch estimates `values` lies within 4.5 standard errors of `want`.
+fn check_batches(values: Vec<f64>, want: f64, what: String) {
+    let m = values.iter().sum::<f64>() / values.len() as f64;
+    let var = values.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (values.len() - 1) as f64;
+    let se = (var / values.len() as f64).sqrt();
+    assert!((m - want).abs() <= 4.5 * se, "{what}: Monte Carlo {m:e} ± {se:e} vs analytic {want:e}");
+}
+
+/// The filter's residuals v(k) on `truth` with white controls and sensor noise
+/// and a sensor bias, simulated step by step after 2000 steps of burn-in.
+fn simulated_residuals(
+    filter: &KalmanFilter,
+    truth: &fdcert_linsys::StateSpace,
+    noise: &Noise,
+    bias: &[f64],
+    steps: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
     let nom = filter.nominal();
     let (a, b, c, d) = (truth.a(), truth.b(), truth.c(), truth.d());
     let (a0, b0, c0, d0, k) = (nom.a(), nom.b(), nom.c(), nom.d(), filter.gain());
     let qs: Vec<f64> = (0..5).map(|i| noise.q()[(i, i)].sqrt()).collect();
     let rs: Vec<f64> = (0..5).map(|i| noise.r()[(i, i)].sqrt()).collect();
-    let mut rng = ChaCha20Rng::seed_from_u64(0x5eed_0008);
+    let mut rng = ChaCha20Rng::seed_from_u64(seed);
     let mut x = vec![0.0; 4];
-    let (batches, per) = (80usize, 5_000usize);
-    let mut batch_mean = vec![vec![0.0; 5]; batches];
-    let mut batch_cov = vec![vec![0.0; 25]; batches];
     let mut u_prev = vec![0.0; 5];
     let mut xhat = vec![0.0; 4];
-    for step in 0..(2_000 + batches * per) {
+    let mut out = Vec::with_capacity(steps);
+    for step in 0..(2_000 + steps) {
         let mut normal = || -> f64 { StandardNormal.sample(&mut rng) };
         let u: Vec<f64> = qs.iter().map(|s| s * normal()).collect();
         let n: Vec<f64> = rs.iter().map(|s| s * normal()).collect();
@@ -138,31 +168,51 @@ fn monte_carlo_residual_mean_and_covariance() {
             .collect();
         u_prev = u;
         if step >= 2_000 {
-            let bi = (step - 2_000) / per;
-            for i in 0..5 {
-                batch_mean[bi][i] += v[i] / per as f64;
-                for j in 0..5 {
-                    batch_cov[bi][i * 5 + j] += (v[i] - stats.mean[i]) * (v[j] - stats.mean[j]) / per as f64;
-                }
-            }
+            out.push(v);
         }
     }
-    let check = |values: Vec<f64>, want: f64, what: String| {
-        let m = values.iter().sum::<f64>() / values.len() as f64;
-        let var = values.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (values.len() - 1) as f64;
-        let se = (var / values.len() as f64).sqrt();
-        assert!((m - want).abs() <= 4.5 * se, "{what}: Monte Carlo {m:e} ± {se:e} vs analytic {want:e}");
-    };
-    for i in 0..5 {
-        check(batch_mean.iter().map(|b| b[i]).collect(), stats.mean[i], format!("mean {i}"));
-        for j in i..5 {
-            check(
-                batch_cov.iter().map(|b| b[i * 5 + j]).collect(),
-                stats.lag_covariances[0][(i, j)],
-                format!("cov {i},{j}"),
-            );
-        }
-    }
+    out
+}
+
+/// Sec. 5.2.4: the WSSR statistic of the simulated residuals, over windows
+/// of N = 3 samples weighted by the nominal residual covariance, has the mean
+/// and variance `wssr_separability` gives the hypothesis (a one-model
+/// ensemble: the truth model), within 4.5 standard errors of 80 batches.
+#[test]
+fn wssr_moments_of_the_simulated_filter() {
+    let (filter, ensemble, noise, bfm, _) = setup();
+    let truth = ensemble.models()[2].clone();
+    let one = Ensemble::uniform(vec![truth.clone()]).unwrap();
+    let window = 3;
+    let table = wssr_separability(&filter, &one, &noise, &bfm, None, window, None).unwrap();
+    // Hypothesis +2: sensor 2 biased by its design size.
+    let h = table.hypotheses.iter().position(|&h| h == 2).unwrap();
+    let (want_mean, want_var) = (table.densities[h].mean()[0], table.densities[h].covariance()[(0, 0)]);
+    let mut bias = vec![0.0; 5];
+    bias[1] = bfm[1];
+    let nominal = residual_statistics(&filter, filter.nominal(), &noise, &[0.0; 5], None, 0).unwrap();
+    let l = fdcert_linsys::faer::Mat::<f64>::identity(5, 5);
+    let w_inv = nominal.lag_covariances[0].partial_piv_lu().solve(&l);
+    let (batches, per) = (80usize, 1_500usize);
+    let v = simulated_residuals(&filter, &truth, &noise, &bias, batches * per * window, 0x5eed_0009);
+    let d: Vec<f64> = v
+        .chunks(window)
+        .map(|w| {
+            w.iter()
+                .map(|v| (0..5).map(|i| (0..5).map(|j| v[i] * w_inv[(i, j)] * v[j]).sum::<f64>()).sum::<f64>())
+                .sum()
+        })
+        .collect();
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let batch_mean: Vec<f64> = d.chunks(per).map(mean).collect();
+    check_batches(batch_mean, want_mean, "WSSR mean".into());
+    let m = mean(&d);
+    let batch_var: Vec<f64> =
+        d.chunks(per).map(|b| b.iter().map(|x| (x - m).powi(2)).sum::<f64>() / per as f64).collect();
+    check_batches(batch_var, want_var, "WSSR variance".into());
+    // The failure raises the statistic above the no-failure hypothesis.
+    let h0 = table.hypotheses.iter().position(|&h| h == 0).unwrap();
+    assert!(want_mean > table.densities[h0].mean()[0]);
 }
 
 /// Eq. (C-17): each entry of a base-point error is N(0, (Pe/100 · x)²). Over 20000

@@ -11,6 +11,7 @@ use fdcert_linsys::faer::Mat;
 use fdcert_linsys::mat_from_rows;
 use fdcert_parity::{
     BasePointEquations, BasePointError, KalmanFilter, Noise, ParityError, kalman_separability_observed,
+    wssr_separability,
 };
 use serde::Deserialize;
 use serde_json::json;
@@ -73,6 +74,14 @@ struct KfSpec {
     bias_sizes: Vec<f64>,
     #[serde(default)]
     base_points: Option<BasePointSpec>,
+    /// N of the WSSR statistic Σ_{j<N} vᵀ W⁻¹ v (eq. (5-36)); 3 as in the
+    /// algorithm Sec. 5.2.4 evaluates (5 residuals × 3 samples).
+    #[serde(default = "wssr_window")]
+    wssr_window: usize,
+}
+
+fn wssr_window() -> usize {
+    3
 }
 
 /// Runs `fdcert kf …`.
@@ -142,9 +151,23 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     )
     .map_err(bad)?;
     drop(bar);
+    let bar = super::progress::Progress::new("truth models (WSSR)", built.ensemble.models().len() as u64, a.json);
+    let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
+    let wssr = wssr_separability(
+        &filter,
+        &built.ensemble,
+        &noise,
+        &spec.bias_sizes,
+        errors.as_ref().map(|(e, eq)| (e.as_slice(), *eq)),
+        spec.wssr_window,
+        Some(&report),
+    )
+    .map_err(bad)?;
+    drop(bar);
     let eig = filter.continuous_eigenvalues().map_err(bad)?;
     if let Some(dir) = &a.out {
         write_table_csv(dir, &table)?;
+        write_table_csv(&dir.join("wssr"), &wssr)?;
     }
     if a.json {
         let mut doc = json!({
@@ -154,6 +177,9 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
             "continuous_eigenvalues": eig.iter().map(|(re, im)| json!([re, im])).collect::<Vec<_>>(),
         });
         add_table_json(&mut doc, &table);
+        let mut statistic = json!({ "window": spec.wssr_window });
+        add_table_json(&mut statistic, &wssr);
+        doc["wssr"] = statistic;
         return print_json(&doc);
     }
     if !spec.title.is_empty() {
@@ -175,5 +201,11 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
             .join(", ")
     );
     print_tables(" of the KF residuals", &table);
+    println!(
+        "\nthe WSSR statistic d = Σ_(j<{n}) vᵀ W⁻¹ v (eq. (5-36)), W the nominal residual covariance, taken as \
+         Gaussian with the corrected moments of eqs. (5-37)-(5-38):",
+        n = spec.wssr_window
+    );
+    print_tables(&format!(" of the WSSR over {} samples", spec.wssr_window), &wssr);
     Ok(())
 }
