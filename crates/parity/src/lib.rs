@@ -10,7 +10,7 @@
 //! | model ensembles, Gaussian perturbation | [`Ensemble`], [`Perturbation`] | eqs. (4-1)-(4-2), (C-2) |
 //! | parity windows, bias directions | [`Window`] | eqs. (4-3)-(4-7), (C-9), (C-14a) |
 //! | stationary window statistics, the ACF | [`Noise`], [`signal_lag_covariances`], [`window_lag_covariance`], [`acf`] | eqs. (C-5)-(C-8), (A-2-45)-(A-2-47) |
-//! | exact parity space, robust redundancy, J*(p, t) | [`parity_space`], [`gram`], [`expected_gram_order0`], [`estimate_gram`], [`robust_residual`], [`robust_redundancy_function`] | Table 4-2, eqs. (4-8)-(4-9), (C-4), (A-2-56) |
+//! | exact parity space, robust redundancy, J*(p, t) | [`parity_space`], [`gram`], [`expected_gram`] (exact, any p), [`expected_gram_order0`], [`estimate_gram`], [`robust_residual`], [`robust_redundancy_function`] | Table 4-2, eqs. (4-8)-(4-9), (C-4), (A-2-56) |
 //! | robust detection, S/N | [`robust_detection`], [`signal_to_noise`] | eqs. (4-10)-(4-12), (C-10)-(C-11) |
 //! | minimum-entropy parity | [`minimum_entropy_parity`], [`average_entropy`] | eqs. (A-2-31)-(A-2-35), (A-2-57)-(A-2-59) |
 //! | distances between Gaussians | [`Gaussian`], [`i_divergence`], [`j_divergence`], [`bhattacharyya`], [`mahalanobis`] | eqs. (4-17)-(4-21), (A-3-16)-(A-3-22), (C-15a) |
@@ -49,6 +49,7 @@ mod ensemble;
 mod entropy;
 mod error;
 mod evaluate;
+mod gram_expectation;
 mod kalman;
 mod linalg;
 mod redundancy;
@@ -66,6 +67,7 @@ pub use ensemble::{Ensemble, MAX_ENSEMBLE, Perturbation};
 pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entropy_parity};
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
+pub use gram_expectation::{MAX_GRAM_TERMS, expected_gram};
 pub use kalman::{
     BasePointEquations, BasePointError, KalmanFilter, ModelProgress, ResidualStatistics, ensemble_residuals,
     ensemble_residuals_observed, kalman_separability, kalman_separability_observed, residual_statistics,
