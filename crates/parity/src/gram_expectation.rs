@@ -12,9 +12,9 @@
 //!
 //! The powers of the one random A are what has no closed form: their entries
 //! are polynomials of degree ≤ p in the perturbed entries of A.  They are
-//! formed exactly in the probabilists' Hermite basis He_α(z) (z·He_n = He_{n+1}
-//! + n He_{n−1}), where E[He_α He_β] = α! δ_αβ makes every second moment
-//! E[(A^a)_rc (A^b)_sd] a sum over one polynomial's terms.
+//! formed exactly in the probabilists' Hermite basis He_α(z), where
+//! z·He_n = He_{n+1} + n He_{n−1} and E[He_α He_β] = α! δ_αβ makes every
+//! second moment E[(A^a)_rc (A^b)_sd] a sum over one polynomial's terms.
 
 use crate::ensemble::Perturbation;
 use crate::error::{ParityError, require_len};
