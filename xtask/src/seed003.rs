@@ -18,8 +18,8 @@ use fdcert::examples::f100::PlaPoint;
 use fdcert::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use fdcert::linsys::faer::Mat;
 use fdcert::parity::{
-    Ensemble, GramMethod, Noise, ParityCheck, Window, acf, estimate_gram, expected_gram_order0, gram, parity_space,
-    robust_detection, robust_redundancy_function, robust_residual,
+    Ensemble, GramMethod, Noise, ParityCheck, Window, acf, expected_gram, gram, parity_space, robust_detection,
+    robust_redundancy_function, robust_residual,
 };
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -34,7 +34,6 @@ const DRAWS: usize = 10_000;
 const NL: usize = 20;
 const SEED_BASE: u64 = 0x5eed_0003_0000_0000;
 /// Models behind the p = 1 population C₀.
-const POPULATION_DRAWS: usize = 20_000;
 /// The independent numpy bands of testdata/gen/seed003_bands.py.
 const NUMPY_BANDS: &str = include_str!("../../testdata/seed003/bands_numpy.json");
 
@@ -95,11 +94,9 @@ fn draws() -> &'static [Draw] {
     D.get_or_init(|| (0..DRAWS as u64).map(|i| draw(SEED_BASE + i)).collect())
 }
 
-/// The population design: C₀ exact at p = 0 (the L → ∞ limit of eq. (C-4b)),
-/// estimated from POPULATION_DRAWS models at p = 1.
+/// The population design: C₀ exact at p = 0 and 1 (the L → ∞ limit of eq. (C-4b)).
 struct Population {
     c0: [Mat<f64>; 2],
-    p1_max_standard_error: f64,
 }
 
 fn population() -> &'static Population {
@@ -107,14 +104,8 @@ fn population() -> &'static Population {
     P.get_or_init(|| {
         let m = model();
         let (sys, pert) = (m.system().expect("valid"), m.perturbation().expect("valid"));
-        let exact0 = expected_gram_order0(&sys, &pert).expect("valid");
-        let est1 = estimate_gram(&sys, &pert, 1, POPULATION_DRAWS, SEED_BASE - 1).expect("valid");
-        let se = est1.standard_error;
-        let p1_max_standard_error = (0..se.nrows())
-            .flat_map(|i| (0..se.ncols()).map(move |j| (i, j)))
-            .map(|(i, j)| se[(i, j)])
-            .fold(0.0, f64::max);
-        Population { c0: [exact0, est1.mean], p1_max_standard_error }
+        let exact = |p: usize| expected_gram(&sys, &pert, p).expect("a few polynomial terms at p <= 1");
+        Population { c0: [exact(0), exact(1)] }
     })
 }
 
@@ -303,9 +294,7 @@ pub fn table4_3(r: &mut Report) {
     }
     let _ = writeln!(
         note,
-        "\nPopulation C₀: exact expectation at p = 0; at p = 1 the mean of {POPULATION_DRAWS} perturbed models \
-         (largest entry standard error {:.1e}). OCR readings applied: {}.",
-        pop.p1_max_standard_error,
+        "\nPopulation C₀: the exact expectation under the perturbation at p = 0 and 1. OCR readings applied: {}.",
         readings_text("table_4_3")
     );
     r.note(&note);
