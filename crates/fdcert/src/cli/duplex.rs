@@ -98,6 +98,17 @@ fn intermittency(s: &str) -> Result<Intermittency, String> {
     }
 }
 
+/// The duplex the flags describe (one window, geometric laws).
+fn example_of(args: &DuplexArgs) -> DuplexExample {
+    DuplexExample {
+        mtbf_hours: args.mtbf_hours,
+        backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
+        rate_hz: args.rate_hz,
+        n0: args.n0,
+        hours: args.hours,
+    }
+}
+
 fn input(e: ReliabilityError) -> CliError {
     CliError::Input(e.to_string())
 }
@@ -114,13 +125,7 @@ pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
     {
         return run_general(args);
     }
-    let example = DuplexExample {
-        mtbf_hours: args.mtbf_hours,
-        backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
-        rate_hz: args.rate_hz,
-        n0: args.n0,
-        hours: args.hours,
-    };
+    let example = example_of(args);
     let system = example.system().map_err(input)?;
     if system.n0 > system.n {
         return Err(CliError::Input(format!(
@@ -469,13 +474,7 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
 /// `--intermittent` / `--backup-intermittent`: P_S,N of Definition 2 with
 /// intermittent faults at the given threshold, beside the permanent faults'.
 fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
-    let example = DuplexExample {
-        mtbf_hours: args.mtbf_hours,
-        backup_mtbf_hours: args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
-        rate_hz: args.rate_hz,
-        n0: args.n0,
-        hours: args.hours,
-    };
+    let example = example_of(args);
     let system = example.system().map_err(input)?;
     let frames = (system.n + system.n0) as f64;
     super::budget::check("the intermittent-fault chain", frames * system.n0 as f64 * 200.0, frames * 16.0)?;
