@@ -572,7 +572,7 @@ fn help_gives_the_spec_schema_with_every_key_of_the_examples() {
             vec!["certify"],
             vec!["certify_iid.toml", "certify_ar1.toml", "certify_aileron_duplex.toml", "guide_actuator.toml"],
         ),
-        (vec!["analyze"], vec!["pitot.toml", "plant_filter.toml", "guide_actuator_analyze.toml"]),
+        (vec!["analyze"], vec!["pitot.toml", "plant_filter.toml", "guide_actuator_analyze.toml", "intermittent.toml"]),
         (vec!["false-alarm", "worst-case"], vec!["aileron.toml"]),
         (vec!["parity", "design"], vec!["f100_design.toml", "parity_user_model.toml"]),
         (vec!["kf", "evaluate"], vec!["f100_kf.toml"]),

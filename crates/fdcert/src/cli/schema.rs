@@ -79,7 +79,9 @@ SPEC (TOML or JSON; start from examples/f100_kf.toml):
   [model] kind, [ensemble] kind, size, seed (optional skip_unstable), [noise] q, r   as a parity spec
   bias_sizes
   [filter] gain (rows)            or process_inputs (columns of B) with process_variances: a Riccati design
-  [base_points]                   optional: percent, seed, equations (\"main-body\" or \"kfres\"), x, u, y";
+  [base_points]                   optional: percent, seed, equations (\"main-body\" or \"kfres\"), x, u, y
+  wssr_window = 3                 optional: N of the WSSR statistic whose distinguishability table follows
+                                  the residuals' (Sec. 5.2.4)";
 
 /// `fdcert simulate --help`.
 pub(super) const SIMULATE: &str = "\
