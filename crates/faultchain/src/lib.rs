@@ -47,5 +47,8 @@ pub use model::{Activity, Detector, FaultComponent, FaultSignal, Threshold, comb
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};
 pub use shard::{PartialAnalysis, Shard, analyze_shard, merge};
-pub use simulation::{SIMULATION_BATCH, SimulatedProbability, SimulatedStep, Simulation, simulate_metrics};
+pub use simulation::{
+    RunProgress, SIMULATION_BATCH, SimulatedProbability, SimulatedStep, Simulation, simulate_metrics,
+    simulate_metrics_observed,
+};
 pub use windowed::{MAX_LR_WINDOW, WindowedDetector, WindowedSystem};

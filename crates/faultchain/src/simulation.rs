@@ -21,6 +21,7 @@ use rand_chacha::ChaCha20Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 use statrs::distribution::{Beta, ContinuousCDF};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Runs per random stream.
 pub const SIMULATION_BATCH: u64 = 1000;
@@ -111,10 +112,32 @@ pub fn simulate_metrics<D: Dynamics + Sync>(
     runs: u64,
     seed: u64,
 ) -> Result<Simulation, FaultChainError> {
+    simulate_metrics_observed(det, comps, rule, thresholds, at, runs, seed, None)
+}
+
+/// `(runs done, runs)` after each batch of runs, for a progress bar.
+pub type RunProgress<'p> = Option<&'p (dyn Fn(u64, u64) + Sync)>;
+
+/// [`simulate_metrics`], reporting the runs done to `progress` after each
+/// batch (batches finish in any order; the counts do not depend on it).
+///
+/// # Errors
+/// As [`simulate_metrics`].
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_metrics_observed<D: Dynamics + Sync>(
+    det: &Detector<'_, D>,
+    comps: &[FaultComponent],
+    rule: Option<&DecisionRule>,
+    thresholds: &[Threshold],
+    at: &[usize],
+    runs: u64,
+    seed: u64,
+    progress: RunProgress<'_>,
+) -> Result<Simulation, FaultChainError> {
     if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = rule {
         // The window mean is the residual of the windowed detector: a threshold test there.
         let windowed = WindowedDetector::new(det, window)?;
-        return simulate_metrics(&windowed.detector(), comps, None, thresholds, at, runs, seed);
+        return simulate_metrics_observed(&windowed.detector(), comps, None, thresholds, at, runs, seed, progress);
     }
     det.check(comps, thresholds)?;
     if let Some(r) = rule {
@@ -139,6 +162,7 @@ pub fn simulate_metrics<D: Dynamics + Sync>(
         })
         .collect();
     let batches = runs.div_ceil(SIMULATION_BATCH);
+    let done = AtomicU64::new(0);
     let counts = (0..batches)
         .into_par_iter()
         .map(|b| {
@@ -149,6 +173,9 @@ pub fn simulate_metrics<D: Dynamics + Sync>(
             let mut sim = Run::new(det, comps, rule, thresholds, &steps, last);
             for _ in 0..n {
                 sim.run(&mut rng, &cdfs, &mut counts)?;
+            }
+            if let Some(report) = progress {
+                report(done.fetch_add(n, Ordering::Relaxed) + n, runs);
             }
             Ok(counts)
         })

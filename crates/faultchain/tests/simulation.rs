@@ -4,7 +4,7 @@
 //! not depend on the thread count; and the check has power (a threshold
 //! 0.1 off is seen).
 
-use fdcert_faultchain::{DecisionRule, Detector, Threshold, analyze_rule, simulate_metrics};
+use fdcert_faultchain::{DecisionRule, Detector, Threshold, analyze_rule, simulate_metrics, simulate_metrics_observed};
 use fdcert_linsys::{Dynamics, StateSpace};
 
 mod common;
@@ -66,6 +66,25 @@ fn the_counts_do_not_depend_on_the_thread_count_and_the_check_has_power() {
         fdcert_faultchain::analyze(&det, &comps, &[Threshold::Constant(0.9)], &at, &Default::default()).unwrap();
     let sim = simulate_metrics(&det, &comps, None, &[Threshold::Constant(0.8)], &at, 20_000, 4).unwrap();
     assert!(sim.misses(&other) > 0);
+}
+
+/// The observed simulation reports every batch, ends at the number of runs,
+/// and gives the same counts as the plain one.
+#[test]
+fn the_observed_simulation_reports_every_run_and_changes_nothing() {
+    let sys = correlated_lti();
+    let det = common::detector(&sys, 12);
+    let comps = common::components(2);
+    let eps = [Threshold::Constant(0.8)];
+    let seen = std::sync::Mutex::new(Vec::new());
+    let report = |done: u64, total: u64| seen.lock().unwrap().push((done, total));
+    let observed = simulate_metrics_observed(&det, &comps, None, &eps, &[12], 3_500, 9, Some(&report)).unwrap();
+    assert_eq!(observed, simulate_metrics(&det, &comps, None, &eps, &[12], 3_500, 9).unwrap());
+    let mut seen = seen.into_inner().unwrap();
+    seen.sort_unstable();
+    assert_eq!(seen.len(), 4, "one report per batch of 1000: {seen:?}");
+    assert_eq!(seen.last(), Some(&(3_500, 3_500)));
+    assert!(seen.iter().all(|&(_, total)| total == 3_500));
 }
 
 /// Reported steps are checked as `analyze` checks them: a repeated or

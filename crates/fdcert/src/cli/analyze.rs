@@ -8,7 +8,7 @@ use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
     Activity, Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
     PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_intermittent,
-    analyze_rule, analyze_shard, combined_system, simulate_metrics,
+    analyze_rule, analyze_shard, combined_system, simulate_metrics_observed,
 };
 use fdcert_linsys::PiecewiseSystem;
 use fdcert_linsys::faer::Mat;
@@ -459,6 +459,7 @@ pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         activity_window,
         shard: a.shard,
         validate: a.validate.map(|runs| (runs, a.seed)),
+        quiet: a.json || a.shard.is_some(),
     };
     if let Some(runs) = a.validate {
         // Per run and step: a state update and the residual (n (n + m) products each), per threshold a decision.
@@ -601,6 +602,8 @@ struct Request<'r> {
     shard: Option<Shard>,
     /// `--validate`: runs and seed of the simulation.
     validate: Option<(u64, u64)>,
+    /// No progress bars (JSON or partial output).
+    quiet: bool,
 }
 
 fn sums<D: fdcert_linsys::Dynamics + Sync>(
@@ -609,7 +612,11 @@ fn sums<D: fdcert_linsys::Dynamics + Sync>(
 ) -> Result<(Sums, Option<Simulation>), fdcert_faultchain::FaultChainError> {
     let simulation = r
         .validate
-        .map(|(runs, seed)| simulate_metrics(det, r.components, r.decision, r.thresholds, r.steps, runs, seed))
+        .map(|(runs, seed)| {
+            let bar = super::progress::Progress::new("simulated runs", runs, r.quiet);
+            let report = |done: u64, total: u64| bar.set(done, total);
+            simulate_metrics_observed(det, r.components, r.decision, r.thresholds, r.steps, runs, seed, Some(&report))
+        })
         .transpose()?;
     if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = r.decision {
         // A threshold test on the window mean: every option of the threshold analysis applies.
