@@ -53,12 +53,16 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
     let mut certify_aileron = example("certify_aileron_duplex.toml");
     certify_aileron["timing"]["hours"] = Value::Float(0.01);
     certify_aileron["analysis"]["grid_points"] = Value::Integer(11);
+    let mut intermittent = example("intermittent.toml");
+    intermittent["horizon"] = Value::Integer(40);
+    intermittent["activity_window"] = Value::Integer(6);
     let mut sim = example("f100_simulate.toml");
     sim["duration"] = Value::Float(0.2);
     sim["logic"]["design_ensemble"]["size"] = Value::Integer(4);
     vec![
         ("pitot", vec!["analyze"], pitot),
         ("plant_filter", vec!["analyze"], plant_filter),
+        ("intermittent", vec!["analyze"], intermittent),
         ("aileron", vec!["false-alarm", "worst-case"], aileron),
         ("f100_design", vec!["parity", "design"], design.clone()),
         ("f100_evaluate", vec!["parity", "evaluate"], design),
