@@ -15,6 +15,7 @@
 //! | the m-consecutive persistence rule (exact for independent frames, bounds otherwise) | [`Problem::with_persistence`] | Wheeler et al. 2011 Sec. V (the next step) |
 //! | threshold design | [`Problem::optimize`] | Hu & Seiler 2015 Sec. 5.3 |
 //! | requirement verdict | [`Verdict`] | |
+//! | the window as an Open-PSA MEF fault tree (the FDI metrics as basic events) | [`open_psa`] | Hu & Seiler 2015 eq. (16), (A2) |
 //! | rare-event validation | [`validate`] | Hu & Seiler 2015 Sec. 4.2 (importance sampling) |
 //! | the spec file | [`spec::CertifySpec`] | |
 //!
@@ -23,6 +24,7 @@
 mod error;
 mod metrics;
 mod miss_bound;
+mod open_psa;
 mod persistence;
 mod problem;
 mod residual;
@@ -35,6 +37,7 @@ pub mod worst_case;
 pub use error::CertifyError;
 pub use metrics::{FdiMetrics, Kind, Metric, Missed};
 pub use miss_bound::{MissBound, halfspace_miss_bound};
+pub use open_psa::open_psa;
 pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel};

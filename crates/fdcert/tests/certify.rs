@@ -213,3 +213,28 @@ fn a_persistence_rule_certifies_m_exceedances_in_a_row() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("persistence") && err.trim_end().lines().count() == 1, "{err}");
 }
+
+/// `--open-psa FILE` writes the window's MEF fault tree: the false-alarm basic
+/// event is the JSON's number with its kind; the tree's top label carries
+/// P_S,N; an unwritable path is one clear line and exit 2.
+#[test]
+fn certify_writes_an_open_psa_fault_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("duplex.xml");
+    let doc = json(&["certify", &example("certify_iid.toml"), "--json", "--open-psa", file.to_str().unwrap()]);
+    let xml = std::fs::read_to_string(&file).unwrap();
+    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<opsa-mef>"));
+    assert!(xml.contains("<define-fault-tree name=\"certify_iid\">"));
+    let fa = &doc["false_alarm"];
+    let event = &xml[xml.find("<define-basic-event name=\"fdi-false-alarm\">").unwrap()..];
+    let event = &event[..event.find("</define-basic-event>").unwrap()];
+    let value: f64 = event.split("<float value=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+    assert_eq!(value, fa["value"].as_f64().unwrap());
+    assert!(event.contains(&format!("<attribute name=\"kind\" value=\"{}\"/>", fa["kind"].as_str().unwrap())));
+    assert!(xml.contains(&format!("P = {:e}", doc["p_system"].as_f64().unwrap())));
+    let out = fdcert(&["certify", &example("certify_iid.toml"), "--open-psa", "/nonexistent/dir/x.xml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("--open-psa /nonexistent/dir/x.xml"), "{err}");
+}

@@ -7,7 +7,8 @@ use super::CliError;
 use crate::spec::CertifySpec;
 use fdcert_certify::{
     BATCH, Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation,
-    ValidationOptions, ValidationPart, Verdict, merge_validation, validate_observed, validate_shard, validation_work,
+    ValidationOptions, ValidationPart, Verdict, merge_validation, open_psa, validate_observed, validate_shard,
+    validation_work,
 };
 use fdcert_reliability::IntervalTerms;
 use serde_json::{Value, json};
@@ -25,6 +26,10 @@ pub struct CertifyArgs {
     /// Write report.md, report.html, CSV tables and SVG/PNG figures into this directory.
     #[arg(long, value_name = "DIR")]
     pub(super) out: Option<PathBuf>,
+    /// Write the window's fault tree, with the FDI metrics as basic events, to this file in the
+    /// Open-PSA Model Exchange Format (for SCRAM, XFTA or any MEF tool).
+    #[arg(long, value_name = "FILE", conflicts_with = "shard")]
+    pub(super) open_psa: Option<PathBuf>,
     /// Validate by importance sampling with at most this many samples per estimator (e.g. 2e4).
     #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
     pub(super) validate: Option<u64>,
@@ -58,6 +63,11 @@ fn input(path: &Path, e: CertifyError) -> CliError {
 pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let spec: CertifySpec = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let (problem, at, design) = certification(&spec, &args.spec)?;
+    if let Some(file) = &args.open_psa {
+        let name = args.spec.file_stem().map_or("fdcert".into(), |s| s.to_string_lossy().into_owned());
+        std::fs::write(file, open_psa(&at, &name))
+            .map_err(|e| CliError::Input(format!("--open-psa {}: {e}", file.display())))?;
+    }
     let options =
         args.validate.map(|samples| ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel });
     if let Some(o) = &options {
