@@ -22,9 +22,10 @@ use std::fmt::Write as _;
 
 /// The MEF document of `cert` (UTF-8 XML), its fault tree named `name`.
 ///
-/// The file validates against the MEF 2.0d schema's elements
-/// (`opsa-mef`, `define-fault-tree`, `define-gate` with `or`/`and`/`not`,
-/// `model-data`, `define-basic-event` with `float`, `label`, `attributes`);
+/// The file uses the MEF elements `opsa-mef`, `define-fault-tree`,
+/// `define-gate` with `or`/`and`/`not`, `model-data` and
+/// `define-basic-event` with `label`, `attributes` and `float`, in the
+/// schema's order.  No MEF tool or schema was at hand to check it;
 /// tests/open_psa.rs reads it back and evaluates the tree over every state
 /// of its basic events.
 ///
