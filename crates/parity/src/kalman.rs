@@ -353,6 +353,27 @@ pub fn ensemble_residuals_observed(
     base_points: Option<(&[BasePointError], BasePointEquations)>,
     progress: ModelProgress<'_>,
 ) -> Result<Vec<Gaussian>, ParityError> {
+    let lag0 = |steady: &SteadyState, mean: Vec<f64>| Gaussian::new(mean, steady.lags[0].as_ref());
+    ensemble_hypotheses(filter, ensemble, noise, biases, base_points, 0, progress, lag0)
+}
+
+/// Every hypothesis (bias vector) moment-matched over the ensemble: for each
+/// truth model, its steady state with lags up to `max_lag` and each bias's
+/// residual mean, turned into a Gaussian by `density`; `progress` after each model.
+///
+/// # Errors
+/// As [`ensemble_residuals`], and those of `density`.
+#[allow(clippy::too_many_arguments)]
+fn ensemble_hypotheses(
+    filter: &KalmanFilter,
+    ensemble: &Ensemble,
+    noise: &Noise,
+    biases: &[Vec<f64>],
+    base_points: Option<(&[BasePointError], BasePointEquations)>,
+    max_lag: usize,
+    progress: ModelProgress<'_>,
+    density: impl Fn(&SteadyState, Vec<f64>) -> Result<Gaussian, ParityError>,
+) -> Result<Vec<Gaussian>, ParityError> {
     let l = ensemble.models().len();
     if let Some((all, _)) = base_points {
         require_len("base-point errors (one per model)", l, all.len())?;
@@ -363,11 +384,11 @@ pub fn ensemble_residuals_observed(
             ParityError::System(source) => ParityError::Model { index, source },
             other => other,
         };
-        let steady = SteadyState::new(filter, model, noise, 0).map_err(named)?;
+        let steady = SteadyState::new(filter, model, noise, max_lag).map_err(named)?;
         let bp = base_points.map(|(all, eq)| (&all[index], eq));
         for (bias, out) in biases.iter().zip(components.iter_mut()) {
             let mean = steady.mean(filter, model, bias, bp).map_err(named)?;
-            out.push((w, Gaussian::new(mean, steady.lags[0].as_ref())?));
+            out.push((w, density(&steady, mean)?));
         }
         if let Some(report) = progress {
             report(index + 1, l);
@@ -465,31 +486,15 @@ pub fn wssr_separability(
         return Err(invalid("WSSR window N", 0.0, "at least 1"));
     }
     let (hypotheses, biases) = sensor_bias_hypotheses(ensemble, bias_sizes)?;
-    let l = ensemble.models().len();
-    if let Some((all, _)) = base_points {
-        require_len("base-point errors (one per model)", l, all.len())?;
-    }
     let expected = SteadyState::new(filter, filter.nominal(), noise, 0)?;
     let factor = crate::linalg::cholesky("nominal residual covariance W", expected.lags[0].as_ref())?;
     let eye = Mat::<f64>::identity(factor.nrows(), factor.nrows());
     let w_inv = crate::linalg::symmetrized(crate::linalg::cholesky_solve(factor.as_ref(), eye.as_ref()).as_ref());
-    let mut components: Vec<Vec<(f64, Gaussian)>> = vec![Vec::with_capacity(l); biases.len()];
-    for (index, (model, &w)) in ensemble.models().iter().zip(ensemble.weights()).enumerate() {
-        let named = |e: ParityError| match e {
-            ParityError::System(source) => ParityError::Model { index, source },
-            other => other,
-        };
-        let steady = SteadyState::new(filter, model, noise, window - 1).map_err(named)?;
-        let bp = base_points.map(|(all, eq)| (&all[index], eq));
-        for (bias, out) in biases.iter().zip(components.iter_mut()) {
-            let mean = steady.mean(filter, model, bias, bp).map_err(named)?;
-            let d = crate::wssr_moments(&steady.lags, &mean, w_inv.as_ref(), window)?;
-            out.push((w, Gaussian::new(vec![d.mean], Mat::from_fn(1, 1, |_, _| d.variance).as_ref())?));
-        }
-        if let Some(report) = progress {
-            report(index + 1, l);
-        }
-    }
-    let gaussians = components.iter().map(|c| Gaussian::moment_match(c)).collect::<Result<_, _>>()?;
+    let statistic = |steady: &SteadyState, mean: Vec<f64>| {
+        let d = crate::wssr_moments(&steady.lags, &mean, w_inv.as_ref(), window)?;
+        Gaussian::new(vec![d.mean], Mat::from_fn(1, 1, |_, _| d.variance).as_ref())
+    };
+    let gaussians =
+        ensemble_hypotheses(filter, ensemble, noise, &biases, base_points, window - 1, progress, statistic)?;
     pairwise_table(hypotheses, gaussians)
 }
