@@ -5,6 +5,10 @@
 //!
 //! `cargo xtask bench-compare [--python]`: time fdcert against its peers in
 //! one run and write the table of docs/performance.md ([`bench_compare`]).
+//!
+//! `cargo xtask trace [--check]`: write docs/TRACEABILITY.md, every place in
+//! the papers fdcert implements → the public functions → their tests and
+//! reproduction items, read from the code ([`trace`]).
 
 mod band;
 mod bench_compare;
@@ -17,6 +21,7 @@ mod seed003;
 mod seed003_data;
 mod seed003_kf;
 mod seed003_sim;
+mod trace;
 
 use report::{Report, Verdict};
 use std::path::PathBuf;
@@ -55,6 +60,7 @@ const ITEMS: &[Item] = &[
 fn usage() -> ExitCode {
     eprintln!("usage: cargo xtask reproduce [--check] [ITEM...]");
     eprintln!("       cargo xtask bench-compare [--python]");
+    eprintln!("       cargo xtask trace [--check]");
     eprintln!("items: {}", ITEMS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "));
     ExitCode::from(2)
 }
@@ -64,6 +70,7 @@ fn main() -> ExitCode {
     match args.next().as_deref() {
         Some("reproduce") => {}
         Some("bench-compare") => return bench_compare::main(&workspace_root(), &args.collect::<Vec<_>>()),
+        Some("trace") => return trace::main(&workspace_root(), &args.collect::<Vec<_>>()),
         _ => return usage(),
     }
     let mut check = false;

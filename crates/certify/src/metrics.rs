@@ -39,11 +39,15 @@ pub enum Kind {
 impl Kind {
     /// The weaker of two kinds (exact < upper bound < estimate): what a
     /// quantity monotone in both is.
+    ///
+    /// [ref: support]
     pub fn weakest(self, other: Kind) -> Kind {
         self.max(other)
     }
 
     /// "exact", "upper bound" or "estimate".
+    ///
+    /// [ref: support]
     pub fn name(self) -> &'static str {
         match self {
             Kind::Exact => "exact",
@@ -116,6 +120,8 @@ impl FdiMetrics {
     ///
     /// # Errors
     /// Tables that are not probabilities (never, for computed metrics).
+    ///
+    /// [ref: support]
     pub fn performance(&self, n0: u64, n: u64) -> Result<FdiPerformance, CertifyError> {
         Ok(match &self.missed {
             Missed::Iid(single) => FdiPerformance::iid(*single, n0, n)?,

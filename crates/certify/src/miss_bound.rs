@@ -172,6 +172,8 @@ fn dominating_point(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<f64> {
 /// closed form for independent frames, tests/bounds.rs); the halfspace part
 /// is tight to a factor that grows like the square root of the distance
 /// c/σ_v (it is the Gaussian tail of the nearest face of C).
+///
+/// [ref: beyond]
 pub fn halfspace_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<MissBound, CertifyError> {
     let n0 = means.len();
     require(threshold > 0.0 && threshold.is_finite(), "threshold", threshold, "positive and finite")?;

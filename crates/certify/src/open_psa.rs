@@ -43,6 +43,8 @@ use std::fmt::Write as _;
 /// let xml = open_psa(&problem.certify(5.03).unwrap(), "aileron-duplex");
 /// assert!(xml.contains("<define-fault-tree name=\"aileron-duplex\">"));
 /// ```
+///
+/// [ref: beyond]
 pub fn open_psa(cert: &Certification, name: &str) -> String {
     let (q1, q2) = cert.q_hat;
     let survive = 1.0 - cert.common_cause_hat;

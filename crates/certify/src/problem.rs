@@ -47,6 +47,8 @@ impl Timing {
     ///
     /// # Errors
     /// A window below one frame or above 1e15 frames, a bad rate.
+    ///
+    /// [ref: support]
     pub fn frames(&self) -> Result<u64, CertifyError> {
         require(self.rate_hz > 0.0 && self.rate_hz.is_finite(), "timing.rate_hz", self.rate_hz, "positive and finite")?;
         require(self.hours > 0.0 && self.hours.is_finite(), "timing.hours", self.hours, "positive and finite")?;
@@ -137,6 +139,8 @@ impl Certification {
     /// What the threshold search minimises: the failure probability per
     /// window, P_S,N, or with an inspection interval its average over the
     /// interval's flights, E_M / M (the quantity the requirement checks).
+    ///
+    /// [ref: beyond]
     pub fn objective(&self) -> f64 {
         self.interval.map_or(self.p_system.value, |t| t.average_per_flight)
     }
@@ -190,6 +194,8 @@ impl Problem {
     /// A residual sampled at another rate than `timing.rate_hz`, bad timing,
     /// failure laws, fault, requirement or options; an unstable residual
     /// anywhere on the Δ grid; a tabulated window above [`MAX_TABLE_FRAMES`].
+    ///
+    /// [ref: beyond]
     pub fn new(
         model: ResidualModel,
         fault: FaultSignal,
@@ -299,6 +305,8 @@ impl Problem {
     /// m of 0 or above 1000; a residual with uncertain parameters (not
     /// implemented: the rule is certified for one residual); a window above
     /// [`MAX_TABLE_FRAMES`] (the missed detection is tabulated per failure frame).
+    ///
+    /// [ref: beyond]
     pub fn with_persistence(mut self, m: usize) -> Result<Self, CertifyError> {
         let name = "decision.persistence";
         require((1..=MAX_PERSISTENCE).contains(&m), name, m as f64, "between 1 and 1000 frames")?;
@@ -319,36 +327,50 @@ impl Problem {
     }
 
     /// m of the persistence rule, when one is set ([`Problem::with_persistence`]).
+    ///
+    /// [ref: support]
     pub fn persistence(&self) -> Option<usize> {
         self.persistence
     }
 
     /// N, frames in the window.
+    ///
+    /// [ref: support]
     pub fn frames(&self) -> u64 {
         self.frames
     }
 
     /// The timing.
+    ///
+    /// [ref: support]
     pub fn timing(&self) -> &Timing {
         &self.timing
     }
 
     /// The residual model.
+    ///
+    /// [ref: support]
     pub fn model(&self) -> &ResidualModel {
         &self.model
     }
 
     /// The fault.
+    ///
+    /// [ref: support]
     pub fn fault(&self) -> &FaultSignal {
         &self.fault
     }
 
     /// The nominal residual's standard deviation √β0.
+    ///
+    /// [ref: support]
     pub fn nominal_sd(&self) -> f64 {
         self.nominal.beta[0].sqrt()
     }
 
     /// The nominal residual's autocovariances β_0 … (at least N0 and 3 lags) and fault means.
+    ///
+    /// [ref: support]
     pub fn nominal_statistics(&self) -> (&[f64], &[f64]) {
         (&self.nominal.beta, &self.nominal.means)
     }
@@ -357,6 +379,8 @@ impl Problem {
     ///
     /// # Errors
     /// Invalid laws (checked by [`Problem::new`]).
+    ///
+    /// [ref: support]
     pub fn failure_times(&self) -> Result<(FailureTime, FailureTime), CertifyError> {
         let (rate, n) = (self.timing.rate_hz, self.frames);
         Ok((
@@ -381,6 +405,8 @@ impl Problem {
     /// # Errors
     /// A threshold that is not positive and finite; a kernel's domain (e.g.
     /// H above 38 residual standard deviations for a first-order residual).
+    ///
+    /// [ref: beyond]
     pub fn certify(&self, threshold: f64) -> Result<Certification, CertifyError> {
         require(threshold > 0.0 && threshold.is_finite(), "decision.threshold", threshold, "positive and finite")?;
         let envelope = self.envelope(threshold)?;
@@ -490,11 +516,15 @@ impl Problem {
     }
 
     /// The requirement per hour, if any.
+    ///
+    /// [ref: support]
     pub fn requirement_per_hour(&self) -> Option<f64> {
         self.duplex.requirement_per_hour
     }
 
     /// The architecture.
+    ///
+    /// [ref: support]
     pub fn duplex(&self) -> &Duplex {
         &self.duplex
     }
@@ -517,6 +547,8 @@ impl Problem {
     ///
     /// # Errors
     /// Those of [`Problem::certify`].
+    ///
+    /// [ref: beyond]
     pub fn optimize(&self) -> Result<Design, CertifyError> {
         let sd = self.nominal_sd();
         let top_mean = self.nominal.means.iter().fold(0.0f64, |a, m| a.max(m.abs())) / sd;

@@ -37,6 +37,8 @@ pub enum FaultSignal {
 
 impl FaultSignal {
     /// The fault at `i` frames after the failure.
+    ///
+    /// [ref: support]
     pub fn at(&self, i: usize) -> f64 {
         match *self {
             FaultSignal::Bias { size } => size,
@@ -85,6 +87,8 @@ impl Residual {
     ///
     /// # Errors
     /// [`CertifyError::System`] for a wrong shape or an unstable A.
+    ///
+    /// [ref: support]
     pub fn new(sys: StateSpace) -> Result<Self, CertifyError> {
         if sys.n_outputs() != 1 {
             return Err(LinsysError::Signals(format!(
@@ -105,6 +109,8 @@ impl Residual {
     }
 
     /// The system, noise inputs first and the fault input last.
+    ///
+    /// [ref: support]
     pub fn system(&self) -> &StateSpace {
         &self.sys
     }
@@ -123,6 +129,8 @@ impl Residual {
 
     /// The class of the noise part (see [`ResidualClass`]): exact zero tests on
     /// the Markov parameters, so a class is never assumed from rounding.
+    ///
+    /// [ref: beyond]
     pub fn class(&self) -> ResidualClass {
         let m = self.noise_inputs();
         let (a, c) = (self.sys.a(), self.sys.c());
@@ -153,6 +161,8 @@ impl Residual {
     ///
     /// # Errors
     /// [`CertifyError::System`] if the covariances overflow.
+    ///
+    /// [ref: seed001 eq. (6)]
     pub fn autocovariances(&self, max_lag: usize) -> Result<Vec<f64>, CertifyError> {
         Ok(autocovariances(&self.noise_system(), max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
     }
@@ -160,6 +170,8 @@ impl Residual {
     /// The residual's mean in the `frames` frames from the failure on: the
     /// response of r to the fault channel from the zero state (superposition
     /// on the stationary noise part).
+    ///
+    /// [ref: beyond]
     pub fn fault_means(&self, fault: &FaultSignal, frames: usize) -> Vec<f64> {
         let s = &self.sys;
         let f_col = s.n_inputs() - 1;
@@ -197,6 +209,8 @@ impl ResidualModel {
     ///
     /// # Errors
     /// Bad ranges, a wrong partition, an unstable residual.
+    ///
+    /// [ref: support]
     pub fn new(m: StateSpace, ranges: &[(f64, f64)]) -> Result<Self, CertifyError> {
         let model = ResidualModel { m, ranges: ranges.to_vec() };
         if !ranges.is_empty() {
@@ -230,6 +244,8 @@ impl ResidualModel {
     /// let beta = model.at(&[]).unwrap().autocovariances(0).unwrap();
     /// assert!((beta[0] - 1.0).abs() < 1e-15);
     /// ```
+    ///
+    /// [ref: beyond]
     pub fn with_window_mean(&self, window: usize) -> Result<Self, CertifyError> {
         if window == 0 || window > MAX_WINDOW_MEAN {
             return Err(CertifyError::InvalidParameter {
@@ -243,16 +259,22 @@ impl ResidualModel {
     }
 
     /// The interconnection M (without uncertainty: the residual generator itself).
+    ///
+    /// [ref: support]
     pub fn m(&self) -> &StateSpace {
         &self.m
     }
 
     /// The real uncertain parameters' ranges (empty without uncertainty).
+    ///
+    /// [ref: support]
     pub fn ranges(&self) -> &[(f64, f64)] {
         &self.ranges
     }
 
     /// Δ = 0 where every range contains it, otherwise each range's midpoint.
+    ///
+    /// [ref: support]
     pub fn nominal_delta(&self) -> Vec<f64> {
         self.ranges.iter().map(|&(lo, hi)| if lo <= 0.0 && 0.0 <= hi { 0.0 } else { 0.5 * (lo + hi) }).collect()
     }
@@ -261,6 +283,8 @@ impl ResidualModel {
     ///
     /// # Errors
     /// A Δ outside its range, an ill-posed or unstable interconnection.
+    ///
+    /// [ref: seed001 eq. (3)]
     pub fn at(&self, delta: &[f64]) -> Result<Residual, CertifyError> {
         if self.ranges.is_empty() {
             return Residual::new(self.m.clone());
@@ -272,6 +296,8 @@ impl ResidualModel {
 
     /// The uncertain noise-to-residual system Δ ⋆ M without the fault channel,
     /// for the worst-case false alarm analysis; `None` without uncertainty.
+    ///
+    /// [ref: seed001 eq. (3)]
     pub fn uncertain_noise(&self) -> Option<UncertainSystem> {
         if self.ranges.is_empty() { None } else { self.noise_only().ok() }
     }

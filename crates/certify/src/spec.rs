@@ -32,6 +32,8 @@ impl StateSpaceSpec {
     ///
     /// # Errors
     /// Ragged rows, inconsistent shapes, non-finite entries, a bad dt.
+    ///
+    /// [ref: support]
     pub fn build(&self) -> Result<StateSpace, LinsysError> {
         self.build_named(["system.a", "system.b", "system.c", "system.d"])
     }
@@ -40,6 +42,8 @@ impl StateSpaceSpec {
     ///
     /// # Errors
     /// As [`StateSpaceSpec::build`].
+    ///
+    /// [ref: support]
     pub fn build_named(&self, names: [&'static str; 4]) -> Result<StateSpace, LinsysError> {
         let (a, b, c, d) = (
             mat_from_rows(names[0], &self.a)?,
@@ -51,6 +55,8 @@ impl StateSpaceSpec {
     }
 
     /// The spec of a system (for writing example files).
+    ///
+    /// [ref: support]
     pub fn of(sys: &StateSpace) -> Self {
         let rows = |m: fdcert_linsys::faer::MatRef<'_, f64>| -> Vec<Vec<f64>> {
             (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
@@ -126,6 +132,8 @@ impl WorstCaseSpec {
     ///
     /// # Errors
     /// Those of [`StateSpaceSpec::build`] and [`UncertainSystem::new`].
+    ///
+    /// [ref: support]
     pub fn system(&self) -> Result<UncertainSystem, LinsysError> {
         let ranges: Vec<(f64, f64)> = self.uncertainty.ranges.iter().map(|r| (r[0], r[1])).collect();
         UncertainSystem::new(self.system.build()?, &ranges)
@@ -239,6 +247,8 @@ impl CertifySpec {
     ///
     /// # Errors
     /// Bad matrices, ranges, timing, failure laws or options (each names its key).
+    ///
+    /// [ref: support]
     pub fn problem(&self) -> Result<Problem, CertifyError> {
         let m = self.residual.build_named(["residual.a", "residual.b", "residual.c", "residual.d"])?;
         let ranges: Vec<(f64, f64)> =

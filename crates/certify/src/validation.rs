@@ -276,6 +276,8 @@ fn correlation_window(problem: &Problem) -> Result<(usize, Vec<f64>), CertifyErr
 ///
 /// # Errors
 /// A correlation longer than [`MAX_WINDOW`] or than the lags given.
+///
+/// [ref: beyond]
 pub fn window_of(beta: &[f64]) -> Result<usize, CertifyError> {
     let cut = WINDOW_CORRELATION * beta[0];
     let top = (MAX_WINDOW + 1).min(beta.len() - 1);
@@ -530,6 +532,8 @@ fn missed(
 ///
 /// # Errors
 /// Those of [`validate`] about the window.
+///
+/// [ref: beyond]
 pub fn validation_work(problem: &Problem, samples: u64) -> Result<f64, CertifyError> {
     let (window, _) = correlation_window(problem)?;
     let n0 = problem.timing().n0 as f64;
@@ -545,6 +549,8 @@ pub fn validation_work(problem: &Problem, samples: u64) -> Result<f64, CertifyEr
 /// fixed system), a correlation window above [`MAX_WINDOW`], a singular
 /// window covariance, fewer than 2 batches' worth of samples requested is
 /// rounded up, a bad threshold.
+///
+/// [ref: beyond]
 pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) -> Result<Validation, CertifyError> {
     validate_observed(problem, threshold, options, None)
 }
@@ -554,6 +560,8 @@ pub fn validate(problem: &Problem, threshold: f64, options: &ValidationOptions) 
 ///
 /// # Errors
 /// As [`validate`].
+///
+/// [ref: beyond]
 pub fn validate_observed(
     problem: &Problem,
     threshold: f64,
@@ -574,6 +582,8 @@ pub fn validate_observed(
 /// A threshold that is not positive and finite, β_0 not positive, fewer
 /// than 2 frames' worth of lags, a correlation longer than the lags given
 /// (or than [`MAX_WINDOW`]), a singular window covariance.
+///
+/// [ref: beyond]
 pub fn estimate_false_alarm(
     beta: &[f64],
     frames: u64,
@@ -612,6 +622,8 @@ pub struct ValidationPart {
 /// # Errors
 /// As [`validate`]; a relative target (its stopping rule reads the batches
 /// in order, so a sharded run draws every batch); `count` = 0 or `index` >= `count`.
+///
+/// [ref: beyond]
 pub fn validate_shard(
     problem: &Problem,
     threshold: f64,
@@ -637,6 +649,8 @@ pub fn validate_shard(
 /// # Errors
 /// No parts; parts of other options, thresholds or shard counts; a shard
 /// missing or given twice; and those of [`validate`].
+///
+/// [ref: beyond]
 pub fn merge_validation(problem: &Problem, parts: &[ValidationPart]) -> Result<Validation, CertifyError> {
     let refuse = |m: String| Err(CertifyError::Validation(format!("the validation shards do not make one run: {m}")));
     let Some(first) = parts.first() else { return refuse("none given".into()) };

@@ -38,6 +38,8 @@ pub enum Verdict {
 impl Verdict {
     /// The verdict for `per_hour` (a P_S,N per hour with its kind and relative
     /// error) against `requirement`.
+    ///
+    /// [ref: beyond]
     pub fn of(per_hour: &Metric, requirement: f64) -> Verdict {
         let v = per_hour.value;
         let e = if per_hour.rel_error.is_nan() { 0.0 } else { per_hour.rel_error };
@@ -57,11 +59,15 @@ impl Verdict {
     }
 
     /// True only for [`Verdict::Meets`].
+    ///
+    /// [ref: support]
     pub fn meets(&self) -> bool {
         matches!(self, Verdict::Meets { .. })
     }
 
     /// One line for a table.
+    ///
+    /// [ref: support]
     pub fn describe(&self) -> String {
         match *self {
             Verdict::Meets { factor } => format!("meets the requirement (a factor {factor:.3} below it)"),

@@ -76,6 +76,8 @@ impl BoundsAtDelta {
     ///
     /// # Errors
     /// Those of [`third_order_sidak_bound`] (N < 3 among them).
+    ///
+    /// [ref: seed001 Sec. IV-B]
     pub fn third_order(&self, test: Test) -> Result<f64, WorstCaseError> {
         Ok(third_order_sidak_bound(self.beta0, self.beta1, self.beta2, test.threshold, test.frames)?)
     }
@@ -86,6 +88,8 @@ impl BoundsAtDelta {
 /// # Errors
 /// A Δ outside its range, an unstable Δ ⋆ M, a threshold that is not
 /// positive, N < 2.
+///
+/// [ref: seed001 eq. (7); seed001 eq. (17); seed001 eq. (20)]
 pub fn bounds_at(sys: &UncertainSystem, delta: &[f64], test: Test) -> Result<BoundsAtDelta, WorstCaseError> {
     let beta = sys.residual_autocovariances(delta, 2)?;
     let (beta0, beta1, beta2) = (beta[0], beta[1], beta[2]);
@@ -146,6 +150,8 @@ impl EnvelopeBound {
     pub const BOUNDARY_HEADER: [&'static str; 4] = ["operator_minus1_or_plus1", "c", "beta0", "beta1"];
 
     /// The boundary points as CSV rows: -1 for M⁻ or +1 for M⁺, c, β0, β1.
+    ///
+    /// [ref: support]
     pub fn boundary_rows(&self) -> Vec<Vec<f64>> {
         self.boundary
             .iter()
@@ -176,6 +182,8 @@ pub const MIN_ENVELOPE_TOL: f64 = 1e-10;
 ///
 /// # Errors
 /// [`WorstCaseError::InvalidOption`] naming the option.
+///
+/// [ref: support]
 pub fn check_options(o: &Options) -> Result<(), WorstCaseError> {
     let bad = |name, value: f64, expected| Err(WorstCaseError::InvalidOption { name, value, expected });
     if !(2..=MAX_GRID_POINTS).contains(&o.grid_points) {
@@ -254,6 +262,8 @@ fn refine_along(
 /// # Errors
 /// Bad options, an unstable Δ ⋆ M anywhere on the grid, bound domain errors,
 /// an envelope that does not settle within `max_envelope_panels`.
+///
+/// [ref: seed001 eqs. (17)-(20); seed001 Fig. 4]
 pub fn worst_case(sys: &UncertainSystem, test: Test, options: &Options) -> Result<WorstCase, WorstCaseError> {
     worst_case_observed(sys, test, options, None)
 }
@@ -268,6 +278,8 @@ pub type GridProgress<'p> = Option<&'p (dyn Fn(usize, usize) + Sync)>;
 ///
 /// # Errors
 /// As [`worst_case`].
+///
+/// [ref: seed001 eqs. (17)-(20); seed001 Fig. 4]
 pub fn worst_case_observed(
     sys: &UncertainSystem,
     test: Test,
@@ -347,6 +359,8 @@ fn envelope_on(sys: &UncertainSystem, panels: usize, test: Test) -> Result<Envel
 ///
 /// # Errors
 /// Those of [`worst_case`].
+///
+/// [ref: seed001 Sec. IV-B]
 pub fn envelope_bound(sys: &UncertainSystem, test: Test, options: &Options) -> Result<EnvelopeBound, WorstCaseError> {
     check_options(options)?;
     let mut last = envelope_on(sys, options.envelope_panels, test)?;
@@ -364,6 +378,8 @@ pub fn envelope_bound(sys: &UncertainSystem, test: Test, options: &Options) -> R
 
 impl WorstCase {
     /// The CSV header of [`WorstCase::grid_rows`]: `delta` (or `delta1`, `delta2`, …), then the statistics.
+    ///
+    /// [ref: support]
     pub fn grid_header(&self) -> Vec<String> {
         let k = self.worst.delta.len();
         let mut header: Vec<String> =
@@ -373,6 +389,8 @@ impl WorstCase {
     }
 
     /// The grid as CSV rows: delta (each parameter), beta0, beta1, beta2, p1, sidak, extended_sidak.
+    ///
+    /// [ref: support]
     pub fn grid_rows(&self) -> Vec<Vec<f64>> {
         self.grid
             .iter()

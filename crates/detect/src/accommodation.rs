@@ -28,6 +28,8 @@ impl SensorEstimator {
     /// # Errors
     /// A check with controls, a bad sensor index, a zero coefficient of
     /// y_i(k) (the relation is not of order p in y_i), or K outside [0, 1].
+    ///
+    /// [ref: seed003 eqs. (B-3)-(B-4)]
     pub fn new(check: &ParityCheck, sensor: usize, blend: f64) -> Result<Self, DetectError> {
         let w = &check.window;
         require_len("parity check coefficients (the window's length)", w.len(), check.coefficients.len())?;
@@ -61,6 +63,8 @@ impl SensorEstimator {
     }
 
     /// Declares the sensor failed: from now on the estimate is open loop (eq. (B-6)).
+    ///
+    /// [ref: seed003 eq. (B-6)]
     pub fn declare_failed(&mut self) {
         self.failed = true;
     }
@@ -71,6 +75,8 @@ impl SensorEstimator {
     ///
     /// # Errors
     /// `y` of the wrong length.
+    ///
+    /// [ref: seed003 eqs. (B-4)-(B-5)]
     pub fn step(&mut self, y: &[f64]) -> Result<f64, DetectError> {
         require_len("output vector", self.mu[0].len(), y.len())?;
         self.others.push_front(y.to_vec());

@@ -13,6 +13,8 @@ use std::collections::VecDeque;
 ///
 /// # Errors
 /// Fewer than q + 1 lags or lags of different sizes.
+///
+/// [ref: seed003 eq. (5-9)]
 pub fn window_covariance(lags: &[Mat<f64>], q: usize) -> Result<Mat<f64>, DetectError> {
     if lags.len() <= q {
         return Err(DetectError::Dimension {
@@ -48,6 +50,8 @@ impl WindowedLlr {
     ///
     /// # Errors
     /// Sizes that disagree, or a covariance that is not positive definite.
+    ///
+    /// [ref: seed003 eqs. (5-1)-(5-11)]
     pub fn new(mean: &[f64], covariance: MatRef<'_, f64>, dim: usize) -> Result<Self, DetectError> {
         require_len("LLR covariance rows", mean.len(), covariance.nrows())?;
         if dim == 0 || mean.len() % dim != 0 {
@@ -73,6 +77,8 @@ impl WindowedLlr {
     ///
     /// # Errors
     /// `v` of the wrong dimension.
+    ///
+    /// [ref: seed003 eqs. (5-1)-(5-11)]
     pub fn step(&mut self, v: &[f64]) -> Result<Option<f64>, DetectError> {
         require_len("residual vector", self.dim, v.len())?;
         self.buffer.push_back(v.to_vec());

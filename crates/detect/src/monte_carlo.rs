@@ -34,6 +34,8 @@ fn two_sided_z(confidence: f64) -> Result<f64, DetectError> {
 
 impl Proportion {
     /// k/n.
+    ///
+    /// [ref: support]
     pub fn estimate(&self) -> f64 {
         self.successes as f64 / self.trials as f64
     }
@@ -42,6 +44,8 @@ impl Proportion {
     ///
     /// # Errors
     /// No trials, or a confidence outside (0, 1).
+    ///
+    /// [ref: beyond]
     pub fn wilson(&self, confidence: f64) -> Result<(f64, f64), DetectError> {
         let z = two_sided_z(confidence)?;
         if self.trials == 0 {
@@ -59,6 +63,8 @@ impl Proportion {
     ///
     /// # Errors
     /// No trials, or a confidence outside (0, 1).
+    ///
+    /// [ref: beyond]
     pub fn clopper_pearson(&self, confidence: f64) -> Result<(f64, f64), DetectError> {
         two_sided_z(confidence)?;
         if self.trials == 0 {
@@ -82,6 +88,8 @@ impl Proportion {
 
 /// Runs `trials` independent trials of `event` (trial t gets its own
 /// ChaCha20 stream from (seed, t)) and counts the true outcomes.
+///
+/// [ref: beyond]
 pub fn estimate_probability<F>(trials: u64, seed: u64, mut event: F) -> Proportion
 where
     F: FnMut(&mut ChaCha20Rng) -> bool,
@@ -95,6 +103,8 @@ where
 }
 
 /// The generator of trial `t` of a run seeded with `seed`.
+///
+/// [ref: beyond]
 pub fn trial_rng(seed: u64, t: u64) -> ChaCha20Rng {
     let mut rng = ChaCha20Rng::seed_from_u64(seed);
     rng.set_stream(t);
@@ -116,6 +126,8 @@ pub struct SampleMean {
 ///
 /// # Errors
 /// Fewer than two values.
+///
+/// [ref: beyond]
 pub fn sample_mean(values: &[f64]) -> Result<SampleMean, DetectError> {
     if values.len() < 2 {
         return Err(invalid("sample size", values.len() as f64, "at least 2"));

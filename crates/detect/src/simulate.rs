@@ -79,6 +79,8 @@ pub struct Trace {
 /// # Errors
 /// Variances of the wrong length or negative, checks over other signals than
 /// the model's, a failure on a non-existent sensor, a non-positive duration or τ.
+///
+/// [ref: seed003 eqs. (C-23)-(C-26)]
 pub fn simulate(sim: &Simulation, checks: &[ParityCheck], filter: Option<&KalmanFilter>) -> Result<Trace, DetectError> {
     let m = &sim.truth;
     let (n, nc, no, dt) = (m.n_states(), m.n_inputs(), m.n_outputs(), m.dt());

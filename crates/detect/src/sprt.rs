@@ -24,6 +24,8 @@ pub enum SprtOutcome {
 ///
 /// # Errors
 /// α or β outside (0, 1), or α + β >= 1.
+///
+/// [ref: seed003 eq. (5-19)]
 pub fn wald_thresholds(alpha: f64, beta: f64) -> Result<(f64, f64), DetectError> {
     for (name, x) in [("SPRT α", alpha), ("SPRT β", beta)] {
         if !(x > 0.0 && x < 1.0) {
@@ -57,6 +59,8 @@ impl Sprt {
     ///
     /// # Errors
     /// Sizes that disagree, C not positive definite, t⁻ >= 0 or t⁺ <= 0.
+    ///
+    /// [ref: seed003 eq. (5-19)]
     pub fn new(
         residuals: Vec<usize>,
         first: &[f64],
@@ -82,6 +86,8 @@ impl Sprt {
     ///
     /// # Errors
     /// A selected index beyond `v`.
+    ///
+    /// [ref: seed003 eq. (5-19)]
     pub fn step(&mut self, v: &[f64]) -> Result<SprtOutcome, DetectError> {
         let x = pick(v, &self.residuals)?;
         self.state += self.gain.iter().zip(&x).map(|(g, v)| g * v).sum::<f64>() - self.offset;
@@ -95,11 +101,15 @@ impl Sprt {
     }
 
     /// The statistic s.
+    ///
+    /// [ref: support]
     pub fn statistic(&self) -> f64 {
         self.state
     }
 
     /// Restarts at s = 0.
+    ///
+    /// [ref: support]
     pub fn reset(&mut self) {
         self.state = 0.0;
     }
@@ -108,6 +118,8 @@ impl Sprt {
     /// hypothesis, ignoring overshoot: E[n | i] ≈ [(1 − β) t⁺ + β t⁻]/(½ d²),
     /// E[n | j] ≈ [α t⁺ + (1 − α) t⁻]/(−½ d²), with α, β the error
     /// probabilities implied by the thresholds (α ≈ e^{−t⁺}·(1 − β), …).
+    ///
+    /// [ref: beyond]
     pub fn wald_average_sample_numbers(&self, alpha: f64, beta: f64) -> (f64, f64) {
         let drift = 0.5 * self.separation;
         (

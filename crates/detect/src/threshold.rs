@@ -15,11 +15,15 @@ impl Threshold {
     ///
     /// # Errors
     /// ε not positive and finite.
+    ///
+    /// [ref: seed000 eq. (10)]
     pub fn new(level: f64) -> Result<Self, DetectError> {
         Ok(Threshold { level: require_positive("threshold ε", level)? })
     }
 
     /// The decision for one residual sample.
+    ///
+    /// [ref: seed000 eq. (10)]
     pub fn decide(&self, r: f64) -> bool {
         r.abs() > self.level
     }
@@ -43,6 +47,8 @@ impl UpDownCounter {
     ///
     /// # Errors
     /// A parameter outside its domain, or C_up < C_down, or a floor above 0.
+    ///
+    /// [ref: seed000 Sec. V; seed003 Sec. 5.1.3]
     pub fn new(epsilon: f64, up: f64, down: f64, alarm_level: f64, floor: Option<f64>) -> Result<Self, DetectError> {
         let threshold = Threshold::new(epsilon)?;
         require_positive("C_down", down)?;
@@ -60,6 +66,8 @@ impl UpDownCounter {
 
     /// Feeds r_k: returns d_k = I(c_k > τ) for the count before the update,
     /// then updates the count to c_{k+1}.
+    ///
+    /// [ref: seed000 Sec. V; seed003 Sec. 5.1.3]
     pub fn step(&mut self, r: f64) -> bool {
         let decision = self.count > self.alarm_level;
         self.count += if self.threshold.decide(r) { self.up } else { -self.down };
@@ -70,11 +78,15 @@ impl UpDownCounter {
     }
 
     /// The current count c_k.
+    ///
+    /// [ref: support]
     pub fn count(&self) -> f64 {
         self.count
     }
 
     /// Resets c to 0.
+    ///
+    /// [ref: support]
     pub fn reset(&mut self) {
         self.count = 0.0;
     }
@@ -97,6 +109,8 @@ impl UpDownCounter {
     /// No floor, p outside [0, 1], a unit that is not positive and finite,
     /// C_up, C_down, τ, floor not integer multiples of `unit`, more than 1e6
     /// lattice states, or steps from 1e8 on (or steps × states above 1e11).
+    ///
+    /// [ref: seed000 Sec. V; beyond]
     pub fn first_alarm_probabilities(&self, p_exceed: f64, steps: usize, unit: f64) -> Result<Vec<f64>, DetectError> {
         if !(0.0..=1.0).contains(&p_exceed) {
             return Err(invalid("exceedance probability", p_exceed, "in [0, 1]"));

@@ -68,6 +68,8 @@ impl TwoLevel {
     ///
     /// # Errors
     /// No trigger, or a test naming a hypothesis beyond `sensors` or the same one twice.
+    ///
+    /// [ref: seed003 Sec. 5.1.3; seed003 Fig. 5-2]
     pub fn new(triggers: Vec<WssrTrigger>, tests: Vec<PairTest>, sensors: usize) -> Result<Self, DetectError> {
         if triggers.is_empty() {
             return Err(DetectError::Dimension { what: "WSSR triggers", expected: 1, found: 0 });
@@ -97,6 +99,8 @@ impl TwoLevel {
     /// The same logic whose SPRTs, at a trigger, start `samples` samples
     /// before it (0: at the trigger sample, the default); fewer at the start
     /// of the run, when fewer samples exist.
+    ///
+    /// [ref: seed003 Sec. 5.1.3]
     pub fn with_lookback(self, samples: usize) -> Self {
         TwoLevel { lookback: samples, history: VecDeque::with_capacity(samples), ..self }
     }
@@ -128,6 +132,8 @@ impl TwoLevel {
     }
 
     /// The hypotheses no SPRT has voted against (all of them while monitoring).
+    ///
+    /// [ref: seed003 Sec. 5.1.3]
     pub fn ambiguity_set(&self) -> Vec<Hypothesis> {
         (0..=self.sensors)
             .filter(|&h| {
@@ -140,16 +146,22 @@ impl TwoLevel {
     }
 
     /// The hypothesis each second-level test has voted for (None: undecided), in test order.
+    ///
+    /// [ref: support]
     pub fn votes(&self) -> &[Option<Hypothesis>] {
         &self.votes
     }
 
     /// The SPRT statistics (for plotting), in test order.
+    ///
+    /// [ref: support]
     pub fn sprt_statistics(&self) -> Vec<f64> {
         self.tests.iter().map(|t| t.sprt.statistic()).collect()
     }
 
     /// The WSSR statistics, in trigger order.
+    ///
+    /// [ref: support]
     pub fn trigger_statistics(&self) -> Vec<f64> {
         self.triggers.iter().map(WssrTrigger::statistic).collect()
     }
@@ -158,6 +170,8 @@ impl TwoLevel {
     ///
     /// # Errors
     /// A residual index beyond `v`.
+    ///
+    /// [ref: seed003 Sec. 5.1.3]
     pub fn step(&mut self, v: &[f64]) -> Result<Vec<FdiEvent>, DetectError> {
         let events = self.decide(v);
         self.remember(v);
@@ -253,6 +267,8 @@ impl TwoLevel {
     ///
     /// # Errors
     /// Sizes that disagree, or a covariance that is not positive definite.
+    ///
+    /// [ref: seed003 Sec. 5.1.3]
     pub fn for_sensor_checks(s: &SensorChecks<'_>) -> Result<Self, DetectError> {
         let n = s.sensitivities.len();
         crate::error::require_len("bias sizes (one per sensor)", n, s.bias_sizes.len())?;
@@ -302,6 +318,8 @@ impl TwoLevel {
     }
 
     /// The second-level tests as (first, second) hypothesis pairs, in order.
+    ///
+    /// [ref: support]
     pub fn test_pairs(&self) -> Vec<(Hypothesis, Hypothesis)> {
         self.tests.iter().map(|t| (t.first, t.second)).collect()
     }

@@ -11,6 +11,8 @@ use fdcert_linsys::faer::{Mat, MatRef};
 ///
 /// # Errors
 /// Δt or τ not positive.
+///
+/// [ref: seed003 eq. (5-18)]
 pub fn age_weight(dt: f64, tau: f64) -> Result<f64, DetectError> {
     Ok((-require_positive("Δt", dt)? / require_positive("τ (TAU_WSSR)", tau)?).exp())
 }
@@ -33,6 +35,8 @@ impl WssrTrigger {
     /// # Errors
     /// An empty selection, C_v of the wrong size or not positive definite,
     /// α outside [0, 1), a non-positive threshold.
+    ///
+    /// [ref: seed003 eq. (5-18)]
     pub fn new(
         residuals: Vec<usize>,
         covariance: MatRef<'_, f64>,
@@ -55,6 +59,8 @@ impl WssrTrigger {
     ///
     /// # Errors
     /// A selected index beyond `v`.
+    ///
+    /// [ref: seed003 eq. (5-18)]
     pub fn step(&mut self, v: &[f64]) -> Result<bool, DetectError> {
         let picked = crate::linalg::pick(v, &self.residuals)?;
         let w = quadratic(&picked, self.weight.as_ref());
@@ -63,11 +69,15 @@ impl WssrTrigger {
     }
 
     /// The statistic s.
+    ///
+    /// [ref: support]
     pub fn statistic(&self) -> f64 {
         self.state
     }
 
     /// Resets s to 0.
+    ///
+    /// [ref: support]
     pub fn reset(&mut self) {
         self.state = 0.0;
     }

@@ -91,6 +91,8 @@ impl DecisionRule {
     /// m = 0; up = 0 or trip = 0 (the alarm would never or always be on);
     /// cap < trip; more than [`MAX_RULE_STATES`] states; a window of 0 or
     /// more than [`MAX_LR_WINDOW`] steps.
+    ///
+    /// [ref: support]
     pub fn check(&self) -> Result<(), FaultChainError> {
         let bad = |name, value: usize, expected| {
             Err(FaultChainError::InvalidParameter { name, value: value as f64, expected })
@@ -110,6 +112,8 @@ impl DecisionRule {
     }
 
     /// The alarm in words, for tables and documents.
+    ///
+    /// [ref: support]
     pub fn describe(&self) -> String {
         match *self {
             DecisionRule::Persistence { m } => format!("{m} consecutive exceedances of |r_k| > ε_k"),
@@ -125,6 +129,8 @@ impl DecisionRule {
 
     /// The number of states of the rule's chain; `None` for the windowed
     /// likelihood-ratio test, which is a threshold test on another residual.
+    ///
+    /// [ref: support]
     pub fn states(&self) -> Option<usize> {
         self.machine().map(|m| m.alarm.len())
     }
@@ -310,6 +316,8 @@ impl Responses {
 /// (tests/decision.rs): an enumeration of every exceedance sequence, the
 /// single threshold test of [`crate::analyze`] for m = 1, Monte Carlo
 /// simulation of white and correlated detectors.
+///
+/// [ref: seed000 eqs. (3)-(8); beyond]
 pub fn analyze_rule<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],

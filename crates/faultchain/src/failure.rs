@@ -30,6 +30,8 @@ impl FailureLaw {
     /// # Errors
     /// [`FaultChainError::InvalidParameter`] unless 0 <= q < 1 (q = 1, a
     /// failure certain at step 1, is no fault chain: use a pmf).
+    ///
+    /// [ref: seed000 Sec. III-A]
     pub fn geometric(q: f64) -> Result<Self, FaultChainError> {
         if !(0.0..1.0).contains(&q) {
             return Err(FaultChainError::InvalidParameter { name: "q", value: q, expected: "a probability in [0, 1)" });
@@ -42,6 +44,8 @@ impl FailureLaw {
     ///
     /// # Errors
     /// Non-positive or non-finite `mttf` or `dt`.
+    ///
+    /// [ref: seed000 Sec. III-A]
     pub fn from_mttf(mttf: f64, dt: f64) -> Result<Self, FaultChainError> {
         for (name, v) in [("mttf", mttf), ("dt", dt)] {
             if !(v > 0.0 && v.is_finite()) {
@@ -55,6 +59,8 @@ impl FailureLaw {
     ///
     /// # Errors
     /// A negative or non-finite entry, or a total above 1 (beyond rounding).
+    ///
+    /// [ref: beyond]
     pub fn pmf(pmf: Vec<f64>) -> Result<Self, FaultChainError> {
         let mut total = 0.0;
         for &p in &pmf {
@@ -77,6 +83,8 @@ impl FailureLaw {
     ///
     /// # Errors
     /// As [`FailureLaw::geometric`] and [`FailureLaw::pmf`].
+    ///
+    /// [ref: support]
     pub fn check(&self) -> Result<(), FaultChainError> {
         match self {
             FailureLaw::Geometric { q } => Self::geometric(*q).map(|_| ()),
@@ -85,6 +93,8 @@ impl FailureLaw {
     }
 
     /// P(τ = j) for j >= 1.
+    ///
+    /// [ref: support]
     pub fn at(&self, j: usize) -> f64 {
         match self {
             FailureLaw::Geometric { q } => {
@@ -106,6 +116,8 @@ impl FailureLaw {
 
     /// P(τ > k), the probability the component is still healthy at step k,
     /// formed without cancellation (exp of k·ln1p(-q), or the tail mass).
+    ///
+    /// [ref: support]
     pub fn survival(&self, k: usize) -> f64 {
         match self {
             FailureLaw::Geometric { q } => (k as f64 * (-q).ln_1p()).exp(),
@@ -119,6 +131,8 @@ impl FailureLaw {
     }
 
     /// P(τ <= k), the probability the component has failed by step k.
+    ///
+    /// [ref: support]
     pub fn failed_by(&self, k: usize) -> f64 {
         match self {
             FailureLaw::Geometric { q } => -(k as f64 * (-q).ln_1p()).exp_m1(),
@@ -127,6 +141,8 @@ impl FailureLaw {
     }
 
     /// The per-step probability, if the law is geometric (a homogeneous chain).
+    ///
+    /// [ref: support]
     pub fn per_step(&self) -> Option<f64> {
         match self {
             FailureLaw::Geometric { q } => Some(*q),

@@ -98,6 +98,8 @@ struct Term {
 /// let m = a.thresholds[0].steps[0];
 /// assert!(m.error_bound < 1e-3 * m.p_tp);
 /// ```
+///
+/// [ref: seed000 eqs. (3)-(8); beyond]
 pub fn analyze_intermittent<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],

@@ -33,6 +33,8 @@ pub enum Algorithm {
 
 impl Algorithm {
     /// The spec's name of the algorithm (`auto`, `general-chain`, `restricted`, `superposition`, `shift`).
+    ///
+    /// [ref: support]
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Auto => "auto",
@@ -626,6 +628,8 @@ pub(crate) fn p_h1(comps: &[FaultComponent], k: usize) -> f64 {
 /// (fdcert-gauss); sums of positive terms keep that, so every metric has a
 /// relative error below 1e-12 plus the rounding of the conditional means
 /// (tests: the four algorithms agree to 1e-13 on small horizons).
+///
+/// [ref: seed000 eqs. (3)-(8); seed000 Table I]
 pub fn analyze<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],
@@ -829,6 +833,8 @@ pub(crate) fn fast<D: Dynamics>(
 ///
 /// # Errors
 /// As [`analyze`], and a step beyond the horizon.
+///
+/// [ref: seed000 eq. (9)]
 pub fn mixture<D: Dynamics>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],

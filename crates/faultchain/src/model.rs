@@ -21,6 +21,8 @@ pub enum FaultSignal {
 
 impl FaultSignal {
     /// Number of fault inputs it drives.
+    ///
+    /// [ref: support]
     pub fn dim(&self) -> usize {
         match self {
             FaultSignal::Bias(b) | FaultSignal::Ramp(b) => b.len(),
@@ -29,6 +31,8 @@ impl FaultSignal {
     }
 
     /// λ(s) written into `out` (length [`FaultSignal::dim`]).
+    ///
+    /// [ref: seed000 eq. (14)]
     pub fn value_into(&self, s: usize, out: &mut [f64]) {
         match self {
             FaultSignal::Bias(b) => out.copy_from_slice(b),
@@ -42,6 +46,8 @@ impl FaultSignal {
     }
 
     /// True when λ(s) does not depend on s (what lets responses share a state).
+    ///
+    /// [ref: support]
     pub fn is_constant(&self) -> bool {
         match self {
             FaultSignal::Bias(_) => true,
@@ -128,6 +134,8 @@ pub enum Threshold {
 
 impl Threshold {
     /// ε_k.
+    ///
+    /// [ref: support]
     pub fn at(&self, k: usize) -> f64 {
         match self {
             Threshold::Constant(e) => *e,
@@ -177,6 +185,8 @@ pub struct Detector<'a, D: Dynamics> {
 
 impl<D: Dynamics> Detector<'_, D> {
     /// The last step k analysed (known_input has horizon + 1 columns).
+    ///
+    /// [ref: support]
     pub fn horizon(&self) -> usize {
         self.known_input.ncols().saturating_sub(1)
     }
@@ -186,6 +196,8 @@ impl<D: Dynamics> Detector<'_, D> {
     /// # Errors
     /// A partition outside the inputs, overlapping ranges, a residual that is
     /// not scalar, a fault signal of the wrong size, a bad threshold.
+    ///
+    /// [ref: support]
     pub fn check(&self, components: &[FaultComponent], thresholds: &[Threshold]) -> Result<(), FaultChainError> {
         let m = self.system.n_inputs();
         for (what, r) in [("known inputs", &self.known), ("noise inputs", &self.noise), ("fault inputs", &self.fault)] {
@@ -278,6 +290,8 @@ impl<D: Dynamics> Detector<'_, D> {
 /// `known_inputs` larger than the plant's inputs, a filter whose inputs are
 /// not known_inputs + the plant's outputs, or that has more than one output;
 /// different sample times.
+///
+/// [ref: seed000 eqs. (1)-(2); seed000 eq. (11)]
 pub fn combined_system(
     plant: &fdcert_linsys::StateSpace,
     filter: &fdcert_linsys::StateSpace,

@@ -14,6 +14,8 @@ use fdcert_linsys::Dynamics;
 /// per-step failure probabilities q (seed 000 Sec. III-A and the Π of
 /// Sec. IV-B): mode index = bit mask of the failed components (bit i =
 /// component i), so {0, 1, 2, 3} ↔ {00, 10, 01, 11} for ℓ = 2.
+///
+/// [ref: seed000 Sec. III-A; seed000 Sec. IV-B]
 pub fn fail_permanent_chain(q: &[f64]) -> Vec<Vec<f64>> {
     let m = 1usize << q.len();
     (0..m)
@@ -196,6 +198,8 @@ impl MarkovChain {
     /// # Errors
     /// Sizes that disagree, a row of Π or π0 that is not a probability vector
     /// (entries in [0, 1], sum 1 within 1e-12).
+    ///
+    /// [ref: support]
     pub fn new(transition: Vec<Vec<f64>>, initial: Vec<f64>, failed: Vec<u64>) -> Result<Self, FaultChainError> {
         let m = transition.len();
         for (what, len) in [("initial distribution", initial.len()), ("failed masks", failed.len())] {
@@ -229,6 +233,8 @@ impl MarkovChain {
 
     /// The chain of ℓ independent fail-permanent components ([`fail_permanent_chain`]),
     /// starting nominal.
+    ///
+    /// [ref: seed000 Sec. III-A]
     pub fn fail_permanent(q: &[f64]) -> Self {
         let transition = fail_permanent_chain(q);
         let m = transition.len();
@@ -246,6 +252,8 @@ impl MarkovChain {
 ///
 /// # Errors
 /// As [`crate::analyze`], and a chain whose masks name more components than given.
+///
+/// [ref: seed000 eqs. (3)-(8); seed000 Table I]
 pub fn analyze_chain<D: Dynamics>(
     det: &Detector<'_, D>,
     chain: &MarkovChain,

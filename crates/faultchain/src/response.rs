@@ -24,6 +24,8 @@ fn mean_inputs<D: Dynamics>(det: &Detector<'_, D>) -> Mat<f64> {
 ///
 /// # Errors
 /// A non-positive variance at some step (the noise must reach the residual).
+///
+/// [ref: seed000 eqs. (12)-(13)]
 pub fn residual_moments<D: Dynamics>(det: &Detector<'_, D>) -> Result<(Vec<f64>, Vec<f64>), FaultChainError> {
     let n = nominal(det, det.horizon())?;
     Ok((n.mean, n.sd))
@@ -87,6 +89,8 @@ fn step_of(s: StepMatrices<'_>, fault: &std::ops::Range<usize>) -> Step {
 ///
 /// # Errors
 /// A step beyond the system's horizon.
+///
+/// [ref: seed000 eqs. (12)-(13)]
 pub fn fault_response<D: Dynamics>(
     det: &Detector<'_, D>,
     comp: &FaultComponent,

@@ -34,6 +34,8 @@ impl Shard {
     ///
     /// # Errors
     /// `count` = 0 or `index` >= `count`.
+    ///
+    /// [ref: support]
     pub fn new(index: usize, count: usize) -> Result<Shard, FaultChainError> {
         if count == 0 {
             return Err(FaultChainError::InvalidParameter { name: "shard count", value: 0.0, expected: "at least 1" });
@@ -49,11 +51,15 @@ impl Shard {
     }
 
     /// The shard's number, from 0.
+    ///
+    /// [ref: support]
     pub fn index(self) -> usize {
         self.index
     }
 
     /// How many shards there are.
+    ///
+    /// [ref: support]
     pub fn count(self) -> usize {
         self.count
     }
@@ -100,6 +106,8 @@ pub struct PartialAnalysis {
 
 impl PartialAnalysis {
     /// Which shard this is.
+    ///
+    /// [ref: support]
     pub fn shard(&self) -> Shard {
         self.shard
     }
@@ -111,6 +119,8 @@ impl PartialAnalysis {
 /// # Errors
 /// As [`analyze`](crate::analyze), and the restricted and general-chain
 /// oracles, which enumerate whole sequences and are not sharded.
+///
+/// [ref: beyond]
 pub fn analyze_shard<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],
@@ -159,6 +169,8 @@ fn mismatch(what: &str) -> FaultChainError {
 /// No parts; parts of different analyses (steps, thresholds, algorithm,
 /// moments or shard counts differ); a shard missing or given twice; chunk
 /// ranges that do not tile a step.
+///
+/// [ref: beyond]
 pub fn merge(parts: &[PartialAnalysis]) -> Result<Analysis, FaultChainError> {
     let first = parts.first().ok_or_else(|| FaultChainError::Shards("none given".into()))?;
     let count = first.shard.count;

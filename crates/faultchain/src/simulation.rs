@@ -72,6 +72,8 @@ impl Simulation {
     /// How many metrics of `exact` (the same steps and thresholds), widened
     /// by their error bounds, miss their simulated intervals: 0 when the two
     /// agree.
+    ///
+    /// [ref: beyond]
     pub fn misses(&self, exact: &Analysis) -> usize {
         let mut missed = 0;
         for (e, s) in exact.thresholds.iter().zip(&self.thresholds) {
@@ -103,6 +105,8 @@ impl Simulation {
 /// stated confidence, so it covers at least that often at every p; the
 /// counts are exact for the drawn runs.  Tested against the exact sums
 /// (tests/simulation.rs).
+///
+/// [ref: beyond]
 pub fn simulate_metrics<D: Dynamics + Sync>(
     det: &Detector<'_, D>,
     comps: &[FaultComponent],
@@ -123,6 +127,8 @@ pub type RunProgress<'p> = Option<&'p (dyn Fn(u64, u64) + Sync)>;
 ///
 /// # Errors
 /// As [`simulate_metrics`].
+///
+/// [ref: beyond]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_metrics_observed<D: Dynamics + Sync>(
     det: &Detector<'_, D>,

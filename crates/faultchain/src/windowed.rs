@@ -98,6 +98,8 @@ impl WindowedDetector {
     /// # Errors
     /// `decision.window` of 0 or above [`MAX_LR_WINDOW`]; a residual that is
     /// not scalar; the system's errors over the horizon.
+    ///
+    /// [ref: beyond]
     pub fn new<D: Dynamics>(det: &Detector<'_, D>, window: usize) -> Result<Self, FaultChainError> {
         if window == 0 || window > MAX_LR_WINDOW {
             return Err(FaultChainError::InvalidParameter {
@@ -137,6 +139,8 @@ impl WindowedDetector {
     }
 
     /// The detector to analyse: inputs as before, residual b̂_k.
+    ///
+    /// [ref: beyond]
     pub fn detector(&self) -> Detector<'_, WindowedSystem> {
         Detector {
             system: &self.system,

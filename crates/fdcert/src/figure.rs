@@ -133,6 +133,8 @@ fn color(i: usize) -> RGBColor {
 
 /// [lo, hi] widened to whole powers of ten, so that a log axis is labelled at
 /// every decade it spans (positive, finite ends; anything else is returned as given).
+///
+/// [ref: support]
 pub fn decade_range(lo: f64, hi: f64) -> (f64, f64) {
     if lo > 0.0 && hi > lo && hi.is_finite() {
         (10f64.powf(lo.log10().floor()), 10f64.powf(hi.log10().ceil()))
@@ -251,6 +253,8 @@ impl Figure {
     ///
     /// # Errors
     /// [`OutputError`] naming the file if a drawing or write fails.
+    ///
+    /// [ref: support]
     pub fn write(&self, dir: &Path, stem: &str) -> Result<[PathBuf; 2], OutputError> {
         register_font();
         std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
@@ -277,6 +281,8 @@ fn record(path: &Path) {
 }
 
 /// The files this thread has written so far, emptied.
+///
+/// [ref: support]
 pub fn take_written() -> Vec<PathBuf> {
     WRITTEN.with(|w| std::mem::take(&mut *w.borrow_mut()))
 }
@@ -285,6 +291,8 @@ pub fn take_written() -> Vec<PathBuf> {
 ///
 /// # Errors
 /// [`OutputError`] naming the file.
+///
+/// [ref: support]
 pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
@@ -298,6 +306,8 @@ pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
 ///
 /// # Errors
 /// [`OutputError`] naming the file.
+///
+/// [ref: support]
 pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), OutputError> {
     let mut text = header.join(",");
     text.push('\n');

@@ -53,16 +53,22 @@ pub const ALL: [Paper; 4] = [WHEELER, HU_SEILER_WORST_CASE, HU_SEILER_2015, WEIS
 
 impl Paper {
     /// "Authors, Title".
+    ///
+    /// [ref: support]
     pub fn citation(&self) -> String {
         format!("{}, {}", self.authors, self.title)
     }
 
     /// The `reference` object of a JSON document: its id and its citation.
+    ///
+    /// [ref: support]
     pub fn json(&self) -> Value {
         json!({ "id": self.id, "citation": self.citation() })
     }
 
     /// The paper with this short id.
+    ///
+    /// [ref: support]
     pub fn by_id(id: &str) -> Option<Paper> {
         ALL.into_iter().find(|p| p.id == id)
     }

@@ -6,6 +6,8 @@ use fdcert_certify::worst_case::{BoundsAtDelta, WorstCase};
 /// The worst-case figure of Hu & Seiler's worst-case false alarm analysis
 /// (their Fig. 4) for this system: the sampled Sidak and extended Sidak bounds
 /// over the first uncertain parameter and the α_N^(2) line.
+///
+/// [ref: seed001 Fig. 4]
 pub fn worst_case_figure(wc: &WorstCase, title: &str) -> Figure {
     let pts = |f: fn(&BoundsAtDelta) -> f64| -> Vec<(f64, f64)> {
         wc.grid.iter().filter(|g| f(g) > 0.0).map(|g| (g.delta[0], f(g))).collect()
@@ -62,6 +64,8 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// A certification's missed detection M(k) against the failure frame k.
+///
+/// [ref: support]
 pub fn missed_detection_figure(points: &[(f64, f64)], kind: &str, title: &str) -> Figure {
     let (x0, x1) = points.iter().fold((f64::INFINITY, 0.0f64), |(a, b), p| (a.min(p.0), b.max(p.0)));
     Figure {
@@ -88,6 +92,8 @@ pub fn missed_detection_figure(points: &[(f64, f64)], kind: &str, title: &str) -
 /// A certification's N-step false alarm and its objective (`objective`
 /// names it: P_S,N, or the average per flight over an inspection interval)
 /// against the threshold, with the requirement (per window) and the chosen threshold.
+///
+/// [ref: support]
 pub fn threshold_figure(
     sweep: &[(f64, f64, f64)],
     objective: &str,

@@ -20,6 +20,8 @@ pub struct SpecError {
 ///
 /// # Errors
 /// An unreadable file, or a parse error with its line and the offending key.
+///
+/// [ref: support]
 pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SpecError { path: name.clone(), message: e.to_string() })?;
@@ -30,6 +32,8 @@ pub fn load<T: DeserializeOwned>(path: &Path) -> Result<T, SpecError> {
 ///
 /// # Errors
 /// A parse error with its line and the offending key.
+///
+/// [ref: support]
 pub fn parse<T: DeserializeOwned>(name: &str, json: bool, text: &str) -> Result<T, SpecError> {
     let err = |message: String| SpecError { path: name.to_string(), message };
     if json {

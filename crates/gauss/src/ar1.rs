@@ -58,6 +58,8 @@ const SETTLED: f64 = 1e-15;
 /// let exact = fdcert_gauss::ar1_false_alarm(1.0, 0.0, 3.0, 100).unwrap();
 /// assert!((exact / fdcert_gauss::sidak_bound(p1, 100).unwrap() - 1.0).abs() < 1e-12);
 /// ```
+///
+/// [ref: beyond]
 pub fn ar1_false_alarm(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
     require_variance(beta0)?;
     let rho = beta1 / beta0;
@@ -142,6 +144,8 @@ pub struct Ar1Detection {
 /// let closed = (1.0 - p_f).powi(4) * (1.0 - p_d).powi(2);
 /// assert!((d.missed[4] / closed - 1.0).abs() < 1e-12);
 /// ```
+///
+/// [ref: beyond]
 pub fn ar1_detection(
     beta0: f64,
     beta1: f64,

@@ -388,6 +388,8 @@ impl Peak {
 /// let p = fdcert_gauss::bvn_upper(0.0, 0.0, 0.5);
 /// assert!((p - (0.25 + 0.5f64.asin() / std::f64::consts::TAU)).abs() < 1e-15);
 /// ```
+///
+/// [ref: support]
 pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
     if h.is_nan() || k.is_nan() || rho.is_nan() || rho.abs() > 1.0 {
         return f64::NAN;
@@ -441,6 +443,8 @@ pub fn bvn_upper(h: f64, k: f64, rho: f64) -> f64 {
 /// let (inside, outside) = (fdcert_gauss::prob_inside(2.0, 0.0, 1.0), fdcert_gauss::prob_outside(2.0, 0.0, 1.0));
 /// assert!((e / (inside * outside) - 1.0).abs() < 1e-13);
 /// ```
+///
+/// [ref: seed001 eq. (20)]
 pub fn box_escape(t: f64, rho: f64) -> f64 {
     if t.is_nan() || rho.is_nan() || rho.abs() > 1.0 {
         return f64::NAN;
@@ -479,6 +483,8 @@ pub fn box_escape(t: f64, rho: f64) -> f64 {
 /// let q1 = fdcert_gauss::prob_inside(2.0, 0.0, 1.0);
 /// assert!((q2 / (q1 * q1) - 1.0).abs() < 1e-13);
 /// ```
+///
+/// [ref: seed001 eq. (20)]
 pub fn box_stay(t: f64, rho: f64) -> f64 {
     if t.is_nan() || rho.is_nan() || rho.abs() > 1.0 {
         return f64::NAN;

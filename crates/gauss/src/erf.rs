@@ -160,6 +160,8 @@ pub(crate) fn erf_nonnegative_lanes<S: Simd, const K: usize>(x: F<S, K>) -> F<S,
 /// let e = fdcert_gauss::erf(0.5);
 /// assert!((e - 0.520_499_877_813_046_5).abs() < 1e-16);
 /// ```
+///
+/// [ref: support]
 pub fn erf(x: f64) -> f64 {
     // Odd: erf(-x) = -erf(x) exactly in both branches, and erf(-0) = -0.
     erf_nonnegative_lanes(scalar(x.abs())).value().copysign(x)
@@ -178,6 +180,8 @@ pub fn erf(x: f64) -> f64 {
 /// let v = fdcert_gauss::erfc(10.0);
 /// assert!((v / 2.088_487_583_762_544_6e-45 - 1.0).abs() < 1e-15);
 /// ```
+///
+/// [ref: support]
 pub fn erfc(x: f64) -> f64 {
     let y = x.abs();
     if y <= THRESH {

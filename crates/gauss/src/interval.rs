@@ -175,6 +175,8 @@ fn inside_lanes<S: Simd, const K: usize>(eps: F<S, K>, mean: F<S, K>, sd: Scale<
 /// let p = fdcert_gauss::prob_outside(5.0, 0.0, 1.0);
 /// assert!((p / 5.733_031_437_583_878e-7 - 1.0).abs() < 1e-14);
 /// ```
+///
+/// [ref: seed000 eq. (10); seed002 eq. (30)]
 #[inline]
 pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
     match degenerate_outside(eps, mean, sd) {
@@ -209,6 +211,8 @@ pub fn prob_outside(eps: f64, mean: f64, sd: f64) -> f64 {
 /// let fire = fdcert_gauss::prob_outside(8.0, 0.0, 1.0);
 /// assert!((stay + fire - 1.0).abs() < 1e-16);
 /// ```
+///
+/// [ref: seed000 eq. (10); seed002 eq. (31)]
 #[inline]
 pub fn prob_inside(eps: f64, mean: f64, sd: f64) -> f64 {
     match degenerate_outside(eps, mean, sd) {
@@ -310,6 +314,8 @@ fn batch<const SIDE: u8>(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> R
 ///
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
+///
+/// [ref: seed000 eq. (10); seed002 eq. (30)]
 pub fn prob_outside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
     batch::<OUTSIDE>(eps, means, sd, out)
 }
@@ -319,6 +325,8 @@ pub fn prob_outside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> 
 ///
 /// # Errors
 /// [`GaussError::LengthMismatch`] if `out` and `means` differ in length.
+///
+/// [ref: seed000 eq. (10); seed002 eq. (31)]
 pub fn prob_inside_batch(eps: f64, means: &[f64], sd: f64, out: &mut [f64]) -> Result<(), GaussError> {
     batch::<INSIDE>(eps, means, sd, out)
 }
@@ -406,6 +414,8 @@ impl WithSimd for WeightedSums<'_> {
 /// assert!((s.outside - direct).abs() < 1e-16);
 /// assert!((s.outside + s.inside - 1.0).abs() < 1e-15);
 /// ```
+///
+/// [ref: seed000 eqs. (10)-(11)]
 pub fn threshold_sums(
     eps: f64,
     shift: f64,

@@ -61,6 +61,8 @@ pub(crate) fn sf_dd(hi: f64, lo: f64) -> f64 {
 /// # Accuracy
 /// Relative error below 1e-15 wherever the result is a normal f64 (|x| up to
 /// 37.6), the square being formed exactly.  NaN in, NaN out.
+///
+/// [ref: support]
 pub fn norm_pdf(x: f64) -> f64 {
     let y = x.abs();
     if y > UNDERFLOW {
@@ -75,6 +77,8 @@ pub fn norm_pdf(x: f64) -> f64 {
 /// # Accuracy
 /// Relative error below 1e-14 for every x whose result is a normal f64
 /// (x above -37.5); see [`norm_sf`], of which it is the mirror image.
+///
+/// [ref: support]
 pub fn norm_cdf(x: f64) -> f64 {
     sf_dd(-x, 0.0)
 }
@@ -92,6 +96,8 @@ pub fn norm_cdf(x: f64) -> f64 {
 /// let p = fdcert_gauss::norm_sf(8.0); // 6.22096057427178e-16
 /// assert!((p / 6.220_960_574_271_785e-16 - 1.0).abs() < 1e-14);
 /// ```
+///
+/// [ref: support]
 pub fn norm_sf(x: f64) -> f64 {
     sf_dd(x, 0.0)
 }
@@ -113,6 +119,8 @@ pub fn norm_sf(x: f64) -> f64 {
 /// let l = fdcert_gauss::ln_norm_sf(100.0);
 /// assert!((l / -5_005.524_208_694_205 - 1.0).abs() < 1e-14);
 /// ```
+///
+/// [ref: support]
 pub fn ln_norm_sf(x: f64) -> f64 {
     if x.is_nan() {
         return x;

@@ -27,6 +27,8 @@ const BVN_REL_ERROR: f64 = 1e-12;
 /// let single = |e: f64, m: f64, s: f64| fdcert_gauss::prob_outside(e, m, s);
 /// assert!((both / (single(1.0, 0.2, 0.8) * single(1.5, -0.3, 1.1)) - 1.0).abs() < 1e-12);
 /// ```
+///
+/// [ref: beyond]
 pub fn prob_both_outside(x: [f64; 3], y: [f64; 3], rho: f64) -> f64 {
     let z = |[eps, mean, sd]: [f64; 3]| ((eps - mean) / sd, (-eps - mean) / sd);
     let ((hi_x, lo_x), (hi_y, lo_y)) = (z(x), z(y));
@@ -56,6 +58,8 @@ pub fn prob_both_outside(x: [f64; 3], y: [f64; 3], rho: f64) -> f64 {
 /// let p = fdcert_gauss::prob_outside(1.0, 0.5, 1.0);
 /// assert!(lo <= p.powi(3) && p.powi(3) <= hi);
 /// ```
+///
+/// [ref: beyond]
 pub fn all_outside_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> (f64, f64) {
     let m = means.len();
     let frame = |j: usize| [eps[j], means[j], sds[j]];

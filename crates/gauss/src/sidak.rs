@@ -44,6 +44,8 @@ pub(crate) fn require_threshold(threshold: f64) -> Result<(), GaussError> {
 /// let b = fdcert_gauss::sidak_bound(1e-12, 360_000).unwrap();
 /// assert!((b / 3.599_999_352e-7 - 1.0).abs() < 1e-9);
 /// ```
+///
+/// [ref: seed001 eq. (19)]
 pub fn sidak_bound(p1: f64, n: u64) -> Result<f64, GaussError> {
     if !(0.0..=1.0).contains(&p1) {
         return Err(GaussError::InvalidParameter { name: "p1", value: p1, expected: "a probability in [0, 1]" });
@@ -88,6 +90,8 @@ pub fn sidak_bound(p1: f64, n: u64) -> Result<f64, GaussError> {
 /// let ext = fdcert_gauss::extended_sidak_bound(1.0, 0.9, 3.0, 100).unwrap();
 /// assert!(ext < plain);
 /// ```
+///
+/// [ref: seed001 eq. (20)]
 pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
     require_variance(beta0)?;
     if beta1.is_nan() || beta1.abs() >= beta0 {
@@ -141,6 +145,8 @@ pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> R
 /// let third = fdcert_gauss::third_order_sidak_bound(1.0, 0.9, 0.81, 4.0, 1000).unwrap();
 /// assert!(third <= second);
 /// ```
+///
+/// [ref: seed001 Sec. IV-B]
 pub fn third_order_sidak_bound(beta0: f64, beta1: f64, beta2: f64, threshold: f64, n: u64) -> Result<f64, GaussError> {
     // The checks of the second-order bound, then the lag-two covariance.
     extended_sidak_bound(beta0, beta1, threshold, 2)?;

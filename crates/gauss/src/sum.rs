@@ -27,6 +27,8 @@ pub struct CompensatedSum {
 
 impl CompensatedSum {
     /// Adds one term.
+    ///
+    /// [ref: support]
     #[inline]
     pub fn add(&mut self, term: f64) {
         let s = self.sum + term;
@@ -35,6 +37,8 @@ impl CompensatedSum {
     }
 
     /// The sum so far.
+    ///
+    /// [ref: support]
     #[inline]
     pub fn value(&self) -> f64 {
         self.sum + self.correction
@@ -48,6 +52,8 @@ impl CompensatedSum {
 /// let s = fdcert_gauss::compensated_sum([1e16, 1.0, -1e16].into_iter());
 /// assert_eq!(s, 1.0);
 /// ```
+///
+/// [ref: support]
 pub fn compensated_sum(terms: impl Iterator<Item = f64>) -> f64 {
     let mut s = CompensatedSum::default();
     terms.for_each(|t| s.add(t));

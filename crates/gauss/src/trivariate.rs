@@ -88,6 +88,8 @@ fn inner(t: f64, m: f64, s: f64, c: f64) -> f64 {
 /// let p = fdcert_gauss::box3_escape(t, 0.0, 0.0);
 /// assert!((p / (q * q * fdcert_gauss::prob_outside(t, 0.0, 1.0)) - 1.0).abs() < 1e-12);
 /// ```
+///
+/// [ref: seed001 Sec. IV-B]
 pub fn box3_escape(t: f64, rho1: f64, rho2: f64) -> f64 {
     if t.is_nan() || rho1.is_nan() || rho2.is_nan() || rho1.abs() >= 1.0 || rho2.abs() > 1.0 {
         return f64::NAN;

@@ -39,6 +39,8 @@ const SCALED_NORM: f64 = 1.0;
 /// Normwise relative error below 1e-15·(1 + ‖M‖₁) (measured: at most 4 ulp
 /// times (1 + ‖M‖₁)), the conditioning of exp at a rounded argument (tests: 4e-16 against scipy.linalg.expm on the reference
 /// systems; elementwise against `f64::exp` for diagonal M in tests/properties.rs).
+///
+/// [ref: support]
 pub fn expm(m: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysError> {
     let n = check_square("M", m)?;
     let norm = norm_1(m);
@@ -83,6 +85,8 @@ pub fn expm(m: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysError> {
 /// assert!((ad[(0, 0)] - (-0.2f64).exp()).abs() < 1e-15);
 /// assert!((bd[(0, 0)] - (1.0 - (-0.2f64).exp()) / 2.0).abs() < 1e-15);
 /// ```
+///
+/// [ref: support]
 pub fn c2d_zoh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, dt: f64) -> Result<(Mat<f64>, Mat<f64>), LinsysError> {
     let n = check_square("A", a)?;
     let m = b.ncols();
@@ -112,6 +116,8 @@ pub fn c2d_zoh(a: MatRef<'_, f64>, b: MatRef<'_, f64>, dt: f64) -> Result<(Mat<f
 ///
 /// # Errors
 /// Bad shapes, non-finite entries, or a non-positive `dt`.
+///
+/// [ref: support]
 pub fn van_loan(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,

@@ -29,6 +29,8 @@ use faer::Mat;
 /// let g = upper_lft(&m, &[0.3]).unwrap();
 /// assert_eq!(g.b()[(0, 0)], 0.3);
 /// ```
+///
+/// [ref: seed001 eq. (3)]
 pub fn upper_lft(m: &StateSpace, delta: &[f64]) -> Result<StateSpace, LinsysError> {
     let k = delta.len();
     if k > m.n_inputs() || k > m.n_outputs() {

@@ -37,6 +37,8 @@ const MAX_DOUBLINGS: usize = 64;
 /// let x = dlyap(mat![[0.9]].as_ref(), mat![[1.0]].as_ref()).unwrap();
 /// assert!((x[(0, 0)] - 1.0 / 0.19).abs() < 1e-13);
 /// ```
+///
+/// [ref: support]
 pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysError> {
     let n = check_square("A", a)?;
     check("Q", q, n, n)?;
@@ -60,6 +62,8 @@ pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<Mat<f64>, LinsysE
 }
 
 /// The relative residual ‖X - A X Aᵀ - Q‖_max / ‖X‖_max of a Lyapunov solution.
+///
+/// [ref: support]
 pub fn lyapunov_residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>) -> f64 {
     let r = x - a * x * a.transpose() - q;
     max_abs(r.as_ref()) / max_abs(x).max(f64::MIN_POSITIVE)

@@ -38,6 +38,8 @@ pub(crate) fn check_square(what: &'static str, m: MatRef<'_, f64>) -> Result<usi
 ///
 /// # Errors
 /// [`LinsysError::DimensionMismatch`] if the rows have different lengths.
+///
+/// [ref: support]
 pub fn mat_from_rows(what: &'static str, rows: &[Vec<f64>]) -> Result<Mat<f64>, LinsysError> {
     let ncols = rows.first().map_or(0, Vec::len);
     for r in rows {
@@ -104,6 +106,8 @@ pub(crate) fn stability_margin(a: MatRef<'_, f64>) -> f64 {
 /// # Errors
 /// [`LinsysError::NotStable`] with ρ(A) and the margin; a failed eigenvalue
 /// iteration.
+///
+/// [ref: support]
 pub fn require_schur_stable(what: &'static str, a: MatRef<'_, f64>) -> Result<f64, LinsysError> {
     let rho = spectral_radius(what, a)?;
     let margin = stability_margin(a);

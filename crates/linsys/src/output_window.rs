@@ -28,6 +28,8 @@ use faer::Mat;
 /// # Accuracy
 /// Exact: the new matrices are copies of the old entries, zeros, ones and
 /// the products w_0·C_o, w_0·D_o (one rounding each).
+///
+/// [ref: beyond]
 pub fn windowed_output_step(
     step: StepMatrices<'_>,
     output: usize,
@@ -106,6 +108,8 @@ impl StateSpace {
     /// assert_eq!(w.n_states(), 2);
     /// assert!((fdcert_linsys::h2_norm(&w).unwrap().powi(2) - 1.0 / 3.0).abs() < 1e-15);
     /// ```
+    ///
+    /// [ref: beyond]
     pub fn with_output_window(&self, output: usize, weights: &[f64]) -> Result<StateSpace, LinsysError> {
         let step = StepMatrices { a: self.a(), b: self.b(), c: self.c(), d: self.d() };
         let [a, b, c, d] = windowed_output_step(step, output, weights)?;

@@ -46,6 +46,8 @@ pub struct KalmanSolution {
 /// assert!((p - (0.9025 * p - 0.9025 * p * p / (p + 1.0) + 0.1)).abs() < 1e-14);
 /// assert!(k.closed_loop_radius < 1.0);
 /// ```
+///
+/// [ref: support]
 pub fn kalman_steady_state(
     a: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
@@ -84,6 +86,8 @@ pub fn kalman_steady_state(
 /// Relative Riccati residual at rounding level (below 1e-13 on the scipy
 /// reference systems and the DAREX cases in tests/reference.rs and
 /// tests/riccati.rs, against high-precision solutions).
+///
+/// [ref: support]
 pub fn kalman_steady_state_with_noise_input(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,

@@ -24,15 +24,23 @@ pub struct StepMatrices<'a> {
 /// A discrete system whose matrices may depend on the step k.
 pub trait Dynamics {
     /// n.
+    ///
+    /// [ref: support]
     fn n_states(&self) -> usize;
     /// m.
+    ///
+    /// [ref: support]
     fn n_inputs(&self) -> usize;
     /// p.
+    ///
+    /// [ref: support]
     fn n_outputs(&self) -> usize;
     /// The matrices at step k.
     ///
     /// # Errors
     /// [`LinsysError::BeyondHorizon`] past the last step of an LTV system.
+    ///
+    /// [ref: support]
     fn step(&self, k: usize) -> Result<StepMatrices<'_>, LinsysError>;
 }
 
@@ -62,6 +70,8 @@ impl LtvSystem {
     ///
     /// # Errors
     /// No steps, or a step whose matrix has another shape (named, with both shapes).
+    ///
+    /// [ref: support]
     pub fn new(steps: Vec<[Mat<f64>; 4]>) -> Result<Self, LinsysError> {
         let first = steps.first().ok_or(LinsysError::InvalidParameter {
             name: "number of steps",
@@ -80,6 +90,8 @@ impl LtvSystem {
     }
 
     /// The number of steps T.
+    ///
+    /// [ref: support]
     pub fn horizon(&self) -> usize {
         self.steps.len()
     }
@@ -118,6 +130,8 @@ impl PiecewiseSystem {
     /// # Errors
     /// No segments, a first start other than 0, starts not increasing, or a
     /// system of other sizes or sample time (named by its position).
+    ///
+    /// [ref: support]
     pub fn new(segments: Vec<(usize, StateSpace)>) -> Result<Self, LinsysError> {
         let Some((first_start, first)) = segments.first() else {
             return Err(LinsysError::InvalidParameter {
@@ -194,6 +208,8 @@ pub struct Trajectory {
 ///
 /// # Errors
 /// Wrong sizes of `x0` or `inputs`, non-finite inputs, an LTV horizon shorter than T.
+///
+/// [ref: support]
 pub fn simulate(sys: &impl Dynamics, x0: &[f64], inputs: MatRef<'_, f64>) -> Result<Trajectory, LinsysError> {
     let (n, m, p) = (sys.n_states(), sys.n_inputs(), sys.n_outputs());
     let t = inputs.ncols();
@@ -242,6 +258,8 @@ pub struct Moments {
 ///
 /// # Errors
 /// Wrong sizes, an LTV horizon shorter than T, a noise range beyond the inputs.
+///
+/// [ref: seed000 eqs. (11)-(13)]
 pub fn propagate_moments(
     sys: &impl Dynamics,
     x0: &[f64],

@@ -13,6 +13,8 @@ use faer::{Mat, MatRef, c64};
 ///
 /// # Errors
 /// [`LinsysError::IllPosed`] if e^{jω} is (numerically) an eigenvalue of A.
+///
+/// [ref: support]
 pub fn frequency_response(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c64>>, LinsysError> {
     let n = sys.n_states();
     let to_c = |m: faer::MatRef<'_, f64>| Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0));
@@ -39,6 +41,8 @@ pub fn frequency_response(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c6
 ///
 /// # Errors
 /// As [`frequency_response`].
+///
+/// [ref: seed001 eq. (4)]
 pub fn output_spectrum(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c64>>, LinsysError> {
     Ok(frequency_response(sys, omegas)?.into_iter().map(|t| &t * t.adjoint()).collect())
 }
@@ -73,6 +77,8 @@ pub fn output_spectrum(sys: &StateSpace, omegas: &[f64]) -> Result<Vec<Mat<c64>>
 /// let beta = autocovariances(&s, 3).unwrap();
 /// assert!((beta[3][(0, 0)] - 0.729 / 0.19).abs() < 1e-13);
 /// ```
+///
+/// [ref: seed001 eq. (6); seed003 eqs. (A-2-45)-(A-2-47)]
 pub fn autocovariances(sys: &StateSpace, max_lag: usize) -> Result<Vec<Mat<f64>>, LinsysError> {
     match covariances_if_resolved(sys.a(), sys.b(), sys.c(), sys.d(), max_lag)? {
         Some(beta) => Ok(beta),
@@ -163,6 +169,8 @@ fn times_pow2(x: f64, k: i32) -> f64 {
 ///
 /// # Errors
 /// [`LinsysError::NotStable`] if A is not Schur stable.
+///
+/// [ref: seed001 eq. (6)]
 pub fn autocovariances_from_spectrum(
     sys: &StateSpace,
     max_lag: usize,
@@ -199,6 +207,8 @@ pub fn autocovariances_from_spectrum(
 ///
 /// # Accuracy
 /// As [`autocovariances`]' variances, halved by the square root.
+///
+/// [ref: seed001 eqs. (13)-(14)]
 pub fn h2_norm(sys: &StateSpace) -> Result<f64, LinsysError> {
     let b0 = &autocovariances(sys, 0)?[0];
     let square = (0..b0.nrows()).map(|i| b0[(i, i)]).sum::<f64>();

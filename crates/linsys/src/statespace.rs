@@ -75,6 +75,8 @@ impl StateSpace {
     /// let g = StateSpace::new(mat![[0.9]].as_ref(), mat![[1.0]].as_ref(), mat![[0.5]].as_ref(), mat![[0.0]].as_ref(), 0.01).unwrap();
     /// assert_eq!((g.n_states(), g.n_inputs(), g.n_outputs()), (1, 1, 1));
     /// ```
+    ///
+    /// [ref: support]
     pub fn new(
         a: MatRef<'_, f64>,
         b: MatRef<'_, f64>,
@@ -116,48 +118,70 @@ impl StateSpace {
     ///
     /// # Errors
     /// A non-finite entry or an invalid `dt`.
+    ///
+    /// [ref: support]
     pub fn gain(d: MatRef<'_, f64>, dt: f64) -> Result<Self, LinsysError> {
         let (p, m) = (d.nrows(), d.ncols());
         Self::new(Mat::zeros(0, 0).as_ref(), Mat::zeros(0, m).as_ref(), Mat::zeros(p, 0).as_ref(), d, dt)
     }
 
     /// The state matrix A.
+    ///
+    /// [ref: support]
     pub fn a(&self) -> MatRef<'_, f64> {
         self.a.as_ref()
     }
     /// The input matrix B.
+    ///
+    /// [ref: support]
     pub fn b(&self) -> MatRef<'_, f64> {
         self.b.as_ref()
     }
     /// The output matrix C.
+    ///
+    /// [ref: support]
     pub fn c(&self) -> MatRef<'_, f64> {
         self.c.as_ref()
     }
     /// The feedthrough matrix D.
+    ///
+    /// [ref: support]
     pub fn d(&self) -> MatRef<'_, f64> {
         self.d.as_ref()
     }
     /// The sample time in seconds.
+    ///
+    /// [ref: support]
     pub fn dt(&self) -> f64 {
         self.dt
     }
     /// n, the number of states.
+    ///
+    /// [ref: support]
     pub fn n_states(&self) -> usize {
         self.a.nrows()
     }
     /// m, the number of inputs.
+    ///
+    /// [ref: support]
     pub fn n_inputs(&self) -> usize {
         self.b.ncols()
     }
     /// p, the number of outputs.
+    ///
+    /// [ref: support]
     pub fn n_outputs(&self) -> usize {
         self.c.nrows()
     }
     /// The input groups, in order.
+    ///
+    /// [ref: support]
     pub fn input_groups(&self) -> &[SignalGroup] {
         &self.inputs
     }
     /// The output groups, in order.
+    ///
+    /// [ref: support]
     pub fn output_groups(&self) -> &[SignalGroup] {
         &self.outputs
     }
@@ -166,6 +190,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] if the sizes do not add up to the inputs or a name repeats.
+    ///
+    /// [ref: support]
     pub fn with_inputs(mut self, sizes: &[(&str, usize)]) -> Result<Self, LinsysError> {
         self.inputs = groups_from_sizes("input", self.n_inputs(), sizes)?;
         Ok(self)
@@ -175,6 +201,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] if the sizes do not add up to the outputs or a name repeats.
+    ///
+    /// [ref: support]
     pub fn with_outputs(mut self, sizes: &[(&str, usize)]) -> Result<Self, LinsysError> {
         self.outputs = groups_from_sizes("output", self.n_outputs(), sizes)?;
         Ok(self)
@@ -184,6 +212,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] for an unknown name.
+    ///
+    /// [ref: support]
     pub fn input_range(&self, name: &str) -> Result<Range<usize>, LinsysError> {
         Ok(find("input", &self.inputs, name)?.range.clone())
     }
@@ -192,6 +222,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] for an unknown name.
+    ///
+    /// [ref: support]
     pub fn output_range(&self, name: &str) -> Result<Range<usize>, LinsysError> {
         Ok(find("output", &self.outputs, name)?.range.clone())
     }
@@ -200,6 +232,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] for an unknown name.
+    ///
+    /// [ref: support]
     pub fn select_inputs(&self, names: &[&str]) -> Result<Self, LinsysError> {
         let ranges: Vec<Range<usize>> = names.iter().map(|n| self.input_range(n)).collect::<Result<_, _>>()?;
         let idx: Vec<usize> = ranges.iter().flat_map(|r| r.clone()).collect();
@@ -216,6 +250,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::Signals`] for an unknown name.
+    ///
+    /// [ref: support]
     pub fn select_outputs(&self, names: &[&str]) -> Result<Self, LinsysError> {
         let ranges: Vec<Range<usize>> = names.iter().map(|n| self.output_range(n)).collect::<Result<_, _>>()?;
         let idx: Vec<usize> = ranges.iter().flat_map(|r| r.clone()).collect();
@@ -244,6 +280,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::DimensionMismatch`] if `next` does not take self's outputs; different `dt`.
+    ///
+    /// [ref: support]
     pub fn series(&self, next: &StateSpace) -> Result<Self, LinsysError> {
         self.same_dt(next)?;
         if next.n_inputs() != self.n_outputs() {
@@ -271,6 +309,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::DimensionMismatch`] for different input or output counts; different `dt`.
+    ///
+    /// [ref: support]
     pub fn parallel(&self, other: &StateSpace) -> Result<Self, LinsysError> {
         self.same_dt(other)?;
         if (other.n_inputs(), other.n_outputs()) != (self.n_inputs(), self.n_outputs()) {
@@ -298,6 +338,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// Different `dt`, or a group name that appears in both systems.
+    ///
+    /// [ref: support]
     pub fn append(&self, other: &StateSpace) -> Result<Self, LinsysError> {
         self.same_dt(other)?;
         let (n1, n2) = (self.n_states(), other.n_states());
@@ -326,6 +368,8 @@ impl StateSpace {
     ///
     /// # Errors
     /// [`LinsysError::IllPosed`] if I + D_self D_k is singular; dimension or `dt` mismatches.
+    ///
+    /// [ref: support]
     pub fn feedback(&self, k: &StateSpace) -> Result<Self, LinsysError> {
         self.same_dt(k)?;
         if (k.n_inputs(), k.n_outputs()) != (self.n_outputs(), self.n_inputs()) {

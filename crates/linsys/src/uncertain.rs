@@ -104,6 +104,8 @@ impl UncertainSystem {
     /// # Errors
     /// [`LinsysError::InvalidParameter`] for a bad range, [`LinsysError::Signals`]
     /// for a partition M does not have.
+    ///
+    /// [ref: support]
     pub fn new(m: StateSpace, ranges: &[(f64, f64)]) -> Result<Self, LinsysError> {
         let k = ranges.len();
         if k == 0 {
@@ -139,11 +141,15 @@ impl UncertainSystem {
     }
 
     /// The interconnection M.
+    ///
+    /// [ref: support]
     pub fn m(&self) -> &StateSpace {
         &self.m
     }
 
     /// The interval of each uncertain parameter.
+    ///
+    /// [ref: support]
     pub fn ranges(&self) -> &[(f64, f64)] {
         &self.ranges
     }
@@ -153,6 +159,8 @@ impl UncertainSystem {
     /// # Errors
     /// [`LinsysError::InvalidParameter`] if a δ is outside its range or the
     /// wrong number is given; those of [`upper_lft`].
+    ///
+    /// [ref: seed001 eq. (3)]
     pub fn at(&self, delta: &[f64]) -> Result<StateSpace, LinsysError> {
         if delta.len() != self.ranges.len() {
             return Err(LinsysError::InvalidParameter {
@@ -175,6 +183,8 @@ impl UncertainSystem {
     /// # Errors
     /// [`LinsysError::NotStable`] if Δ ⋆ M is not stable at `delta` (the
     /// paper assumes robust stability); those of [`UncertainSystem::at`].
+    ///
+    /// [ref: seed001 eq. (6)]
     pub fn residual_autocovariances(&self, delta: &[f64], max_lag: usize) -> Result<Vec<f64>, LinsysError> {
         let sys = self.at(delta)?;
         Ok(autocovariances(&sys, max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
@@ -184,6 +194,8 @@ impl UncertainSystem {
     ///
     /// # Errors
     /// Those of [`UncertainSystem::at`] and [`frequency_response`].
+    ///
+    /// [ref: seed001 eq. (4)]
     pub fn residual_spectrum(&self, delta: &[f64], omegas: &[f64]) -> Result<Vec<f64>, LinsysError> {
         let sys = self.at(delta)?;
         Ok(frequency_response(&sys, omegas)?
@@ -216,6 +228,8 @@ impl UncertainSystem {
     ///
     /// # Errors
     /// [`LinsysError::IllPosed`] if I − M11(e^{jω}) Δ is singular in the box.
+    ///
+    /// [ref: seed001 Sec. IV-B]
     pub fn spectrum_range(&self, omega: f64) -> Result<SpectrumRange, LinsysError> {
         let t = frequency_response(&self.m, &[omega])?.remove(0);
         let [(lo, hi)] = self.ranges[..] else {
@@ -297,6 +311,8 @@ impl UncertainSystem {
     /// [`LinsysError::InvalidParameter`] for fewer than 2 panels; those of
     /// [`UncertainSystem::spectrum_range`]; [`LinsysError::NotStable`] if
     /// Δ ⋆ M is unstable at an end or the middle of the range.
+    ///
+    /// [ref: seed001 Sec. IV-B]
     pub fn spectral_envelope(&self, panels: usize) -> Result<SpectralEnvelope, LinsysError> {
         if panels < 2 {
             return Err(LinsysError::InvalidParameter { name: "panels", value: panels as f64, expected: "at least 2" });
@@ -406,6 +422,8 @@ impl SpectralEnvelope {
     /// c_0 = Σ v_i², c_l = 2 Σ_i v_i v_{i+l}, for every δ in the range (|V|² >= 0 and
     /// Φ_R <= φ2 at every ω), up to the quadrature error: the variance of any
     /// linear functional of the residual, bounded over the uncertainty.
+    ///
+    /// [ref: seed001 Sec. IV-B]
     pub fn upper_autocovariances(&self, max_lag: usize) -> Vec<f64> {
         let mut out = vec![0.0; max_lag + 1];
         let mut nodes = self.nodes.iter();
@@ -426,6 +444,8 @@ impl SpectralEnvelope {
     /// [β0_min, β0_max] = [(1/π) ∫ φ1, (1/π) ∫ φ2] (seed 001 eq. (30)).  The
     /// upper end bounds the worst-case variance β0* of eq. (14) from above
     /// (every Φ_R(·, δ) lies below φ2), up to the quadrature error.
+    ///
+    /// [ref: seed001 eq. (14); seed001 eq. (30)]
     pub fn beta0_range(&self) -> (f64, f64) {
         let last = self.cumulative.last().expect("at least one panel");
         (last[0] / PI, last[2] / PI)
@@ -433,6 +453,8 @@ impl SpectralEnvelope {
 
     /// M⁻(c) and M⁺(c) at every panel end c (seed 001 eqs. (28)-(29) and the
     /// M⁺ analogue); by Lemma 4 they trace the lower and upper edges of Υ̃1.
+    ///
+    /// [ref: seed001 eqs. (28)-(29)]
     pub fn boundary(&self) -> Vec<BoundaryPoint> {
         let total = *self.cumulative.last().expect("at least one panel");
         let mut out = Vec::with_capacity(2 * self.breaks.len());

@@ -9,6 +9,8 @@ use faer::{Mat, MatRef};
 ///
 /// # Errors
 /// Bad shapes or non-finite entries.
+///
+/// [ref: seed003 eq. (4-4)]
 pub fn observability(a: MatRef<'_, f64>, c: MatRef<'_, f64>, p: usize) -> Result<Mat<f64>, LinsysError> {
     let n = check_square("A", a)?;
     let m = c.nrows();
@@ -52,6 +54,8 @@ fn toeplitz(a: MatRef<'_, f64>, b: MatRef<'_, f64>, c: MatRef<'_, f64>, diag: Ma
 ///
 /// # Errors
 /// Bad shapes or non-finite entries.
+///
+/// [ref: seed003 eq. (4-4)]
 pub fn input_toeplitz(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -71,6 +75,8 @@ pub fn input_toeplitz(
 ///
 /// # Errors
 /// Bad shapes or non-finite entries.
+///
+/// [ref: seed003 eq. (4-4)]
 pub fn noise_toeplitz(
     a: MatRef<'_, f64>,
     e: MatRef<'_, f64>,
@@ -87,6 +93,8 @@ pub fn noise_toeplitz(
 ///
 /// # Errors
 /// Bad shapes or non-finite entries.
+///
+/// [ref: seed003 eq. (4-7)]
 pub fn augmented_observability(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,

@@ -36,6 +36,8 @@ fn single_output(model: &StateSpace, sensor: usize) -> Result<StateSpace, Parity
 ///
 /// # Errors
 /// A bad sensor index.
+///
+/// [ref: seed003 Table 5-8; seed003 eqs. (B-9)-(B-18)]
 pub fn miso_arma(ensemble: &Ensemble, sensor: usize, order: usize) -> Result<ArmaModel, ParityError> {
     let (_, nc, no) = ensemble.dims();
     if sensor >= no {
@@ -80,6 +82,8 @@ const RANK_TOL: f64 = 1e-12;
 ///
 /// # Errors
 /// `order` = 0.
+///
+/// [ref: seed003 eq. (B-18)]
 pub fn robust_ar_predictor(ensemble: &Ensemble, order: usize) -> Result<ArPredictor, ParityError> {
     if order == 0 {
         return Err(invalid("AR order p", 0.0, "at least 1"));

@@ -30,6 +30,8 @@ fn check_prior(prior: f64) -> Result<(f64, f64), ParityError> {
 ///
 /// # Errors
 /// B < 0 or NaN, or a prior outside (0, 1).
+///
+/// [ref: seed003 eqs. (A-3-27)-(A-3-32); seed003 eq. (C-15b)]
 pub fn bhattacharyya_bounds(b: f64, prior_failure: f64) -> Result<ErrorBounds, ParityError> {
     if b.is_nan() || b < 0.0 {
         return Err(invalid("Bhattacharyya distance", b, ">= 0"));
@@ -47,6 +49,8 @@ pub fn bhattacharyya_bounds(b: f64, prior_failure: f64) -> Result<ErrorBounds, P
 ///
 /// # Errors
 /// J < 0 or NaN, or a prior outside (0, 1).
+///
+/// [ref: seed003 eq. (A-3-29)]
 pub fn j_divergence_lower_bound(j: f64, prior_failure: f64) -> Result<f64, ParityError> {
     if j.is_nan() || j < 0.0 {
         return Err(invalid("J-divergence", j, ">= 0"));
@@ -62,6 +66,8 @@ pub fn j_divergence_lower_bound(j: f64, prior_failure: f64) -> Result<f64, Parit
 ///
 /// # Errors
 /// B̄ <= 0, a target outside (0, 1), or a prior outside (0, 1).
+///
+/// [ref: seed003 eq. (A-3-47)]
 pub fn sufficient_samples(b_per_sample: f64, target: f64, prior_failure: f64) -> Result<u64, ParityError> {
     if !(b_per_sample > 0.0 && b_per_sample.is_finite()) {
         return Err(invalid("per-sample Bhattacharyya distance", b_per_sample, "positive and finite"));

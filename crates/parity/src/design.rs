@@ -94,6 +94,8 @@ pub const MAX_ORDER: usize = 20;
 /// `checks` = 0 or more than the pooled orders offer ([`ParityError::TooManyChecks`]),
 /// bias sizes not one per sensor, a singular C₀ (robust detection), or an
 /// unstable model (the ACF needs stationary statistics), named by index.
+///
+/// [ref: seed003 Appendix C.1]
 pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, ParityError> {
     let (_, nc, no) = ensemble.dims();
     if options.checks == 0 {

@@ -27,6 +27,8 @@ impl Gaussian {
     /// # Errors
     /// Mismatched sizes, non-finite entries, or a covariance that is not
     /// positive definite ([`ParityError::NotPositiveDefinite`]).
+    ///
+    /// [ref: support]
     pub fn new(mean: Vec<f64>, covariance: MatRef<'_, f64>) -> Result<Self, ParityError> {
         require_len("covariance rows", mean.len(), covariance.nrows())?;
         require_len("covariance columns", mean.len(), covariance.ncols())?;
@@ -40,16 +42,22 @@ impl Gaussian {
     }
 
     /// The mean.
+    ///
+    /// [ref: support]
     pub fn mean(&self) -> &[f64] {
         &self.mean
     }
 
     /// The covariance.
+    ///
+    /// [ref: support]
     pub fn covariance(&self) -> MatRef<'_, f64> {
         self.covariance.as_ref()
     }
 
     /// The dimension.
+    ///
+    /// [ref: support]
     pub fn dim(&self) -> usize {
         self.mean.len()
     }
@@ -75,6 +83,8 @@ impl Gaussian {
     ///
     /// # Errors
     /// W has the wrong width, or W Σ Wᵀ is singular (W rank deficient).
+    ///
+    /// [ref: seed003 eqs. (4-19)-(4-20)]
     pub fn transformed(&self, w: MatRef<'_, f64>) -> Result<Gaussian, ParityError> {
         require_len("transform columns", self.dim(), w.ncols())?;
         let mean = (0..w.nrows()).map(|i| (0..w.ncols()).map(|j| w[(i, j)] * self.mean[j]).sum()).collect();
@@ -89,6 +99,8 @@ impl Gaussian {
     /// # Errors
     /// No components, mismatched dimensions, weights that are negative or do
     /// not sum to 1 within 1e-9.
+    ///
+    /// [ref: seed003 eqs. (4-17)-(4-18); seed003 eq. (5-4); seed003 eq. (C-22)]
     pub fn moment_match(components: &[(f64, Gaussian)]) -> Result<Gaussian, ParityError> {
         let first =
             components.first().ok_or(ParityError::Dimension { what: "mixture components", expected: 1, found: 0 })?;
@@ -121,6 +133,8 @@ fn require_same_dim(a: &Gaussian, b: &Gaussian) -> Result<Vec<f64>, ParityError>
 ///
 /// # Errors
 /// Different dimensions.
+///
+/// [ref: seed003 eq. (A-3-17)]
 pub fn i_divergence(f: &Gaussian, n: &Gaussian) -> Result<f64, ParityError> {
     let delta = require_same_dim(f, n)?;
     let t = f.dim() as f64;
@@ -132,6 +146,8 @@ pub fn i_divergence(f: &Gaussian, n: &Gaussian) -> Result<f64, ParityError> {
 ///
 /// # Errors
 /// Different dimensions.
+///
+/// [ref: seed003 eq. (4-19); seed003 eq. (A-3-18b)]
 pub fn j_divergence(a: &Gaussian, b: &Gaussian) -> Result<f64, ParityError> {
     Ok(i_divergence(a, b)? + i_divergence(b, a)?)
 }
@@ -141,6 +157,8 @@ pub fn j_divergence(a: &Gaussian, b: &Gaussian) -> Result<f64, ParityError> {
 ///
 /// # Errors
 /// Different dimensions.
+///
+/// [ref: seed003 eq. (4-14); seed003 eq. (C-15a)]
 pub fn bhattacharyya(a: &Gaussian, b: &Gaussian) -> Result<f64, ParityError> {
     let delta = require_same_dim(a, b)?;
     let n = a.dim();
@@ -154,6 +172,8 @@ pub fn bhattacharyya(a: &Gaussian, b: &Gaussian) -> Result<f64, ParityError> {
 ///
 /// # Errors
 /// Mismatched sizes or a covariance that is not positive definite.
+///
+/// [ref: seed003 eqs. (A-3-20)-(A-3-22)]
 pub fn mahalanobis(delta: &[f64], covariance: MatRef<'_, f64>) -> Result<f64, ParityError> {
     let g = Gaussian::new(vec![0.0; delta.len()], covariance)?;
     Ok(g.inverse_quadratic(delta))

@@ -26,6 +26,8 @@ impl Perturbation {
     /// # Errors
     /// [`ParityError::Dimension`] naming the matrix, or [`ParityError::InvalidParameter`]
     /// for a negative or non-finite standard deviation.
+    ///
+    /// [ref: seed003 eq. (C-2)]
     pub fn new(
         nominal: &StateSpace,
         del_a: MatRef<'_, f64>,
@@ -54,18 +56,26 @@ impl Perturbation {
     }
 
     /// ΔA.
+    ///
+    /// [ref: support]
     pub fn a(&self) -> MatRef<'_, f64> {
         self.a.as_ref()
     }
     /// ΔB.
+    ///
+    /// [ref: support]
     pub fn b(&self) -> MatRef<'_, f64> {
         self.b.as_ref()
     }
     /// ΔC.
+    ///
+    /// [ref: support]
     pub fn c(&self) -> MatRef<'_, f64> {
         self.c.as_ref()
     }
     /// ΔD.
+    ///
+    /// [ref: support]
     pub fn d(&self) -> MatRef<'_, f64> {
         self.d.as_ref()
     }
@@ -111,6 +121,8 @@ impl Ensemble {
     /// # Errors
     /// No models, a length mismatch, models of different dimensions, or weights
     /// that are negative, non-finite or do not sum to 1 within 1e-9.
+    ///
+    /// [ref: seed003 eq. (4-1)]
     pub fn new(models: Vec<StateSpace>, weights: Vec<f64>) -> Result<Self, ParityError> {
         let first = models.first().ok_or(ParityError::Dimension { what: "ensemble models", expected: 1, found: 0 })?;
         require_len("ensemble weights", models.len(), weights.len())?;
@@ -136,6 +148,8 @@ impl Ensemble {
     ///
     /// # Errors
     /// As [`Ensemble::new`].
+    ///
+    /// [ref: seed003 eq. (C-2b)]
     pub fn uniform(models: Vec<StateSpace>) -> Result<Self, ParityError> {
         let l = models.len().max(1);
         Self::new(models, vec![1.0 / l as f64; l])
@@ -147,6 +161,8 @@ impl Ensemble {
     ///
     /// # Errors
     /// `size` = 0.
+    ///
+    /// [ref: seed003 eq. (C-2a)]
     pub fn perturbed(
         nominal: &StateSpace,
         perturbation: &Perturbation,
@@ -178,6 +194,8 @@ impl Ensemble {
     ///
     /// # Errors
     /// Every model is unstable, or an eigenvalue iteration failed.
+    ///
+    /// [ref: beyond]
     pub fn without_unstable(&self) -> Result<(Ensemble, Vec<usize>), ParityError> {
         let mut kept = Vec::new();
         let mut weights = Vec::new();
@@ -202,16 +220,22 @@ impl Ensemble {
     }
 
     /// The models.
+    ///
+    /// [ref: support]
     pub fn models(&self) -> &[StateSpace] {
         &self.models
     }
 
     /// Their prior probabilities (summing to one).
+    ///
+    /// [ref: support]
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
 
     /// Number of states, controls and outputs (NS, NC, NO).
+    ///
+    /// [ref: support]
     pub fn dims(&self) -> (usize, usize, usize) {
         let m = &self.models[0];
         (m.n_states(), m.n_inputs(), m.n_outputs())

@@ -58,6 +58,8 @@ pub struct MinimumEntropy {
 ///
 /// # Errors
 /// Mismatched sizes, or Gᵀ Ĉ_ℓ G not positive definite for some ℓ.
+///
+/// [ref: seed003 eq. (A-2-32)]
 pub fn average_entropy(covariances: &[(f64, Mat<f64>)], g: MatRef<'_, f64>) -> Result<f64, ParityError> {
     Ok(entropy_and_gradient(covariances, g, false)?.0)
 }
@@ -124,6 +126,8 @@ fn frobenius(m: &Mat<f64>) -> f64 {
 /// # Errors
 /// No covariances, t = 0 or larger than the window, weights not summing to 1,
 /// a singular Gᵀ Ĉ_ℓ G on the path, or no convergence within the budget.
+///
+/// [ref: seed003 eqs. (A-2-31)-(A-2-34)]
 pub fn minimum_entropy_parity(
     covariances: &[(f64, Mat<f64>)],
     t: usize,

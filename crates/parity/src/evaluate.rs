@@ -15,6 +15,8 @@ use fdcert_linsys::faer::Mat;
 ///
 /// # Errors
 /// No checks, an unstable model (named), or Q/R of the wrong size.
+///
+/// [ref: seed003 eqs. (5-9)-(5-11); seed003 eq. (C-13)]
 pub fn residual_lag_covariances(
     checks: &[ParityCheck],
     ensemble: &Ensemble,
@@ -54,6 +56,8 @@ pub struct SeparabilityTable {
 
 impl SeparabilityTable {
     /// Row/column index of a hypothesis.
+    ///
+    /// [ref: support]
     pub fn index(&self, h: Hypothesis) -> Option<usize> {
         self.hypotheses.iter().position(|&x| x == h)
     }
@@ -65,6 +69,8 @@ impl SeparabilityTable {
 /// # Errors
 /// No checks, a bias size per sensor missing or non-finite, an unstable
 /// model, or a singular C_v (dependent checks).
+///
+/// [ref: seed003 Appendix C.2]
 pub fn evaluate(
     checks: &[ParityCheck],
     ensemble: &Ensemble,

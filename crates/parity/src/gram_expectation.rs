@@ -89,6 +89,8 @@ fn factorial(e: u8) -> f64 {
 /// (exact for these polynomials) to 1e-12, against
 /// [`crate::expected_gram_order0`] at p = 0, and against [`crate::estimate_gram`]
 /// within its standard errors on the F-100 model (tests/properties.rs).
+///
+/// [ref: seed003 eq. (4-8); beyond]
 pub fn expected_gram(nominal: &StateSpace, perturbation: &Perturbation, order: usize) -> Result<Mat<f64>, ParityError> {
     let (n, ni, no) = (nominal.n_states(), nominal.n_inputs(), nominal.n_outputs());
     for (what, got, want) in [

@@ -34,6 +34,8 @@ impl KalmanFilter {
     /// # Errors
     /// A gain of the wrong shape or with non-finite entries, or error dynamics
     /// A(I − K C) that are not Schur stable.
+    ///
+    /// [ref: support]
     pub fn new(nominal: &StateSpace, gain: MatRef<'_, f64>) -> Result<Self, ParityError> {
         require_len("Kalman gain rows (states)", nominal.n_states(), gain.nrows())?;
         require_len("Kalman gain columns (outputs)", nominal.n_outputs(), gain.ncols())?;
@@ -50,6 +52,8 @@ impl KalmanFilter {
     ///
     /// # Errors
     /// Those of [`fdcert_linsys::kalman_steady_state_with_noise_input`].
+    ///
+    /// [ref: seed003 Table 5-2]
     pub fn design(
         nominal: &StateSpace,
         process_input: MatRef<'_, f64>,
@@ -68,16 +72,22 @@ impl KalmanFilter {
     }
 
     /// K.
+    ///
+    /// [ref: support]
     pub fn gain(&self) -> MatRef<'_, f64> {
         self.gain.as_ref()
     }
 
     /// The nominal model.
+    ///
+    /// [ref: support]
     pub fn nominal(&self) -> &StateSpace {
         &self.nominal
     }
 
     /// A(I − K C): the dynamics of the estimation error.
+    ///
+    /// [ref: support]
     pub fn error_dynamics(&self) -> Mat<f64> {
         let n = self.nominal.n_states();
         self.nominal.a() * (Mat::<f64>::identity(n, n) - &self.gain * self.nominal.c())
@@ -105,6 +115,8 @@ impl KalmanFilter {
     ///
     /// # Errors
     /// The eigenvalue iteration failed.
+    ///
+    /// [ref: seed003 Table 5-2]
     pub fn continuous_eigenvalues(&self) -> Result<Vec<(f64, f64)>, ParityError> {
         let dt = self.nominal.dt();
         let mut out: Vec<(f64, f64)> =
@@ -167,6 +179,8 @@ impl BasePointError {
     ///
     /// # Errors
     /// A negative or non-finite percentage.
+    ///
+    /// [ref: seed003 eq. (C-17)]
     pub fn draw(
         state: &[f64],
         control: &[f64],
@@ -226,6 +240,8 @@ pub struct ResidualStatistics {
 ///
 /// # Errors
 /// Mismatched sizes, or an unstable truth model (F not Schur stable).
+///
+/// [ref: seed003 eqs. (5-20)-(5-31); seed003 eqs. (C-16)-(C-21)]
 pub fn residual_statistics(
     filter: &KalmanFilter,
     truth: &StateSpace,
@@ -327,6 +343,8 @@ impl SteadyState {
 ///
 /// # Errors
 /// As [`residual_statistics`], with the failing model's index.
+///
+/// [ref: seed003 eq. (C-22)]
 pub fn ensemble_residuals(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
@@ -345,6 +363,8 @@ pub type ModelProgress<'p> = Option<&'p dyn Fn(usize, usize)>;
 ///
 /// # Errors
 /// As [`ensemble_residuals`].
+///
+/// [ref: seed003 eq. (C-22)]
 pub fn ensemble_residuals_observed(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
@@ -403,6 +423,8 @@ fn ensemble_hypotheses(
 ///
 /// # Errors
 /// As [`ensemble_residuals`], or bias sizes not one per sensor.
+///
+/// [ref: seed003 eq. (C-22); seed003 Tables 5-3 to 5-7]
 pub fn kalman_separability(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
@@ -418,6 +440,8 @@ pub fn kalman_separability(
 ///
 /// # Errors
 /// As [`kalman_separability`].
+///
+/// [ref: seed003 eq. (C-22); seed003 Tables 5-3 to 5-7]
 pub fn kalman_separability_observed(
     filter: &KalmanFilter,
     ensemble: &Ensemble,
@@ -473,6 +497,8 @@ fn sensor_bias_hypotheses(
 /// them against a simulation of the plant and the filter); the distances are
 /// those of the Gaussian approximation of d, whose error the table does not
 /// bound (d is a weighted sum of non-central χ² terms).
+///
+/// [ref: seed003 Sec. 5.2.4; seed003 eqs. (5-36)-(5-38)]
 pub fn wssr_separability(
     filter: &KalmanFilter,
     ensemble: &Ensemble,

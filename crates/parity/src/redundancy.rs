@@ -31,6 +31,8 @@ impl ParityCheck {
     ///
     /// # Errors
     /// `z` has the wrong length.
+    ///
+    /// [ref: seed003 eq. (C-12)]
     pub fn residual(&self, z: &[f64]) -> Result<f64, ParityError> {
         require_len("window sample", self.window.len(), z.len())?;
         Ok(self.coefficients.iter().zip(z).map(|(w, x)| w * x).sum())
@@ -40,6 +42,8 @@ impl ParityCheck {
     ///
     /// # Errors
     /// Coefficients that do not fit the window (the fields are public).
+    ///
+    /// [ref: seed003 eq. (C-14a)]
     pub fn bias_sensitivities(&self) -> Result<Vec<f64>, ParityError> {
         self.window.bias_sensitivities(&self.coefficients)
     }
@@ -58,6 +62,8 @@ pub enum GramMethod {
 ///
 /// # Errors
 /// Shape errors from the state-space algebra.
+///
+/// [ref: seed003 eq. (4-7); seed003 eq. (C-3)]
 pub fn augmented_window_matrix(model: &StateSpace, order: usize) -> Result<Mat<f64>, ParityError> {
     Ok(augmented_observability(model.a(), model.b(), model.c(), model.d(), order)?)
 }
@@ -69,6 +75,8 @@ pub fn augmented_window_matrix(model: &StateSpace, order: usize) -> Result<Mat<f
 ///
 /// # Errors
 /// Shape errors.
+///
+/// [ref: seed003 Table 4-2]
 pub fn parity_space(model: &StateSpace, order: usize) -> Result<Mat<f64>, ParityError> {
     let m = augmented_window_matrix(model, order)?;
     left_null_space(m.as_ref(), 1e-10)
@@ -78,6 +86,8 @@ pub fn parity_space(model: &StateSpace, order: usize) -> Result<Mat<f64>, Parity
 ///
 /// # Errors
 /// An unstable model (ACF method), or Q/R of the wrong size.
+///
+/// [ref: seed003 eq. (4-8); seed003 eq. (C-4b); seed003 eq. (C-8)]
 pub fn gram(ensemble: &Ensemble, order: usize, method: GramMethod, noise: &Noise) -> Result<Mat<f64>, ParityError> {
     ensemble.expectation(|m| model_gram(m, order, method, noise))
 }
@@ -87,6 +97,8 @@ pub fn gram(ensemble: &Ensemble, order: usize, method: GramMethod, noise: &Noise
 ///
 /// # Errors
 /// As [`gram`], the model named by index.
+///
+/// [ref: seed003 eqs. (A-2-31)-(A-2-34)]
 pub fn model_grams(
     ensemble: &Ensemble,
     order: usize,
@@ -115,6 +127,8 @@ fn model_gram(model: &StateSpace, order: usize, method: GramMethod, noise: &Nois
 ///
 /// # Errors
 /// Shape errors.
+///
+/// [ref: seed003 eq. (C-2)]
 pub fn expected_gram_order0(nominal: &StateSpace, perturbation: &Perturbation) -> Result<Mat<f64>, ParityError> {
     let n = augmented_window_matrix(nominal, 0)?;
     let mut g = &n * n.transpose();
@@ -144,6 +158,8 @@ pub struct GramEstimate {
 ///
 /// # Errors
 /// `draws` < 2.
+///
+/// [ref: seed003 eq. (4-8); beyond]
 pub fn estimate_gram(
     nominal: &StateSpace,
     perturbation: &Perturbation,
@@ -173,6 +189,8 @@ pub fn estimate_gram(
 ///
 /// # Errors
 /// C₀ not square of the window's length, or t larger than the window.
+///
+/// [ref: seed003 eq. (4-9); seed003 Theorem 2.3]
 pub fn robust_residual(c0: MatRef<'_, f64>, window: &Window, t: usize) -> Result<Vec<ParityCheck>, ParityError> {
     let (values, vectors) = eigen_of_gram(c0, window)?;
     if t > values.len() {
@@ -202,6 +220,8 @@ fn eigen_of_gram(c0: MatRef<'_, f64>, window: &Window) -> Result<(Vec<f64>, Mat<
 ///
 /// # Errors
 /// As [`robust_residual`].
+///
+/// [ref: seed003 eq. (4-9)]
 pub fn gram_eigenvalues(c0: MatRef<'_, f64>, window: &Window) -> Result<Vec<f64>, ParityError> {
     Ok(eigen_of_gram(c0, window)?.0)
 }
@@ -212,6 +232,8 @@ pub fn gram_eigenvalues(c0: MatRef<'_, f64>, window: &Window) -> Result<Vec<f64>
 ///
 /// # Errors
 /// As [`robust_residual`].
+///
+/// [ref: seed003 eq. (A-2-56); seed003 Fig. A-2-3]
 pub fn robust_redundancy_function(c0: MatRef<'_, f64>, window: &Window) -> Result<Vec<f64>, ParityError> {
     let values = gram_eigenvalues(c0, window)?;
     Ok(values
@@ -230,6 +252,8 @@ pub fn robust_redundancy_function(c0: MatRef<'_, f64>, window: &Window) -> Resul
 /// # Errors
 /// C₀ not positive definite ([`ParityError::NotPositiveDefinite`]), a bad
 /// sensor index or a C₀ of the wrong size.
+///
+/// [ref: seed003 eqs. (4-10)-(4-11); seed003 eqs. (C-9)-(C-10)]
 pub fn robust_detection(c0: MatRef<'_, f64>, window: &Window, sensor: usize) -> Result<ParityCheck, ParityError> {
     require_len("C₀ rows", window.len(), c0.nrows())?;
     require_len("C₀ columns", window.len(), c0.ncols())?;
@@ -248,6 +272,8 @@ pub fn robust_detection(c0: MatRef<'_, f64>, window: &Window, sensor: usize) -> 
 /// # Errors
 /// `bias_sizes` not one per sensor, an ACF of the wrong size, or a check with
 /// zero residual variance.
+///
+/// [ref: seed003 eq. (C-11)]
 pub fn signal_to_noise(check: &ParityCheck, acf: MatRef<'_, f64>, bias_sizes: &[f64]) -> Result<Vec<f64>, ParityError> {
     require_len("bias failure magnitudes (one per sensor)", check.window.outputs, bias_sizes.len())?;
     require_len("ACF rows", check.window.len(), acf.nrows())?;
@@ -265,6 +291,8 @@ pub fn signal_to_noise(check: &ParityCheck, acf: MatRef<'_, f64>, bias_sizes: &[
 ///
 /// # Errors
 /// No checks, or checks over different signals.
+///
+/// [ref: seed003 eq. (C-12)]
 pub fn parity_matrix(checks: &[ParityCheck]) -> Result<(Window, Mat<f64>), ParityError> {
     let first = checks.first().ok_or(ParityError::Dimension { what: "parity checks", expected: 1, found: 0 })?;
     let order = checks.iter().map(|c| c.window.order).max().unwrap_or(0);

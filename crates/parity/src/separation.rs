@@ -29,6 +29,8 @@ pub struct MeanSeparation {
 ///
 /// # Errors
 /// Mismatched sizes, C not positive definite, or Δ = 0.
+///
+/// [ref: seed003 eq. (4-21); seed003 Theorem 3.1]
 pub fn mean_separation(covariance: MatRef<'_, f64>, delta: &[f64]) -> Result<MeanSeparation, ParityError> {
     require_len("covariance rows", delta.len(), covariance.nrows())?;
     let l = cholesky("covariance C", covariance)?;
@@ -81,6 +83,8 @@ pub struct CovarianceSeparation {
 ///
 /// # Errors
 /// Mismatched sizes, C_N or C_F not positive definite, t = 0 or t > n.
+///
+/// [ref: seed003 eq. (4-22); seed003 Theorem 3.2]
 pub fn covariance_separation(
     c_normal: MatRef<'_, f64>,
     c_failed: MatRef<'_, f64>,

@@ -23,6 +23,8 @@ impl Noise {
     ///
     /// # Errors
     /// A negative or non-finite variance, named.
+    ///
+    /// [ref: support]
     pub fn diagonal(q: &[f64], r: &[f64]) -> Result<Self, ParityError> {
         for (name, v) in [("Q", q), ("R", r)] {
             for &x in v {
@@ -39,6 +41,8 @@ impl Noise {
     ///
     /// # Errors
     /// Non-square, non-symmetric or non-finite matrices.
+    ///
+    /// [ref: support]
     pub fn new(q: MatRef<'_, f64>, r: MatRef<'_, f64>) -> Result<Self, ParityError> {
         for (what, m) in [("Q", q), ("R", r)] {
             require_len(what, m.nrows(), m.ncols())?;
@@ -55,11 +59,15 @@ impl Noise {
     }
 
     /// Q.
+    ///
+    /// [ref: support]
     pub fn q(&self) -> MatRef<'_, f64> {
         self.q.as_ref()
     }
 
     /// R.
+    ///
+    /// [ref: support]
     pub fn r(&self) -> MatRef<'_, f64> {
         self.r.as_ref()
     }
@@ -79,6 +87,8 @@ impl Noise {
 ///
 /// # Errors
 /// A not Schur stable, or Q/R of the wrong size.
+///
+/// [ref: seed003 eq. (C-6)]
 pub fn signal_lag_covariances(model: &StateSpace, noise: &Noise, max_lag: usize) -> Result<Vec<Mat<f64>>, ParityError> {
     noise.check(model)?;
     let (a, b, c, d) = (model.a(), model.b(), model.c(), model.d());
@@ -114,6 +124,8 @@ pub fn signal_lag_covariances(model: &StateSpace, noise: &Noise, max_lag: usize)
 ///
 /// # Errors
 /// As [`signal_lag_covariances`], or a window over other signals than the model's.
+///
+/// [ref: seed003 eq. (C-7)]
 pub fn window_lag_covariance(
     model: &StateSpace,
     noise: &Noise,
@@ -151,6 +163,8 @@ pub fn window_lag_covariance(
 ///
 /// # Errors
 /// An unstable model is reported with its index ([`ParityError::Model`]).
+///
+/// [ref: seed003 eq. (C-8)]
 pub fn acf(ensemble: &Ensemble, noise: &Noise, window: &Window) -> Result<Mat<f64>, ParityError> {
     ensemble_window_lag_covariance(ensemble, noise, window, 0)
 }
@@ -159,6 +173,8 @@ pub fn acf(ensemble: &Ensemble, noise: &Noise, window: &Window) -> Result<Mat<f6
 ///
 /// # Errors
 /// As [`acf`].
+///
+/// [ref: seed003 eq. (C-7); seed003 eq. (C-8)]
 pub fn ensemble_window_lag_covariance(
     ensemble: &Ensemble,
     noise: &Noise,

@@ -17,26 +17,36 @@ pub struct Window {
 
 impl Window {
     /// The window of order `order` over NO outputs and NC controls.
+    ///
+    /// [ref: seed003 eqs. (4-3)-(4-7)]
     pub fn new(order: usize, outputs: usize, controls: usize) -> Self {
         Window { order, outputs, controls }
     }
 
     /// Its length (p + 1)(NO + NC).
+    ///
+    /// [ref: support]
     pub fn len(&self) -> usize {
         (self.order + 1) * (self.outputs + self.controls)
     }
 
     /// True when the window holds no signal at all.
+    ///
+    /// [ref: support]
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
     /// Index of sensor `j` at sample k − p + `age_from_oldest`.
+    ///
+    /// [ref: support]
     pub fn output_index(&self, age_from_oldest: usize, j: usize) -> usize {
         age_from_oldest * self.outputs + j
     }
 
     /// Index of control `j` at sample k − p + `age_from_oldest`.
+    ///
+    /// [ref: support]
     pub fn control_index(&self, age_from_oldest: usize, j: usize) -> usize {
         (self.order + 1) * self.outputs + age_from_oldest * self.controls + j
     }
@@ -47,6 +57,8 @@ impl Window {
     ///
     /// # Errors
     /// `sensor` >= NO.
+    ///
+    /// [ref: seed003 eq. (C-9)]
     pub fn bias_direction(&self, sensor: usize) -> Result<Vec<f64>, ParityError> {
         if sensor >= self.outputs {
             return Err(ParityError::Dimension {
@@ -67,6 +79,8 @@ impl Window {
     ///
     /// # Errors
     /// `w` has the wrong length.
+    ///
+    /// [ref: seed003 eq. (C-14a)]
     pub fn bias_sensitivities(&self, w: &[f64]) -> Result<Vec<f64>, ParityError> {
         require_len("parity vector", self.len(), w.len())?;
         Ok((0..self.outputs).map(|j| (0..=self.order).map(|age| w[self.output_index(age, j)]).sum()).collect())
@@ -79,6 +93,8 @@ impl Window {
     ///
     /// # Errors
     /// `w` has the wrong length, or `target` is shorter or over other signals.
+    ///
+    /// [ref: support]
     pub fn embed(&self, w: &[f64], target: &Window) -> Result<Vec<f64>, ParityError> {
         require_len("parity vector", self.len(), w.len())?;
         require_len("window outputs", self.outputs, target.outputs)?;

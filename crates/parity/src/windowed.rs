@@ -29,6 +29,8 @@ pub struct WindowedStatistic {
 ///
 /// # Errors
 /// Fewer than max_q + 1 lag covariances, mismatched sizes, or a singular S.
+///
+/// [ref: seed003 eqs. (5-13)-(5-17)]
 pub fn windowed_statistics(
     lag_covariances: &[Mat<f64>],
     failure_mean: &[f64],

@@ -28,6 +28,8 @@ pub struct WssrMoments {
 /// # Errors
 /// N = 0, fewer than N lag covariances, mismatched sizes, a non-symmetric or
 /// non-finite weight.
+///
+/// [ref: seed003 eqs. (5-36)-(5-38)]
 pub fn wssr_moments(
     lags: &[Mat<f64>],
     mean: &[f64],

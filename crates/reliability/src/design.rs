@@ -81,6 +81,8 @@ impl ThresholdDuplex {
     ///
     /// # Errors
     /// `q1`, `q2` outside [0, 1], `n0 = 0` or `n = 0`.
+    ///
+    /// [ref: support]
     pub fn new(q1: f64, q2: f64, n0: u64, n: u64) -> Result<Self, ReliabilityError> {
         FailureTime::geometric(q1, n)?;
         FailureTime::geometric(q2, n)?;
@@ -94,6 +96,8 @@ impl ThresholdDuplex {
     ///
     /// # Errors
     /// A negative or NaN threshold, a non-finite fault.
+    ///
+    /// [ref: seed002 eqs. (22)-(24)]
     pub fn evaluate(&self, h_over_sigma: f64, f_over_sigma: f64) -> Result<ThresholdEvaluation, ReliabilityError> {
         let single = threshold_test(h_over_sigma, f_over_sigma)?;
         let terms = closed_form(self.q1, self.q2, single.p_f, single.p_d, self.n0, self.n)?;
@@ -121,6 +125,8 @@ impl ThresholdDuplex {
     /// # Errors
     /// A non-finite fault, or |f/σ| above [`MAX_OPTIMIZED_FAULT`] (the grid
     /// would have |f/σ|/0.01 points).
+    ///
+    /// [ref: seed002 Sec. 5.3; seed002 Fig. 4]
     pub fn optimize(&self, f_over_sigma: f64) -> Result<Optimum, ReliabilityError> {
         self.evaluate(0.0, f_over_sigma)?;
         if f_over_sigma.abs() > MAX_OPTIMIZED_FAULT {
@@ -145,6 +151,8 @@ impl ThresholdDuplex {
     ///
     /// # Errors
     /// A negative threshold or a non-finite fault.
+    ///
+    /// [ref: seed002 Fig. 5]
     pub fn roc(&self, f_over_sigma: f64, thresholds: &[f64]) -> Result<Vec<RocPoint>, ReliabilityError> {
         thresholds
             .iter()
@@ -181,6 +189,8 @@ pub struct ThresholdMinimum {
 ///
 /// # Errors
 /// Those of `f`.
+///
+/// [ref: seed002 Sec. 5.3]
 pub fn minimize_threshold<E>(
     grid: &[f64],
     values: &[f64],

@@ -24,6 +24,8 @@ impl ExactTerms {
     /// P_S,N, the sum of the three terms (eq. (8)).  The sum of three rounded
     /// probabilities can exceed 1 by an ulp when P_S,N is 1 to working
     /// precision; it is returned as 1 then, the nearer value to the truth.
+    ///
+    /// [ref: seed002 eq. (8)]
     pub fn p_system(&self) -> f64 {
         (self.missed_detection + self.false_alarm + self.detected_or_early).min(1.0)
     }
@@ -42,6 +44,8 @@ pub struct RegroupedTerms {
 
 impl RegroupedTerms {
     /// P_S,N, the sum of the three terms, at most 1 (see [`ExactTerms::p_system`]).
+    ///
+    /// [ref: seed002 eq. (8)]
     pub fn p_system(&self) -> f64 {
         (self.both_fail + self.false_alarm_backup_fails + self.missed_backup_healthy).min(1.0)
     }
@@ -66,6 +70,8 @@ fn same_horizon(primary: &FailureTime, backup: &FailureTime, fdi: &FdiPerformanc
 /// # Accuracy
 /// Each term to a few ulp relative (its summands are positive and computed
 /// without cancellation; tests/reference.rs checks against mpmath at 30 digits).
+///
+/// [ref: seed002 eq. (14)]
 pub fn exact_sum(
     primary: &FailureTime,
     backup: &FailureTime,
@@ -84,6 +90,8 @@ pub fn exact_sum(
 ///
 /// # Errors
 /// [`ReliabilityError::HorizonMismatch`] if the three inputs disagree on N.
+///
+/// [ref: seed002 eq. (16)]
 pub fn regrouped(
     primary: &FailureTime,
     backup: &FailureTime,
@@ -169,6 +177,8 @@ impl GeometricBlock {
 /// let terms = closed_form(q, q, sf.p_f, sf.p_d, 20, 360_000).unwrap();
 /// assert!((terms.p_system() - 4.1e-4).abs() < 0.05e-4);
 /// ```
+///
+/// [ref: seed002 eqs. (22)-(24)]
 pub fn closed_form(q1: f64, q2: f64, p_f: f64, p_d: f64, n0: u64, n: u64) -> Result<ExactTerms, ReliabilityError> {
     let primary = FailureTime::geometric(q1, n)?;
     let backup = FailureTime::geometric(q2, n)?;
@@ -217,6 +227,8 @@ pub struct Approximation {
 ///
 /// # Errors
 /// [`ReliabilityError::HorizonMismatch`] if the inputs disagree on N.
+///
+/// [ref: seed002 eq. (21); seed002 eq. (27)]
 pub fn approximate(
     primary: &FailureTime,
     backup: &FailureTime,
@@ -242,6 +254,8 @@ impl JointFailureTimes {
     /// # Errors
     /// A length that is not a square of at least 4, entries outside [0, 1],
     /// or a sum that differs from 1 by more than 1e-12.
+    ///
+    /// [ref: support]
     pub fn new(joint: Vec<f64>) -> Result<Self, ReliabilityError> {
         let side = (joint.len() as f64).sqrt().round() as usize;
         if side < 2 || side * side != joint.len() {
@@ -256,6 +270,8 @@ impl JointFailureTimes {
     }
 
     /// Independent failure times: the outer product of two marginals.
+    ///
+    /// [ref: support]
     pub fn independent(primary: &FailureTime, backup: &FailureTime) -> Result<Self, ReliabilityError> {
         let n = primary.horizon();
         if backup.horizon() != n {
@@ -284,6 +300,8 @@ impl JointFailureTimes {
 ///
 /// # Errors
 /// [`ReliabilityError::HorizonMismatch`] if the FDI metrics have another N.
+///
+/// [ref: seed002 eq. (A1)]
 pub fn correlated_exact(joint: &JointFailureTimes, fdi: &FdiPerformance) -> Result<ExactTerms, ReliabilityError> {
     let n = joint.n;
     if fdi.horizon() != n {
@@ -300,6 +318,8 @@ pub fn correlated_exact(joint: &JointFailureTimes, fdi: &FdiPerformance) -> Resu
 ///
 /// # Errors
 /// [`ReliabilityError::HorizonMismatch`] if the FDI metrics have another N.
+///
+/// [ref: seed002 eq. (A2)]
 pub fn correlated_regrouped(
     joint: &JointFailureTimes,
     fdi: &FdiPerformance,
@@ -316,12 +336,16 @@ pub fn correlated_regrouped(
 }
 
 /// The single-actuator benchmark of seed 002 Sec. 5.1: q̂ = 1 - (1-q)^N.
+///
+/// [ref: seed002 Sec. 5.1]
 pub fn single_actuator(q: f64, n: u64) -> Result<f64, ReliabilityError> {
     Ok(FailureTime::geometric(q, n)?.fails_within())
 }
 
 /// The triplex benchmark of seed 002 Sec. 5.1, two of three actuators failed:
 /// 3(1 - q̂)q̂² + q̂³, evaluated as q̂²(3 - 2q̂).
+///
+/// [ref: seed002 Sec. 5.1]
 pub fn triplex(q: f64, n: u64) -> Result<f64, ReliabilityError> {
     let q_hat = single_actuator(q, n)?;
     Ok(q_hat * q_hat * (3.0 - 2.0 * q_hat))

@@ -58,6 +58,8 @@ impl FailureTime {
     ///
     /// # Errors
     /// `q` outside [0, 1] or `n = 0`.
+    ///
+    /// [ref: seed002 eq. (3)]
     pub fn geometric(q: f64, n: u64) -> Result<Self, ReliabilityError> {
         Ok(FailureTime::Geometric { q: probability("q", q)?, n: horizon(n)? })
     }
@@ -74,6 +76,8 @@ impl FailureTime {
     /// let t = fdcert_reliability::FailureTime::from_mtbf(1000.0, 0.01, 360_000).unwrap();
     /// assert!((t.per_frame_q().unwrap() / 2.777_777_8e-9 - 1.0).abs() < 1e-7);
     /// ```
+    ///
+    /// [ref: seed002 eq. (3)]
     pub fn from_mtbf(mtbf_hours: f64, dt_seconds: f64, n: u64) -> Result<Self, ReliabilityError> {
         if !(mtbf_hours > 0.0 && mtbf_hours.is_finite()) {
             return Err(ReliabilityError::InvalidParameter {
@@ -96,6 +100,8 @@ impl FailureTime {
     ///
     /// # Errors
     /// `q` outside [0, 1], `beta` not positive and finite, or `n = 0`.
+    ///
+    /// [ref: seed002 Sec. 2.2]
     pub fn discrete_weibull(q: f64, beta: f64, n: u64) -> Result<Self, ReliabilityError> {
         if !(beta > 0.0 && beta.is_finite()) {
             return Err(ReliabilityError::InvalidParameter {
@@ -112,6 +118,8 @@ impl FailureTime {
     /// # Errors
     /// Fewer than two entries, an entry outside [0, 1], or a sum that differs
     /// from 1 by more than 1e-12.
+    ///
+    /// [ref: beyond]
     pub fn from_pmf(pmf: Vec<f64>) -> Result<Self, ReliabilityError> {
         if pmf.len() < 2 {
             return Err(ReliabilityError::InvalidParameter {
@@ -125,6 +133,8 @@ impl FailureTime {
     }
 
     /// The window length N.
+    ///
+    /// [ref: support]
     pub fn horizon(&self) -> u64 {
         match self {
             FailureTime::Geometric { n, .. } | FailureTime::DiscreteWeibull { n, .. } => *n,
@@ -133,6 +143,8 @@ impl FailureTime {
     }
 
     /// The per-frame q of a geometric law, `None` for the others.
+    ///
+    /// [ref: support]
     pub fn per_frame_q(&self) -> Option<f64> {
         match self {
             FailureTime::Geometric { q, .. } => Some(*q),
@@ -155,6 +167,8 @@ impl FailureTime {
     }
 
     /// P[T = k] for k in 1..=N+1 (0 elsewhere), relative accuracy a few ulp.
+    ///
+    /// [ref: support]
     pub fn pmf(&self, k: u64) -> f64 {
         let n = self.horizon();
         if k == 0 || k > n + 1 {
@@ -182,6 +196,8 @@ impl FailureTime {
 
     /// q̂ = P[T <= N], the failure probability over the window (seed 002 eq. (18)),
     /// computed directly (never as 1 - P[T = N+1]).
+    ///
+    /// [ref: seed002 eq. (18)]
     pub fn fails_within(&self) -> f64 {
         match self {
             FailureTime::Pmf { pmf } => compensated_sum(pmf[..pmf.len() - 1].iter().copied()),
@@ -191,6 +207,8 @@ impl FailureTime {
     }
 
     /// P[T = N + 1], the probability of no failure within the window.
+    ///
+    /// [ref: support]
     pub fn survives(&self) -> f64 {
         match self {
             FailureTime::Pmf { pmf } => pmf[pmf.len() - 1],

@@ -28,6 +28,8 @@ pub struct SingleFrame {
 /// let sf = fdcert_reliability::threshold_test(5.03, 3.5).unwrap();
 /// assert!((sf.p_f - 4.9e-7).abs() < 0.05e-7 && (sf.p_d - 0.063).abs() < 1e-3);
 /// ```
+///
+/// [ref: seed002 eqs. (30)-(31)]
 pub fn threshold_test(h_over_sigma: f64, f_over_sigma: f64) -> Result<SingleFrame, ReliabilityError> {
     if h_over_sigma.is_nan() || h_over_sigma < 0.0 {
         return Err(ReliabilityError::InvalidParameter {
@@ -76,6 +78,8 @@ impl FdiPerformance {
     ///
     /// # Errors
     /// P_F or P_D outside [0, 1], `n0 = 0` or `n = 0`.
+    ///
+    /// [ref: seed002 eqs. (4)-(5)]
     pub fn iid(single: SingleFrame, n0: u64, n: u64) -> Result<Self, ReliabilityError> {
         for (name, value) in [("p_f", single.p_f), ("p_d", single.p_d)] {
             if !(0.0..=1.0).contains(&value) {
@@ -94,6 +98,8 @@ impl FdiPerformance {
     ///
     /// # Errors
     /// An empty `missed`, or any value outside [0, 1].
+    ///
+    /// [ref: beyond]
     pub fn tabulated(false_alarm: f64, missed: Vec<f64>) -> Result<Self, ReliabilityError> {
         if !(0.0..=1.0).contains(&false_alarm) {
             return Err(ReliabilityError::InvalidParameter {
@@ -114,6 +120,8 @@ impl FdiPerformance {
     }
 
     /// The window length N.
+    ///
+    /// [ref: support]
     pub fn horizon(&self) -> u64 {
         match self {
             FdiPerformance::Iid { n, .. } => *n,
@@ -123,6 +131,8 @@ impl FdiPerformance {
 
     /// P̂_F = P[T_S <= N | T_1 = N + 1] = 1 - (1 - P_F)^N for IID decisions
     /// (seed 002 eqs. (4), (19)), computed as -expm1(N ln1p(-P_F)).
+    ///
+    /// [ref: seed002 eq. (4); seed002 eq. (19)]
     pub fn false_alarm(&self) -> f64 {
         match self {
             // 0 − expm1: +0 rather than −0 when nothing can happen.
@@ -133,6 +143,8 @@ impl FdiPerformance {
 
     /// 1 − P̂_F = P[T_S > N | T_1 = N + 1], computed directly for IID
     /// decisions as exp(N ln1p(-P_F)) (full relative accuracy when P̂_F is near 1).
+    ///
+    /// [ref: seed002 eq. (4)]
     pub fn no_false_alarm(&self) -> f64 {
         match self {
             FdiPerformance::Iid { single, n, .. } => (*n as f64 * (-single.p_f).ln_1p()).exp(),
@@ -147,6 +159,8 @@ impl FdiPerformance {
     }
 
     /// P[T_S >= k + N0 | T_1 = k] for k = 1..=N (seed 002 eq. (5) for IID decisions).
+    ///
+    /// [ref: seed002 eq. (5)]
     pub fn missed(&self, k: u64) -> f64 {
         match self {
             FdiPerformance::Iid { single, n0, .. } => Self::ln_missed_iid(single, *n0, k).exp(),
@@ -156,6 +170,8 @@ impl FdiPerformance {
 
     /// P[T_S < k + N0 | T_1 = k] = 1 - missed(k) (seed 002 eq. (15)), computed
     /// directly as -expm1(…) for IID decisions.
+    ///
+    /// [ref: seed002 eq. (15)]
     pub fn detected(&self, k: u64) -> f64 {
         match self {
             FdiPerformance::Iid { single, n0, .. } => 0.0 - Self::ln_missed_iid(single, *n0, k).exp_m1(),
@@ -164,6 +180,8 @@ impl FdiPerformance {
     }
 
     /// P̂_D = 1 - P[T_S >= 1 + N0 | T_1 = 1] (seed 002 eq. (20)).
+    ///
+    /// [ref: seed002 eq. (20)]
     pub fn detection(&self) -> f64 {
         self.detected(1)
     }
@@ -171,6 +189,8 @@ impl FdiPerformance {
     /// The largest relative deviation of missed(k) from missed(1) over
     /// k = 1..=N: the validity measure of the approximation (17).  For IID
     /// decisions it is P̂_F, the bound of seed 002 eq. (26).
+    ///
+    /// [ref: seed002 eq. (26)]
     pub fn approximation_deviation(&self) -> f64 {
         match self {
             FdiPerformance::Iid { .. } => self.false_alarm(),

@@ -96,6 +96,8 @@ impl Flight {
     ///
     /// # Errors
     /// A value outside [0, 1] (named), or P[M_N] above q̂1.
+    ///
+    /// [ref: beyond]
     pub fn new(
         primary_fails: f64,
         backup_fails: f64,
@@ -144,6 +146,8 @@ impl Flight {
     /// A law that is not geometric (the chain needs memoryless failure
     /// times: an ageing unit's law depends on the flights behind it), or
     /// inputs with different N.
+    ///
+    /// [ref: beyond]
     pub fn from_window(
         primary: &FailureTime,
         backup: &FailureTime,
@@ -172,6 +176,8 @@ impl Flight {
     ///
     /// # Errors
     /// A value outside [0, 1].
+    ///
+    /// [ref: beyond]
     pub fn with_common_cause(&self, common_cause: f64) -> Result<Self, ReliabilityError> {
         Flight::new(self.primary_fails, self.backup_fails, self.missed_detection, self.false_alarm, common_cause)
             .map(|f| Flight { complements: self.complements, ..f })
@@ -181,6 +187,8 @@ impl Flight {
     /// `by` (P[M_N] held to q̂1, P̂_F to 1): by the monotonicity in the module
     /// doc, the chain at these values bounds the chain at any metrics within
     /// `by` of the given ones.
+    ///
+    /// [ref: beyond]
     pub fn with_metrics_raised(&self, by: f64) -> Flight {
         let false_alarm = (self.false_alarm * (1.0 + by)).min(1.0);
         Flight {
@@ -195,26 +203,36 @@ impl Flight {
     }
 
     /// q̂1 = P[T1 <= N].
+    ///
+    /// [ref: support]
     pub fn primary_fails(&self) -> f64 {
         self.primary_fails
     }
 
     /// q̂2 = P[T2 <= N].
+    ///
+    /// [ref: support]
     pub fn backup_fails(&self) -> f64 {
         self.backup_fails
     }
 
     /// P[M_N].
+    ///
+    /// [ref: support]
     pub fn missed_detection(&self) -> f64 {
         self.missed_detection
     }
 
     /// P̂_F.
+    ///
+    /// [ref: support]
     pub fn false_alarm(&self) -> f64 {
         self.false_alarm
     }
 
     /// P[C <= N] of the common-cause shock.
+    ///
+    /// [ref: support]
     pub fn common_cause(&self) -> f64 {
         self.common_cause
     }
@@ -291,6 +309,8 @@ pub struct IntervalTerms {
 /// // over 100 flights the average is 2.9 times the first flight's.
 /// assert!((interval.average_per_flight / interval.first_flight - 2.894).abs() < 1e-3);
 /// ```
+///
+/// [ref: beyond]
 pub fn latent_interval(flight: &Flight, flights: u64) -> Result<IntervalTerms, ReliabilityError> {
     if flights == 0 || flights > MAX_INSPECTION_FLIGHTS {
         return Err(ReliabilityError::InvalidParameter {

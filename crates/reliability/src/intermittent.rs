@@ -60,6 +60,8 @@ pub struct IntermittentDuplex {
 
 impl IntermittentDuplex {
     /// P_S,N.
+    ///
+    /// [ref: support]
     pub fn p_system(&self) -> f64 {
         self.primary_selected + self.backup_selected
     }
@@ -98,6 +100,8 @@ const DORMANT: usize = 2;
 /// let intermittent = intermittent_duplex(&act, &act, [bursts, Intermittency::PERMANENT], test, 20).unwrap();
 /// assert!(intermittent.p_system() < permanent.p_system());
 /// ```
+///
+/// [ref: seed002 Definition 2; beyond]
 pub fn intermittent_duplex(
     primary: &FailureTime,
     backup: &FailureTime,

@@ -317,7 +317,7 @@ impl Cost {
 const DEFAULT_ACTIVITY_WINDOW: usize = 12;
 
 /// Runs the command.
-pub fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
+pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     let spec: AnalyzeSpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |m: String| input(&a.spec, m);
     let algorithm = match spec.algorithm.as_str() {

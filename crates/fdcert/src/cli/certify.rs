@@ -60,7 +60,7 @@ fn input(path: &Path, e: CertifyError) -> CliError {
 }
 
 /// Runs the command.
-pub fn run(args: &CertifyArgs) -> Result<(), CliError> {
+pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let spec: CertifySpec = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let (problem, at, design) = certification(&spec, &args.spec)?;
     if let Some(file) = &args.open_psa {

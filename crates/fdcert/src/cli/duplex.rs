@@ -114,7 +114,7 @@ fn input(e: ReliabilityError) -> CliError {
 }
 
 /// Runs the analysis and prints it.
-pub fn run(args: &DuplexArgs) -> Result<(), CliError> {
+pub(crate) fn run(args: &DuplexArgs) -> Result<(), CliError> {
     if args.intermittent.is_some() || args.backup_intermittent.is_some() {
         return run_intermittent(args);
     }

@@ -95,7 +95,7 @@ fn flag_error(e: GaussError) -> CliError {
 }
 
 /// Runs the command.
-pub fn run(cmd: &FalseAlarmCommand) -> Result<(), CliError> {
+pub(crate) fn run(cmd: &FalseAlarmCommand) -> Result<(), CliError> {
     match cmd {
         FalseAlarmCommand::Bounds(a) => run_bounds(a),
         FalseAlarmCommand::WorstCase(a) => run_worst_case(a),

@@ -85,7 +85,7 @@ fn wssr_window() -> usize {
 }
 
 /// Runs `fdcert kf …`.
-pub fn run(cmd: &KfCommand) -> Result<(), CliError> {
+pub(crate) fn run(cmd: &KfCommand) -> Result<(), CliError> {
     match cmd {
         KfCommand::Evaluate(a) => run_evaluate(a),
     }

@@ -25,7 +25,7 @@ pub struct MergeArgs {
 }
 
 /// Runs the command.
-pub fn run(a: &MergeArgs) -> Result<(), CliError> {
+pub(crate) fn run(a: &MergeArgs) -> Result<(), CliError> {
     let docs = a
         .parts
         .iter()

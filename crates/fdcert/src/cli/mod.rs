@@ -86,6 +86,8 @@ pub enum CliError {
 }
 
 /// Parses the arguments, runs the command, and maps the outcome to an exit status.
+///
+/// [ref: support]
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,

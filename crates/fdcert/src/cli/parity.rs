@@ -104,7 +104,7 @@ fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
 }
 
 /// Runs `fdcert parity …`.
-pub fn run(cmd: &ParityCommand) -> Result<(), CliError> {
+pub(crate) fn run(cmd: &ParityCommand) -> Result<(), CliError> {
     match cmd {
         ParityCommand::Design(a) => run_design(a),
         ParityCommand::Evaluate(a) => run_evaluate(a),

@@ -55,6 +55,8 @@ impl Drop for Reset {
 /// [`CliError::Input`] with the line the command line tool would print
 /// (without its `fdcert: ` prefix) for bad arguments or input;
 /// [`CliError::Internal`] for a failure the input did not cause.
+///
+/// [ref: support]
 pub fn document(args: &[String], inputs: &[(String, String)]) -> Result<Document, CliError> {
     let cli = Cli::try_parse_from(std::iter::once("fdcert".to_string()).chain(args.iter().cloned()))
         .map_err(|e| CliError::Input(one_line(&e.to_string())))?;

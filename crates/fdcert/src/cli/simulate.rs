@@ -110,7 +110,7 @@ struct SimulateSpec {
 }
 
 /// Runs `fdcert simulate`.
-pub fn run(a: &SpecArgs) -> Result<(), CliError> {
+pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
     let spec: SimulateSpec = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad_p = |e: ParityError| input(path, e);

@@ -53,6 +53,8 @@ impl DisturbanceEntry {
     pub const ALL: [DisturbanceEntry; 3] = [Self::BeforeUncertainty, Self::AfterUncertainty, Self::AtOutput];
 
     /// A short name for tables and spec files.
+    ///
+    /// [ref: support]
     pub fn name(self) -> &'static str {
         match self {
             Self::BeforeUncertainty => "plant input, before the uncertain gain",
@@ -115,6 +117,8 @@ impl AileronExample {
     ///
     /// # Errors
     /// A non-finite parameter, or a negative variance.
+    ///
+    /// [ref: seed001 Sec. V]
     pub fn m(&self, entry: DisturbanceEntry) -> Result<StateSpace, LinsysError> {
         for (name, v) in [
             ("gust_innovation_variance", self.gust_innovation_variance),
@@ -161,6 +165,8 @@ impl AileronExample {
     ///
     /// # Errors
     /// As [`AileronExample::m`], and a bad range.
+    ///
+    /// [ref: seed001 Sec. V]
     pub fn system(&self, entry: DisturbanceEntry) -> Result<UncertainSystem, LinsysError> {
         UncertainSystem::new(self.m(entry)?, &[self.delta_range])
     }

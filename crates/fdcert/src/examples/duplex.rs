@@ -30,6 +30,8 @@ impl DuplexExample {
     ///
     /// # Errors
     /// A non-positive, non-finite or too long window (N below 1 or above 1e15).
+    ///
+    /// [ref: support]
     pub fn frames(&self) -> Result<u64, ReliabilityError> {
         let n = self.hours * 3600.0 * self.rate_hz;
         if !(n.is_finite() && (0.5..=1e15).contains(&n)) {
@@ -44,6 +46,8 @@ impl DuplexExample {
 
     /// Per-frame failure probability of an actuator with the given MTBF:
     /// q = 1 - exp(-Δt/MTBF) (seed 002 Sec. 2.2).
+    ///
+    /// [ref: seed002 eq. (3)]
     pub fn q_of(&self, mtbf_hours: f64) -> f64 {
         -(-1.0 / (self.rate_hz * mtbf_hours * 3600.0)).exp_m1()
     }
@@ -52,6 +56,8 @@ impl DuplexExample {
     ///
     /// # Errors
     /// Parameters out of range (a non-positive MTBF or rate, N0 = 0, …).
+    ///
+    /// [ref: seed002 Sec. 5.1]
     pub fn system(&self) -> Result<ThresholdDuplex, ReliabilityError> {
         for (name, value) in
             [("mtbf_hours", self.mtbf_hours), ("backup_mtbf_hours", self.backup_mtbf_hours), ("rate_hz", self.rate_hz)]
@@ -64,17 +70,23 @@ impl DuplexExample {
     }
 
     /// The single-actuator benchmark q̂ of Sec. 5.1 (primary actuator's MTBF).
+    ///
+    /// [ref: seed002 Sec. 5.1]
     pub fn single_benchmark(&self) -> Result<f64, ReliabilityError> {
         single_actuator(self.q_of(self.mtbf_hours), self.frames()?)
     }
 
     /// The triplex benchmark 3(1 - q̂)q̂² + q̂³ of Sec. 5.1.
+    ///
+    /// [ref: seed002 Sec. 5.1]
     pub fn triplex_benchmark(&self) -> Result<f64, ReliabilityError> {
         triplex(self.q_of(self.mtbf_hours), self.frames()?)
     }
 }
 
 /// `count` evenly spaced values from `lo` to `hi`.
+///
+/// [ref: support]
 pub fn grid(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     let steps = count.max(2) - 1;
     (0..=steps).map(|i| lo + (hi - lo) * i as f64 / steps as f64).collect()
@@ -84,6 +96,8 @@ pub fn grid(lo: f64, hi: f64, count: usize) -> Vec<f64> {
 ///
 /// # Errors
 /// A negative threshold or a non-finite fault.
+///
+/// [ref: seed002 Fig. 3]
 pub fn threshold_sweep(
     system: &ThresholdDuplex,
     f_over_sigma: f64,

@@ -96,6 +96,8 @@ impl F100Model {
     ///
     /// # Panics
     /// Never for the shipped file (a test parses it).
+    ///
+    /// [ref: seed003 Table 4-1]
     pub fn table_4_1() -> Self {
         serde_json::from_str(MODEL_JSON).expect("testdata/f100/model.json parses (tested)")
     }
@@ -104,6 +106,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Never for the shipped data; shape errors otherwise.
+    ///
+    /// [ref: seed003 Table 4-1]
     pub fn system(&self) -> Result<StateSpace, LinsysError> {
         let (a, b, c, d) = self.nominal()?;
         StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), self.dt)
@@ -113,6 +117,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Ragged rows.
+    ///
+    /// [ref: seed003 Table 4-1]
     pub fn nominal(&self) -> Result<Matrices, LinsysError> {
         Ok((
             mat_from_rows("A", &self.a)?,
@@ -126,6 +132,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Ragged rows.
+    ///
+    /// [ref: seed003 Table 4-1]
     pub fn uncertainty(&self) -> Result<Matrices, LinsysError> {
         Ok((
             mat_from_rows("DEL_A", &self.del_a)?,
@@ -141,6 +149,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Never for the shipped data.
+    ///
+    /// [ref: seed003 eq. (C-2)]
     pub fn perturbation(&self) -> Result<Perturbation, ParityError> {
         let (da, db, dc, dd) = self.uncertainty()?;
         Perturbation::new(&self.system()?, da.as_ref(), db.as_ref(), dc.as_ref(), dd.as_ref())
@@ -150,6 +160,8 @@ impl F100Model {
     ///
     /// # Errors
     /// `size` = 0.
+    ///
+    /// [ref: seed003 eq. (C-2)]
     pub fn ensemble(&self, size: usize, seed: u64, true_model: bool) -> Result<Ensemble, ParityError> {
         Ensemble::perturbed(&self.system()?, &self.perturbation()?, size, seed, true_model)
     }
@@ -160,6 +172,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Never for the shipped data.
+    ///
+    /// [ref: seed003 Table 4-4; seed003 Fig. C-2; seed003 Table 5-1]
     pub fn design_options(&self, max_order: usize) -> Result<DesignOptions, ParityError> {
         Ok(DesignOptions {
             max_order,
@@ -176,6 +190,8 @@ impl F100Model {
     ///
     /// # Errors
     /// Never for the shipped data.
+    ///
+    /// [ref: seed003 Fig. C-2]
     pub fn design_noise(&self) -> Result<Noise, ParityError> {
         Noise::diagonal(&self.design_inputs.q, &self.design_inputs.r)
     }
@@ -202,12 +218,16 @@ impl PlaPoint {
     ///
     /// # Panics
     /// Never for the shipped file (a test parses it).
+    ///
+    /// [ref: seed003 Table A-2-1]
     pub fn table_a_2_1() -> Vec<PlaPoint> {
         serde_json::from_str::<PlaFile>(PLA_JSON).expect("testdata/f100/pla.json parses (tested)").points
     }
 
     /// The published parity matrix of Table A-2-2 (rows over [Y(k−2); Y(k−1); Y(k)]).
     /// It has not been reproduced under any reading (docs/papers/seed003.md R21).
+    ///
+    /// [ref: seed003 Table A-2-2]
     pub fn table_a_2_2() -> Vec<Vec<f64>> {
         serde_json::from_str::<PlaFile>(PLA_JSON).expect("testdata/f100/pla.json parses (tested)").table_a_2_2
     }
@@ -216,6 +236,8 @@ impl PlaPoint {
     ///
     /// # Errors
     /// Ragged rows.
+    ///
+    /// [ref: seed003 Appendix A]
     pub fn continuous(&self) -> Result<(Mat<f64>, Mat<f64>), LinsysError> {
         Ok((mat_from_rows("A", &self.a)?, mat_from_rows("C", &self.c)?))
     }
@@ -225,6 +247,8 @@ impl PlaPoint {
     ///
     /// # Errors
     /// A non-positive `dt`.
+    ///
+    /// [ref: seed003 Fig. A-2-3; seed003 Appendix A]
     pub fn discrete(&self, dt: f64) -> Result<StateSpace, LinsysError> {
         let (a, c) = self.continuous()?;
         let ad = expm((&a * dt).as_ref())?;

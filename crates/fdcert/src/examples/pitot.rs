@@ -41,6 +41,8 @@ pub enum Discretization {
 
 impl Discretization {
     /// The name used in outputs.
+    ///
+    /// [ref: support]
     pub fn name(self) -> &'static str {
         match self {
             Self::ZeroOrderHold => "zero-order hold",
@@ -50,6 +52,8 @@ impl Discretization {
 }
 
 /// φ(p_t, p_s) = (V, h): indicated airspeed and pressure altitude.
+///
+/// [ref: seed000 Sec. IV]
 pub fn phi(p_t: f64, p_s: f64) -> [f64; 2] {
     let pd = p_t - p_s;
     let v = pd.signum() * C3 * ((pd / P0 + 1.0).powf(C4) - 1.0).abs().sqrt();
@@ -57,6 +61,8 @@ pub fn phi(p_t: f64, p_s: f64) -> [f64; 2] {
 }
 
 /// The Jacobian Dφ(p_t, p_s), rows (V, h), columns (p_t, p_s), on the branch p_t > p_s.
+///
+/// [ref: seed000 Sec. IV]
 pub fn phi_jacobian(p_t: f64, p_s: f64) -> [[f64; 2]; 2] {
     let x = (p_t - p_s) / P0 + 1.0;
     let inner = x.powf(C4) - 1.0;
@@ -66,6 +72,8 @@ pub fn phi_jacobian(p_t: f64, p_s: f64) -> [[f64; 2]; 2] {
 }
 
 /// The pressures that give airspeed `v` and altitude `h` (φ inverted).
+///
+/// [ref: seed000 Sec. IV]
 pub fn pressures(v: f64, h: f64) -> (f64, f64) {
     let p_s = P0 * (1.0 - h / C1).powf(1.0 / C2);
     let p_d = P0 * ((1.0 + (v / C3).powi(2)).powf(1.0 / C4) - 1.0);
@@ -124,6 +132,8 @@ pub struct PitotModel {
 
 impl PitotModel {
     /// The detector with its input partition: u = inputs 0..2, noise 2..4, faults 4..6.
+    ///
+    /// [ref: seed000 Sec. IV]
     pub fn detector(&self) -> Detector<'_, LtvSystem> {
         Detector {
             system: &self.system,
@@ -138,11 +148,15 @@ impl PitotModel {
 
 impl PitotExample {
     /// The q an MTTF of `hours` gives at this Δt (1000 h: 1.389e-8).
+    ///
+    /// [ref: seed000 Sec. IV]
     pub fn q_from_mttf(&self, hours: f64) -> Result<f64, FaultChainError> {
         Ok(FailureLaw::from_mttf(hours * 3600.0, self.dt)?.per_step().expect("geometric"))
     }
 
     /// The climbing trajectory at step k: (p_t, p_s), with h = h0 + V sin γ · kΔt.
+    ///
+    /// [ref: seed000 Sec. IV]
     pub fn trajectory(&self, k: usize) -> (f64, f64) {
         let h = self.h0 + self.airspeed * self.gamma_deg.to_radians().sin() * k as f64 * self.dt;
         pressures(self.airspeed, h)
@@ -152,6 +166,8 @@ impl PitotExample {
     ///
     /// # Errors
     /// Non-positive Δt, washout or noise variance.
+    ///
+    /// [ref: seed000 eq. (15)]
     pub fn model(&self, horizon: usize) -> Result<PitotModel, LinsysError> {
         for (name, v) in [
             ("dt", self.dt),
@@ -209,6 +225,8 @@ impl PitotExample {
     ///
     /// # Errors
     /// A q outside [0, 1].
+    ///
+    /// [ref: seed000 Sec. IV]
     pub fn components(&self) -> Result<Vec<FaultComponent>, FaultChainError> {
         Ok(vec![
             FaultComponent {
