@@ -8,8 +8,9 @@
 //!   for a capability the papers do not have (intermittent faults, shards,
 //!   Monte Carlo validation …); or `support` for what implements no formula
 //!   (accessors, validation, file formats, numerical kernels such as erfc).
-//! - **Tests.** A test verifies a function when its body, or a helper of its
-//!   file it calls, names the function (a method whose name another public
+//! - **Tests.** A test verifies a function when it can reach it (it is in
+//!   the function's crate, or names that crate or the `fdcert` facade) and
+//!   its body, or a helper of its file it calls, names the function (a method whose name another public
 //!   function shares: the method and its type, where the type may also be
 //!   that of a value the test gets from a function it names).
 //!   Tests are `#[test]` functions, the functions of `proptest!` blocks, and
@@ -54,6 +55,8 @@ const TESTS_SHOWN: usize = 4;
 
 /// One public function and its tag.
 struct PublicFn {
+    /// Its crate (`fdcert_parity`).
+    krate: String,
     /// `fdcert_faultchain::analyze` or `fdcert_linsys::StateSpace::new`.
     display: String,
     /// The type or trait a method belongs to.
@@ -85,6 +88,8 @@ enum Ref {
 struct Test {
     name: String,
     idents: BTreeSet<String>,
+    /// The crate whose tests or docs hold it (`fdcert_parity`).
+    krate: String,
 }
 
 /// `cargo xtask trace [--check]`.
@@ -146,6 +151,7 @@ impl Matrix {
         for krate in CRATES {
             let dir = root.join("crates").join(krate);
             let crate_name = if krate == "fdcert" { "fdcert".to_string() } else { format!("fdcert_{krate}") };
+            let first_test = tests.len();
             for file in rust_files(&dir.join("src"))? {
                 if file.starts_with(dir.join("src").join("bin")) {
                     continue;
@@ -153,7 +159,7 @@ impl Matrix {
                 let ast = parse(&file)?;
                 let rel = relative(root, &file);
                 let module = module_path(&crate_name, &dir.join("src"), &file);
-                public_fns(&ast.items, &module, &rel, &mut functions);
+                public_fns(&ast.items, &crate_name, &module, &rel, &mut functions);
                 public_values(&ast.items, &mut values);
                 doc_examples(&ast.attrs, &ast.items, &rel, &mut tests);
                 unit_tests(&ast.items, &rel, &mut tests);
@@ -162,6 +168,7 @@ impl Matrix {
                 let ast = parse(&file)?;
                 file_tests(&ast.items, &relative(root, &file), &mut tests);
             }
+            tests[first_test..].iter_mut().for_each(|t| t.krate = crate_name.clone());
         }
         let items = reproduction_items(&root.join("xtask").join("src"))?;
         let mut matrix = Matrix { functions, values, tests, items: Vec::new() };
@@ -195,9 +202,15 @@ impl Matrix {
         }
     }
 
-    /// The tests that name `f`.
+    /// The tests that name `f` and can reach it: tests of its crate, or
+    /// tests that name its crate or the facade.
     fn tests_of(&self, f: &PublicFn) -> Vec<&str> {
-        self.tests.iter().filter(|t| self.names(&t.idents, f)).map(|t| t.name.as_str()).collect()
+        self.tests
+            .iter()
+            .filter(|t| t.krate == f.krate || t.idents.contains(&f.krate) || t.idents.contains("fdcert"))
+            .filter(|t| self.names(&t.idents, f))
+            .map(|t| t.name.as_str())
+            .collect()
     }
 
     /// The reproduction items that run `f`.
@@ -273,7 +286,8 @@ impl Matrix {
              of [papers.md](papers.md)) and the equation, table, figure or section it implements; \
              `beyond` marks a capability the papers do not have; `support` marks what implements no \
              formula (accessors, validation, file formats, numerical kernels such as erfc).\n\
-             - **Verified by**: the tests that name the function, in their body or a helper of their \
+             - **Verified by**: the tests that can reach the function (in its crate, or naming that crate \
+             or the `fdcert` facade) and name it, in their body or a helper of their \
              file (a method whose name another public function shares: the method and its type, or a \
              function the test names that returns the type); `doc:` \
              marks a doc example. This is a match by name: it can credit a test that calls another \
@@ -373,7 +387,9 @@ impl Ord for PlaceKey {
 }
 
 fn function_cell(f: &PublicFn) -> String {
-    format!("`{}` ({})", f.display, f.location)
+    // The file without the line, so that an edit elsewhere in it leaves the matrix unchanged.
+    let file = f.location.rsplit_once(':').map_or(f.location.as_str(), |(file, _)| file);
+    format!("`{}` ({file})", f.display)
 }
 
 fn items_cell(items: &[&str]) -> String {
@@ -489,7 +505,7 @@ fn first_sentence(doc: &str) -> String {
     para[..end].replace('|', "\\|")
 }
 
-fn public_fns(items: &[Item], module: &str, file: &str, out: &mut Vec<PublicFn>) {
+fn public_fns(items: &[Item], krate: &str, module: &str, file: &str, out: &mut Vec<PublicFn>) {
     let mut push = |owner: Option<String>, sig: &syn::Signature, attrs: &[Attribute]| {
         let doc = doc_text(attrs);
         let name = sig.ident.to_string();
@@ -506,6 +522,7 @@ fn public_fns(items: &[Item], module: &str, file: &str, out: &mut Vec<PublicFn>)
             None => format!("{module}::{name}"),
         };
         out.push(PublicFn {
+            krate: krate.to_string(),
             display,
             owner,
             name,
@@ -545,7 +562,7 @@ fn public_fns(items: &[Item], module: &str, file: &str, out: &mut Vec<PublicFn>)
         }
     }
     for (module, inner) in nested {
-        public_fns(inner, &module, file, out);
+        public_fns(inner, krate, &module, file, out);
     }
 }
 
@@ -620,7 +637,11 @@ fn doc_examples(inner: &[Attribute], items: &[Item], file: &str, out: &mut Vec<T
     let mut add = |what: String, attrs: &[Attribute]| {
         for (i, code) in doc_code(&doc_text(attrs)).into_iter().enumerate() {
             let suffix = if i == 0 { String::new() } else { format!(" #{}", i + 1) };
-            out.push(Test { name: format!("doc: {file} {what}{suffix}"), idents: words_of(&code) });
+            out.push(Test {
+                name: format!("doc: {file} {what}{suffix}"),
+                idents: words_of(&code),
+                krate: String::new(),
+            });
         }
     };
     add("(module)".into(), inner);
@@ -674,9 +695,17 @@ fn file_tests(items: &[Item], file: &str, out: &mut Vec<Test>) {
     let mut helpers: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     let mut tests: Vec<(String, BTreeSet<String>)> = Vec::new();
     collect_fns(items, &mut helpers, &mut tests);
+    // What the file imports (the crates it tests among them).
+    let mut imports = BTreeSet::new();
+    for item in items {
+        if let Item::Use(u) = item {
+            idents_of(u.to_token_stream(), &mut imports);
+        }
+    }
     for (name, mut idents) in tests {
         close_over(&mut idents, &helpers);
-        out.push(Test { name: format!("{file}::{name}"), idents });
+        idents.extend(imports.iter().cloned());
+        out.push(Test { name: format!("{file}::{name}"), idents, krate: String::new() });
     }
 }
 

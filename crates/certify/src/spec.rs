@@ -8,10 +8,13 @@ use crate::error::CertifyError;
 use crate::problem::{Actuator, Duplex, Problem, Timing};
 use crate::residual::{FaultSignal, ResidualModel};
 use crate::worst_case::Options;
-use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, mat_from_rows};
+use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, descriptor_to_state_space, mat_from_rows};
 use serde::Deserialize;
 
-/// A discrete LTI system x⁺ = A x + B u, y = C x + D u.
+/// A discrete LTI system x⁺ = A x + B u, y = C x + D u, or with `e` the
+/// descriptor system E x⁺ = A x + B u (the form FDITOOLS and
+/// FaultDetectionTools.jl give), converted by
+/// [`fdcert_linsys::descriptor_to_state_space`].
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StateSpaceSpec {
@@ -25,6 +28,25 @@ pub struct StateSpaceSpec {
     pub d: Vec<Vec<f64>>,
     /// Sample time, s.
     pub dt: f64,
+    /// E, rows: a descriptor system (E singular of index one, or invertible).
+    #[serde(default)]
+    pub e: Option<Vec<Vec<f64>>>,
+}
+
+/// `e` with the matrix it names ("A" … "D", as `StateSpace::new` calls them)
+/// written as the spec names it.
+fn spec_names(e: LinsysError, names: [&'static str; 4]) -> LinsysError {
+    let named = |what: &'static str| ["A", "B", "C", "D"].iter().position(|m| *m == what).map_or(what, |i| names[i]);
+    match e {
+        LinsysError::DimensionMismatch { what, expected, found } => {
+            LinsysError::DimensionMismatch { what: named(what), expected, found }
+        }
+        LinsysError::NotSquare { what, rows, cols } => LinsysError::NotSquare { what: named(what), rows, cols },
+        LinsysError::NonFinite { what, row, col, value } => {
+            LinsysError::NonFinite { what: named(what), row, col, value }
+        }
+        e => e,
+    }
 }
 
 impl StateSpaceSpec {
@@ -38,7 +60,8 @@ impl StateSpaceSpec {
         self.build_named(["system.a", "system.b", "system.c", "system.d"])
     }
 
-    /// The system, its matrices named as given in errors (e.g. `residual.a`).
+    /// The system, its matrices named as given in errors (e.g. `residual.a`;
+    /// E is named `E`).
     ///
     /// # Errors
     /// As [`StateSpaceSpec::build`].
@@ -51,7 +74,14 @@ impl StateSpaceSpec {
             mat_from_rows(names[2], &self.c)?,
             mat_from_rows(names[3], &self.d)?,
         );
-        StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), self.dt)
+        match &self.e {
+            None => StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), self.dt),
+            Some(e) => {
+                let e = mat_from_rows("E", e)?;
+                descriptor_to_state_space(a.as_ref(), e.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), self.dt)
+            }
+        }
+        .map_err(|e| spec_names(e, names))
     }
 
     /// The spec of a system (for writing example files).
@@ -61,7 +91,7 @@ impl StateSpaceSpec {
         let rows = |m: fdcert_linsys::faer::MatRef<'_, f64>| -> Vec<Vec<f64>> {
             (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
         };
-        StateSpaceSpec { a: rows(sys.a()), b: rows(sys.b()), c: rows(sys.c()), d: rows(sys.d()), dt: sys.dt() }
+        StateSpaceSpec { a: rows(sys.a()), b: rows(sys.b()), c: rows(sys.c()), d: rows(sys.d()), dt: sys.dt(), e: None }
     }
 }
 

@@ -300,3 +300,43 @@ fn sprts_may_start_before_the_trigger() {
     let (_, s) = run(50);
     assert_eq!(s, llr(&samples));
 }
+
+#[test]
+fn counters_and_statistics_restart_from_zero_on_reset() {
+    // ε = 1, +2 per exceedance, −1 per quiet step: 2, 4, 3, then −1 without a floor.
+    let mut c = UpDownCounter::new(1.0, 2.0, 1.0, 3.0, None).unwrap();
+    for (r, want) in [(5.0, 2.0), (-5.0, 4.0), (0.0, 3.0)] {
+        c.step(r);
+        assert_eq!(c.count(), want);
+    }
+    c.reset();
+    assert_eq!(c.count(), 0.0);
+    c.step(0.0);
+    assert_eq!(c.count(), -1.0);
+    let mut floored = UpDownCounter::new(1.0, 2.0, 1.0, 3.0, Some(0.0)).unwrap();
+    floored.step(0.0);
+    assert_eq!(floored.count(), 0.0);
+
+    // A reset SPRT or WSSR trigger continues as a fresh one would.
+    let cov = mat![[1.0, 0.2], [0.2, 2.0]];
+    let samples = [[0.5, -1.0], [1.5, 0.3], [-0.2, 0.8]];
+    let fresh_sprt = || Sprt::new(vec![0, 1], &[1.0, 0.0], &[0.0, 1.0], cov.as_ref(), (4.0, -4.0)).unwrap();
+    let fresh_wssr = || WssrTrigger::new(vec![0, 1], cov.as_ref(), 0.8, 50.0).unwrap();
+    let (mut sprt, mut wssr) = (fresh_sprt(), fresh_wssr());
+    for v in &samples {
+        sprt.step(v).unwrap();
+        wssr.step(v).unwrap();
+    }
+    assert!(sprt.statistic() != 0.0 && wssr.statistic() > 0.0);
+    sprt.reset();
+    wssr.reset();
+    assert_eq!((sprt.statistic(), wssr.statistic()), (0.0, 0.0));
+    let (mut s2, mut w2) = (fresh_sprt(), fresh_wssr());
+    for v in &samples[..2] {
+        sprt.step(v).unwrap();
+        wssr.step(v).unwrap();
+        s2.step(v).unwrap();
+        w2.step(v).unwrap();
+    }
+    assert_eq!((sprt.statistic(), wssr.statistic()), (s2.statistic(), w2.statistic()));
+}

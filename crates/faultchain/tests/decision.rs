@@ -321,3 +321,23 @@ fn a_counter_on_a_correlated_residual_and_bad_rules_are_refused() {
         assert!(matches!(e, FaultChainError::InvalidParameter { name: n, .. } if n == name), "{rule:?}: {e}");
     }
 }
+
+#[test]
+fn rules_are_checked_described_and_sized_by_their_counter() {
+    // Persistence: the run of exceedances 0..=m; up-down: the count 0..=cap.
+    assert_eq!(DecisionRule::Persistence { m: 3 }.states(), Some(4));
+    assert_eq!(DecisionRule::UpDown { up: 2, down: 1, trip: 4, cap: 6 }.states(), Some(7));
+    assert_eq!(DecisionRule::WindowedLikelihoodRatio { window: 5 }.states(), None);
+    assert!(DecisionRule::Persistence { m: 3 }.describe().starts_with("3 consecutive"));
+    assert!(DecisionRule::WindowedLikelihoodRatio { window: 5 }.describe().contains("last 5 residuals"));
+    for bad in [
+        DecisionRule::Persistence { m: 0 },
+        DecisionRule::UpDown { up: 0, down: 1, trip: 1, cap: 1 },
+        DecisionRule::UpDown { up: 1, down: 1, trip: 3, cap: 2 },
+        DecisionRule::WindowedLikelihoodRatio { window: 0 },
+    ] {
+        let e = bad.check().unwrap_err();
+        assert!(matches!(e, FaultChainError::InvalidParameter { name, .. } if name.starts_with("decision.")), "{e}");
+    }
+    assert!(DecisionRule::UpDown { up: 2, down: 1, trip: 4, cap: 6 }.check().is_ok());
+}

@@ -169,3 +169,16 @@ fn merge_refuses_what_does_not_tile_one_analysis() {
         Err(FaultChainError::Unsupported(_))
     ));
 }
+
+#[test]
+fn a_shard_knows_its_place_and_signals_their_width() {
+    use fdcert_faultchain::{FaultSignal, Shard};
+    let s = Shard::new(2, 5).unwrap();
+    assert_eq!((s.index(), s.count()), (2, 5));
+    assert!(Shard::new(5, 5).is_err() && Shard::new(0, 0).is_err());
+    let bias = FaultSignal::Bias(vec![1.0, -2.0]);
+    let ramp = FaultSignal::Ramp(vec![0.5]);
+    let held = FaultSignal::Samples(vec![vec![1.0, 0.0, 3.0], vec![2.0, 0.0, 3.0]]);
+    assert_eq!((bias.dim(), ramp.dim(), held.dim()), (2, 1, 3));
+    assert!(bias.is_constant() && !ramp.is_constant() && !held.is_constant());
+}

@@ -238,3 +238,30 @@ fn certify_writes_an_open_psa_fault_tree() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("--open-psa /nonexistent/dir/x.xml"), "{err}");
 }
+
+#[test]
+fn a_descriptor_residual_certifies_as_its_state_space_form() {
+    // examples/certify_descriptor.toml is certify_ar1.toml with an algebraic state added.
+    let (desc, plain) = (
+        json(&["certify", &example("certify_descriptor.toml"), "--json"]),
+        json(&["certify", &example("certify_ar1.toml"), "--json"]),
+    );
+    for key in ["p_system", "threshold"] {
+        let (a, b) = (desc[key].as_f64().unwrap(), plain[key].as_f64().unwrap());
+        assert!((a / b - 1.0).abs() <= 1e-12, "{key}: descriptor {a} vs state space {b}");
+    }
+    for metric in ["false_alarm", "missed_detection"] {
+        assert_eq!(desc[metric]["kind"], plain[metric]["kind"], "{metric}");
+    }
+    // A descriptor system with no state-space form is refused in one line naming why.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = std::fs::read_to_string(example("certify_descriptor.toml")).unwrap();
+    let impulsive = spec.replace("a = [[0.9, 0.0], [1.0, -1.0]]", "a = [[0.9, 1.0], [1.0, 0.0]]");
+    assert_ne!(impulsive, spec);
+    let path = dir.path().join("impulsive.toml");
+    std::fs::write(&path, impulsive).unwrap();
+    let out = fdcert(&["certify", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not of index one") && err.lines().count() == 1, "{err}");
+}

@@ -337,6 +337,39 @@ fn analyze_combines_a_plant_and_a_filter() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("the plant has 3 inputs"));
 }
 
+#[test]
+fn analyze_takes_a_descriptor_plant_with_the_same_metrics() {
+    // The plant of plant_filter.toml with an algebraic state z = x added (E singular, index one).
+    let spec = std::fs::read_to_string(example("plant_filter.toml")).unwrap();
+    let descriptor = spec
+        .replace("[model.plant]\na = [[0.9]]\nb = [[1.0, 0.2, 0.5]]\nc = [[1.0]]", "[model.plant]\na = [[0.9, 0.0], [1.0, -1.0]]\ne = [[1.0, 0.0], [0.0, 0.0]]\nb = [[1.0, 0.2, 0.5], [0.0, 0.0, 0.0]]\nc = [[0.0, 1.0]]")
+        .replace("x0 = [0.0, 0.0]", "x0 = [0.0, 0.0, 0.0]");
+    assert_ne!(descriptor, spec);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("descriptor.toml");
+    std::fs::write(&path, &descriptor).unwrap();
+    let run = |p: &str| -> serde_json::Value {
+        let out = fdcert(&["analyze", p, "--json"]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let (plain, desc) = (run(&example("plant_filter.toml")), run(path.to_str().unwrap()));
+    for metric in ["p_tn", "p_fp", "p_fn", "p_tp"] {
+        let (a, b) =
+            (plain["thresholds"][0][metric].as_array().unwrap(), desc["thresholds"][0][metric].as_array().unwrap());
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1e-300) + 1e-300, "{metric}: {x} vs {y}");
+        }
+    }
+    // A nonzero initial state has no meaning in the state-space form's coordinates.
+    std::fs::write(&path, descriptor.replace("x0 = [0.0, 0.0, 0.0]", "x0 = [1.0, 0.0, 0.0]")).unwrap();
+    let out = fdcert(&["analyze", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("descriptor system"));
+}
+
 fn repo(path: &str) -> String {
     format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
 }
@@ -570,7 +603,13 @@ fn help_gives_the_spec_schema_with_every_key_of_the_examples() {
     for (command, examples) in [
         (
             vec!["certify"],
-            vec!["certify_iid.toml", "certify_ar1.toml", "certify_aileron_duplex.toml", "guide_actuator.toml"],
+            vec![
+                "certify_iid.toml",
+                "certify_ar1.toml",
+                "certify_descriptor.toml",
+                "certify_aileron_duplex.toml",
+                "guide_actuator.toml",
+            ],
         ),
         (vec!["analyze"], vec!["pitot.toml", "plant_filter.toml", "guide_actuator_analyze.toml", "intermittent.toml"]),
         (vec!["false-alarm", "worst-case"], vec!["aileron.toml"]),

@@ -50,6 +50,8 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
     let certify_iid = example("certify_iid.toml");
     let mut certify_ar1 = example("certify_ar1.toml");
     certify_ar1["timing"]["hours"] = Value::Float(0.01);
+    let mut certify_descriptor = example("certify_descriptor.toml");
+    certify_descriptor["timing"]["hours"] = Value::Float(0.01);
     let mut certify_aileron = example("certify_aileron_duplex.toml");
     certify_aileron["timing"]["hours"] = Value::Float(0.01);
     certify_aileron["analysis"]["grid_points"] = Value::Integer(11);
@@ -71,6 +73,7 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
         ("f100_simulate", vec!["simulate"], sim),
         ("certify_iid", vec!["certify"], certify_iid),
         ("certify_ar1", vec!["certify"], certify_ar1),
+        ("certify_descriptor", vec!["certify"], certify_descriptor),
         ("certify_aileron", vec!["certify"], certify_aileron),
     ]
 }

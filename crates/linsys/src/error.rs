@@ -24,6 +24,16 @@ pub enum LinsysError {
         /// Its columns.
         cols: usize,
     },
+    /// A descriptor system E x⁺ = A x + B u whose algebraic part does not
+    /// determine its algebraic states: not of index one.
+    #[error(
+        "the descriptor system is not of index one: its algebraic part A₂₂ is singular (reciprocal condition \
+         {rcond:e}), so it has impulsive modes or is not regular and has no state-space form"
+    )]
+    NotIndexOne {
+        /// The reciprocal condition number of A₂₂.
+        rcond: f64,
+    },
     /// A matrix has a NaN or infinite entry.
     #[error("{what}[{row}, {col}] = {value} is not finite")]
     NonFinite {

@@ -6,6 +6,7 @@
 //! |---|---|---|
 //! | LTI systems, named signal groups, interconnection | [`StateSpace`] (`series`, `parallel`, `feedback`, `append`, `select_inputs`) | 000 eq. (11) |
 //! | LTV systems, simulation, moments | [`LtvSystem`], [`PiecewiseSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
+//! | descriptor systems E x⁺ = A x + B u (FDITOOLS, FaultDetectionTools.jl) | [`descriptor_to_state_space`] (E invertible, or singular of index one) | beyond |
 //! | continuous → discrete | [`expm`], [`c2d_zoh`], [`van_loan`] | 000 Sec. IV |
 //! | Lyapunov | [`dlyap`], [`lyapunov_residual`] | 001 eq. (6), 003 (A-2-45)-(A-2-47) |
 //! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
@@ -20,6 +21,7 @@
 //! steady-state solves and ill-posed loops are typed [`LinsysError`]s.
 
 mod box_extremes;
+mod descriptor;
 mod discretize;
 mod error;
 mod lft;
@@ -33,6 +35,7 @@ mod statespace;
 mod uncertain;
 mod window;
 
+pub use descriptor::{DESCRIPTOR_RANK_TOL, descriptor_to_state_space};
 pub use discretize::{c2d_zoh, expm, van_loan};
 pub use error::LinsysError;
 pub use faer;

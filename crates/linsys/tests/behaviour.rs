@@ -144,3 +144,81 @@ fn marginal_systems_are_not_stable() {
     let a = mat![[1.0 - 1e-9]];
     assert!(fdcert_linsys::dlyap(a.as_ref(), mat![[1.0]].as_ref()).is_ok());
 }
+
+/// An input sequence with every entry different (m × T).
+fn inputs(m: usize, t: usize) -> Mat<f64> {
+    Mat::from_fn(m, t, |i, k| ((3 * k + 7 * i) % 11) as f64 / 5.0 - 1.0)
+}
+
+#[test]
+fn parallel_outputs_are_the_sum_and_selected_outputs_are_the_rows() {
+    let p = plant();
+    let other = StateSpace::new(
+        mat![[0.5]].as_ref(),
+        mat![[1.0, -2.0]].as_ref(),
+        mat![[0.4]].as_ref(),
+        mat![[0.0, 1.0]].as_ref(),
+        0.05,
+    )
+    .unwrap();
+    let u = inputs(2, 25);
+    let sum = simulate(&p.parallel(&other).unwrap(), &[0.0; 3], u.as_ref()).unwrap();
+    let (y1, y2) = (simulate(&p, &[0.0; 2], u.as_ref()).unwrap(), simulate(&other, &[0.0], u.as_ref()).unwrap());
+    for k in 0..25 {
+        assert!((sum.outputs[(0, k)] - y1.outputs[(0, k)] - y2.outputs[(0, k)]).abs() < 1e-13);
+    }
+    let mismatched_dt = StateSpace::gain(mat![[1.0, 1.0]].as_ref(), 0.1).unwrap();
+    assert!(p.parallel(&mismatched_dt).is_err());
+
+    let two = StateSpace::new(
+        p.a(),
+        p.b(),
+        mat![[1.0, -1.0], [0.2, 0.6]].as_ref(),
+        mat![[0.3, 0.0], [0.0, -0.4]].as_ref(),
+        0.05,
+    )
+    .unwrap()
+    .with_outputs(&[("y", 1), ("z", 1)])
+    .unwrap();
+    assert_eq!(two.output_groups().iter().map(|g| g.name.as_str()).collect::<Vec<_>>(), ["y", "z"]);
+    let z = two.select_outputs(&["z"]).unwrap();
+    assert_eq!(z.n_outputs(), 1);
+    let (both, only_z) = (
+        simulate(&two, &[0.0; 2], inputs(2, 10).as_ref()).unwrap(),
+        simulate(&z, &[0.0; 2], inputs(2, 10).as_ref()).unwrap(),
+    );
+    for k in 0..10 {
+        assert_eq!(only_z.outputs[(0, k)], both.outputs[(1, k)]);
+    }
+    assert!(two.select_outputs(&["w"]).is_err());
+}
+
+#[test]
+fn the_windowed_output_is_the_weighted_sum_of_past_outputs() {
+    use fdcert_linsys::{Dynamics, windowed_output_step};
+    let p = plant();
+    let weights = [0.5, -1.0, 0.25];
+    let [a, b, c, d] = windowed_output_step(p.step(0).unwrap(), 0, &weights).unwrap();
+    let w = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), p.dt()).unwrap();
+    assert_eq!((w.n_states(), Dynamics::n_outputs(&w)), (4, 1));
+    let u = inputs(2, 30);
+    let (y, s) = (simulate(&p, &[0.0; 2], u.as_ref()).unwrap(), simulate(&w, &[0.0; 4], u.as_ref()).unwrap());
+    for k in 0..30 {
+        let want: f64 = (0..3).filter(|&i| i <= k).map(|i| weights[i] * y.outputs[(0, k - i)]).sum();
+        assert!((s.outputs[(0, k)] - want).abs() < 1e-13, "k = {k}");
+    }
+    assert!(windowed_output_step(p.step(0).unwrap(), 1, &weights).is_err());
+    assert!(windowed_output_step(p.step(0).unwrap(), 0, &[]).is_err());
+}
+
+#[test]
+fn rows_become_matrices_and_stability_is_the_spectral_radius() {
+    use fdcert_linsys::{mat_from_rows, require_schur_stable};
+    let a = mat_from_rows("A", &[vec![0.5, 0.3], vec![0.0, -0.8]]).unwrap();
+    assert_eq!((a.nrows(), a.ncols(), a[(0, 1)], a[(1, 1)]), (2, 2, 0.3, -0.8));
+    assert!(mat_from_rows("A", &[vec![1.0], vec![1.0, 2.0]]).is_err());
+    // Triangular: the spectral radius is the largest |diagonal entry|.
+    assert!((require_schur_stable("A", a.as_ref()).unwrap() - 0.8).abs() < 1e-12);
+    let unstable = mat_from_rows("A", &[vec![0.5, 1.0], vec![0.0, 1.2]]).unwrap();
+    assert!(require_schur_stable("A", unstable.as_ref()).is_err());
+}

@@ -260,3 +260,26 @@ fn bad_inputs_are_named() {
         ReliabilityError::NotMemoryless { what: "backup" }
     );
 }
+
+#[test]
+fn the_approximations_validity_measure_bounds_the_deviation_of_the_missed_detection() {
+    // IID decisions: the deviation of missed(k) from missed(1) over the window
+    // is at most P̂_F (seed 002 eq. (26)), which is what the function returns.
+    let iid = FdiPerformance::iid(SingleFrame { p_f: 1e-4, p_d: 0.3 }, 5, 2000).unwrap();
+    assert_eq!(iid.horizon(), 2000);
+    let first = iid.missed(1);
+    let deviation = (1..=2000).map(|k| ((iid.missed(k) - first) / first).abs()).fold(0.0, f64::max);
+    assert!(deviation > 0.0 && deviation <= iid.approximation_deviation());
+    assert_eq!(iid.approximation_deviation(), iid.false_alarm());
+    // Tabulated metrics: the deviation itself, here |0.12 − 0.1| / 0.1.
+    let table = FdiPerformance::tabulated(1e-3, vec![0.1, 0.12, 0.09]).unwrap();
+    assert_eq!(table.horizon(), 3);
+    assert!((table.approximation_deviation() - 0.2).abs() < 1e-12);
+}
+
+#[test]
+fn a_flight_keeps_the_probabilities_it_was_given() {
+    let f = Flight::new(1e-3, 2e-3, 4e-4, 1e-5, 3e-7).unwrap();
+    assert_eq!((f.primary_fails(), f.backup_fails(), f.common_cause()), (1e-3, 2e-3, 3e-7));
+    assert!(Flight::new(1e-3, 2e-3, 2e-3, 1e-5, 0.0).is_err(), "P[M_N] above q̂1");
+}

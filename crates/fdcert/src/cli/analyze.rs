@@ -10,8 +10,8 @@ use fdcert_faultchain::{
     PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_intermittent,
     analyze_rule, analyze_shard, combined_system, simulate_metrics_observed,
 };
-use fdcert_linsys::PiecewiseSystem;
 use fdcert_linsys::faer::Mat;
+use fdcert_linsys::{Dynamics, PiecewiseSystem};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::PathBuf;
@@ -474,6 +474,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     let ((result, simulation), dt, discretization) = match &spec.model {
         ModelSpec::Lti { system, known, noise, fault, x0, known_input } => {
             let sys = system.build().map_err(|e| bad(e.to_string()))?;
+            let x0 = initial_state(&[system], x0, sys.n_states()).map_err(bad)?;
             let u = Mat::from_fn(known[1].saturating_sub(known[0]), spec.horizon + 1, |i, _| {
                 known_input.get(i).copied().unwrap_or(0.0)
             });
@@ -482,7 +483,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 known: known[0]..known[1],
                 noise: noise[0]..noise[1],
                 fault: fault[0]..fault[1],
-                x0: x0.clone(),
+                x0,
                 known_input: u,
             };
             let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
@@ -511,13 +512,16 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             }
             let dt = pieces[0].1.dt();
             let sys = PiecewiseSystem::new(pieces).map_err(|e| bad(format!("segments: {e}")))?;
+            let specs: Vec<&StateSpaceSpec> =
+                [plant, filter].into_iter().chain(segments.iter().flat_map(|s| [&s.plant, &s.filter])).collect();
+            let x0 = initial_state(&specs, x0, sys.n_states()).map_err(bad)?;
             let u = Mat::from_fn(*known, spec.horizon + 1, |i, _| known_input.get(i).copied().unwrap_or(0.0));
             let det = Detector {
                 system: &sys,
                 known: 0..*known,
                 noise: *known..known + noise,
                 fault: known + noise..known + noise + fault,
-                x0: x0.clone(),
+                x0,
                 known_input: u,
             };
             let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
@@ -894,4 +898,19 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
     };
     fig.write(dir, "metrics").map_err(out)?;
     Ok(())
+}
+
+/// E[x_0] as the spec gives it; zeros when a system is a descriptor system
+/// (with `e`), whose state-space form has other states: only x_0 = 0 carries over.
+fn initial_state(systems: &[&StateSpaceSpec], x0: &[f64], states: usize) -> Result<Vec<f64>, String> {
+    if systems.iter().all(|s| s.e.is_none()) {
+        return Ok(x0.to_vec());
+    }
+    match x0.iter().find(|v| **v != 0.0) {
+        Some(v) => Err(format!(
+            "model.x0 has {v}: with a descriptor system (e given) the state starts at 0, as its state-space form \
+             has other states"
+        )),
+        None => Ok(vec![0.0; states]),
+    }
 }

@@ -8,6 +8,8 @@ SPEC (TOML, or JSON with a .json extension; start from examples/certify_ar1.toml
   title = \"…\"                     optional
   [residual]                      x⁺ = A x + B [w; f], r = C x + D [w; f]: a, b, c, d (arrays of rows), dt
                                   inputs: unit white noise channels, the fault channel last; dt = 1/rate_hz
+                                  optional e (rows): the descriptor system E x⁺ = A x + B u of FDITOOLS or
+                                  FaultDetectionTools.jl, E invertible or singular of index one (docs/import.md)
   [uncertainty] ranges            optional: [lower, upper] per real parameter δ; the first inputs and
                                   outputs of the residual model are the Δ channels
   [analysis]                      optional: grid_points (101), refine (true), envelope_tol (1e-6)
@@ -47,6 +49,8 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
                                   [[model.segments]] from = k, plant, filter: another plant and filter from
                                   step k on (a time-varying model, analysed by superposition)
           kind = \"lti\"            system {a, b, c, d, dt} with known, noise, fault = [start, end), x0
+                                  every system: optional e (rows): the descriptor system E x⁺ = A x + B u of FDITOOLS or
+                                  FaultDetectionTools.jl, E invertible or singular of index one (docs/import.md)
           kind = \"pitot\"          the pitot-static probe of Wheeler et al. Sec. IV: washout, optional dt,
                                   airspeed, gamma_deg, h0, noise_variance, discretization";
 
@@ -56,6 +60,8 @@ SPEC (TOML or JSON; start from examples/aileron.toml):
   title, threshold (T of |r_k| > T), frames (N)
   [system] a, b, c, d, dt         the interconnection M: first inputs and outputs are the uncertainty
                                   channels, other inputs unit white noise, the last output the residual
+                                  optional e (rows): the descriptor system E x⁺ = A x + B u of FDITOOLS or
+                                  FaultDetectionTools.jl, E invertible or singular of index one (docs/import.md)
   [uncertainty] ranges            [lower, upper] per real parameter
   [analysis]                      optional: grid_points (101), refine (true), envelope_tol (1e-6)";
 

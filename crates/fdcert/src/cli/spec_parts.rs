@@ -34,7 +34,7 @@ pub(super) enum ModelSpec {
     F100,
     /// A user model x⁺ = A x + B u, y = C x + D u with optional element standard deviations.
     Lti {
-        system: StateSpaceSpec,
+        system: Box<StateSpaceSpec>,
         #[serde(default)]
         uncertainty: Option<MatricesSpec>,
     },
