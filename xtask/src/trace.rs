@@ -170,16 +170,13 @@ impl Matrix {
             }
             tests[first_test..].iter_mut().for_each(|t| t.krate = crate_name.clone());
         }
-        let items = reproduction_items(&root.join("xtask").join("src"))?;
-        let mut matrix = Matrix { functions, values, tests, items: Vec::new() };
+        let mut items = reproduction_items(&root.join("xtask").join("src"))?;
+        let mut matrix = Matrix { functions, values, tests: Vec::new(), items: Vec::new() };
         // A value a test gets from a function it names has that function's
         // return type: `exact_sum(…).p_system()` names `ExactTerms::p_system`.
-        let mut tests = std::mem::take(&mut matrix.tests);
         tests.iter_mut().for_each(|t| matrix.add_returned_types(&mut t.idents));
-        let mut items = items;
         items.iter_mut().for_each(|(_, ids)| matrix.add_returned_types(ids));
-        matrix.tests = tests;
-        matrix.items = items;
+        (matrix.tests, matrix.items) = (tests, items);
         Ok(matrix)
     }
 

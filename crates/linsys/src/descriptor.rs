@@ -23,6 +23,7 @@
 //! is the case r = n.
 
 use crate::error::LinsysError;
+use crate::matrix::check;
 use crate::statespace::{StateSpace, invert_checked};
 use faer::{Mat, MatRef};
 
@@ -72,16 +73,7 @@ pub fn descriptor_to_state_space(
 ) -> Result<StateSpace, LinsysError> {
     let checked = StateSpace::new(a, b, c, d, dt)?;
     let n = checked.n_states();
-    if e.nrows() != n || e.ncols() != n {
-        return Err(LinsysError::DimensionMismatch { what: "E", expected: (n, n), found: (e.nrows(), e.ncols()) });
-    }
-    for j in 0..n {
-        for i in 0..n {
-            if !e[(i, j)].is_finite() {
-                return Err(LinsysError::NonFinite { what: "E", row: i, col: j, value: e[(i, j)] });
-            }
-        }
-    }
+    check("E", e, n, n)?;
     if n == 0 {
         return Ok(checked);
     }
