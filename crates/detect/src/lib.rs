@@ -10,7 +10,8 @@
 //! | SPRT, Wald thresholds and average sample numbers | [`Sprt`], [`wald_thresholds`] | 003 eq. (5-19) |
 //! | windowed ML/LLR statistic | [`WindowedLlr`], [`window_covariance`] | 003 eqs. (5-1)-(5-11) |
 //! | two-level trigger → verify/isolate logic | [`TwoLevel`], [`PairTest`], [`FdiEvent`] | 003 Sec. 5.1.3, Fig. 5-2 |
-//! | accommodation estimator | [`SensorEstimator`] | 003 eqs. (B-3)-(B-6) |
+//! | accommodation: estimator per sensor, the bank | [`SensorEstimator`], [`AccommodationBank`] | 003 eqs. (B-3)-(B-6), (B-9) |
+//! | the FDI loop of SIMULATE, accommodation switched by isolation | [`run_fdi`], [`FdiRun`] | 003 Sec. 5.1.3, App. B |
 //! | simulation (SIMULATE) | [`simulate`], [`Simulation`], [`InputModel`], [`BiasFailure`], [`Trace`] | 003 eqs. (C-23)-(C-26) |
 //! | Monte Carlo with Wilson / Clopper–Pearson intervals | [`estimate_probability`], [`Proportion`], [`sample_mean`], [`trial_rng`] | all |
 //!
@@ -41,6 +42,7 @@
 
 mod accommodation;
 mod error;
+mod fdi_run;
 mod linalg;
 mod llr;
 mod monte_carlo;
@@ -50,8 +52,9 @@ mod threshold;
 mod two_level;
 mod wssr;
 
-pub use accommodation::SensorEstimator;
+pub use accommodation::{AccommodationBank, SensorEstimator};
 pub use error::DetectError;
+pub use fdi_run::{FdiRun, run_fdi};
 pub use llr::{WindowedLlr, window_covariance};
 pub use monte_carlo::{Proportion, SampleMean, estimate_probability, sample_mean, trial_rng};
 pub use simulate::{BiasFailure, InputModel, Simulation, Trace, simulate};

@@ -63,8 +63,11 @@ pub struct Simulation {
 pub struct Trace {
     /// t_k = k Δt.
     pub time: Vec<f64>,
-    /// δy(k).
+    /// δy(k) as measured: with sensor noise and bias failures.
     pub outputs: Vec<Vec<f64>>,
+    /// δy(k) of the truth model alone, C δx + D δu: what the sensors would
+    /// read without noise and failures (the reference of an accommodated estimate).
+    pub true_outputs: Vec<Vec<f64>>,
     /// δu(k).
     pub controls: Vec<Vec<f64>>,
     /// v_i(k) of each parity check (eq. (C-26)); the window before k = 0 is at rest (zeros).
@@ -121,18 +124,21 @@ pub fn simulate(sim: &Simulation, checks: &[ParityCheck], filter: Option<&Kalman
     let (mut xhat, mut u_prev) = (vec![0.0; n], vec![0.0; nc]);
     let mut history_y: Vec<Vec<f64>> = vec![vec![0.0; no]; max_order];
     let mut history_u: Vec<Vec<f64>> = vec![vec![0.0; nc]; max_order];
-    let mut trace =
-        Trace { time: Vec::new(), outputs: Vec::new(), controls: Vec::new(), parity: Vec::new(), kalman: Vec::new() };
+    let mut trace = Trace {
+        time: Vec::new(),
+        outputs: Vec::new(),
+        true_outputs: Vec::new(),
+        controls: Vec::new(),
+        parity: Vec::new(),
+        kalman: Vec::new(),
+    };
     let (a, b, c, d) = (m.a(), m.b(), m.c(), m.d());
     for k in 0..=steps {
         let t = k as f64 * dt;
-        let mut y: Vec<f64> = (0..no)
-            .map(|i| {
-                (0..n).map(|j| c[(i, j)] * x[j]).sum::<f64>()
-                    + (0..nc).map(|j| d[(i, j)] * u[j]).sum::<f64>()
-                    + sd_v[i] * normal()
-            })
+        let truth: Vec<f64> = (0..no)
+            .map(|i| (0..n).map(|j| c[(i, j)] * x[j]).sum::<f64>() + (0..nc).map(|j| d[(i, j)] * u[j]).sum::<f64>())
             .collect();
+        let mut y: Vec<f64> = truth.iter().zip(&sd_v).map(|(y0, sd)| y0 + sd * normal()).collect();
         for f in &sim.failures {
             if t + 1e-12 >= f.time {
                 y[f.sensor] += f.size;
@@ -176,6 +182,7 @@ pub fn simulate(sim: &Simulation, checks: &[ParityCheck], filter: Option<&Kalman
         }
         trace.time.push(t);
         trace.outputs.push(y);
+        trace.true_outputs.push(truth);
         trace.controls.push(u.clone());
         trace.parity.push(parity);
         if history_y.len() > max_order {

@@ -263,7 +263,7 @@ fn open_loop_accommodation_reproduces_a_lost_sensor() {
             est.declare_failed();
         }
         let fed = if k >= 5 { [y[0], y[1], 1e3] } else { y };
-        let yhat = est.step(&fed).unwrap();
+        let yhat = est.step(&fed, &[]).unwrap();
         assert!((yhat - y[2]).abs() < 1e-9, "k = {k}: {yhat} vs {}", y[2]);
         x = [0.9 * x[0] + 0.1 * x[1], 0.7 * x[1]];
     }
