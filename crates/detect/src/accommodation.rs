@@ -12,6 +12,7 @@
 use crate::error::{DetectError, invalid, require_len};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::faer::linalg::solvers::Solve;
+use fdcert_linsys::{LinsysError, require_schur_stable};
 use fdcert_parity::{ArPredictor, ArmaModel, ParityCheck};
 use std::collections::VecDeque;
 
@@ -178,6 +179,34 @@ impl SensorEstimator {
         self.failed
     }
 
+    /// The spectral radius of the open-loop recursion of eq. (B-6),
+    /// ŷ_i(k) = Σ ω_j ŷ_i(k−j) + (terms in the other signals): the largest |z| with z^p = Σ_j ω_j z^{p−j} (the
+    /// companion matrix of ω; 0 for p = 0).  At 1 or above the open-loop
+    /// estimate's error grows once the sensor is declared failed; the report
+    /// does not discuss this, and a relation chosen for robustness alone
+    /// (Table 5-8's MISO ARMA models, say) need not be stable.
+    ///
+    /// # Errors
+    /// A failed eigenvalue iteration.
+    ///
+    /// [ref: beyond]
+    pub fn open_loop_spectral_radius(&self) -> Result<f64, DetectError> {
+        let p = self.omega.len();
+        let companion = Mat::from_fn(p, p, |r, c| {
+            if r == 0 {
+                self.omega[c]
+            } else if r == c + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        match require_schur_stable("open-loop estimator's AR part", companion.as_ref()) {
+            Ok(rho) | Err(LinsysError::NotStable { spectral_radius: rho, .. }) => Ok(rho),
+            Err(e) => Err(e.into()),
+        }
+    }
+
     /// Feeds y(k) (all sensors; y_i is ignored once failed) and u(k), and
     /// returns ŷ_i(k): ȳ_i(k) = Σ ω_j ŷ_i(k−j) + Σ_{l≠i} Σ_j μ_lj y_l(k−j) +
     /// Σ_c Σ_j ν_cj u_c(k−j) (eq. (B-5)), then ŷ_i = ȳ_i + K (y_i − ȳ_i) in
@@ -288,6 +317,13 @@ impl AccommodationBank {
         })?;
         e.declare_failed();
         Ok(())
+    }
+
+    /// The estimators, estimator i for sensor i.
+    ///
+    /// [ref: support]
+    pub fn estimators(&self) -> &[SensorEstimator] {
+        &self.estimators
     }
 
     /// The sensors declared failed, in increasing order.

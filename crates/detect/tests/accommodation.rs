@@ -112,6 +112,21 @@ fn the_closed_loop_blends_measurement_and_relation() {
     assert!(matches!(SensorEstimator::new(&relation(1), 0, 1.5), Err(DetectError::InvalidParameter { .. })));
 }
 
+/// The open-loop recursion's spectral radius by hand: none for p = 0, 0.5
+/// for ω = (0.5), and 2 for ω = (2.5, −1) (roots of z² − 2.5z + 1 are 2 and 0.5).
+#[test]
+fn the_open_loop_spectral_radius_is_the_ar_parts_largest_root() {
+    assert_eq!(SensorEstimator::new(&relation(1), 2, 0.5).unwrap().open_loop_spectral_radius().unwrap(), 0.0);
+    // y1(k) − 0.5 y1(k−1) − y2(k) = 0 and y1(k) − 2.5 y1(k−1) + y1(k−2) − y2(k) = 0 over two sensors.
+    let one = ParityCheck { window: Window::new(1, 2, 0), coefficients: vec![-0.5, 0.0, 1.0, -1.0], metric: 0.0 };
+    let rho = SensorEstimator::new(&one, 0, 0.5).unwrap().open_loop_spectral_radius().unwrap();
+    assert!((rho - 0.5).abs() < 1e-12, "{rho}");
+    let two =
+        ParityCheck { window: Window::new(2, 2, 0), coefficients: vec![1.0, 0.0, -2.5, 0.0, 1.0, -1.0], metric: 0.0 };
+    let rho = SensorEstimator::new(&two, 0, 0.5).unwrap().open_loop_spectral_radius().unwrap();
+    assert!((rho - 2.0).abs() < 1e-12, "{rho}");
+}
+
 /// Two failed sensors whose relations involve each other at the current
 /// sample: the bank solves (I − M) ŷ_F = c and recovers both true outputs;
 /// the healthy ones (K = 1) read their measurements.  One relation for
@@ -140,6 +155,8 @@ fn the_bank_recovers_two_coupled_failed_sensors() {
         }
     }
     assert_eq!(bank.failed(), vec![0, 1]);
+    let flags: Vec<bool> = bank.estimators().iter().map(SensorEstimator::is_failed).collect();
+    assert_eq!(flags, [true, true, false, false]);
     let mut same =
         AccommodationBank::new(vec![estimator(1, 0), estimator(1, 1), estimator(1, 2), estimator(2, 3)]).unwrap();
     same.declare_failed(0).unwrap();

@@ -504,6 +504,58 @@ fn simulate_example_isolates_sensor_1_and_is_reproducible() {
     assert_eq!(doc["time"].as_array().unwrap().len(), 101);
 }
 
+/// The example's accommodation bank (Appendix B): the JSON's errors are its
+/// estimates minus the noise- and failure-free outputs; the N1 measurement
+/// carries the 5e-3 bias from 1.0 s; after the isolation the open-loop
+/// estimate of N1 is nearer the truth than the failed measurement (RMS
+/// 6.2e-4 against 5e-3 when this was written); the text shows the table.
+#[test]
+fn simulate_accommodates_the_isolated_sensor() {
+    let out = fdcert(&["simulate", &repo("examples/f100_simulate.toml"), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = |key: &str, v: &serde_json::Value| -> Vec<Vec<f64>> {
+        v[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect())
+            .collect()
+    };
+    let acc = &doc["accommodation"];
+    assert_eq!(acc["blend"].as_f64(), Some(0.5));
+    let (estimates, errors) = (rows("estimates", acc), rows("errors", acc));
+    let (measured, truth) = (rows("outputs", &doc), rows("true_outputs", &doc));
+    let time: Vec<f64> = doc["time"].as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
+    assert_eq!(estimates.len(), time.len());
+    for k in 0..time.len() {
+        for i in 0..5 {
+            assert!((errors[k][i] - (estimates[k][i] - truth[k][i])).abs() < 1e-15);
+        }
+        let bias = if time[k] >= 1.0 - 1e-9 { 5e-3 } else { 0.0 };
+        assert!((measured[k][0] - truth[k][0] - bias).abs() < 1e-12, "k = {k}");
+    }
+    let isolated =
+        doc["events"].as_array().unwrap().iter().find(|e| e["event"] == "isolated").unwrap()["time"].as_f64().unwrap();
+    let after: Vec<f64> = (0..time.len()).filter(|&k| time[k] >= isolated - 1e-9).map(|k| errors[k][0]).collect();
+    let rms = (after.iter().map(|e| e * e).sum::<f64>() / after.len() as f64).sqrt();
+    assert!(rms < 0.25 * 5e-3, "N1 estimate after the isolation: RMS {rms}");
+    let text = fdcert(&["simulate", &repo("examples/f100_simulate.toml")]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("accommodation (Appendix B, blend K = 0.5"), "{text}");
+    assert!(text.lines().any(|l| l.trim_start().starts_with("1 ") && l.ends_with("(isolated)")), "{text}");
+    // Accommodation is switched by the logic's isolations: without [logic] it is refused.
+    let mut spec: toml::Value =
+        toml::from_str(&std::fs::read_to_string(repo("examples/f100_simulate.toml")).unwrap()).unwrap();
+    spec.as_table_mut().unwrap().remove("logic");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("no_logic.toml");
+    std::fs::write(&path, toml::to_string(&spec).unwrap()).unwrap();
+    let out = fdcert(&["simulate", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("accommodation needs [logic]"));
+}
+
 #[test]
 fn kf_and_simulate_bad_specs_exit_2_with_one_line() {
     let dir = tempfile::tempdir().unwrap();
@@ -521,6 +573,22 @@ fn kf_and_simulate_bad_specs_exit_2_with_one_line() {
         (&sim, "simulate", "sensor = 1\n", "sensor = 0\n", "failures[0].sensor = 0"),
         (&sim, "simulate", "tau = 0.02\n", "tau = -0.02\n", "τ"),
         (&sim, "simulate", "duration = 2.0", "duration = -1.0", "duration"),
+        (&sim, "simulate", "blend = 0.5", "blend = 1.5", "blending gain K"),
+        (
+            &sim,
+            "simulate",
+            "relations = { kind = \"checks\" }",
+            "relations = { kind = \"checks\", checks = [1, 2, 3, 4, 9] }",
+            "accommodation.relations.checks[4] = 9",
+        ),
+        (
+            &sim,
+            "simulate",
+            "relations = { kind = \"checks\" }",
+            "relations = { kind = \"ar-predictor\", order = 2 }",
+            "for models without controls",
+        ),
+        (&sim, "simulate", "[logic]\n", "[accommodation_logic]\n", "unknown field `accommodation_logic`"),
     ] {
         assert!(base.contains(from), "{from}");
         let path = dir.path().join(format!("{command}.toml"));

@@ -98,4 +98,8 @@ SPEC (TOML or JSON; start from examples/f100_simulate.toml):
   [[checks]] order, coefficients  optional kalman_gain
   [logic]                         optional: tau, wssr_threshold, sprt_threshold or sprt_error, bias_sizes,
                                   covariance or design_ensemble with noise, diagonal_isolation,
-                                  sprt_lookback (the SPRTs start this many samples before the trigger; 0)";
+                                  sprt_lookback (the SPRTs start this many samples before the trigger; 0)
+  [accommodation]                 optional, needs [logic]: blend (K of eq. (B-4), in [0, 1]) and relations =
+                                  { kind = \"checks\", checks = [..] } (1-based, one per sensor; check j for sensor j),
+                                  { kind = \"miso-arma\", order, design_ensemble } (Table 5-8), or
+                                  { kind = \"ar-predictor\", order, design_ensemble } (eq. (B-9); no controls)";

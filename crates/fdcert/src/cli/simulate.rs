@@ -1,18 +1,21 @@
 //! `fdcert simulate SPEC`: seed 003's program SIMULATE — the linear plant
 //! with white or first-order-Markov controls, sensor noise, a perturbed truth
 //! model and bias failures; parity and Kalman-filter residuals; the two-level
-//! WSSR/SPRT logic on the parity residuals.
+//! WSSR/SPRT logic on the parity residuals, and the accommodation bank of
+//! Appendix B switched by its isolations.
 
 use super::CliError;
 use super::spec_parts::{CheckSpec, ModelSpec, SpecArgs, given_checks, input, model_of, out_dir, print_json, rows_of};
 use crate::figure::write_csv;
 use fdcert_detect::{
-    BiasFailure, DetectError, FdiEvent, InputModel, SensorChecks, Simulation, TwoLevel, age_weight, simulate,
-    wald_thresholds,
+    AccommodationBank, BiasFailure, DetectError, FdiEvent, FdiRun, InputModel, SensorChecks, SensorEstimator,
+    Simulation, Trace, TwoLevel, age_weight, run_fdi, simulate, wald_thresholds,
 };
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::mat_from_rows;
-use fdcert_parity::{Ensemble, KalmanFilter, Noise, ParityCheck, ParityError, Window, acf};
+use fdcert_parity::{
+    Ensemble, KalmanFilter, Noise, ParityCheck, ParityError, Perturbation, Window, acf, miso_arma, robust_ar_predictor,
+};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -87,6 +90,45 @@ struct NoiseDiagonal {
     r: Vec<f64>,
 }
 
+/// The accommodation bank of Appendix B: one estimator per sensor.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AccommodationSpec {
+    /// K of eq. (B-4).
+    blend: f64,
+    #[serde(default)]
+    relations: RelationsSpec,
+}
+
+/// Where each sensor's relation comes from.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum RelationsSpec {
+    /// `checks[j]` (1-based into [[checks]]) for sensor j; check j for sensor j by default.
+    Checks {
+        #[serde(default)]
+        checks: Option<Vec<usize>>,
+    },
+    /// The robust MISO ARMA model of each sensor (Table 5-8) of this order.
+    MisoArma {
+        order: usize,
+        #[serde(default)]
+        design_ensemble: Option<DesignEnsembleSpec>,
+    },
+    /// Row j of the robust AR predictor (B-9)-(B-18) of this order: models without controls.
+    ArPredictor {
+        order: usize,
+        #[serde(default)]
+        design_ensemble: Option<DesignEnsembleSpec>,
+    },
+}
+
+impl Default for RelationsSpec {
+    fn default() -> Self {
+        RelationsSpec::Checks { checks: None }
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SimulateSpec {
@@ -107,6 +149,8 @@ struct SimulateSpec {
     kalman_gain: Option<Vec<Vec<f64>>>,
     #[serde(default)]
     logic: Option<LogicSpec>,
+    #[serde(default)]
+    accommodation: Option<AccommodationSpec>,
 }
 
 /// Runs `fdcert simulate`.
@@ -168,17 +212,30 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         duration: spec.duration,
         seed: spec.seed,
     };
-    let trace = simulate(&sim, &checks, filter.as_ref()).map_err(bad_d)?;
-    let mut events = Vec::new();
-    let (mut wssr, mut sprt) = (Vec::new(), Vec::new());
-    if let Some(logic) = &spec.logic {
-        let mut two = build_logic(path, logic, &checks, &nominal, perturbation.as_ref())?;
-        for v in &trace.parity {
-            events.extend(two.step(v).map_err(bad_d)?);
-            wssr.push(two.trigger_statistics());
-            sprt.push(two.sprt_statistics());
+    let mut bank = match &spec.accommodation {
+        None => None,
+        Some(acc) => {
+            if spec.logic.is_none() {
+                return Err(input(path, "accommodation needs [logic]: its isolations switch the estimators"));
+            }
+            Some(build_bank(path, acc, &checks, &nominal, perturbation.as_ref())?)
         }
-    }
+    };
+    let trace = simulate(&sim, &checks, filter.as_ref()).map_err(bad_d)?;
+    let run = match &spec.logic {
+        Some(logic) => {
+            let mut two = build_logic(path, logic, &checks, &nominal, perturbation.as_ref())?;
+            run_fdi(&trace, &mut two, bank.as_mut()).map_err(bad_d)?
+        }
+        None => FdiRun {
+            events: Vec::new(),
+            trigger_statistics: Vec::new(),
+            sprt_statistics: Vec::new(),
+            estimates: Vec::new(),
+        },
+    };
+    let errors = run.estimate_errors(&trace).map_err(bad_d)?;
+    let (events, wssr, sprt) = (&run.events, &run.trigger_statistics, &run.sprt_statistics);
     let dt = nominal.dt();
     let describe = |e: &FdiEvent| match e {
         FdiEvent::Triggered { step, trigger } => {
@@ -200,6 +257,8 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
                 }
                 row.extend(wssr.get(k).into_iter().flatten());
                 row.extend(sprt.get(k).into_iter().flatten());
+                row.extend(run.estimates.get(k).into_iter().flatten());
+                row.extend(errors.get(k).into_iter().flatten());
                 row
             })
             .collect();
@@ -208,6 +267,8 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         header.extend((1..=trace.kalman.first().map_or(0, Vec::len)).map(|i| format!("kf_{i}")));
         header.extend((1..=wssr.first().map_or(0, Vec::len)).map(|i| format!("wssr_{i}")));
         header.extend((1..=sprt.first().map_or(0, Vec::len)).map(|i| format!("sprt_{i}")));
+        header.extend((1..=run.estimates.first().map_or(0, Vec::len)).map(|i| format!("estimate_{i}")));
+        header.extend((1..=errors.first().map_or(0, Vec::len)).map(|i| format!("estimate_error_{i}")));
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         write_csv(&dir.join("trace.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?;
     }
@@ -218,11 +279,20 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
             "truth": {"perturbed": spec.truth.perturbed, "seed": spec.truth.seed},
             "events": events.iter().map(describe).collect::<Vec<_>>(),
             "time": trace.time,
+            "outputs": trace.outputs,
+            "true_outputs": trace.true_outputs,
+            "controls": trace.controls,
             "parity": trace.parity,
             "kalman": trace.kalman,
             "wssr": wssr,
             "sprt": sprt,
             "truth_a": rows_of(sim.truth.a()),
+            "accommodation": spec.accommodation.as_ref().map(|acc| json!({
+                "blend": acc.blend,
+                "relations": relations_label(&acc.relations),
+                "estimates": run.estimates,
+                "errors": errors,
+            })),
         }));
     }
     if !spec.title.is_empty() {
@@ -239,7 +309,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
             println!("  {:>8}  decision of the WSSR/SPRT logic", "time, s");
         }
     }
-    for e in &events {
+    for e in events {
         let (step, what) = match e {
             FdiEvent::Triggered { step, trigger } => {
                 (step, format!("triggered: WSSR trigger {} fired, the SPRTs start", trigger + 1))
@@ -253,7 +323,174 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         };
         println!("  {:>8.2}  {what}", *step as f64 * dt);
     }
+    if let (Some(acc), Some(bank)) = (&spec.accommodation, &bank) {
+        print_accommodation(acc, bank, &trace, &run, &errors).map_err(bad_d)?;
+    }
     Ok(())
+}
+
+fn relations_label(r: &RelationsSpec) -> String {
+    match r {
+        RelationsSpec::Checks { checks: None } => "checks: check j for sensor j".into(),
+        RelationsSpec::Checks { checks: Some(c) } => {
+            format!("checks: {}", c.iter().map(usize::to_string).collect::<Vec<_>>().join(", "))
+        }
+        RelationsSpec::MisoArma { order, .. } => format!("robust MISO ARMA models of order {order}"),
+        RelationsSpec::ArPredictor { order, .. } => format!("robust AR predictor of order {order}"),
+    }
+}
+
+/// RMS of each sensor's estimate error before and after the first
+/// isolation, beside the measurement's own error after it.
+fn print_accommodation(
+    acc: &AccommodationSpec,
+    bank: &AccommodationBank,
+    trace: &Trace,
+    run: &FdiRun,
+    errors: &[Vec<f64>],
+) -> Result<(), DetectError> {
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+        match n {
+            0 => "—".to_string(),
+            _ if s == 0.0 => "0".to_string(),
+            _ => format!("{:.3e}", (s / n as f64).sqrt()),
+        }
+    };
+    let isolated: Vec<(usize, usize)> = run
+        .events
+        .iter()
+        .filter_map(|e| match e {
+            FdiEvent::Isolated { step, sensor } => Some((*sensor - 1, *step)),
+            _ => None,
+        })
+        .collect();
+    let split = isolated.first().map_or(errors.len(), |&(_, k)| k);
+    println!(
+        "accommodation (Appendix B, blend K = {}, {}): RMS error (model units) against the outputs without noise and failures,",
+        acc.blend,
+        relations_label(&acc.relations)
+    );
+    match isolated.first() {
+        Some(&(sensor, k)) => println!(
+            "before and after the isolation of sensor {} at {:.2} s (from then on its estimate is open loop)",
+            sensor + 1,
+            trace.time[k]
+        ),
+        None => println!("over the whole run (nothing was isolated: every estimate stayed closed loop)"),
+    }
+    println!(
+        "  {:>6}  {:>15}  {:>15}  {:>18}  {:>11}",
+        "sensor", "estimate before", "estimate after", "measurement after", "open-loop ρ"
+    );
+    let mut unstable = Vec::new();
+    for (i, estimator) in bank.estimators().iter().enumerate() {
+        let rho = estimator.open_loop_spectral_radius()?;
+        if rho >= 1.0 {
+            unstable.push((i + 1).to_string());
+        }
+        let before = rms(&mut errors[..split].iter().map(|e| e[i]));
+        let after = rms(&mut errors[split..].iter().map(|e| e[i]));
+        let measured = rms(&mut (split..errors.len()).map(|k| trace.outputs[k][i] - trace.true_outputs[k][i]));
+        let mark = if isolated.iter().any(|&(s, _)| s == i) { "  (isolated)" } else { "" };
+        let rho_cell = if rho == 0.0 { "0".to_string() } else { format!("{rho:.6}") };
+        println!("  {:>6}  {before:>15}  {after:>15}  {measured:>18}  {rho_cell:>11}{mark}", i + 1);
+    }
+    if !unstable.is_empty() {
+        println!(
+            "open-loop ρ >= 1 for sensor {}: the relation's AR part is unstable, so that estimate drifts once the sensor is isolated",
+            unstable.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// The design ensemble of `de` drawn from the model's uncertainty, or the nominal model alone.
+fn design_ensemble(
+    path: &std::path::Path,
+    de: Option<&DesignEnsembleSpec>,
+    nominal: &fdcert_linsys::StateSpace,
+    perturbation: Option<&Perturbation>,
+) -> Result<Ensemble, CliError> {
+    let bad_p = |e: ParityError| input(path, e);
+    match (de, perturbation) {
+        (Some(de), Some(p)) => Ensemble::perturbed(nominal, p, de.size, de.seed, false).map_err(bad_p),
+        _ => Ensemble::uniform(vec![nominal.clone()]).map_err(bad_p),
+    }
+}
+
+fn build_bank(
+    path: &std::path::Path,
+    acc: &AccommodationSpec,
+    checks: &[ParityCheck],
+    nominal: &fdcert_linsys::StateSpace,
+    perturbation: Option<&Perturbation>,
+) -> Result<AccommodationBank, CliError> {
+    let bad_p = |e: ParityError| input(path, e);
+    let bad_d = |e: DetectError| input(path, format!("accommodation: {e}"));
+    let sensors = nominal.n_outputs();
+    if let RelationsSpec::MisoArma { order, .. } | RelationsSpec::ArPredictor { order, .. } = &acc.relations {
+        if *order > fdcert_parity::MAX_ORDER {
+            return Err(input(
+                path,
+                format!("accommodation.relations.order = {order}: at most {}", fdcert_parity::MAX_ORDER),
+            ));
+        }
+    }
+    let estimators: Vec<SensorEstimator> = match &acc.relations {
+        RelationsSpec::Checks { checks: chosen } => {
+            let chosen: Vec<usize> = chosen.clone().unwrap_or_else(|| (1..=sensors).collect());
+            if chosen.len() != sensors {
+                return Err(input(
+                    path,
+                    format!("accommodation.relations.checks: {} entries for {sensors} sensors", chosen.len()),
+                ));
+            }
+            chosen
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| {
+                    let check = c.checked_sub(1).and_then(|c| checks.get(c)).ok_or_else(|| {
+                        input(
+                            path,
+                            format!(
+                                "accommodation.relations.checks[{i}] = {c}: the spec has checks 1..={}",
+                                checks.len()
+                            ),
+                        )
+                    })?;
+                    SensorEstimator::new(check, i, acc.blend)
+                        .map_err(|e| input(path, format!("accommodation of sensor {} by check {c}: {e}", i + 1)))
+                })
+                .collect::<Result<_, _>>()?
+        }
+        RelationsSpec::MisoArma { order, design_ensemble: de } => {
+            let ens = design_ensemble(path, de.as_ref(), nominal, perturbation)?;
+            (0..sensors)
+                .map(|i| {
+                    let model = miso_arma(&ens, i, *order).map_err(bad_p)?;
+                    SensorEstimator::from_arma(&model, sensors, acc.blend).map_err(bad_d)
+                })
+                .collect::<Result<_, _>>()?
+        }
+        RelationsSpec::ArPredictor { order, design_ensemble: de } => {
+            if nominal.n_inputs() > 0 {
+                return Err(input(
+                    path,
+                    format!(
+                        "accommodation.relations: the AR predictor (B-7)-(B-9) is for models without controls; this one has {}",
+                        nominal.n_inputs()
+                    ),
+                ));
+            }
+            let ens = design_ensemble(path, de.as_ref(), nominal, perturbation)?;
+            let predictor = robust_ar_predictor(&ens, *order).map_err(bad_p)?;
+            (0..sensors)
+                .map(|i| SensorEstimator::from_ar_predictor(&predictor, i, acc.blend).map_err(bad_d))
+                .collect::<Result<_, _>>()?
+        }
+    };
+    AccommodationBank::new(estimators).map_err(bad_d)
 }
 
 fn build_logic(
@@ -261,7 +498,7 @@ fn build_logic(
     logic: &LogicSpec,
     checks: &[ParityCheck],
     nominal: &fdcert_linsys::StateSpace,
-    perturbation: Option<&fdcert_parity::Perturbation>,
+    perturbation: Option<&Perturbation>,
 ) -> Result<TwoLevel, CliError> {
     let bad_p = |e: ParityError| input(path, e);
     let bad_d = |e: DetectError| input(path, e);
@@ -275,10 +512,7 @@ fn build_logic(
     let covariance = match (&logic.covariance, &logic.design_ensemble, &logic.noise) {
         (Some(rows), None, _) => mat_from_rows("logic.covariance", rows).map_err(|e| input(path, e))?,
         (None, Some(de), Some(noise)) => {
-            let ens = match perturbation {
-                Some(p) => Ensemble::perturbed(nominal, p, de.size, de.seed, false).map_err(bad_p)?,
-                None => Ensemble::uniform(vec![nominal.clone()]).map_err(bad_p)?,
-            };
+            let ens = design_ensemble(path, Some(de), nominal, perturbation)?;
             let order = checks.iter().map(|c| c.window.order).max().unwrap_or(0);
             let window = Window::new(order, nominal.n_outputs(), nominal.n_inputs());
             let z = acf(&ens, &Noise::diagonal(&noise.q, &noise.r).map_err(bad_p)?, &window).map_err(bad_p)?;
