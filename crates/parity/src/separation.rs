@@ -1,8 +1,9 @@
 //! Parity relations that maximise the separation of two hypotheses (seed 003
 //! Sec. 4 "Identification of sensor bias failures of known magnitude" and
 //! "… noise variance and scale factor failures"; Appendix A-3, Theorems 3.1
-//! and 3.2).
+//! and 3.2; the general failure modes of eqs. (A-3-102)-(A-3-108)).
 
+use crate::distance::{Gaussian, bhattacharyya, i_divergence, j_divergence};
 use crate::error::{ParityError, require_len};
 use crate::linalg::{cholesky, cholesky_solve, column, forward_solve, symmetric_eigen};
 use fdcert_linsys::faer::{Mat, MatRef};
@@ -97,31 +98,11 @@ pub fn covariance_separation(
     if t == 0 || t > n {
         return Err(ParityError::TooManyChecks { requested: t, available: n });
     }
-    let l = cholesky("C_N", c_normal)?;
-    cholesky("C_F", c_failed)?;
-    let y = forward_solve(l.as_ref(), c_failed);
-    let m = forward_solve(l.as_ref(), y.transpose());
-    let (values, u) = symmetric_eigen("L⁻¹ C_F L⁻ᵀ", m.as_ref())?;
-    let score = |lam: f64| match divergence {
-        Divergence::JOrBhattacharyya => lam + 1.0 / lam,
-        Divergence::I => lam - lam.ln(),
-    };
+    let (values, f) = simultaneous_diagonalizer(c_normal, c_failed)?;
     let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| score(values[b]).total_cmp(&score(values[a])));
+    order.sort_by(|&a, &b| covariance_score(divergence, values[b]).total_cmp(&covariance_score(divergence, values[a])));
     order.truncate(t);
-    // g = L⁻ᵀ u: back substitution with Lᵀ.
-    let mut g = Mat::<f64>::zeros(n, t);
-    for (col, &k) in order.iter().enumerate() {
-        let mut x: Vec<f64> = (0..n).map(|i| u[(i, k)]).collect();
-        for i in (0..n).rev() {
-            let s: f64 = (i + 1..n).map(|r| l[(r, i)] * x[r]).sum();
-            x[i] = (x[i] - s) / l[(i, i)];
-        }
-        let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        for i in 0..n {
-            g[(i, col)] = x[i] / norm;
-        }
-    }
+    let g = unit_columns(&f, &order);
     let kept: Vec<f64> = order.iter().map(|&k| values[k]).collect();
     Ok(CovarianceSeparation {
         g,
@@ -130,4 +111,190 @@ pub fn covariance_separation(
         i_divergence: 0.5 * kept.iter().map(|l| l - l.ln() - 1.0).sum::<f64>(),
         eigenvalues: kept,
     })
+}
+
+/// The generalized eigenvalues λ of C_F f = λ C_N f and the eigenvectors as
+/// columns of F, scaled so that Fᵀ C_N F = I and Fᵀ C_F F = Λ (eq. (A-3-102):
+/// the report's rows of F are these columns).  With C_N = L Lᵀ, the
+/// eigenvectors u of L⁻¹ C_F L⁻ᵀ give f = L⁻ᵀ u.
+fn simultaneous_diagonalizer(
+    c_normal: MatRef<'_, f64>,
+    c_failed: MatRef<'_, f64>,
+) -> Result<(Vec<f64>, Mat<f64>), ParityError> {
+    let n = c_normal.nrows();
+    let l = cholesky("C_N", c_normal)?;
+    cholesky("C_F", c_failed)?;
+    let y = forward_solve(l.as_ref(), c_failed);
+    let m = forward_solve(l.as_ref(), y.transpose());
+    let (values, u) = symmetric_eigen("L⁻¹ C_F L⁻ᵀ", m.as_ref())?;
+    // f = L⁻ᵀ u: back substitution with Lᵀ.
+    let mut f = Mat::<f64>::zeros(n, n);
+    for k in 0..n {
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|r| l[(r, i)] * f[(r, k)]).sum();
+            f[(i, k)] = (u[(i, k)] - s) / l[(i, i)];
+        }
+    }
+    Ok((values, f))
+}
+
+/// The covariance-only selection score of an eigenvalue (Theorem 3.2).
+fn covariance_score(divergence: Divergence, lam: f64) -> f64 {
+    match divergence {
+        Divergence::JOrBhattacharyya => lam + 1.0 / lam,
+        Divergence::I => lam - lam.ln(),
+    }
+}
+
+/// The columns `picked` of F, each scaled to unit length.
+fn unit_columns(f: &Mat<f64>, picked: &[usize]) -> Mat<f64> {
+    let n = f.nrows();
+    let norms: Vec<f64> = picked.iter().map(|&k| (0..n).map(|i| f[(i, k)].powi(2)).sum::<f64>().sqrt()).collect();
+    Mat::from_fn(n, picked.len(), |i, c| f[(i, picked[c])] / norms[c])
+}
+
+/// Which distance the general recipe maximises: in the general case J and
+/// B weigh the mean and the covariance differently, so they are separate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Criterion {
+    /// The J-divergence (eqs. (A-3-103)-(A-3-104)).
+    J,
+    /// The Bhattacharyya distance (eqs. (A-3-105)-(A-3-106)).
+    Bhattacharyya,
+    /// The I-divergence I_FN (eqs. (A-3-107)-(A-3-108)).
+    I,
+}
+
+impl Criterion {
+    /// The criterion's value along one simultaneously diagonalizing
+    /// direction with C_N-variance 1, C_F-variance λ and mean change d:
+    /// J = ½[(1 + 1/λ) d² + λ + 1/λ − 2], B = ¼ d²/(1 + λ) + ½ ln[(√λ + 1/√λ)/2],
+    /// I = ½(d² + λ − ln λ − 1).  The print's (A-3-104) drops the ½ and
+    /// (A-3-108) has + ln λ (docs/papers/seed003.md R22); these are the
+    /// one-dimensional cases of eqs. (A-3-17), (4-19), (4-14).
+    ///
+    /// [ref: seed003 eqs. (A-3-103)-(A-3-108)]
+    pub fn contribution(self, lambda: f64, d: f64) -> f64 {
+        let d2 = d * d;
+        match self {
+            Criterion::J => 0.5 * ((1.0 + 1.0 / lambda) * d2 + lambda + 1.0 / lambda - 2.0),
+            Criterion::Bhattacharyya => {
+                0.25 * d2 / (1.0 + lambda) + 0.5 * ((lambda.sqrt() + 1.0 / lambda.sqrt()) / 2.0).ln()
+            }
+            Criterion::I => 0.5 * (d2 + lambda - lambda.ln() - 1.0),
+        }
+    }
+
+    fn divergence(self) -> Divergence {
+        match self {
+            Criterion::J | Criterion::Bhattacharyya => Divergence::JOrBhattacharyya,
+            Criterion::I => Divergence::I,
+        }
+    }
+
+    /// The criterion between N(Δ, C_F) (failure) and N(0, C_N) (normal), by
+    /// the determinant formulas of [`crate::distance`].
+    fn exact(self, failed: &Gaussian, normal: &Gaussian) -> Result<f64, ParityError> {
+        match self {
+            Criterion::J => j_divergence(failed, normal),
+            Criterion::Bhattacharyya => bhattacharyya(failed, normal),
+            Criterion::I => i_divergence(failed, normal),
+        }
+    }
+}
+
+/// How the general recipe picks its t relations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GeneralChoice {
+    /// The t eigen-directions of (A-3-102) with the largest contributions
+    /// (A-3-103, A-3-105, A-3-107): G simultaneously diagonalizes C_N and
+    /// C_F, and the distance is the sum of the contributions.
+    Eigen,
+    /// "When the mean related term is dominant": the first relation by
+    /// eq. (A-3-70) with C = (C_N + C_F)/2, w ∝ C⁻¹Δ, then the t − 1
+    /// eigen-directions by the covariance score of Theorem 3.2 (A-3-86).
+    /// The columns are not orthogonal, and the distance is computed exactly.
+    MeanFirst,
+}
+
+/// t parity relations for a failure that changes both the mean (by Δ) and
+/// the covariance (C_N → C_F) of the window: the report's suboptimal
+/// recipe, in place of a gradient search it does not give.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralSeparation {
+    /// G (n × t): unit-length relations, in the order chosen.
+    pub g: Mat<f64>,
+    /// λ_r of each eigen-direction kept (for `MeanFirst`, of columns 2 … t).
+    pub eigenvalues: Vec<f64>,
+    /// d_r = f_rᵀ Δ of the same directions, f_r scaled so that f_rᵀ C_N f_r = 1.
+    pub mean_components: Vec<f64>,
+    /// The criterion between N(GᵀΔ, GᵀC_F G) and N(0, GᵀC_N G): for `Eigen`
+    /// the sum of the kept contributions (A-3-104, A-3-106, A-3-108
+    /// corrected), for `MeanFirst` by the determinant formulas.
+    pub distance: f64,
+}
+
+/// See [`GeneralSeparation`].  Accuracy: the eigen-decomposition's, about
+/// 1e-12 relative for well-conditioned C_N (tests compare the sum of the
+/// contributions with the determinant formulas to 1e-9).
+///
+/// # Errors
+/// Mismatched sizes, C_N or C_F not positive definite, t = 0 or t > n,
+/// non-finite Δ; for `MeanFirst` also Δ = 0, or a first relation that
+/// lies in the span of the eigen-directions (Gᵀ C G singular).
+///
+/// [ref: seed003 eqs. (A-3-102)-(A-3-108)]
+pub fn general_separation(
+    c_normal: MatRef<'_, f64>,
+    c_failed: MatRef<'_, f64>,
+    mean_change: &[f64],
+    t: usize,
+    criterion: Criterion,
+    choice: GeneralChoice,
+) -> Result<GeneralSeparation, ParityError> {
+    let n = c_normal.nrows();
+    require_len("C_F rows", n, c_failed.nrows())?;
+    require_len("C_F columns", n, c_failed.ncols())?;
+    require_len("mean change Δ", n, mean_change.len())?;
+    if let Some(&bad) = mean_change.iter().find(|v| !v.is_finite()) {
+        return Err(crate::error::invalid("mean change Δ entry", bad, "finite"));
+    }
+    if t == 0 || t > n {
+        return Err(ParityError::TooManyChecks { requested: t, available: n });
+    }
+    let (values, f) = simultaneous_diagonalizer(c_normal, c_failed)?;
+    let d: Vec<f64> = (0..n).map(|k| (0..n).map(|i| f[(i, k)] * mean_change[i]).sum()).collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    match choice {
+        GeneralChoice::Eigen => {
+            let score = |k: usize| criterion.contribution(values[k], d[k]);
+            order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
+            order.truncate(t);
+            Ok(GeneralSeparation {
+                g: unit_columns(&f, &order),
+                distance: order.iter().map(|&k| score(k)).sum(),
+                eigenvalues: order.iter().map(|&k| values[k]).collect(),
+                mean_components: order.iter().map(|&k| d[k]).collect(),
+            })
+        }
+        GeneralChoice::MeanFirst => {
+            let average = Mat::from_fn(n, n, |i, j| 0.5 * (c_normal[(i, j)] + c_failed[(i, j)]));
+            let first = mean_separation(average.as_ref(), mean_change)?;
+            let divergence = criterion.divergence();
+            order.sort_by(|&a, &b| {
+                covariance_score(divergence, values[b]).total_cmp(&covariance_score(divergence, values[a]))
+            });
+            order.truncate(t - 1);
+            let rest = unit_columns(&f, &order);
+            let g = Mat::from_fn(n, t, |i, c| if c == 0 { first.w[i] } else { rest[(i, c - 1)] });
+            let normal = Gaussian::new(vec![0.0; n], c_normal)?.transformed(g.transpose())?;
+            let failed = Gaussian::new(mean_change.to_vec(), c_failed)?.transformed(g.transpose())?;
+            Ok(GeneralSeparation {
+                distance: criterion.exact(&failed, &normal)?,
+                g,
+                eigenvalues: order.iter().map(|&k| values[k]).collect(),
+                mean_components: order.iter().map(|&k| d[k]).collect(),
+            })
+        }
+    }
 }

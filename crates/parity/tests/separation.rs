@@ -132,3 +132,134 @@ fn expected_gram_at_order_zero_is_the_mean_of_perturbed_models() {
     assert!(diagonal_seen, "the perturbation reaches the diagonal");
     assert!(estimate_gram(&nominal, &perturbation, 0, 1, 1).is_err());
 }
+
+/// The criterion between N(GᵀΔ, GᵀC_F G) and N(0, GᵀC_N G) by the determinant formulas.
+fn exact_after(g: &Mat<f64>, cn: &Mat<f64>, cf: &Mat<f64>, delta: &[f64], criterion: Criterion) -> f64 {
+    let normal = Gaussian::new(vec![0.0; delta.len()], cn.as_ref()).unwrap().transformed(g.transpose()).unwrap();
+    let failed = Gaussian::new(delta.to_vec(), cf.as_ref()).unwrap().transformed(g.transpose()).unwrap();
+    match criterion {
+        Criterion::J => j_divergence(&failed, &normal).unwrap(),
+        Criterion::Bhattacharyya => bhattacharyya(&failed, &normal).unwrap(),
+        Criterion::I => i_divergence(&failed, &normal).unwrap(),
+    }
+}
+
+const CRITERIA: [Criterion; 3] = [Criterion::J, Criterion::Bhattacharyya, Criterion::I];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 120, ..ProptestConfig::default() })]
+
+    /// The general recipe (eqs. (A-3-102)-(A-3-108)): its distance, the sum of
+    /// the per-direction contributions, equals the determinant formula of
+    /// the chosen relations' Gaussians, for every t and criterion; at t = n
+    /// it is the whole window's distance; no other t of the eigen-directions
+    /// does better (their exact distances are at most the recipe's).
+    #[test]
+    fn the_general_recipe_sums_to_the_exact_distance_and_picks_the_best_directions(
+        a in prop::collection::vec(-1.0f64..1.0, 16),
+        b in prop::collection::vec(-1.0f64..1.0, 16),
+        delta in prop::collection::vec(-2.0f64..2.0, 4),
+        ridge in 0.05f64..1.0,
+        subset in prop::collection::vec(0usize..4, 1..4),
+    ) {
+        let (cn, cf) = (spd(&a, 4, ridge), spd(&b, 4, ridge));
+        for criterion in CRITERIA {
+            let all = general_separation(cn.as_ref(), cf.as_ref(), &delta, 4, criterion, GeneralChoice::Eigen).unwrap();
+            let whole = exact_after(&Mat::<f64>::identity(4, 4), &cn, &cf, &delta, criterion);
+            prop_assert!((all.distance - whole).abs() <= 1e-9 * whole.max(1.0), "{criterion:?}: {} vs {whole}", all.distance);
+            for t in 1..=4 {
+                let s = general_separation(cn.as_ref(), cf.as_ref(), &delta, t, criterion, GeneralChoice::Eigen).unwrap();
+                let exact = exact_after(&s.g, &cn, &cf, &delta, criterion);
+                prop_assert!((s.distance - exact).abs() <= 1e-9 * exact.max(1.0), "{criterion:?} t = {t}: {} vs {exact}", s.distance);
+                for (r, (&lam, &d)) in s.eigenvalues.iter().zip(&s.mean_components).enumerate() {
+                    let col: Vec<f64> = (0..4).map(|i| s.g[(i, r)]).collect();
+                    // λ_r and d_r are the column's variance ratio and its normalised mean.
+                    prop_assert!((quadratic(&col, &cf) / quadratic(&col, &cn) / lam - 1.0).abs() < 1e-8);
+                    let dot: f64 = col.iter().zip(&delta).map(|(x, y)| x * y).sum();
+                    prop_assert!((dot * dot / quadratic(&col, &cn) - d * d).abs() <= 1e-8 * (d * d).max(1.0));
+                }
+            }
+            let mut picked = subset.clone();
+            picked.sort_unstable();
+            picked.dedup();
+            let other = Mat::from_fn(4, picked.len(), |i, c| all.g[(i, picked[c])]);
+            let best = general_separation(cn.as_ref(), cf.as_ref(), &delta, picked.len(), criterion, GeneralChoice::Eigen).unwrap();
+            let theirs = exact_after(&other, &cn, &cf, &delta, criterion);
+            prop_assert!(theirs <= best.distance * (1.0 + 1e-9) + 1e-12, "{criterion:?}: {picked:?} gives {theirs} > {}", best.distance);
+        }
+    }
+
+    /// Limits: with no mean change the recipe is Theorem 3.2's
+    /// (covariance_separation's distances); with equal covariances the
+    /// mean-first choice at t = 1 is Theorem 3.1's w ∝ C⁻¹Δ, J = d²,
+    /// B = d²/8, I = d²/2.
+    #[test]
+    fn the_general_recipe_reduces_to_theorems_3_1_and_3_2(
+        a in prop::collection::vec(-1.0f64..1.0, 9),
+        b in prop::collection::vec(-1.0f64..1.0, 9),
+        delta in prop::collection::vec(-2.0f64..2.0, 3),
+        ridge in 0.05f64..1.0,
+        t in 1usize..=3,
+    ) {
+        prop_assume!(delta.iter().any(|x| x.abs() > 1e-2));
+        let (cn, cf) = (spd(&a, 3, ridge), spd(&b, 3, ridge));
+        let zero = [0.0; 3];
+        let jb = covariance_separation(cn.as_ref(), cf.as_ref(), t, Divergence::JOrBhattacharyya).unwrap();
+        let i = covariance_separation(cn.as_ref(), cf.as_ref(), t, Divergence::I).unwrap();
+        for (criterion, want) in [(Criterion::J, jb.j_divergence), (Criterion::Bhattacharyya, jb.bhattacharyya), (Criterion::I, i.i_divergence)] {
+            let s = general_separation(cn.as_ref(), cf.as_ref(), &zero, t, criterion, GeneralChoice::Eigen).unwrap();
+            prop_assert!((s.distance - want).abs() <= 1e-9 * want.max(1.0), "{criterion:?}: {} vs {want}", s.distance);
+        }
+        let d2 = mahalanobis(&delta, cn.as_ref()).unwrap();
+        for (criterion, want) in [(Criterion::J, d2), (Criterion::Bhattacharyya, d2 / 8.0), (Criterion::I, d2 / 2.0)] {
+            let s = general_separation(cn.as_ref(), cn.as_ref(), &delta, 1, criterion, GeneralChoice::MeanFirst).unwrap();
+            prop_assert!((s.distance - want).abs() <= 1e-9 * want.max(1.0), "{criterion:?}: {} vs {want}", s.distance);
+            let w = mean_separation(cn.as_ref(), &delta).unwrap().w;
+            let cos: f64 = (0..3).map(|k| s.g[(k, 0)] * w[k]).sum();
+            prop_assert!((cos.abs() - 1.0).abs() < 1e-9);
+        }
+        // Unequal covariances: the first relation is w ∝ ((C_N + C_F)/2)⁻¹Δ (eq. (A-3-70)),
+        // the others eigen-directions with their λ, and the distance that of G.
+        let average = Mat::from_fn(3, 3, |r, c| 0.5 * (cn[(r, c)] + cf[(r, c)]));
+        let w = mean_separation(average.as_ref(), &delta).unwrap().w;
+        for criterion in CRITERIA {
+            let s = general_separation(cn.as_ref(), cf.as_ref(), &delta, t, criterion, GeneralChoice::MeanFirst).unwrap();
+            let cos: f64 = (0..3).map(|k| s.g[(k, 0)] * w[k]).sum();
+            prop_assert!((cos.abs() - 1.0).abs() < 1e-9, "{criterion:?}: cos {cos}");
+            prop_assert_eq!(s.eigenvalues.len(), t - 1);
+            for (r, &lam) in s.eigenvalues.iter().enumerate() {
+                let col: Vec<f64> = (0..3).map(|i| s.g[(i, r + 1)]).collect();
+                prop_assert!((quadratic(&col, &cf) / quadratic(&col, &cn) / lam - 1.0).abs() < 1e-8);
+            }
+            let exact = exact_after(&s.g, &cn, &cf, &delta, criterion);
+            prop_assert!((s.distance - exact).abs() <= 1e-12 * exact.max(1.0));
+        }
+    }
+}
+
+/// A one-dimensional case by hand: C_N = 1, C_F = 4, Δ = 2 give
+/// J = ½[(1 + ¼)·4 + 4 + ¼ − 2] = 3.625, B = ¼·4/5 + ½ ln(1.25) = 0.31157 and
+/// I = ½(4 + 4 − ln 4 − 1) = 2.80685; bad input is refused by name.
+#[test]
+fn the_general_recipe_by_hand_and_its_errors() {
+    let (cn, cf) = (Mat::from_fn(1, 1, |_, _| 1.0), Mat::from_fn(1, 1, |_, _| 4.0));
+    let value =
+        |criterion| general_separation(cn.as_ref(), cf.as_ref(), &[2.0], 1, criterion, GeneralChoice::Eigen).unwrap();
+    assert!((value(Criterion::J).distance - 3.625).abs() < 1e-12);
+    assert!((value(Criterion::Bhattacharyya).distance - (0.2 + 0.5 * 1.25f64.ln())).abs() < 1e-12);
+    assert!((value(Criterion::I).distance - 0.5 * (7.0 - 4f64.ln())).abs() < 1e-12);
+    assert_eq!(Criterion::J.contribution(4.0, 2.0), 3.625);
+    let s = value(Criterion::J);
+    assert_eq!((s.eigenvalues.len(), s.mean_components.len()), (1, 1));
+    assert!((s.eigenvalues[0] - 4.0).abs() < 1e-12 && (s.mean_components[0].abs() - 2.0).abs() < 1e-12);
+    let two = Mat::<f64>::identity(2, 2);
+    let run = |cf: &Mat<f64>, delta: &[f64], t, choice| {
+        general_separation(two.as_ref(), cf.as_ref(), delta, t, Criterion::J, choice)
+    };
+    assert!(matches!(run(&two, &[1.0, 0.0], 3, GeneralChoice::Eigen), Err(ParityError::TooManyChecks { .. })));
+    assert!(matches!(run(&two, &[1.0, 0.0], 0, GeneralChoice::Eigen), Err(ParityError::TooManyChecks { .. })));
+    assert!(run(&two, &[1.0], 1, GeneralChoice::Eigen).is_err());
+    assert!(run(&two, &[f64::NAN, 0.0], 1, GeneralChoice::Eigen).unwrap_err().to_string().contains("mean change"));
+    assert!(run(&Mat::<f64>::zeros(2, 2), &[1.0, 0.0], 1, GeneralChoice::Eigen).is_err());
+    assert!(run(&two, &[0.0, 0.0], 1, GeneralChoice::MeanFirst).unwrap_err().to_string().contains("mean change"));
+}
