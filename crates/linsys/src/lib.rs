@@ -7,6 +7,7 @@
 //! | LTI systems, named signal groups, interconnection | [`StateSpace`] (`series`, `parallel`, `feedback`, `append`, `select_inputs`) | 000 eq. (11) |
 //! | LTV systems, simulation, moments | [`LtvSystem`], [`PiecewiseSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
 //! | descriptor systems E x⁺ = A x + B u (FDITOOLS, FaultDetectionTools.jl) | [`descriptor_to_state_space`] (E invertible, or singular of index one) | beyond |
+//! | minimal realization (unreachable and unobservable states removed) | [`minimal_realization`] | beyond |
 //! | continuous → discrete | [`expm`], [`c2d_zoh`], [`van_loan`] | 000 Sec. IV |
 //! | Lyapunov | [`dlyap`], [`lyapunov_residual`] | 001 eq. (6), 003 (A-2-45)-(A-2-47) |
 //! | Riccati, Kalman | [`kalman_steady_state`], [`kalman_steady_state_with_noise_input`] | 003 Table 5-2, (5-24)-(5-31) |
@@ -27,6 +28,7 @@ mod error;
 mod lft;
 mod lyapunov;
 mod matrix;
+mod minimal;
 mod output_window;
 mod riccati;
 mod simulate;
@@ -42,6 +44,7 @@ pub use faer;
 pub use lft::upper_lft;
 pub use lyapunov::{dlyap, lyapunov_residual};
 pub use matrix::{mat_from_rows, require_schur_stable};
+pub use minimal::{MINIMAL_RANK_TOL, minimal_realization};
 pub use output_window::windowed_output_step;
 pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
 pub use simulate::{

@@ -9,6 +9,7 @@ mod certify;
 mod certify_report;
 mod duplex;
 mod false_alarm;
+mod import;
 mod kf;
 mod merge;
 mod parity;
@@ -69,6 +70,12 @@ enum Command {
     /// WSSR/SPRT logic with bias failures: program SIMULATE (Weiss et al. 1985).
     #[command(after_long_help = schema::SIMULATE)]
     Simulate(spec_parts::SpecArgs),
+    /// Write a residual generator from FDITOOLS or FaultDetectionTools.jl (a
+    /// descriptor system with its input groups) as the spec table of
+    /// `certify` or `analyze`, after checking that the groups left out do
+    /// not reach the residual.
+    #[command(after_long_help = schema::IMPORT)]
+    Import(import::ImportArgs),
     /// Merge the partial documents of a sharded run (`analyze --shard I/N`,
     /// `certify --validate N --shard I/N`) into the unsharded run's output, bit for bit.
     Merge(merge::MergeArgs),
@@ -139,6 +146,7 @@ fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Parity(cmd) => parity::run(&cmd),
         Command::Kf(cmd) => kf::run(&cmd),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Import(args) => import::run(&args),
         Command::Merge(args) => merge::run(&args),
     }
 }

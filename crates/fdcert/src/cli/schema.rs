@@ -103,3 +103,15 @@ SPEC (TOML or JSON; start from examples/f100_simulate.toml):
                                   { kind = \"checks\", checks = [..] } (1-based, one per sensor; check j for sensor j),
                                   { kind = \"miso-arma\", order, design_ensemble } (Table 5-8), or
                                   { kind = \"ar-predictor\", order, design_ensemble } (eq. (B-9); no controls)";
+
+/// `fdcert import --help`.
+pub(super) const IMPORT: &str = "\
+FILE (JSON or TOML; docs/import.md has the Julia and MATLAB scripts that write it):
+  a, e (optional: a descriptor system, E singular of index one or invertible), b, c (one row: the residual), d, dt
+  controls, disturbances, faults, noise, aux   the input groups: 1-based columns of b and d, each column in one group
+--for certify   prints [residual]: the noise columns, then fault K (--fault K); controls, disturbances and aux
+                must not reach the residual (checked on D, CB, ..., CA^(n-1)B, relative 1e-9)
+--for analyze   prints [model] (kind = \"lti\": known = controls, noise, the faults or fault K) and [model.system];
+                disturbances and aux must not reach the residual
+Example:
+  fdcert import filter.json --for certify --fault 1 > residual.toml";
