@@ -26,15 +26,27 @@
 //! Σ_j P(E_j ∩ E_{j+1}) − Σ_{interior j} P(E_j) (Hunter's bound on the union
 //! of the complements over the chain of adjacent pairs).  For m <= 2 both
 //! are exact.  Every metric is reported as the midpoint with half the width
-//! as its error bound.  The up-down counter on a correlated residual is
-//! refused: no bound for it is implemented.
+//! as its error bound.
+//!
+//! # Bounds for a correlated residual (up-down counter)
+//! With the count capped at `cap` and the alarm on while it is at least
+//! `trip`: m = ⌈trip/up⌉ exceedances in a row raise any count to the trip
+//! (the count is never below 0), so P(A_k = 1 | τ) is at least the
+//! persistence-m lower bound; and W = ⌊(cap − trip)/down⌋ + 1 quiet steps in
+//! a row take any count below the trip (it is never above the cap, and it
+//! starts at 0), so A_k = 1 needs an exceedance among the last W steps, and
+//! P(A_k = 1 | τ) is at most Hunter's upper bound on that union
+//! ([`fdcert_gauss::any_outside_upper_bound`]).  Both are exact when m = W =
+//! 1 (the counter is then the threshold test); otherwise the interval is
+//! wide for rare exceedances (about p^m against W·p), and its upper end is
+//! the informative number for false alarms.
 
 use crate::error::FaultChainError;
 use crate::metrics::{Algorithm, Analysis, AnalysisOptions, Plan, StepMetrics, analyze, p_h1};
 use crate::model::{Detector, FaultComponent, Threshold};
 use crate::response::fault_response;
 use crate::windowed::{MAX_LR_WINDOW, WindowedDetector};
-use fdcert_gauss::{CompensatedSum, all_outside_bounds, prob_inside, prob_outside};
+use fdcert_gauss::{CompensatedSum, all_outside_bounds, any_outside_upper_bound, prob_inside, prob_outside};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -294,7 +306,10 @@ impl Responses {
 ///   exact bivariate normal probabilities of adjacent steps (exact for
 ///   m <= 2); every metric is the midpoint, `error_bound` (P^FN, P^TP) and
 ///   `healthy_error_bound` (P^TN, P^FP) half the width.
-/// - A correlated residual and the up-down counter: refused.
+/// - A correlated residual and the up-down counter: rigorous bounds, from
+///   the last ⌈trip/up⌉ steps all exceeding (lower) and some exceedance
+///   among the last ⌊(cap − trip)/down⌋ + 1 (upper; the module doc has the
+///   argument), reported as for persistence.
 /// - The windowed likelihood-ratio test: [`crate::analyze`] (exact, default
 ///   options) on the [`WindowedDetector`], for any residual.
 ///
@@ -303,9 +318,7 @@ impl Responses {
 /// thread count.
 ///
 /// # Errors
-/// Those of [`crate::analyze`]; a bad rule ([`DecisionRule::check`]); an
-/// up-down counter on a correlated residual (the steps and the correlation
-/// are named).
+/// Those of [`crate::analyze`]; a bad rule ([`DecisionRule::check`]).
 ///
 /// # Accuracy
 /// Each exceedance and quiet probability has relative error below 1e-13
@@ -315,7 +328,7 @@ impl Responses {
 /// The bounds allow 1e-12 relative per bivariate term.  Tests
 /// (tests/decision.rs): an enumeration of every exceedance sequence, the
 /// single threshold test of [`crate::analyze`] for m = 1, Monte Carlo
-/// simulation of white and correlated detectors.
+/// simulation of white and correlated detectors (both rules' bounds).
 ///
 /// [ref: seed000 eqs. (3)-(8); beyond]
 pub fn analyze_rule<D: Dynamics + Sync>(
@@ -341,19 +354,17 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     let lti = plan.algorithm == Algorithm::Shift;
     let seeds = cross_covariance_seeds(det, last)?;
     let correlated = first_correlation(det, &plan.nom.sd, &seeds, lti)?;
-    let persistence = match (*rule, correlated) {
+    // On a correlated residual: the windows the bounds need.
+    let windows = match (*rule, correlated) {
         (_, None) => None,
-        (DecisionRule::Persistence { m }, Some(_)) => Some(m),
-        (_, Some((i, j, corr))) => {
-            return Err(FaultChainError::Unsupported(format!(
-                "the residual is correlated (corr(r_{j}, r_{i}) = {corr:.3e}): an up-down counter is exact only for \
-                 a residual that is white given the mode sequence (noise through D only, or through states the \
-                 residual never sees), and no bound for it is implemented; a persistence rule gives bounds"
-            )));
+        (DecisionRule::Persistence { m }, Some(_)) => Some(Windows { all: m, any: None }),
+        (DecisionRule::UpDown { up, down, trip, cap }, Some(_)) => {
+            Some(Windows { all: trip.div_ceil(up), any: Some((cap - trip) / down + 1) })
         }
+        (DecisionRule::WindowedLikelihoodRatio { .. }, Some(_)) => unreachable!("handled above"),
     };
     // Lag-one correlations of the noise part, cov(r_{j+1}, r_j) / (σ_j σ_{j+1}).
-    let rho: Vec<f64> = match persistence {
+    let rho: Vec<f64> = match windows {
         None => Vec::new(),
         Some(_) => (0..last)
             .map(|j| {
@@ -372,9 +383,9 @@ pub fn analyze_rule<D: Dynamics + Sync>(
     let mut out = vec![Vec::with_capacity(thresholds.len()); plan.steps.len()];
     for threshold in thresholds {
         let eps: Vec<f64> = (0..=last).map(|j| threshold.at(j)).collect();
-        let leaf = match persistence {
+        let leaf = match windows {
             None => Leaf::Chain { machine: &machine, nominal: nominal_chain(&machine, &plan, &eps, last) },
-            Some(m) => Leaf::Window { m, rho: &rho },
+            Some(windows) => Leaf::Window { windows, rho: &rho },
         };
         let tuples = FailedTuples { comps, responses: &responses, plan: &plan, eps: &eps, reported: &reported, leaf };
         let failed = tuples.sums(last);
@@ -386,8 +397,8 @@ pub fn analyze_rule<D: Dynamics + Sync>(
                     let (on, off) = machine.split(&nominal[k + 1]);
                     ((on, on), (off, off))
                 }
-                Leaf::Window { m, rho } => {
-                    let (lo, hi) = tuples.window(k, *m, rho, &[]);
+                Leaf::Window { windows, rho } => {
+                    let (lo, hi) = tuples.window(k, windows, rho, &[]);
                     ((lo, hi), (1.0 - hi, 1.0 - lo))
                 }
             };
@@ -422,12 +433,21 @@ fn nominal_chain(machine: &Machine, plan: &Plan, eps: &[f64], last: usize) -> Ve
     nominal
 }
 
+/// The windows of a correlated residual's bounds on P(A_k = 1 | τ): at
+/// least P(the last `all` steps all exceed), at most P(some of the last
+/// `any` steps exceeds) (persistence: the first bound's own upper end).
+#[derive(Clone, Copy)]
+struct Windows {
+    all: usize,
+    any: Option<usize>,
+}
+
 /// What each failure-time tuple contributes.
 enum Leaf<'a> {
     /// White residual: the rule's chain from the nominal one at the first failure.
     Chain { machine: &'a Machine, nominal: Vec<Vec<f64>> },
-    /// Correlated residual, persistence over `m` steps: bounds per reported step.
-    Window { m: usize, rho: &'a [f64] },
+    /// Correlated residual: bounds per reported step.
+    Window { windows: Windows, rho: &'a [f64] },
 }
 
 /// The failed side of the sums: every tuple with a failure within the horizon.
@@ -473,14 +493,28 @@ impl FailedTuples<'_> {
         self.plan.nom.mean[j] + shift
     }
 
-    /// [`all_outside_bounds`] of the window ending at k given the tuple (empty: nominal).
-    fn window(&self, k: usize, m: usize, rho: &[f64], tuple: &[usize]) -> (f64, f64) {
-        if k + 1 < m {
-            return (0.0, 0.0); // fewer than m steps so far: no alarm
+    /// Bounds on P(A_k = 1) given the tuple (empty: nominal) from the
+    /// windows ending at k (see [`Windows`]).
+    fn window(&self, k: usize, windows: &Windows, rho: &[f64], tuple: &[usize]) -> (f64, f64) {
+        let frames = |first: usize| {
+            let js = first..=k;
+            let means: Vec<f64> = js.clone().map(|j| self.mean(j, tuple)).collect();
+            (means, &self.plan.nom.sd[js.clone()], &self.eps[js], &rho[first..k])
+        };
+        let (lo, all_hi) = if k + 1 < windows.all {
+            (0.0, 0.0) // fewer steps so far than the run needs
+        } else {
+            let (means, sd, eps, rho) = frames(k + 1 - windows.all);
+            all_outside_bounds(&means, sd, eps, rho)
+        };
+        match windows.any {
+            None => (lo, all_hi),
+            Some(w) => {
+                let (means, sd, eps, rho) = frames((k + 1).saturating_sub(w));
+                let hi = any_outside_upper_bound(&means, sd, eps, rho);
+                (lo.min(hi), hi)
+            }
         }
-        let js = k + 1 - m..=k;
-        let means: Vec<f64> = js.clone().map(|j| self.mean(j, tuple)).collect();
-        all_outside_bounds(&means, &self.plan.nom.sd[js.clone()], &self.eps[js.clone()], &rho[*js.start()..k])
     }
 
     /// Enumerates components `i..` (option 0: no failure within the horizon;
@@ -522,9 +556,9 @@ impl FailedTuples<'_> {
                     }
                 }
             }
-            Leaf::Window { m, rho } => {
+            Leaf::Window { windows, rho } => {
                 for (r, &k) in self.plan.steps.iter().enumerate().filter(|&(_, &k)| k >= start) {
-                    let (lo, hi) = self.window(k, *m, rho, tuple);
+                    let (lo, hi) = self.window(k, windows, rho, tuple);
                     add(r, (lo, hi), (1.0 - hi, 1.0 - lo));
                 }
             }

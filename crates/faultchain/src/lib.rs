@@ -14,7 +14,7 @@
 //! | conditional moments, fault responses | [`residual_moments`], [`fault_response`] | eqs. (12)-(13), Sec. III-C |
 //! | the transition matrix of fail-permanent components | [`fail_permanent_chain`] | Sec. III-A |
 //! | a general finite chain (Π, π0), brute force | [`MarkovChain`], [`analyze_chain`] | Sec. II, Table I row 1 |
-//! | persistence and up-down counter decisions (exact for residuals white given the mode sequence) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
+//! | persistence and up-down counter decisions (exact for residuals white given the mode sequence, rigorous bounds otherwise) | [`DecisionRule`], [`analyze_rule`] | Sec. V (the next step) |
 //! | the windowed likelihood-ratio test (exact for any residual: a threshold test on the window mean) | [`DecisionRule::WindowedLikelihoodRatio`], [`WindowedDetector`] | Sec. V (the next step) |
 //! | intermittent faults: on/off by their own two-state chain (exact over a window of activity, bounded before it) | [`Activity`], [`analyze_intermittent`] | eqs. (3)-(8); Hu and Seiler Sec. 6 |
 //! | a Monte Carlo estimate of the metrics (an independent check where they are not rare) | [`simulate_metrics`], [`Simulation`] | eqs. (3)-(6) |

@@ -263,18 +263,23 @@ fn monte_carlo_simulation_of_the_detector_agrees() {
     }
 }
 
+/// The first step of the two-state LTV system as an LTI one: its noise
+/// enters through B, so its residual is correlated.
+fn correlated_system() -> StateSpace {
+    let ltv = common::two_state_ltv(0, 1.0);
+    let m = fdcert_linsys::Dynamics::step(&ltv, 0).unwrap();
+    StateSpace::new(m.a, m.b, m.c, m.d, 0.05).unwrap()
+}
+
 /// A correlated residual (noise through B): the persistence rule's bounds,
 /// exact for m = 2, hold against Monte Carlo simulation for m = 2, 3, 4.
 #[test]
 fn persistence_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
     const HORIZON: usize = 30;
     const RUNS: usize = 40_000;
-    let ltv = common::two_state_ltv(0, 1.0);
-    let m = fdcert_linsys::Dynamics::step(&ltv, 0).unwrap();
-    let sys = StateSpace::new(m.a, m.b, m.c, m.d, 0.05).unwrap();
+    let sys = correlated_system();
     let det = Detector { x0: vec![0.3, -0.2], ..detector(&sys, HORIZON) };
-    let comps = components(2);
-    let at = [1, 5, 12, 30];
+    let (comps, at) = (components(2), [1, 5, 12, 30]);
     for (i, m) in [2, 3, 4].into_iter().enumerate() {
         let rule = DecisionRule::Persistence { m };
         let bounds = analyze_rule(&det, &comps, &rule, &[Threshold::Constant(0.8)], &at).unwrap();
@@ -302,13 +307,91 @@ fn persistence_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
     }
 }
 
+/// The combinatorial argument of the counter's bounds, checked on every
+/// exceedance sequence up to 12 steps with the rule as its definition reads:
+/// ⌈trip/up⌉ exceedances in a row put the alarm on, and the alarm on needs
+/// an exceedance among the last ⌊(cap − trip)/down⌋ + 1 steps.
 #[test]
-fn a_counter_on_a_correlated_residual_and_bad_rules_are_refused() {
+fn the_counter_bounds_windows_hold_on_every_exceedance_sequence() {
+    let rules = [
+        RULES[2],
+        RULES[3],
+        DecisionRule::UpDown { up: 1, down: 1, trip: 2, cap: 2 },
+        DecisionRule::UpDown { up: 1, down: 1, trip: 3, cap: 7 },
+        DecisionRule::UpDown { up: 3, down: 2, trip: 5, cap: 9 },
+    ];
+    for rule in rules {
+        let DecisionRule::UpDown { up, down, trip, cap } = rule else { unreachable!() };
+        let (m, w) = (trip.div_ceil(up), (cap - trip) / down + 1);
+        for len in 1..=12usize {
+            for bits in 0..1u32 << len {
+                let exceed: Vec<bool> = (0..len).map(|j| bits >> j & 1 == 1).collect();
+                let on = alarms(&rule, &exceed);
+                for k in 0..len {
+                    if k + 1 >= m && exceed[k + 1 - m..=k].iter().all(|&e| e) {
+                        assert!(on[k], "{rule:?}: {m} exceedances in a row end at {k} of {exceed:?}, no alarm");
+                    }
+                    if on[k] {
+                        assert!(
+                            exceed[(k + 1).saturating_sub(w)..=k].iter().any(|&e| e),
+                            "{rule:?}: alarm at {k} of {exceed:?} with the last {w} steps quiet"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A correlated residual (noise through B): the up-down counter's bounds
+/// hold against Monte Carlo simulation; with ⌈trip/up⌉ = 1 and one quiet
+/// step enough to drop the count below the trip it is the threshold test,
+/// and its bounds close on that test's exact value.
+#[test]
+fn up_down_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
+    const HORIZON: usize = 30;
+    const RUNS: usize = 40_000;
+    let sys = correlated_system();
+    let det = Detector { x0: vec![0.3, -0.2], ..detector(&sys, HORIZON) };
+    let (comps, at) = (components(2), [1, 5, 12, 30]);
+    let rules = [RULES[2], RULES[3], DecisionRule::UpDown { up: 1, down: 1, trip: 2, cap: 2 }];
+    for (i, rule) in rules.iter().enumerate() {
+        let bounds = analyze_rule(&det, &comps, rule, &[Threshold::Constant(0.8)], &at).unwrap();
+        let counts = simulate_alarms(&det, &comps, rule, 0.8, &at, RUNS, 60 + i as u64);
+        for (r, &k) in at.iter().enumerate() {
+            let s = bounds.thresholds[0].steps[r];
+            println!(
+                "{rule:?}, k = {k}: P^TP {:.4e} ± {:.1e}, P^FP {:.4e} ± {:.1e}",
+                s.p_tp, s.error_bound, s.p_fp, s.healthy_error_bound
+            );
+            assert!(s.error_bound > 0.0 && s.error_bound < 0.25, "{rule:?} k = {k}: ± {:e}", s.error_bound);
+            assert!(
+                within(counts[r][0], RUNS, s.p_fp, s.healthy_error_bound),
+                "{rule:?} k = {k}: P^FP {} vs {s:?}",
+                counts[r][0]
+            );
+            assert!(
+                within(counts[r][1], RUNS, s.p_tp, s.error_bound),
+                "{rule:?} k = {k}: P^TP {} vs {s:?}",
+                counts[r][1]
+            );
+        }
+    }
+    let threshold = analyze_rule(&det, &comps, &RULES[0], &[Threshold::Constant(0.8)], &at).unwrap();
+    let counter = DecisionRule::UpDown { up: 3, down: 2, trip: 3, cap: 4 };
+    let same = analyze_rule(&det, &comps, &counter, &[Threshold::Constant(0.8)], &at).unwrap();
+    for (a, b) in threshold.thresholds[0].steps.iter().zip(&same.thresholds[0].steps) {
+        assert!(b.error_bound <= 4e-12 * b.p_tp + 1e-300 && b.healthy_error_bound <= 4e-12 * b.p_fp + 1e-300, "{b:?}");
+        assert!(
+            (a.p_tp - b.p_tp).abs() <= 4e-12 * a.p_tp && (a.p_fp - b.p_fp).abs() <= 4e-12 * a.p_fp,
+            "{a:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_rules_are_refused() {
     const HORIZON: usize = 10;
-    let ltv = common::two_state_ltv(HORIZON, 1.0); // noise through B: correlated
-    let det = Detector { x0: vec![0.0, 0.0], ..detector(&ltv, HORIZON) };
-    let e = analyze_rule(&det, &components(1), &RULES[2], &[Threshold::Constant(1.0)], &[]).unwrap_err();
-    assert!(matches!(&e, FaultChainError::Unsupported(m) if m.contains("correlated") && m.contains("up-down")), "{e}");
     let sys = white_lti();
     let det = detector(&sys, HORIZON);
     for (rule, name) in [

@@ -1016,33 +1016,32 @@ fn analyze_takes_a_persistence_rule() {
     assert_eq!(p_f[0].as_f64(), Some(0.0)); // three steps are needed
     let text = String::from_utf8_lossy(&fdcert(&["analyze", &example("persistence.toml")]).stdout).to_string();
     assert!(text.contains("alarm A_k: 3 consecutive exceedances"), "{text}");
-    // A residual with process noise is correlated: a persistence rule gives bounds (P^FP + its
-    // error bound is an upper bound), an up-down counter is refused in one line with exit 2.
+    // A residual with process noise is correlated: a persistence rule and an up-down counter give
+    // bounds (P^FP + its error bound is an upper bound); bounded mode with a rule is refused.
     let spec = std::fs::read_to_string(example("plant_filter.toml")).unwrap();
     let dir = std::env::temp_dir().join(format!("fdcert-decision-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (name, extra, needle) in [
-        ("correlated.toml", "[decision]\nkind = \"up-down\"\nup = 1\ndown = 1\ntrip = 2\ncap = 3\n", "up-down counter"),
-        ("bounded.toml", "bound = 1e-9\n[decision]\nkind = \"persistence\"\nm = 2\n", "remove bound"),
+    let (head, tail) = spec.split_at(spec.find("[model]").unwrap());
+    let path = dir.join("bounded.toml");
+    std::fs::write(&path, format!("{head}bound = 1e-9\n[decision]\nkind = \"persistence\"\nm = 2\n{tail}")).unwrap();
+    let out = fdcert(&["analyze", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("remove bound") && err.lines().count() == 1, "{err}");
+    for (name, rule) in [
+        ("persistence_correlated.toml", "kind = \"persistence\"\nm = 3\n"),
+        ("counter_correlated.toml", "kind = \"up-down\"\nup = 1\ndown = 1\ntrip = 2\ncap = 3\n"),
     ] {
         let path = dir.join(name);
-        let (head, tail) = spec.split_at(spec.find("[model]").unwrap());
-        std::fs::write(&path, format!("{head}{extra}{tail}")).unwrap();
-        let out = fdcert(&["analyze", path.to_str().unwrap()]);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
-        assert!(err.contains(needle) && err.lines().count() == 1, "{name}: {err}");
+        std::fs::write(&path, format!("{head}[decision]\n{rule}{tail}")).unwrap();
+        let out = fdcert(&["analyze", path.to_str().unwrap(), "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let widths = doc["thresholds"][0]["error_bound"].as_array().unwrap();
+        assert!(widths.iter().any(|w| w.as_f64().unwrap() > 0.0), "{name}: bounds, not exact values: {widths:?}");
+        let text = String::from_utf8_lossy(&fdcert(&["analyze", path.to_str().unwrap()]).stdout).to_string();
+        assert!(text.contains("the residual is correlated: each number is the midpoint"), "{name}: {text}");
     }
-    let path = dir.join("persistence_correlated.toml");
-    let (head, tail) = spec.split_at(spec.find("[model]").unwrap());
-    std::fs::write(&path, format!("{head}[decision]\nkind = \"persistence\"\nm = 3\n{tail}")).unwrap();
-    let out = fdcert(&["analyze", path.to_str().unwrap(), "--json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let widths = doc["thresholds"][0]["error_bound"].as_array().unwrap();
-    assert!(widths.iter().any(|w| w.as_f64().unwrap() > 0.0), "bounds, not exact values: {widths:?}");
-    let text = String::from_utf8_lossy(&fdcert(&["analyze", path.to_str().unwrap()]).stdout).to_string();
-    assert!(text.contains("the residual is correlated: each number is the midpoint"), "{text}");
 }
 
 /// `parity design` with `method = "minimum-entropy"` on the F-100 (ACF C₀):

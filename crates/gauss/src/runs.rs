@@ -1,9 +1,10 @@
 //! Runs of exceedances of correlated Gaussian frames: rigorous bounds on the
 //! probability that every frame of a window is outside its interval,
-//! P(|X_j| > ε_j for every j), from the frames' single and adjacent-pair
-//! probabilities — what persistence rules (an alarm after m exceedances in a
-//! row) need on a correlated residual (Wheeler et al. Sec. V; Hu & Seiler
-//! 2015's decision logic with persistence).
+//! P(|X_j| > ε_j for every j), and an upper bound on the probability that
+//! any frame is, from the frames' single and adjacent-pair probabilities —
+//! what persistence rules (an alarm after m exceedances in a row) and
+//! up-down counters need on a correlated residual (Wheeler et al. Sec. V;
+//! Hu & Seiler 2015's decision logic with persistence).
 
 use crate::bivariate::bvn_upper;
 use crate::interval::prob_outside;
@@ -74,6 +75,35 @@ pub fn all_outside_bounds(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) 
     let lower =
         if m == 2 { pairs[0] * (1.0 - BVN_REL_ERROR) } else { sum - interior - BVN_REL_ERROR * (sum + interior) };
     (lower.max(0.0).min(upper), upper)
+}
+
+/// A rigorous upper bound on P(|X_j| > ε_j for some j of the window), for
+/// frames as in [`all_outside_bounds`]: Hunter's bound on a union over the
+/// chain of adjacent pairs, Σ_j p_j − Σ_j o_j with the singles p_j and the
+/// adjacent pairs o_j = P(both outside), at most 1.  Exact for one or two
+/// frames (inclusion–exclusion).  The singles are raised and the pairs
+/// lowered by their evaluation error, so the bound holds for the computed
+/// terms too.
+///
+/// # Domain
+/// Equal lengths m of means, sds and eps (m >= 1), m − 1 correlations;
+/// σ > 0, |ρ| <= 1.
+///
+/// # Examples
+/// ```
+/// // Three independent frames: 1 − Π(1 − p_j) lies below the bound.
+/// let hi = fdcert_gauss::any_outside_upper_bound(&[0.5; 3], &[1.0; 3], &[1.0; 3], &[0.0; 2]);
+/// let p = fdcert_gauss::prob_outside(1.0, 0.5, 1.0);
+/// assert!(1.0 - (1.0 - p).powi(3) <= hi);
+/// ```
+///
+/// [ref: seed000 Sec. V]
+pub fn any_outside_upper_bound(means: &[f64], sds: &[f64], eps: &[f64], rho: &[f64]) -> f64 {
+    let m = means.len();
+    let frame = |j: usize| [eps[j], means[j], sds[j]];
+    let singles: f64 = (0..m).map(|j| prob_outside(eps[j], means[j], sds[j])).sum();
+    let pairs: f64 = (0..m.saturating_sub(1)).map(|j| prob_both_outside(frame(j), frame(j + 1), rho[j])).sum();
+    (singles * (1.0 + BVN_REL_ERROR) - pairs * (1.0 - BVN_REL_ERROR)).min(1.0)
 }
 
 #[cfg(test)]

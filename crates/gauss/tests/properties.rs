@@ -2,8 +2,8 @@
 //! Failing inputs are kept in proptest-regressions/ beside this file.
 
 use fdcert_gauss::{
-    ar1_false_alarm, box_escape, box_stay, box3_escape, bvn_upper, extended_sidak_bound, norm_sf, prob_inside,
-    prob_outside, sidak_bound, third_order_sidak_bound,
+    any_outside_upper_bound, ar1_false_alarm, box_escape, box_stay, box3_escape, bvn_upper, extended_sidak_bound,
+    norm_sf, prob_both_outside, prob_inside, prob_outside, sidak_bound, third_order_sidak_bound,
 };
 use proptest::prelude::*;
 
@@ -121,5 +121,46 @@ proptest! {
         let e3 = box3_escape(t, rho1, rho2);
         let e2 = box_escape(t, rho1);
         prop_assert!(e3 >= 0.0 && e3 <= e2 * (1.0 + SLACK), "box3 {e3:e} > box {e2:e}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    /// Hunter's upper bound on P(some frame outside): with independent frames
+    /// it lies above 1 − Π(1 − p_j) and equals it for one or two frames.
+    #[test]
+    fn any_outside_bound_covers_independent_frames(
+        frames in prop::collection::vec((-2.0f64..2.0, 0.2f64..1.5, 0.1f64..3.0), 1..7),
+    ) {
+        let means: Vec<f64> = frames.iter().map(|f| f.0).collect();
+        let sds: Vec<f64> = frames.iter().map(|f| f.1).collect();
+        let eps: Vec<f64> = frames.iter().map(|f| f.2).collect();
+        let m = frames.len();
+        // 1 − Π(1 − p_j) without cancellation: −expm1(Σ ln(1 − p_j)).
+        let exact = -(0..m).map(|j| (-prob_outside(eps[j], means[j], sds[j])).ln_1p()).sum::<f64>().exp_m1();
+        let hi = any_outside_upper_bound(&means, &sds, &eps, &vec![0.0; m - 1]);
+        prop_assert!(exact <= hi * (1.0 + SLACK), "m = {m}: {exact:e} above {hi:e}");
+        if m <= 2 {
+            prop_assert!((hi - exact).abs() <= SLACK * exact.max(1e-300) + 1e-15, "m = {m}: {hi:e} vs {exact:e}");
+        }
+    }
+
+    /// Three consecutive frames of a stationary correlated sequence: the
+    /// exact P(some frame outside) = p + (p − o) + P(in, in, out), the last
+    /// from the trivariate integral `box3_escape` (another algorithm), lies
+    /// below the bound 3p − 2o.
+    #[test]
+    fn any_outside_bound_covers_three_correlated_frames(
+        t in 1.0f64..5.0,
+        rho1 in -0.95f64..0.95,
+        rho2 in -0.95f64..0.95,
+    ) {
+        prop_assume!((1.0 - rho2) * (1.0 + rho2 - 2.0 * rho1 * rho1) >= 1e-6);
+        let p = prob_outside(t, 0.0, 1.0);
+        let o = prob_both_outside([t, 0.0, 1.0], [t, 0.0, 1.0], rho1);
+        let exact = 2.0 * p - o + box3_escape(t, rho1, rho2);
+        let hi = any_outside_upper_bound(&[0.0; 3], &[1.0; 3], &[t; 3], &[rho1, rho1]);
+        prop_assert!(exact <= hi * (1.0 + 1e-10), "t = {t}, ρ = ({rho1}, {rho2}): {exact:e} above {hi:e}");
     }
 }
