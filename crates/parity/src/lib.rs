@@ -15,6 +15,7 @@
 //! | minimum-entropy parity | [`minimum_entropy_parity`], [`average_entropy`] | eqs. (A-2-31)-(A-2-35), (A-2-57)-(A-2-59) |
 //! | distances between Gaussians | [`Gaussian`], [`i_divergence`], [`j_divergence`], [`bhattacharyya`], [`mahalanobis`] | eqs. (4-17)-(4-21), (A-3-16)-(A-3-22), (C-15a) |
 //! | maximal-separation parity | [`mean_separation`], [`covariance_separation`] | eqs. (4-21)-(4-22), Theorems 3.1-3.2 |
+//! | the criterion in the frequency domain (a second route to wᵀ ACF w) | [`spectral_residual_variance`] | eqs. (A-2-72)-(A-2-76) |
 //! | general failure modes (mean and covariance change) | [`general_separation`], [`Criterion`], [`GeneralChoice`] | eqs. (A-3-102)-(A-3-108) |
 //! | error-probability bounds | [`bhattacharyya_bounds`], [`j_divergence_lower_bound`], [`sufficient_samples`] | eqs. (A-3-27)-(A-3-32), (A-3-47), (C-15b)-(C-15d) |
 //! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
@@ -55,6 +56,7 @@ mod kalman;
 mod linalg;
 mod redundancy;
 mod separation;
+mod spectral;
 mod statistics;
 mod window;
 mod windowed;
@@ -83,6 +85,7 @@ pub use separation::{
     CovarianceSeparation, Criterion, Divergence, GeneralChoice, GeneralSeparation, MeanSeparation,
     covariance_separation, general_separation, mean_separation,
 };
+pub use spectral::{MAX_SPECTRAL_POINTS, spectral_residual_variance};
 pub use statistics::{Noise, acf, ensemble_window_lag_covariance, signal_lag_covariances, window_lag_covariance};
 pub use window::Window;
 pub use windowed::{WindowedStatistic, windowed_statistics};

@@ -640,10 +640,14 @@ def kf_evaluate(spec, *, out=None) -> dict:
 
 
 def simulate(spec, *, out=None) -> dict:
-    """``fdcert simulate``: plant, parity and Kalman-filter residuals and the WSSR/SPRT
-    logic with bias failures (program SIMULATE of Weiss et al. 1985).
+    """``fdcert simulate``: plant, parity and Kalman-filter residuals, the WSSR/SPRT
+    logic with bias failures, and the accommodation bank the logic switches (program
+    SIMULATE of Weiss et al. 1985, with its Appendix B).
 
-    >>> sorted(simulate("examples/f100_simulate.toml"))[:3]
-    ['events', 'kalman', 'parity']
+    >>> doc = simulate("examples/f100_simulate.toml")
+    >>> [(e["event"], e["time"]) for e in doc["events"]]
+    [('triggered', 1.0), ('isolated', 1.62)]
+    >>> len(doc["accommodation"]["errors"]) == len(doc["time"])
+    True
     """
     return _command(["simulate"], spec, out=out)

@@ -1,0 +1,141 @@
+//! The frequency-domain form of the robust-residual criterion (seed 003
+//! Appendix A, eqs. (A-2-72)-(A-2-76)): a parity check is a moving-average
+//! filter μ(z) = Gᵀ(z) z(z) of the window's signals z = [y; u], so its
+//! variance under model ℓ is (2π)⁻¹ ∫ G*(e^{jω}) Φ_zℓ(ω) G(e^{jω}) dω, and
+//! the criterion J of eq. (A-2-73) is its ensemble average.  By Parseval
+//! this equals wᵀ ACF w, the time-domain metric fdcert's designs minimise
+//! (eq. (A-2-49)): the time-domain eigen-solution is the exact optimum of
+//! (A-2-73) under (A-2-77) among order-p filters, so the report's
+//! approximate frequency-sampling algorithm (p + 1 eigen-problems of size m)
+//! has nothing to add in accuracy; docs/papers/seed003.md says why it is not
+//! implemented.  This module evaluates the criterion from the spectrum, a
+//! second route to the same number.
+
+use crate::ensemble::Ensemble;
+use crate::error::{ParityError, invalid, require_len};
+use crate::linalg::symmetric_eigen;
+use crate::redundancy::ParityCheck;
+use crate::statistics::Noise;
+use fdcert_linsys::faer::{Mat, MatRef, c64};
+use fdcert_linsys::{StateSpace, output_spectrum};
+
+/// The quadrature stops when doubling the points changes the value by less
+/// than this, relative.
+const QUADRATURE_TOL: f64 = 1e-13;
+
+/// The most frequency points the quadrature uses.
+pub const MAX_SPECTRAL_POINTS: usize = 1 << 16;
+
+/// A symmetric square root S with S Sᵀ = M of a positive semidefinite M.
+fn square_root(what: &'static str, m: MatRef<'_, f64>) -> Result<Mat<f64>, ParityError> {
+    let (values, vectors) = symmetric_eigen(what, m)?;
+    let n = values.len();
+    Ok(Mat::from_fn(n, n, |i, j| (0..n).map(|k| vectors[(i, k)] * values[k].max(0.0).sqrt() * vectors[(j, k)]).sum()))
+}
+
+/// The model from unit white [u; v] to z = [y; u]: u = Q^{1/2} ū, v = R^{1/2} v̄ (eqs. (C-1c)-(C-1d)).
+fn signal_system(model: &StateSpace, noise: &Noise) -> Result<StateSpace, ParityError> {
+    let (n, nc, no) = (model.n_states(), model.n_inputs(), model.n_outputs());
+    require_len("Q (controls)", nc, noise.q().nrows())?;
+    require_len("R (outputs)", no, noise.r().nrows())?;
+    let (sq, sr) = (square_root("Q", noise.q())?, square_root("R", noise.r())?);
+    let bq = model.b() * &sq;
+    let dq = model.d() * &sq;
+    let b = Mat::from_fn(n, nc + no, |i, j| if j < nc { bq[(i, j)] } else { 0.0 });
+    let c = Mat::from_fn(no + nc, n, |i, j| if i < no { model.c()[(i, j)] } else { 0.0 });
+    let d = Mat::from_fn(no + nc, nc + no, |i, j| match (i < no, j < nc) {
+        (true, true) => dq[(i, j)],
+        (true, false) => sr[(i, j - nc)],
+        (false, true) => sq[(i - no, j)],
+        (false, false) => 0.0,
+    });
+    Ok(StateSpace::new(model.a(), b.as_ref(), c.as_ref(), d.as_ref(), model.dt())?)
+}
+
+/// (2π)⁻¹ ∫ Gᵀ(e^{jω}) Φ_zℓ(ω) conj(G(e^{jω})) dω for each model ℓ of the
+/// ensemble, averaged with the weights p_ℓ (eqs. (A-2-73)-(A-2-76)), where
+/// G(e^{jω}) = Σ_{age} g_age e^{−jω(p − age)} collects the check's
+/// coefficients of y and u at each age of its window and Φ_zℓ = T Tᴴ is
+/// the spectrum of z = [y; u] (the report's G*ΦG with its G the conjugate
+/// of this one).  The periodic
+/// trapezoid rule on N equally spaced frequencies, N doubled from 64 until
+/// the value moves by less than 1e-13 of (2π)⁻¹ ∫ ‖G‖² tr Φ dω (a bound on
+/// it that does not vanish with it); it converges like ρ^N for the models'
+/// spectral radius ρ.
+///
+/// # Accuracy
+/// Within about 1e-12 of wᵀ ACF w (the time-domain value, eq. (C-8)),
+/// relative to (2π)⁻¹ ∫ ‖G‖² tr Φ dω, for models with ρ <= 0.99; a property
+/// test compares the two on random stable models and checks to 1e-10.
+///
+/// # Errors
+/// A check over other signals than the models', Q or R of the wrong size;
+/// an unstable model or a pole on the unit circle; no convergence within
+/// [`MAX_SPECTRAL_POINTS`] points (a pole too close to the unit circle).
+///
+/// [ref: seed003 eqs. (A-2-72)-(A-2-76)]
+pub fn spectral_residual_variance(ensemble: &Ensemble, noise: &Noise, check: &ParityCheck) -> Result<f64, ParityError> {
+    let w = &check.window;
+    let (_, nc, no) = ensemble.dims();
+    require_len("check outputs", no, w.outputs)?;
+    require_len("check controls", nc, w.controls)?;
+    require_len("check coefficients", w.len(), check.coefficients.len())?;
+    let mut total = 0.0;
+    for (model, weight) in ensemble.models().iter().zip(ensemble.weights()) {
+        fdcert_linsys::require_schur_stable("model A", model.a())?;
+        let system = signal_system(model, noise)?;
+        // Coefficient of z(k − lag) = [y; u](k − lag): the window's age p − lag.
+        let taps: Vec<Vec<f64>> = (0..=w.order)
+            .map(|lag| {
+                let age = w.order - lag;
+                (0..no)
+                    .map(|j| check.coefficients[w.output_index(age, j)])
+                    .chain((0..nc).map(|j| check.coefficients[w.control_index(age, j)]))
+                    .collect()
+            })
+            .collect();
+        // The value, and the size it is resolved against: (2π)⁻¹ ∫ ‖G‖² tr Φ dω,
+        // which bounds it and is not lost to cancellation when it is zero.
+        let value_at = |points: usize| -> Result<(f64, f64), ParityError> {
+            let omegas: Vec<f64> = (0..points).map(|k| 2.0 * std::f64::consts::PI * k as f64 / points as f64).collect();
+            let spectra = output_spectrum(&system, &omegas)?;
+            let (mut sum, mut size) = (0.0, 0.0);
+            for (omega, phi) in omegas.iter().zip(&spectra) {
+                let g: Vec<c64> = (0..no + nc)
+                    .map(|i| {
+                        taps.iter().enumerate().fold(c64::new(0.0, 0.0), |acc, (lag, tap)| {
+                            acc + c64::new(tap[i], 0.0)
+                                * c64::new((-omega * lag as f64).cos(), (-omega * lag as f64).sin())
+                        })
+                    })
+                    .collect();
+                let quadratic: c64 = (0..g.len())
+                    .flat_map(|i| (0..g.len()).map(move |j| (i, j)))
+                    .fold(c64::new(0.0, 0.0), |acc, (i, j)| acc + g[i] * phi[(i, j)] * g[j].conj());
+                sum += quadratic.re;
+                let trace: f64 = (0..g.len()).map(|i| phi[(i, i)].re).sum();
+                size += g.iter().map(|x| x.norm_sqr()).sum::<f64>() * trace;
+            }
+            Ok((sum / points as f64, size / points as f64))
+        };
+        let (mut points, (mut value, _)) = (64, value_at(64)?);
+        loop {
+            if points >= MAX_SPECTRAL_POINTS {
+                return Err(invalid(
+                    "spectral quadrature points",
+                    points as f64,
+                    "enough for 1e-13 (a pole nearer the unit circle)",
+                ));
+            }
+            points *= 2;
+            let (next, size) = value_at(points)?;
+            let converged = (next - value).abs() <= QUADRATURE_TOL * size.max(f64::MIN_POSITIVE);
+            value = next;
+            if converged {
+                break;
+            }
+        }
+        total += weight * value;
+    }
+    Ok(total)
+}
