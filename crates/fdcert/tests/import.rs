@@ -112,6 +112,12 @@ fn bad_generators_exit_2_naming_the_group() {
         ("\"noise\": [4]", "\"noise\": [5]", &["--for", "analyze"][..], "noise has column 5"),
         ("\"aux\": []", "\"aux\": []", &["--for", "certify"][..], "--fault K is needed"),
         (
+            "[0.0, 0.0, 0.1, 0.3]",
+            "[0.0, 0.0, 1e300, 1e300]",
+            &["--for", "analyze"][..],
+            "overflows the floating-point range",
+        ),
+        (
             "\"aux\": []",
             "\"aux\": []",
             &["--for", "certify", "--fault", "2"][..],

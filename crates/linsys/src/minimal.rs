@@ -29,6 +29,9 @@ fn krylov_basis(a: MatRef<'_, f64>, start: MatRef<'_, f64>) -> Result<Mat<f64>, 
         (0..m.nrows()).flat_map(|i| (0..m.ncols()).map(move |j| (i, j))).map(|(i, j)| m[(i, j)].powi(2)).sum::<f64>()
     };
     let scale = frobenius(a).max(frobenius(start)).sqrt().max(1.0);
+    if !scale.is_finite() {
+        return Err(LinsysError::Overflow { what: "the minimal realization's ‖A‖ or ‖B‖" });
+    }
     let mut basis = Mat::<f64>::zeros(n, 0);
     let mut block = start.to_owned();
     while basis.ncols() < n && block.ncols() > 0 {
@@ -61,7 +64,8 @@ fn krylov_basis(a: MatRef<'_, f64>, start: MatRef<'_, f64>) -> Result<Mat<f64>, 
 /// random coordinates); directions below [`MINIMAL_RANK_TOL`] are removed.
 ///
 /// # Errors
-/// A failed SVD.
+/// [`LinsysError::Overflow`] when ‖A‖_F or ‖B‖_F (or ‖C‖_F) overflows; a
+/// failed SVD.
 ///
 /// [ref: beyond]
 pub fn minimal_realization(sys: &StateSpace) -> Result<StateSpace, LinsysError> {

@@ -74,6 +74,11 @@ fn unreachable_and_unobservable_states_go() {
     let reduced = minimal_realization(&dead).unwrap();
     assert_eq!(reduced.n_states(), 0);
     assert_eq!(reduced.d()[(0, 0)], 0.7);
+    // Entries whose norms overflow are refused, not reduced to garbage.
+    let huge =
+        StateSpace::new(mat![[0.5]].as_ref(), mat![[1e300]].as_ref(), mat![[1.0]].as_ref(), mat![[0.0]].as_ref(), 0.1)
+            .unwrap();
+    assert!(matches!(minimal_realization(&huge), Err(fdcert_linsys::LinsysError::Overflow { .. })));
 }
 
 proptest! {

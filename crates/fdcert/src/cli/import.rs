@@ -202,6 +202,9 @@ fn require_decoupled(path: &Path, sys: &StateSpace, left_out: &[(&str, &[usize])
     // Block column 0 holds D, CB, …, CA^{n−1}B for every input.
     let size = |j: usize| (0..markov.nrows()).map(|i| markov[(i, j)].abs()).fold(0.0, f64::max);
     let scale = (0..sys.n_inputs()).map(size).fold(1.0, f64::max);
+    if !scale.is_finite() {
+        return Err(input(path, "the Markov parameters D, CB, ... overflow: scale the filter's matrices"));
+    }
     for (name, cols) in left_out {
         if let Some(&j) = cols.iter().find(|&&j| size(j) > DECOUPLED_TOL * scale) {
             return Err(input(
