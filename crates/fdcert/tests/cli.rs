@@ -544,6 +544,17 @@ fn simulate_accommodates_the_isolated_sensor() {
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(text.contains("accommodation (Appendix B, blend K = 0.5"), "{text}");
     assert!(text.lines().any(|l| l.trim_start().starts_with("1 ") && l.ends_with("(isolated)")), "{text}");
+    // --out draws the accommodated sensor beside its truth and measurement, the isolation marked.
+    let out_dir = tempfile::tempdir().unwrap();
+    let out = fdcert(&["simulate", &repo("examples/f100_simulate.toml"), "--out", out_dir.path().to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(out_dir.path().join("accommodation.svg")).unwrap();
+    for label in ["accommodated estimate", "true output", "sensor 1 isolated, 1.62 s", "estimate error"] {
+        assert!(svg.contains(label), "{label} missing from the figure");
+    }
+    assert!(out_dir.path().join("accommodation.png").exists() && out_dir.path().join("trace.csv").exists());
+    let csv = std::fs::read_to_string(out_dir.path().join("trace.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with("estimate_error_5"), "{}", csv.lines().next().unwrap());
     // Accommodation is switched by the logic's isolations: without [logic] it is refused.
     let mut spec: toml::Value =
         toml::from_str(&std::fs::read_to_string(repo("examples/f100_simulate.toml")).unwrap()).unwrap();

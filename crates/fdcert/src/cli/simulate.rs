@@ -6,7 +6,7 @@
 
 use super::CliError;
 use super::spec_parts::{CheckSpec, ModelSpec, SpecArgs, given_checks, input, model_of, out_dir, print_json, rows_of};
-use crate::figure::write_csv;
+use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use fdcert_detect::{
     AccommodationBank, BiasFailure, DetectError, FdiEvent, FdiRun, InputModel, SensorChecks, SensorEstimator,
     Simulation, Trace, TwoLevel, age_weight, run_fdi, simulate, wald_thresholds,
@@ -271,6 +271,11 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         header.extend((1..=errors.first().map_or(0, Vec::len)).map(|i| format!("estimate_error_{i}")));
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         write_csv(&dir.join("trace.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?;
+        if !run.estimates.is_empty() {
+            accommodation_figure(&trace, &run, &errors)
+                .write(dir, "accommodation")
+                .map_err(|e| CliError::Input(e.to_string()))?;
+        }
     }
     if a.json {
         return print_json(&json!({
@@ -327,6 +332,69 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         print_accommodation(acc, bank, &trace, &run, &errors).map_err(bad_d)?;
     }
     Ok(())
+}
+
+/// The accommodated sensor (the first isolated, else sensor 1): its true
+/// output, measurement and estimate, then the estimate's and the
+/// measurement's errors, with the isolation marked.
+fn accommodation_figure(trace: &Trace, run: &FdiRun, errors: &[Vec<f64>]) -> Figure {
+    let isolated = run.events.iter().find_map(|e| match e {
+        FdiEvent::Isolated { step, sensor } => Some((*sensor - 1, *step)),
+        _ => None,
+    });
+    let i = isolated.map_or(0, |(s, _)| s);
+    let series = |name: &str, values: &dyn Fn(usize) -> f64, color: usize, stroke: Stroke| Series {
+        name: name.to_string(),
+        points: (0..trace.time.len()).map(|k| (trace.time[k], values(k))).collect(),
+        color,
+        stroke,
+    };
+    let top = vec![
+        series("true output (no noise, no failure)", &|k| trace.true_outputs[k][i], 0, Stroke::Solid),
+        series("measurement", &|k| trace.outputs[k][i], 1, Stroke::Dashed),
+        series("accommodated estimate", &|k| run.estimates[k][i], 2, Stroke::Solid),
+    ];
+    let bottom = vec![
+        series("measurement error", &|k| trace.outputs[k][i] - trace.true_outputs[k][i], 1, Stroke::Dashed),
+        series("estimate error", &|k| errors[k][i], 2, Stroke::Solid),
+    ];
+    let t_end = trace.time.last().copied().unwrap_or(0.0).max(1e-9);
+    let panel = |caption: String, label: &str, mut curves: Vec<Series>| {
+        let (lo, hi) = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.1))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        // Headroom above the curves for the legend, which sits top right.
+        let span = (hi - lo).max(1e-12);
+        let range = (lo - 0.08 * span, hi + 0.45 * span);
+        if let Some((_, k)) = isolated {
+            let t = trace.time[k];
+            curves.push(Series {
+                name: format!("sensor {} isolated, {t:.2} s", i + 1),
+                points: vec![(t, range.0), (t, hi + 0.05 * span)], // below the legend
+                color: 5,
+                stroke: Stroke::Dashed,
+            });
+        }
+        Panel {
+            title: caption,
+            x: Axis { label: "time, s".into(), range: (0.0, t_end), scale: Scale::Linear },
+            y: Axis { label: label.into(), range, scale: Scale::Linear },
+            series: curves,
+            markers: vec![],
+        }
+    };
+    Figure {
+        panels: vec![
+            panel(
+                format!("sensor {} and its accommodated estimate (Weiss et al. 1985, App. B)", i + 1),
+                "output (model units)",
+                top,
+            ),
+            panel(format!("sensor {}: errors against the true output", i + 1), "error (model units)", bottom),
+        ],
+        panel_size: (900, 420),
+    }
 }
 
 fn relations_label(r: &RelationsSpec) -> String {
