@@ -11,17 +11,12 @@
 
 use crate::error::{DetectError, invalid, require_len};
 use fdcert_linsys::faer::Mat;
-use fdcert_linsys::faer::linalg::solvers::Solve;
-use fdcert_linsys::{LinsysError, require_schur_stable};
+use fdcert_linsys::{invert_checked, spectral_radius};
 use fdcert_parity::{ArPredictor, ArmaModel, ParityCheck};
 use std::collections::VecDeque;
 
 /// Leading coefficients below this magnitude do not define a relation for y_i(k).
 const LEAD_TOL: f64 = 1e-12;
-
-/// The failed sensors' estimates are refused when their coupling matrix
-/// I − M has a reciprocal condition number below this.
-const COUPLING_RCOND: f64 = 1e-12;
 
 /// The estimator of one sensor from one relation over outputs and controls.
 #[derive(Debug, Clone)]
@@ -180,11 +175,12 @@ impl SensorEstimator {
     }
 
     /// The spectral radius of the open-loop recursion of eq. (B-6),
-    /// ŷ_i(k) = Σ ω_j ŷ_i(k−j) + (terms in the other signals): the largest |z| with z^p = Σ_j ω_j z^{p−j} (the
-    /// companion matrix of ω; 0 for p = 0).  At 1 or above the open-loop
-    /// estimate's error grows once the sensor is declared failed; the report
-    /// does not discuss this, and a relation chosen for robustness alone
-    /// (Table 5-8's MISO ARMA models, say) need not be stable.
+    /// ŷ_i(k) = Σ ω_j ŷ_i(k−j) + (terms in the other signals): the largest
+    /// |z| with z^p = Σ_j ω_j z^{p−j} (the companion matrix of ω; 0 for
+    /// p = 0).  At 1 or above the open-loop estimate's error grows once the
+    /// sensor is declared failed; the report does not discuss this, and a
+    /// relation chosen for robustness alone (Table 5-8's MISO ARMA models,
+    /// say) need not be stable.
     ///
     /// # Errors
     /// A failed eigenvalue iteration.
@@ -201,10 +197,7 @@ impl SensorEstimator {
                 0.0
             }
         });
-        match require_schur_stable("open-loop estimator's AR part", companion.as_ref()) {
-            Ok(rho) | Err(LinsysError::NotStable { spectral_radius: rho, .. }) => Ok(rho),
-            Err(e) => Err(e.into()),
-        }
+        Ok(spectral_radius("open-loop estimator's AR part", companion.as_ref())?)
     }
 
     /// Feeds y(k) (all sensors; y_i is ignored once failed) and u(k), and
@@ -342,8 +335,8 @@ impl AccommodationBank {
     ///
     /// # Errors
     /// `y` or `u` of the wrong length or not finite; a coupling I − M of
-    /// reciprocal condition below 1e-12 (the failed sensors' relations do
-    /// not determine them).
+    /// reciprocal condition at most 1e-13 (the failed sensors' relations do
+    /// not determine them: [`fdcert_linsys::LinsysError::IllPosed`]).
     ///
     /// [ref: seed003 eqs. (B-4)-(B-6)]
     pub fn step(&mut self, y: &[f64], u: &[f64]) -> Result<Vec<f64>, DetectError> {
@@ -359,9 +352,13 @@ impl AccommodationBank {
                 let identity = if a == b { 1.0 } else { 0.0 };
                 identity - self.estimators[failed[a]].mu[0][failed[b]]
             });
-            let solved = solve_coupling(&coupling, &c)?;
-            for (&f, v) in failed.iter().zip(solved) {
-                used[f] = v;
+            let inverse = invert_checked(
+                "the failed sensors' open-loop estimates",
+                "M (their current-sample weights on each other)",
+                coupling.as_ref(),
+            )?;
+            for (a, &f) in failed.iter().enumerate() {
+                used[f] = (0..failed.len()).map(|b| inverse[(a, b)] * c[b]).sum();
             }
         }
         let estimates: Vec<f64> = self
@@ -374,22 +371,4 @@ impl AccommodationBank {
         }
         Ok(estimates)
     }
-}
-
-/// x with (I − M) x = c, refusing a near-singular I − M.
-fn solve_coupling(coupling: &Mat<f64>, c: &[f64]) -> Result<Vec<f64>, DetectError> {
-    let svd = coupling.svd().map_err(|_| invalid("failed sensors' coupling I − M", f64::NAN, "decomposable"))?;
-    let s: Vec<f64> = svd.S().column_vector().iter().copied().collect();
-    let (top, bottom) = (s.iter().copied().fold(0.0, f64::max), s.iter().copied().fold(f64::INFINITY, f64::min));
-    let rcond = bottom / top;
-    if rcond.is_nan() || rcond < COUPLING_RCOND {
-        return Err(invalid(
-            "reciprocal condition of the failed sensors' coupling I − M",
-            rcond,
-            "at least 1e-12 (their relations must determine the failed sensors)",
-        ));
-    }
-    let rhs = Mat::from_fn(c.len(), 1, |i, _| c[i]);
-    let x = coupling.partial_piv_lu().solve(&rhs);
-    Ok((0..c.len()).map(|i| x[(i, 0)]).collect())
 }

@@ -10,8 +10,9 @@ use crate::error::{DetectError, require_len};
 use crate::simulate::Trace;
 use crate::two_level::{FdiEvent, TwoLevel};
 
-/// What the FDI loop decided and estimated, one entry per sample.
-#[derive(Debug, Clone, PartialEq)]
+/// What the FDI loop decided and estimated, one entry per sample (empty:
+/// no loop ran).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FdiRun {
     /// The decisions, in order.
     pub events: Vec<FdiEvent>,
@@ -37,12 +38,7 @@ pub fn run_fdi(
     logic: &mut TwoLevel,
     mut bank: Option<&mut AccommodationBank>,
 ) -> Result<FdiRun, DetectError> {
-    let mut run = FdiRun {
-        events: Vec::new(),
-        trigger_statistics: Vec::new(),
-        sprt_statistics: Vec::new(),
-        estimates: Vec::new(),
-    };
+    let mut run = FdiRun::default();
     for (k, v) in trace.parity.iter().enumerate() {
         let events = logic.step(v)?;
         run.trigger_statistics.push(logic.trigger_statistics());
@@ -61,6 +57,17 @@ pub fn run_fdi(
 }
 
 impl FdiRun {
+    /// The first isolation as (sensor, 0-based; sample), if any (the
+    /// two-level logic stops after it).
+    ///
+    /// [ref: support]
+    pub fn isolation(&self) -> Option<(usize, usize)> {
+        self.events.iter().find_map(|e| match *e {
+            FdiEvent::Isolated { step, sensor } => Some((sensor - 1, step)),
+            _ => None,
+        })
+    }
+
     /// ŷ(k) − δy_true(k): the accommodated estimates' errors against the
     /// outputs without noise and failures (empty without a bank).
     ///

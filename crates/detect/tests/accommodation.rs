@@ -161,7 +161,7 @@ fn the_bank_recovers_two_coupled_failed_sensors() {
         AccommodationBank::new(vec![estimator(1, 0), estimator(1, 1), estimator(1, 2), estimator(2, 3)]).unwrap();
     same.declare_failed(0).unwrap();
     same.declare_failed(1).unwrap();
-    assert!(matches!(same.step(&y[3], &u[3]), Err(DetectError::InvalidParameter { .. })));
+    assert!(matches!(same.step(&y[3], &u[3]), Err(DetectError::System(fdcert_linsys::LinsysError::IllPosed { .. }))));
     // A bank needs estimator i for sensor i, one per sensor.
     assert!(AccommodationBank::new(vec![estimator(1, 2), estimator(2, 1), estimator(1, 0), estimator(2, 3)]).is_err());
     assert!(AccommodationBank::new(vec![estimator(1, 0)]).is_err());
@@ -254,6 +254,7 @@ fn simulate_switches_the_bank_at_the_isolation() {
         run.events,
         vec![FdiEvent::Triggered { step: 5, trigger: 0 }, FdiEvent::Isolated { step: 7, sensor: 1 }]
     );
+    assert_eq!(run.isolation(), Some((0, 7)));
     assert_eq!(run.trigger_statistics.len(), trace.time.len());
     let errors = run.estimate_errors(&trace).unwrap();
     for (k, e) in errors.iter().enumerate() {
@@ -278,6 +279,7 @@ fn simulate_switches_the_bank_at_the_isolation() {
     let bare = run_fdi(&trace, &mut again, None).unwrap();
     assert_eq!(bare.events, run.events);
     assert!(bare.estimates.is_empty() && bare.estimate_errors(&trace).unwrap().is_empty());
+    assert_eq!(FdiRun::default().isolation(), None);
 }
 
 proptest! {

@@ -43,7 +43,7 @@ pub use error::LinsysError;
 pub use faer;
 pub use lft::upper_lft;
 pub use lyapunov::{dlyap, lyapunov_residual};
-pub use matrix::{mat_from_rows, require_schur_stable};
+pub use matrix::{mat_from_rows, require_schur_stable, spectral_radius};
 pub use minimal::{MINIMAL_RANK_TOL, minimal_realization};
 pub use output_window::windowed_output_step;
 pub use riccati::{KalmanSolution, kalman_steady_state, kalman_steady_state_with_noise_input};
@@ -51,7 +51,7 @@ pub use simulate::{
     Dynamics, LtvSystem, Moments, PiecewiseSystem, StepMatrices, Trajectory, propagate_moments, simulate,
 };
 pub use spectrum::{autocovariances, autocovariances_from_spectrum, frequency_response, h2_norm, output_spectrum};
-pub use statespace::{SignalGroup, StateSpace};
+pub use statespace::{SignalGroup, StateSpace, invert_checked};
 pub use uncertain::{
     BoundaryOperator, BoundaryPoint, MAX_SPECTRUM_RANGE_CELLS, SPECTRUM_RANGE_GAP, SpectralEnvelope, SpectrumRange,
     UncertainSystem,

@@ -76,8 +76,17 @@ pub(crate) fn norm_1(m: MatRef<'_, f64>) -> f64 {
     (0..m.ncols()).map(|j| (0..m.nrows()).map(|i| m[(i, j)].abs()).sum::<f64>()).fold(0.0, max_nan)
 }
 
-/// The spectral radius max |λ_i(A)|.
-pub(crate) fn spectral_radius(what: &'static str, a: MatRef<'_, f64>) -> Result<f64, LinsysError> {
+/// The spectral radius max |λ_i(A)| (0 for an empty A), from faer's
+/// eigenvalue iteration.
+///
+/// # Errors
+/// A non-square A; a failed iteration or a NaN eigenvalue ([`LinsysError::Decomposition`], naming `what`).
+///
+/// [ref: support]
+pub fn spectral_radius(what: &'static str, a: MatRef<'_, f64>) -> Result<f64, LinsysError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinsysError::NotSquare { what, rows: a.nrows(), cols: a.ncols() });
+    }
     if a.nrows() == 0 {
         return Ok(0.0);
     }

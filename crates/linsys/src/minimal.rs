@@ -58,10 +58,11 @@ fn krylov_basis(a: MatRef<'_, f64>, start: MatRef<'_, f64>) -> Result<Mat<f64>, 
 /// The minimal realization of `sys`: (Vᵀ A V, Vᵀ B, C V, D) on the
 /// reachable subspace, then the same on its observable part.  Same sample
 /// time, inputs, outputs and transfer function; the state coordinates are
-/// new.  Accuracy: the transfer function agrees to about 1e-12 relative
-/// on the unit circle for well-scaled systems (a property test checks 1e-9
-/// on random systems padded with unreachable and unobservable states in
-/// random coordinates); directions below [`MINIMAL_RANK_TOL`] are removed.
+/// new.  Accuracy: the transfer function on the unit circle agrees to
+/// 1e-13 relative on the tests' hand cases and to 1e-9 (the asserted
+/// tolerance) on random systems padded with unreachable and unobservable
+/// states in random coordinates; directions below [`MINIMAL_RANK_TOL`] are
+/// removed.
 ///
 /// # Errors
 /// [`LinsysError::Overflow`] when ‖A‖_F or ‖B‖_F (or ‖C‖_F) overflows; a

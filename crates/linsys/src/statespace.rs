@@ -412,14 +412,23 @@ impl StateSpace {
     }
 }
 
-/// The inverse of a square matrix, or [`LinsysError::IllPosed`] when its
-/// reciprocal condition number (smallest / largest singular value) is below 1e-13.
-pub(crate) fn invert_checked(
+/// The inverse of a square matrix I − L, or [`LinsysError::IllPosed`] (naming
+/// `what` and the loop gain L) when its reciprocal condition number
+/// (smallest / largest singular value) is at most 1e-13.
+///
+/// # Errors
+/// As above; a non-square matrix; a failed SVD.
+///
+/// [ref: support]
+pub fn invert_checked(
     what: &'static str,
     loop_gain: &'static str,
     m: MatRef<'_, f64>,
 ) -> Result<Mat<f64>, LinsysError> {
     let n = m.nrows();
+    if m.ncols() != n {
+        return Err(LinsysError::NotSquare { what, rows: n, cols: m.ncols() });
+    }
     if n == 0 {
         return Ok(Mat::zeros(0, 0));
     }

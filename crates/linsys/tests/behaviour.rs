@@ -222,3 +222,23 @@ fn rows_become_matrices_and_stability_is_the_spectral_radius() {
     let unstable = mat_from_rows("A", &[vec![0.5, 1.0], vec![0.0, 1.2]]).unwrap();
     assert!(require_schur_stable("A", unstable.as_ref()).is_err());
 }
+
+/// The spectral radius and the checked inverse by hand: a triangular A has
+/// its diagonal as eigenvalues, a rotation by 90° scaled by 0.5 has ±0.5i;
+/// the inverse of [[2, 1], [0, 4]] is [[1/2, −1/8], [0, 1/4]], and a
+/// singular or non-square matrix is refused.
+#[test]
+fn spectral_radius_and_checked_inverse_by_hand() {
+    use fdcert_linsys::{LinsysError, invert_checked, spectral_radius};
+    assert_eq!(spectral_radius("A", mat![[0.3, 5.0], [0.0, -0.7]].as_ref()).unwrap(), 0.7);
+    assert!((spectral_radius("A", mat![[0.0, -0.5], [0.5, 0.0]].as_ref()).unwrap() - 0.5).abs() < 1e-15);
+    assert_eq!(spectral_radius("A", Mat::<f64>::zeros(0, 0).as_ref()).unwrap(), 0.0);
+    assert!(matches!(spectral_radius("A", Mat::<f64>::zeros(2, 3).as_ref()), Err(LinsysError::NotSquare { .. })));
+    let inv = invert_checked("test", "L", mat![[2.0, 1.0], [0.0, 4.0]].as_ref()).unwrap();
+    for (got, want) in [(inv[(0, 0)], 0.5), (inv[(0, 1)], -0.125), (inv[(1, 0)], 0.0), (inv[(1, 1)], 0.25)] {
+        assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+    }
+    let singular = invert_checked("test", "L", mat![[1.0, 2.0], [2.0, 4.0]].as_ref()).unwrap_err();
+    assert!(matches!(singular, LinsysError::IllPosed { what: "test", loop_gain: "L", .. }), "{singular}");
+    assert!(matches!(invert_checked("t", "L", Mat::<f64>::zeros(2, 1).as_ref()), Err(LinsysError::NotSquare { .. })));
+}

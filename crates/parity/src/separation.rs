@@ -234,9 +234,10 @@ pub struct GeneralSeparation {
     pub distance: f64,
 }
 
-/// See [`GeneralSeparation`].  Accuracy: the eigen-decomposition's, about
-/// 1e-12 relative for well-conditioned C_N (tests compare the sum of the
-/// contributions with the determinant formulas to 1e-9).
+/// See [`GeneralSeparation`].  Accuracy: that of the symmetric
+/// eigen-decomposition of L⁻¹ C_F L⁻ᵀ; tests find the sum of the
+/// contributions equal to the determinant formulas within 1e-9 relative
+/// (the asserted tolerance) on random 4 × 4 covariance pairs.
 ///
 /// # Errors
 /// Mismatched sizes, C_N or C_F not positive definite, t = 0 or t > n,

@@ -64,9 +64,11 @@ fn signal_system(model: &StateSpace, noise: &Noise) -> Result<StateSpace, Parity
 /// spectral radius ρ.
 ///
 /// # Accuracy
-/// Within about 1e-12 of wᵀ ACF w (the time-domain value, eq. (C-8)),
-/// relative to (2π)⁻¹ ∫ ‖G‖² tr Φ dω, for models with ρ <= 0.99; a property
-/// test compares the two on random stable models and checks to 1e-10.
+/// The quadrature stops at 1e-13 of (2π)⁻¹ ∫ ‖G‖² tr Φ dω; a property test
+/// finds the result equal to wᵀ ACF w (the time-domain value, eq. (C-8))
+/// within 1e-10 relative (the asserted tolerance) on random stable
+/// two-model ensembles with spectral radius below 0.9, and the hand cases
+/// to 1e-12.
 ///
 /// # Errors
 /// A check over other signals than the models', Q or R of the wrong size;
@@ -80,20 +82,20 @@ pub fn spectral_residual_variance(ensemble: &Ensemble, noise: &Noise, check: &Pa
     require_len("check outputs", no, w.outputs)?;
     require_len("check controls", nc, w.controls)?;
     require_len("check coefficients", w.len(), check.coefficients.len())?;
+    // Coefficient of z(k − lag) = [y; u](k − lag): the window's age p − lag.
+    let taps: Vec<Vec<f64>> = (0..=w.order)
+        .map(|lag| {
+            let age = w.order - lag;
+            (0..no)
+                .map(|j| check.coefficients[w.output_index(age, j)])
+                .chain((0..nc).map(|j| check.coefficients[w.control_index(age, j)]))
+                .collect()
+        })
+        .collect();
     let mut total = 0.0;
     for (model, weight) in ensemble.models().iter().zip(ensemble.weights()) {
         fdcert_linsys::require_schur_stable("model A", model.a())?;
         let system = signal_system(model, noise)?;
-        // Coefficient of z(k − lag) = [y; u](k − lag): the window's age p − lag.
-        let taps: Vec<Vec<f64>> = (0..=w.order)
-            .map(|lag| {
-                let age = w.order - lag;
-                (0..no)
-                    .map(|j| check.coefficients[w.output_index(age, j)])
-                    .chain((0..nc).map(|j| check.coefficients[w.control_index(age, j)]))
-                    .collect()
-            })
-            .collect();
         // The value, and the size it is resolved against: (2π)⁻¹ ∫ ‖G‖² tr Φ dω,
         // which bounds it and is not lost to cancellation when it is zero.
         let value_at = |points: usize| -> Result<(f64, f64), ParityError> {

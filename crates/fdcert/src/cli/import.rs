@@ -12,8 +12,9 @@
 
 use super::CliError;
 use super::spec_parts::input;
+use crate::spec::StateSpaceSpec;
 use fdcert_linsys::faer::Mat;
-use fdcert_linsys::{StateSpace, descriptor_to_state_space, input_toeplitz, mat_from_rows, minimal_realization};
+use fdcert_linsys::{StateSpace, input_toeplitz, minimal_realization};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -76,20 +77,10 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     let path = &args.file;
     let file: GeneratorFile = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: fdcert_linsys::LinsysError| input(path, e);
-    let (a, b, c, d) = (
-        mat_from_rows("a", &file.a).map_err(bad)?,
-        mat_from_rows("b", &file.b).map_err(bad)?,
-        mat_from_rows("c", &file.c).map_err(bad)?,
-        mat_from_rows("d", &file.d).map_err(bad)?,
-    );
-    let sys = match &file.e {
-        None => StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), file.dt).map_err(bad)?,
-        Some(rows) => {
-            let e = mat_from_rows("e", rows).map_err(bad)?;
-            descriptor_to_state_space(a.as_ref(), e.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), file.dt)
-                .map_err(bad)?
-        }
-    };
+    let (states, descriptor) = (file.a.len(), file.e.is_some());
+    let sys = StateSpaceSpec { a: file.a, b: file.b, c: file.c, d: file.d, dt: file.dt, e: file.e }
+        .build_named(["a", "b", "c", "d"])
+        .map_err(bad)?;
     if sys.n_outputs() != 1 {
         return Err(input(
             path,
@@ -154,8 +145,8 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     println!(
         "# The minimal realization: {} of the {} states{}.",
         reduced.n_states(),
-        a.nrows(),
-        if file.e.is_some() { " of the descriptor system" } else { "" }
+        states,
+        if descriptor { " of the descriptor system" } else { "" }
     );
     if args.target == Target::Analyze {
         let (nu, nw, nf) = (controls.len(), noise.len(), faults.len());

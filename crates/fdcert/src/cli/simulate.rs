@@ -227,12 +227,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
             let mut two = build_logic(path, logic, &checks, &nominal, perturbation.as_ref())?;
             run_fdi(&trace, &mut two, bank.as_mut()).map_err(bad_d)?
         }
-        None => FdiRun {
-            events: Vec::new(),
-            trigger_statistics: Vec::new(),
-            sprt_statistics: Vec::new(),
-            estimates: Vec::new(),
-        },
+        None => FdiRun::default(),
     };
     let errors = run.estimate_errors(&trace).map_err(bad_d)?;
     let (events, wssr, sprt) = (&run.events, &run.trigger_statistics, &run.sprt_statistics);
@@ -338,10 +333,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
 /// output, measurement and estimate, then the estimate's and the
 /// measurement's errors, with the isolation marked.
 fn accommodation_figure(trace: &Trace, run: &FdiRun, errors: &[Vec<f64>]) -> Figure {
-    let isolated = run.events.iter().find_map(|e| match e {
-        FdiEvent::Isolated { step, sensor } => Some((*sensor - 1, *step)),
-        _ => None,
-    });
+    let isolated = run.isolation();
     let i = isolated.map_or(0, |(s, _)| s);
     let series = |name: &str, values: &dyn Fn(usize) -> f64, color: usize, stroke: Stroke| Series {
         name: name.to_string(),
@@ -408,8 +400,8 @@ fn relations_label(r: &RelationsSpec) -> String {
     }
 }
 
-/// RMS of each sensor's estimate error before and after the first
-/// isolation, beside the measurement's own error after it.
+/// RMS of each sensor's estimate error before and after the isolation,
+/// beside the measurement's own error after it.
 fn print_accommodation(
     acc: &AccommodationSpec,
     bank: &AccommodationBank,
@@ -425,22 +417,15 @@ fn print_accommodation(
             _ => format!("{:.3e}", (s / n as f64).sqrt()),
         }
     };
-    let isolated: Vec<(usize, usize)> = run
-        .events
-        .iter()
-        .filter_map(|e| match e {
-            FdiEvent::Isolated { step, sensor } => Some((*sensor - 1, *step)),
-            _ => None,
-        })
-        .collect();
-    let split = isolated.first().map_or(errors.len(), |&(_, k)| k);
+    let isolated = run.isolation();
+    let split = isolated.map_or(errors.len(), |(_, k)| k);
     println!(
         "accommodation (Appendix B, blend K = {}, {}): RMS error (model units) against the outputs without noise and failures,",
         acc.blend,
         relations_label(&acc.relations)
     );
-    match isolated.first() {
-        Some(&(sensor, k)) => println!(
+    match isolated {
+        Some((sensor, k)) => println!(
             "before and after the isolation of sensor {} at {:.2} s (from then on its estimate is open loop)",
             sensor + 1,
             trace.time[k]
@@ -460,7 +445,7 @@ fn print_accommodation(
         let before = rms(&mut errors[..split].iter().map(|e| e[i]));
         let after = rms(&mut errors[split..].iter().map(|e| e[i]));
         let measured = rms(&mut (split..errors.len()).map(|k| trace.outputs[k][i] - trace.true_outputs[k][i]));
-        let mark = if isolated.iter().any(|&(s, _)| s == i) { "  (isolated)" } else { "" };
+        let mark = if isolated.is_some_and(|(s, _)| s == i) { "  (isolated)" } else { "" };
         let rho_cell = if rho == 0.0 { "0".to_string() } else { format!("{rho:.6}") };
         println!("  {:>6}  {before:>15}  {after:>15}  {measured:>18}  {rho_cell:>11}{mark}", i + 1);
     }
