@@ -692,7 +692,7 @@ fn help_gives_the_spec_schema_with_every_key_of_the_examples() {
         ),
         (vec!["analyze"], vec!["pitot.toml", "plant_filter.toml", "guide_actuator_analyze.toml", "intermittent.toml"]),
         (vec!["false-alarm", "worst-case"], vec!["aileron.toml"]),
-        (vec!["parity", "design"], vec!["f100_design.toml", "parity_user_model.toml"]),
+        (vec!["parity", "design"], vec!["f100_design.toml", "parity_user_model.toml", "parity_frequency.toml"]),
         (vec!["kf", "evaluate"], vec!["f100_kf.toml"]),
         (vec!["simulate"], vec!["f100_simulate.toml"]),
     ] {
@@ -1095,6 +1095,72 @@ fn parity_design_takes_the_minimum_entropy_method() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("gram = acf") && err.trim_end().lines().count() == 1, "{err}");
+}
+
+/// `parity design` with `method = "frequency-sampled"` on weighted outputs
+/// (examples/parity_frequency.toml): the JSON names the weighting and its
+/// W(1); the checks are unit vectors whose metric is at or above the exact
+/// robust-residual design on the same weighted outputs; the settings the
+/// design refuses exit 2 with one line naming the key.
+#[test]
+fn parity_design_takes_the_frequency_sampled_method_and_a_weighting() {
+    let base = std::fs::read_to_string(example("parity_frequency.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let run = |spec: &str, command: &str| {
+        let path = dir.path().join("spec.toml");
+        std::fs::write(&path, spec).unwrap();
+        let mut args = vec!["parity", command, path.to_str().unwrap()];
+        if command == "design" {
+            args.push("--json");
+        }
+        fdcert(&args)
+    };
+    let metrics = |spec: &str| -> Vec<f64> {
+        let out = run(spec, "design");
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(doc["weighting"]["states"], 3);
+        let row: Vec<f64> =
+            doc["weighting"]["dc_gain"][1].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert!(row[0].abs() < 1e-12 && (row[1] - 1.0).abs() < 1e-12 && row[2].abs() < 1e-12, "W(1) row 2: {row:?}");
+        doc["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                let norm: f64 = c["coefficients"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap().powi(2)).sum();
+                assert!((norm - 1.0).abs() < 1e-12, "{norm}");
+                c["metric"].as_f64().unwrap()
+            })
+            .collect()
+    };
+    let sampled = metrics(&base);
+    let exact = metrics(&base.replace("method = \"frequency-sampled\"", "method = \"robust-residual\""));
+    assert_eq!(sampled.len(), 2);
+    assert!(sampled[0] >= exact[0] && sampled[1] >= exact[0], "{sampled:?} vs {exact:?}");
+    let more = metrics(&base.replace("method = \"frequency-sampled\"", "method = \"frequency-sampled\"\npoints = 6"));
+    assert_ne!(more, sampled);
+    for (from, to, needle, command) in [
+        (
+            "method = \"frequency-sampled\"",
+            "method = \"frequency-sampled\"\npoints = 2",
+            "frequency points N",
+            "design",
+        ),
+        ("method = \"frequency-sampled\"", "method = \"robust-residual\"\npoints = 3", "design.points", "design"),
+        ("gram = \"acf\"", "gram = \"null-space\"", "gram = acf", "design"),
+        ("method = \"frequency-sampled\"", "method = \"robust-detection\"", "design.weighting", "design"),
+        ("a = [[0.8, 0.0, 0.0],", "a = [[1.8, 0.0, 0.0],", "design.weighting", "design"),
+        ("d = [[0.2, 0.0, 0.0],", "d = [[0.2, 0.0],", "design.weighting.d", "design"),
+        ("title =", "title =", "PARCEV evaluates checks on the measured outputs", "evaluate"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let out = run(&base.replace(from, to), command);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{to}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{to}: {err}");
+    }
 }
 
 /// `analyze --validate RUNS` simulates the detector and checks every metric:

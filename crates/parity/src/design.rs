@@ -5,12 +5,14 @@
 use crate::ensemble::Ensemble;
 use crate::entropy::{EntropyOptions, MinimumEntropy, minimum_entropy_parity};
 use crate::error::{ParityError, invalid};
+use crate::frequency_design::frequency_sampled_checks;
 use crate::linalg::{quadratic, symmetric_eigen};
 use crate::redundancy::{
     GramMethod, ParityCheck, column_check, gram, gram_eigenvalues, model_grams, robust_detection, robust_residual,
-    signal_to_noise,
+    signal_to_noise_of,
 };
-use crate::statistics::{Noise, acf};
+use crate::statistics::Noise;
+use crate::weighting::{OutputWeighting, weighted_acf};
 use crate::window::Window;
 use fdcert_linsys::faer::{Mat, MatRef};
 
@@ -28,6 +30,14 @@ pub enum CheckMethod {
     /// Gᵀ C₀ G is diagonal, each column a check with metric wᵀ C₀ w.  It needs
     /// the ACF C₀ (noise makes every Ĉ_ℓ positive definite).
     MinimumEntropy,
+    /// The report's frequency-sampled design (the steps after eq. (A-2-78),
+    /// [`frequency_sampled_checks`]) at each order, on `points` frequencies
+    /// (p + 1 when `None`), pooled and ranked by wᵀ ACF w like the robust
+    /// residual; it needs the ACF C₀.
+    FrequencySampled {
+        /// N, at least p + 1 for every order designed.
+        points: Option<usize>,
+    },
 }
 
 /// DESIGN's settings (Fig. C-2), the ensemble aside.
@@ -48,6 +58,10 @@ pub struct DesignOptions {
     pub noise: Noise,
     /// BFM: the design bias size of each sensor (scaled units), for S/N.
     pub bias_sizes: Vec<f64>,
+    /// W(z) of eq. (A-2-79): the checks act on ŷ = W y and u, their ACF is
+    /// [`weighted_acf`], a sensor bias is W(1) e_j in ŷ for S/N.  Robust
+    /// residual and frequency-sampled designs on the ACF only.
+    pub weighting: Option<OutputWeighting>,
 }
 
 /// One designed check with DESIGN's secondary output.
@@ -57,7 +71,7 @@ pub struct DesignedCheck {
     pub check: ParityCheck,
     /// √(wᵀ ACF w): the residual standard deviation under no failure.
     pub residual_std: f64,
-    /// c_j = wᵀ b_j for each sensor (eq. (C-14a)).
+    /// c_j = wᵀ b_j for each sensor (eq. (C-14a)), the bias through W(1) when weighted.
     pub sensitivities: Vec<f64>,
     /// S/N_j (eq. (C-11)).
     pub signal_to_noise: Vec<f64>,
@@ -93,7 +107,10 @@ pub const MAX_ORDER: usize = 20;
 /// # Errors
 /// `checks` = 0 or more than the pooled orders offer ([`ParityError::TooManyChecks`]),
 /// bias sizes not one per sensor, a singular C₀ (robust detection), or an
-/// unstable model (the ACF needs stationary statistics), named by index.
+/// unstable model (the ACF needs stationary statistics), named by index; a
+/// frequency-sampled design or a weighting with the null-space C₀, a
+/// weighting with robust detection or minimum entropy
+/// ([`ParityError::Unsupported`]).
 ///
 /// [ref: seed003 Appendix C.1]
 pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, ParityError> {
@@ -115,6 +132,22 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
              parity relations, so the average entropy is unbounded below there",
         ));
     }
+    let frequency_sampled = matches!(options.method, CheckMethod::FrequencySampled { .. });
+    if frequency_sampled && options.gram == GramMethod::NullSpace {
+        return Err(ParityError::Unsupported(
+            "design.method = frequency-sampled needs gram = acf: it samples the spectrum of the noisy signals, \
+             which the null-space C₀ has none of",
+        ));
+    }
+    let weighting = options.weighting.as_ref();
+    if weighting.is_some()
+        && !(options.gram == GramMethod::Acf && (frequency_sampled || options.method == CheckMethod::RobustResidual))
+    {
+        return Err(ParityError::Unsupported(
+            "design.weighting needs gram = acf and method = robust-residual or frequency-sampled: the weighted \
+             outputs are known by their second moments only",
+        ));
+    }
     if let Some(&b) = options.bias_sizes.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
         return Err(invalid("bias size", b, "positive and finite"));
     }
@@ -126,7 +159,10 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
     let mut acfs = Vec::new();
     for &p in &orders {
         let window = Window::new(p, no, nc);
-        let c0 = gram(ensemble, p, options.gram, &options.noise)?;
+        let c0 = match weighting {
+            Some(_) => weighted_acf(ensemble, &options.noise, weighting, &window)?,
+            None => gram(ensemble, p, options.gram, &options.noise)?,
+        };
         let eigenvalues = gram_eigenvalues(c0.as_ref(), &window)?;
         summaries.push(OrderSummary { order: p, trace: (0..c0.nrows()).map(|i| c0[(i, i)]).sum(), eigenvalues });
         match options.method {
@@ -148,13 +184,19 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
                 }
                 entropy = Some(found);
             }
+            CheckMethod::FrequencySampled { points } => {
+                let n = points.unwrap_or(p + 1);
+                for check in frequency_sampled_checks(ensemble, &options.noise, weighting, &window, n)? {
+                    candidates.push((check, window));
+                }
+            }
         }
-        acfs.push(acf(ensemble, &options.noise, &window)?);
+        acfs.push(weighted_acf(ensemble, &options.noise, weighting, &window)?);
     }
     if options.checks > candidates.len() {
         return Err(ParityError::TooManyChecks { requested: options.checks, available: candidates.len() });
     }
-    if options.method == CheckMethod::RobustResidual {
+    if options.method == CheckMethod::RobustResidual || frequency_sampled {
         // Stable: equal metrics keep the lower order first.
         candidates.sort_by(|a, b| a.0.metric.total_cmp(&b.0.metric));
     }
@@ -163,10 +205,14 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
         .into_iter()
         .map(|(check, window)| {
             let acf = &acfs[orders.iter().position(|&p| p == window.order).expect("order was designed")];
-            let snr = signal_to_noise(&check, acf.as_ref(), &options.bias_sizes)?;
+            let sensitivities = match weighting {
+                Some(w) => w.bias_sensitivities(&check)?,
+                None => check.bias_sensitivities()?,
+            };
+            let snr = signal_to_noise_of(&sensitivities, &check, acf.as_ref(), &options.bias_sizes)?;
             Ok(DesignedCheck {
                 residual_std: quadratic(&check.coefficients, acf.as_ref(), &check.coefficients).sqrt(),
-                sensitivities: check.bias_sensitivities()?,
+                sensitivities,
                 signal_to_noise: snr,
                 check,
             })

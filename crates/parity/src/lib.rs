@@ -16,6 +16,7 @@
 //! | distances between Gaussians | [`Gaussian`], [`i_divergence`], [`j_divergence`], [`bhattacharyya`], [`mahalanobis`] | eqs. (4-17)-(4-21), (A-3-16)-(A-3-22), (C-15a) |
 //! | maximal-separation parity | [`mean_separation`], [`covariance_separation`] | eqs. (4-21)-(4-22), Theorems 3.1-3.2 |
 //! | the criterion in the frequency domain (a second route to wᵀ ACF w) | [`spectral_residual_variance`] | eqs. (A-2-72)-(A-2-76) |
+//! | the frequency-sampled design, frequency-weighted outputs | [`frequency_sampled_checks`], [`OutputWeighting`], [`weighted_acf`] | eqs. (A-2-77)-(A-2-80) |
 //! | general failure modes (mean and covariance change) | [`general_separation`], [`Criterion`], [`GeneralChoice`] | eqs. (A-3-102)-(A-3-108) |
 //! | error-probability bounds | [`bhattacharyya_bounds`], [`j_divergence_lower_bound`], [`sufficient_samples`] | eqs. (A-3-27)-(A-3-32), (A-3-47), (C-15b)-(C-15d) |
 //! | the windowed statistic λ_i, B₁₀(q) | [`windowed_statistics`] | eqs. (5-13)-(5-17) |
@@ -51,6 +52,7 @@ mod ensemble;
 mod entropy;
 mod error;
 mod evaluate;
+mod frequency_design;
 mod gram_expectation;
 mod kalman;
 mod linalg;
@@ -58,6 +60,7 @@ mod redundancy;
 mod separation;
 mod spectral;
 mod statistics;
+mod weighting;
 mod window;
 mod windowed;
 mod wssr;
@@ -70,6 +73,7 @@ pub use ensemble::{Ensemble, MAX_ENSEMBLE, Perturbation};
 pub use entropy::{EntropyOptions, MinimumEntropy, average_entropy, minimum_entropy_parity};
 pub use error::ParityError;
 pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covariances};
+pub use frequency_design::frequency_sampled_checks;
 pub use gram_expectation::{MAX_GRAM_TERMS, expected_gram};
 pub use kalman::{
     BasePointEquations, BasePointError, KalmanFilter, ModelProgress, ResidualStatistics, ensemble_residuals,
@@ -87,6 +91,7 @@ pub use separation::{
 };
 pub use spectral::{MAX_SPECTRAL_POINTS, spectral_residual_variance};
 pub use statistics::{Noise, acf, ensemble_window_lag_covariance, signal_lag_covariances, window_lag_covariance};
+pub use weighting::{OutputWeighting, weighted_acf};
 pub use window::Window;
 pub use windowed::{WindowedStatistic, windowed_statistics};
 pub use wssr::{WssrMoments, wssr_moments};

@@ -6,8 +6,12 @@ use crate::error::ParityError;
 use fdcert_linsys::faer::{Mat, MatRef, Side};
 
 /// Eigenvalues in ascending order and the matching unit eigenvectors (columns)
-/// of the symmetric part of `m`.
+/// of the symmetric part of `m` (none for an empty `m`, which faer's
+/// workspace arithmetic does not take).
 pub(crate) fn symmetric_eigen(what: &'static str, m: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), ParityError> {
+    if m.nrows() == 0 {
+        return Ok((Vec::new(), Mat::zeros(0, 0)));
+    }
     let sym = symmetrized(m);
     let evd = sym
         .self_adjoint_eigen(Side::Lower)

@@ -275,6 +275,16 @@ pub fn robust_detection(c0: MatRef<'_, f64>, window: &Window, sensor: usize) -> 
 ///
 /// [ref: seed003 eq. (C-11)]
 pub fn signal_to_noise(check: &ParityCheck, acf: MatRef<'_, f64>, bias_sizes: &[f64]) -> Result<Vec<f64>, ParityError> {
+    signal_to_noise_of(&check.bias_sensitivities()?, check, acf, bias_sizes)
+}
+
+/// S/N_j = c_j b_j / √(wᵀ ACF w) for given sensitivities c_j (eq. (C-11)).
+pub(crate) fn signal_to_noise_of(
+    sensitivities: &[f64],
+    check: &ParityCheck,
+    acf: MatRef<'_, f64>,
+    bias_sizes: &[f64],
+) -> Result<Vec<f64>, ParityError> {
     require_len("bias failure magnitudes (one per sensor)", check.window.outputs, bias_sizes.len())?;
     require_len("ACF rows", check.window.len(), acf.nrows())?;
     let var = quadratic(&check.coefficients, acf, &check.coefficients);
@@ -282,7 +292,7 @@ pub fn signal_to_noise(check: &ParityCheck, acf: MatRef<'_, f64>, bias_sizes: &[
         return Err(invalid("residual variance wᵀ ACF w", var, "positive"));
     }
     let sd = var.sqrt();
-    Ok(check.bias_sensitivities()?.iter().zip(bias_sizes).map(|(c, b)| c * b / sd).collect())
+    Ok(sensitivities.iter().zip(bias_sizes).map(|(c, b)| c * b / sd).collect())
 }
 
 /// W = [w₁ᵀ; …; w_Nᵀ] of eq. (C-12), every check written in the window of

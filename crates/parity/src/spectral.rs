@@ -4,20 +4,18 @@
 //! variance under model ℓ is (2π)⁻¹ ∫ G*(e^{jω}) Φ_zℓ(ω) G(e^{jω}) dω, and
 //! the criterion J of eq. (A-2-73) is its ensemble average.  By Parseval
 //! this equals wᵀ ACF w, the time-domain metric fdcert's designs minimise
-//! (eq. (A-2-49)): the time-domain eigen-solution is the exact optimum of
-//! (A-2-73) under (A-2-77) among order-p filters, so the report's
-//! approximate frequency-sampling algorithm (p + 1 eigen-problems of size m)
-//! has nothing to add in accuracy; docs/papers/seed003.md says why it is not
-//! implemented.  This module evaluates the criterion from the spectrum, a
-//! second route to the same number.
+//! (eq. (A-2-49)).  This module evaluates the criterion from the spectrum, a
+//! second route to the same number, also for checks on frequency-weighted
+//! outputs (eq. (A-2-80)); the report's frequency-sampled design is in
+//! [`crate::frequency_sampled_checks`].
 
 use crate::ensemble::Ensemble;
 use crate::error::{ParityError, invalid, require_len};
-use crate::linalg::symmetric_eigen;
 use crate::redundancy::ParityCheck;
 use crate::statistics::Noise;
-use fdcert_linsys::faer::{Mat, MatRef, c64};
-use fdcert_linsys::{StateSpace, output_spectrum};
+use crate::weighting::{OutputWeighting, signal_system};
+use fdcert_linsys::faer::c64;
+use fdcert_linsys::output_spectrum;
 
 /// The quadrature stops when doubling the points changes the value by less
 /// than this, relative.
@@ -26,38 +24,14 @@ const QUADRATURE_TOL: f64 = 1e-13;
 /// The most frequency points the quadrature uses.
 pub const MAX_SPECTRAL_POINTS: usize = 1 << 16;
 
-/// A symmetric square root S with S Sᵀ = M of a positive semidefinite M.
-fn square_root(what: &'static str, m: MatRef<'_, f64>) -> Result<Mat<f64>, ParityError> {
-    let (values, vectors) = symmetric_eigen(what, m)?;
-    let n = values.len();
-    Ok(Mat::from_fn(n, n, |i, j| (0..n).map(|k| vectors[(i, k)] * values[k].max(0.0).sqrt() * vectors[(j, k)]).sum()))
-}
-
-/// The model from unit white [u; v] to z = [y; u]: u = Q^{1/2} ū, v = R^{1/2} v̄ (eqs. (C-1c)-(C-1d)).
-fn signal_system(model: &StateSpace, noise: &Noise) -> Result<StateSpace, ParityError> {
-    let (n, nc, no) = (model.n_states(), model.n_inputs(), model.n_outputs());
-    require_len("Q (controls)", nc, noise.q().nrows())?;
-    require_len("R (outputs)", no, noise.r().nrows())?;
-    let (sq, sr) = (square_root("Q", noise.q())?, square_root("R", noise.r())?);
-    let bq = model.b() * &sq;
-    let dq = model.d() * &sq;
-    let b = Mat::from_fn(n, nc + no, |i, j| if j < nc { bq[(i, j)] } else { 0.0 });
-    let c = Mat::from_fn(no + nc, n, |i, j| if i < no { model.c()[(i, j)] } else { 0.0 });
-    let d = Mat::from_fn(no + nc, nc + no, |i, j| match (i < no, j < nc) {
-        (true, true) => dq[(i, j)],
-        (true, false) => sr[(i, j - nc)],
-        (false, true) => sq[(i - no, j)],
-        (false, false) => 0.0,
-    });
-    Ok(StateSpace::new(model.a(), b.as_ref(), c.as_ref(), d.as_ref(), model.dt())?)
-}
-
 /// (2π)⁻¹ ∫ Gᵀ(e^{jω}) Φ_zℓ(ω) conj(G(e^{jω})) dω for each model ℓ of the
 /// ensemble, averaged with the weights p_ℓ (eqs. (A-2-73)-(A-2-76)), where
 /// G(e^{jω}) = Σ_{age} g_age e^{−jω(p − age)} collects the check's
 /// coefficients of y and u at each age of its window and Φ_zℓ = T Tᴴ is
 /// the spectrum of z = [y; u] (the report's G*ΦG with its G the conjugate
-/// of this one).  The periodic
+/// of this one).  With a `weighting` W the check acts on ẑ = [W y; u] and
+/// Φ_zℓ is the weighted spectrum, W Φ_y W* in the y block (eq. (A-2-80)).
+/// The periodic
 /// trapezoid rule on N equally spaced frequencies, N doubled from 64 until
 /// the value moves by less than 1e-13 of (2π)⁻¹ ∫ ‖G‖² tr Φ dω (a bound on
 /// it that does not vanish with it); it converges like ρ^N for the models'
@@ -68,15 +42,22 @@ fn signal_system(model: &StateSpace, noise: &Noise) -> Result<StateSpace, Parity
 /// finds the result equal to wᵀ ACF w (the time-domain value, eq. (C-8))
 /// within 1e-10 relative (the asserted tolerance) on random stable
 /// two-model ensembles with spectral radius below 0.9, and the hand cases
-/// to 1e-12.
+/// to 1e-12; with a random diagonal first-order weighting it equals
+/// [`crate::weighted_acf`]'s wᵀ ACF w within 1e-10 relative
+/// (tests/frequency_design.rs).
 ///
 /// # Errors
 /// A check over other signals than the models', Q or R of the wrong size;
 /// an unstable model or a pole on the unit circle; no convergence within
 /// [`MAX_SPECTRAL_POINTS`] points (a pole too close to the unit circle).
 ///
-/// [ref: seed003 eqs. (A-2-72)-(A-2-76)]
-pub fn spectral_residual_variance(ensemble: &Ensemble, noise: &Noise, check: &ParityCheck) -> Result<f64, ParityError> {
+/// [ref: seed003 eqs. (A-2-72)-(A-2-76); seed003 eq. (A-2-80)]
+pub fn spectral_residual_variance(
+    ensemble: &Ensemble,
+    noise: &Noise,
+    weighting: Option<&OutputWeighting>,
+    check: &ParityCheck,
+) -> Result<f64, ParityError> {
     let w = &check.window;
     let (_, nc, no) = ensemble.dims();
     require_len("check outputs", no, w.outputs)?;
@@ -95,7 +76,7 @@ pub fn spectral_residual_variance(ensemble: &Ensemble, noise: &Noise, check: &Pa
     let mut total = 0.0;
     for (model, weight) in ensemble.models().iter().zip(ensemble.weights()) {
         fdcert_linsys::require_schur_stable("model A", model.a())?;
-        let system = signal_system(model, noise)?;
+        let system = signal_system(model, noise, weighting)?;
         // The value, and the size it is resolved against: (2π)⁻¹ ∫ ‖G‖² tr Φ dω,
         // which bounds it and is not lost to cancellation when it is zero.
         let value_at = |points: usize| -> Result<(f64, f64), ParityError> {

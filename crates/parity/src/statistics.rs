@@ -134,9 +134,14 @@ pub fn window_lag_covariance(
 ) -> Result<Mat<f64>, ParityError> {
     require_len("window outputs", model.n_outputs(), window.outputs)?;
     require_len("window controls", model.n_inputs(), window.controls)?;
-    let p = window.order;
-    let rz = signal_lag_covariances(model, noise, lag + p)?;
-    let no = window.outputs;
+    let rz = signal_lag_covariances(model, noise, lag + window.order)?;
+    Ok(window_covariance_from_lags(&rz, window, lag))
+}
+
+/// E[Z(k+lag) Z(k)ᵀ] of the window from the lag covariances
+/// rz[i] = E[z(k+i) z(k)ᵀ] of z = [y; u], i = 0..=lag + p.
+pub(crate) fn window_covariance_from_lags(rz: &[Mat<f64>], window: &Window, lag: usize) -> Mat<f64> {
+    let (p, no) = (window.order, window.outputs);
     // E[z(k+i) z(k)ᵀ] for any integer i, entry (r, s).
     let lagged = |i: isize, r: usize, s: usize| {
         if i >= 0 { rz[i as usize][(r, s)] } else { rz[(-i) as usize][(s, r)] }
@@ -151,11 +156,11 @@ pub fn window_lag_covariance(
             ((idx - ny) / nc, no + (idx - ny) % nc)
         }
     };
-    Ok(Mat::from_fn(window.len(), window.len(), |row, col| {
+    Mat::from_fn(window.len(), window.len(), |row, col| {
         let (ar, sr) = locate(row);
         let (ac, sc) = locate(col);
         lagged(lag as isize + ar as isize - ac as isize, sr, sc)
-    }))
+    })
 }
 
 /// The ACF of eq. (C-8): Σ_ℓ p_ℓ E_ℓ[Z(k) Z(k)ᵀ], the moment-matched

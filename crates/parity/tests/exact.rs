@@ -185,6 +185,7 @@ fn bad_input_is_a_typed_error() {
         method: CheckMethod::RobustDetection,
         noise: noise.clone(),
         bias_sizes: vec![5e-3; 5],
+        weighting: None,
     };
     let ens = Ensemble::uniform(vec![nominal.clone(), perturbed(&nominal)]).unwrap();
     assert!(matches!(design(&ens, &design_options), Err(ParityError::TooManyChecks { requested: 6, available: 5 })));
@@ -253,6 +254,7 @@ fn minimum_entropy_design_checks_are_a_stationary_minimum_of_the_average_entropy
         method: CheckMethod::MinimumEntropy,
         noise: noise.clone(),
         bias_sizes: vec![0.1; 3],
+        weighting: None,
     };
     let result = design(&ensemble, &options).unwrap();
     let found = result.entropy.as_ref().unwrap();

@@ -4,9 +4,12 @@
 //! (a spectral quadrature and a Lyapunov solve) must agree.
 
 use fdcert_linsys::StateSpace;
-use fdcert_linsys::faer::{Mat, mat};
+use fdcert_linsys::faer::mat;
 use fdcert_parity::*;
 use proptest::prelude::*;
+
+mod common;
+use common::two_state_model;
 
 fn time_domain(ensemble: &Ensemble, noise: &Noise, check: &ParityCheck) -> f64 {
     let c = acf(ensemble, noise, &check.window).unwrap();
@@ -27,21 +30,21 @@ fn a_first_order_model_by_hand() {
     let noise = Noise::diagonal(&[1.0], &[0.0]).unwrap();
     // Window [y(k−1), y(k), u(k−1), u(k)].
     let innovation = ParityCheck { window: Window::new(1, 1, 1), coefficients: vec![-a, 1.0, 0.0, 0.0], metric: 0.0 };
-    assert!((spectral_residual_variance(&ens, &noise, &innovation).unwrap() - 1.0).abs() < 1e-12);
+    assert!((spectral_residual_variance(&ens, &noise, None, &innovation).unwrap() - 1.0).abs() < 1e-12);
     // The parity relation y(k) − a y(k−1) − u(k−1) is identically zero.
     let exact = ParityCheck { window: Window::new(1, 1, 1), coefficients: vec![-a, 1.0, -1.0, 0.0], metric: 0.0 };
-    assert!(spectral_residual_variance(&ens, &noise, &exact).unwrap().abs() < 1e-12);
+    assert!(spectral_residual_variance(&ens, &noise, None, &exact).unwrap().abs() < 1e-12);
     let output = ParityCheck { window: Window::new(0, 1, 1), coefficients: vec![1.0, 0.0], metric: 0.0 };
-    assert!((spectral_residual_variance(&ens, &noise, &output).unwrap() - 1.0 / (1.0 - a * a)).abs() < 1e-12);
+    assert!((spectral_residual_variance(&ens, &noise, None, &output).unwrap() - 1.0 / (1.0 - a * a)).abs() < 1e-12);
     // Errors: a check over other signals, an unstable model.
     let wrong = ParityCheck { window: Window::new(0, 2, 1), coefficients: vec![1.0, 0.0, 0.0], metric: 0.0 };
-    assert!(spectral_residual_variance(&ens, &noise, &wrong).is_err());
+    assert!(spectral_residual_variance(&ens, &noise, None, &wrong).is_err());
     let unstable = Ensemble::uniform(vec![
         StateSpace::new(mat![[1.2]].as_ref(), mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), mat![[0.0]].as_ref(), 0.1)
             .unwrap(),
     ])
     .unwrap();
-    assert!(spectral_residual_variance(&unstable, &noise, &output).is_err());
+    assert!(spectral_residual_variance(&unstable, &noise, None, &output).is_err());
 }
 
 proptest! {
@@ -61,21 +64,12 @@ proptest! {
         w in prop::collection::vec(-1.0..1.0f64, 9),
         weight in 0.1..0.9f64,
     ) {
-        let model = |k: usize| {
-            StateSpace::new(
-                Mat::from_fn(2, 2, |i, j| a[4 * k + 2 * i + j]).as_ref(),
-                Mat::from_fn(2, 1, |i, _| b[2 * k + i]).as_ref(),
-                Mat::from_fn(2, 2, |i, j| c[4 * k + 2 * i + j]).as_ref(),
-                Mat::from_fn(2, 1, |i, _| d[2 * k + i]).as_ref(),
-                0.1,
-            )
-            .unwrap()
-        };
+        let model = |k| two_state_model(&a, &b, &c, &d, k);
         let ens = Ensemble::new(vec![model(0), model(1)], vec![weight, 1.0 - weight]).unwrap();
         let noise = Noise::diagonal(&[q], &r).unwrap();
         let window = Window::new(order, 2, 1);
         let check = ParityCheck { window, coefficients: w[..window.len()].to_vec(), metric: 0.0 };
-        let (spectral, lyapunov) = (spectral_residual_variance(&ens, &noise, &check).unwrap(), time_domain(&ens, &noise, &check));
+        let (spectral, lyapunov) = (spectral_residual_variance(&ens, &noise, None, &check).unwrap(), time_domain(&ens, &noise, &check));
         prop_assert!((spectral - lyapunov).abs() <= 1e-10 * lyapunov.abs().max(1e-6), "{spectral} vs {lyapunov}");
     }
 }

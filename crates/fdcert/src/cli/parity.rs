@@ -4,11 +4,14 @@
 
 use super::CliError;
 use super::spec_parts::{
-    Built, CheckSpec, EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, given_checks, input,
-    out_dir, print_json, print_tables, write_table_csv,
+    Built, CheckSpec, EnsembleSpec, MatricesSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, given_checks,
+    input, out_dir, print_json, print_tables, rows_of, write_table_csv,
 };
 use crate::figure::write_csv;
-use fdcert_parity::{CheckMethod, Design, DesignOptions, Ensemble, GramMethod, Noise, ParityError, design, evaluate};
+use fdcert_linsys::{StateSpace, mat_from_rows};
+use fdcert_parity::{
+    CheckMethod, Design, DesignOptions, Ensemble, GramMethod, Noise, OutputWeighting, ParityError, design, evaluate,
+};
 use serde::Deserialize;
 use serde_json::json;
 use std::path::Path;
@@ -37,9 +40,13 @@ struct DesignSpec {
     /// "null-space" or "acf".
     #[serde(default = "null_space")]
     gram: String,
-    /// "robust-detection", "robust-residual" or "minimum-entropy".
+    /// "robust-detection", "robust-residual", "minimum-entropy" or "frequency-sampled".
     method: String,
+    /// Frequency-sampled only: N (p + 1 when absent).
+    points: Option<usize>,
     bias_sizes: Vec<f64>,
+    /// W(z) on the outputs, {a, b, c, d} at the model's sample time.
+    weighting: Option<MatricesSpec>,
 }
 
 fn yes() -> bool {
@@ -72,7 +79,7 @@ struct Setup {
 
 fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
     let bad = |e: ParityError| input(path, e);
-    let Built { ensemble, json: ensemble_json, .. } = build(path, &spec.model, &spec.ensemble)?;
+    let Built { nominal, ensemble, json: ensemble_json } = build(path, &spec.model, &spec.ensemble)?;
     let gram = match spec.design.gram.as_str() {
         "null-space" => GramMethod::NullSpace,
         "acf" => GramMethod::Acf,
@@ -82,14 +89,23 @@ fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
         "robust-detection" => CheckMethod::RobustDetection,
         "robust-residual" => CheckMethod::RobustResidual,
         "minimum-entropy" => CheckMethod::MinimumEntropy,
+        "frequency-sampled" => CheckMethod::FrequencySampled { points: spec.design.points },
         other => {
             return Err(input(
                 path,
                 format!(
-                    "design.method = {other:?}: must be \"robust-detection\", \"robust-residual\" or \"minimum-entropy\""
+                    "design.method = {other:?}: must be \"robust-detection\", \"robust-residual\", \
+                     \"minimum-entropy\" or \"frequency-sampled\""
                 ),
             ));
         }
+    };
+    if let (Some(n), false) = (spec.design.points, matches!(method, CheckMethod::FrequencySampled { .. })) {
+        return Err(input(path, format!("design.points = {n}: only for method = \"frequency-sampled\"")));
+    }
+    let weighting = match &spec.design.weighting {
+        None => None,
+        Some(w) => Some(weighting_of(&nominal, w).map_err(|e| input(path, e))?),
     };
     let options = DesignOptions {
         max_order: spec.design.max_order,
@@ -99,8 +115,23 @@ fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
         method,
         noise: Noise::diagonal(&spec.noise.q, &spec.noise.r).map_err(bad)?,
         bias_sizes: spec.design.bias_sizes.clone(),
+        weighting,
     };
     Ok(Setup { ensemble, options, ensemble_json })
+}
+
+/// `design.weighting`: W(z) at the model's sample time, its errors named by key.
+fn weighting_of(nominal: &StateSpace, w: &MatricesSpec) -> Result<OutputWeighting, String> {
+    let m = |what, rows| mat_from_rows(what, rows).map_err(|e| e.to_string());
+    let (a, b, c, d) = (
+        m("design.weighting.a", &w.a)?,
+        m("design.weighting.b", &w.b)?,
+        m("design.weighting.c", &w.c)?,
+        m("design.weighting.d", &w.d)?,
+    );
+    let filter = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), nominal.dt())
+        .map_err(|e| format!("design.weighting: {e}"))?;
+    OutputWeighting::new(filter).map_err(|e| format!("design.weighting: {e}"))
 }
 
 /// Runs `fdcert parity …`.
@@ -137,6 +168,9 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
                 "signal_to_noise": c.signal_to_noise,
             })).collect::<Vec<_>>(),
         });
+        if let Some(w) = &setup.options.weighting {
+            doc["weighting"] = json!({"states": w.filter().n_states(), "dc_gain": rows_of(w.dc_gain())});
+        }
         // Only the minimum-entropy method has a descent to report (no null in the document).
         if let Some(e) = &result.entropy {
             doc["entropy"] = json!({
@@ -167,8 +201,18 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
             e.entropy, e.start_entropy, e.iterations, e.gradient_norm
         );
     }
+    let signals = match &setup.options.weighting {
+        Some(w) => {
+            println!(
+                "the checks act on ŷ = W(z) y and u (design.weighting, {} states); S/N takes a bias through W(1)",
+                w.filter().n_states()
+            );
+            "ŷ"
+        }
+        None => "y",
+    };
     println!(
-        "{:>3} {:>2} {:>10} {:>10}  coefficients [y(k-p)..y(k), u(k-p)..u(k)] / S/N per sensor",
+        "{:>3} {:>2} {:>10} {:>10}  coefficients [{signals}(k-p)..{signals}(k), u(k-p)..u(k)] / S/N per sensor",
         "#", "p", "metric", "resid std"
     );
     for (i, c) in result.checks.iter().enumerate() {
@@ -212,6 +256,12 @@ fn write_design_csv(dir: &Path, result: &Design) -> Result<(), CliError> {
 
 fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let (spec, setup) = load(a)?;
+    if setup.options.weighting.is_some() {
+        return Err(input(
+            &a.spec,
+            "design.weighting applies to `parity design` only: PARCEV evaluates checks on the measured outputs",
+        ));
+    }
     let checks = if spec.checks.is_empty() {
         design(&setup.ensemble, &setup.options)
             .map_err(|e| input(&a.spec, e))?

@@ -67,15 +67,18 @@ SPEC (TOML or JSON; start from examples/aileron.toml):
 
 /// `fdcert parity … --help`.
 pub(super) const PARITY: &str = "\
-SPEC (TOML or JSON; start from examples/f100_design.toml or examples/parity_user_model.toml):
+SPEC (TOML or JSON; start from examples/f100_design.toml, examples/parity_user_model.toml or
+  examples/parity_frequency.toml):
   title                           optional
   [model] kind = \"f100\"           or kind = \"lti\" with system {a, b, c, d, dt} and optional uncertainty
                                   (element standard deviations {a, b, c, d})
   [ensemble] kind = \"perturbed\"   size, seed, true_model; or \"nominal\"; or \"given\" with models, weights
   [noise] q, r                    diagonals of the control and sensor noise covariances
   [design]                        max_order, all_orders, checks, gram (\"null-space\" or \"acf\"),
-                                  method (\"robust-detection\", \"robust-residual\" or \"minimum-entropy\"),
-                                  bias_sizes
+                                  method (\"robust-detection\", \"robust-residual\", \"minimum-entropy\" or
+                                  \"frequency-sampled\" with optional points, N >= p + 1), bias_sizes,
+                                  optional weighting {a, b, c, d}: W(z) on the outputs (design only; gram = \"acf\",
+                                  robust-residual or frequency-sampled)
   [[checks]]                      evaluate only, optional: order, coefficients over [y(k−p)…y(k), u(k−p)…u(k)]";
 
 /// `fdcert kf evaluate --help`.

@@ -183,6 +183,7 @@ impl F100Model {
             method: CheckMethod::RobustDetection,
             noise: self.design_noise()?,
             bias_sizes: self.design_inputs.bias_sizes.clone(),
+            weighting: None,
         })
     }
 

@@ -41,3 +41,17 @@ pub fn f100_nominal() -> StateSpace {
     let v: Value = serde_json::from_str(include_str!("../../../../testdata/f100/model.json")).unwrap();
     model(&v)
 }
+
+/// The k-th two-state model with two outputs and one control whose entries
+/// are drawn flat: A from a[4k..], B from b[2k..], C from c[4k..], D from
+/// d[2k..] (row by row), sample time 0.1 s.
+pub fn two_state_model(a: &[f64], b: &[f64], c: &[f64], d: &[f64], k: usize) -> StateSpace {
+    StateSpace::new(
+        Mat::from_fn(2, 2, |i, j| a[4 * k + 2 * i + j]).as_ref(),
+        Mat::from_fn(2, 1, |i, _| b[2 * k + i]).as_ref(),
+        Mat::from_fn(2, 2, |i, j| c[4 * k + 2 * i + j]).as_ref(),
+        Mat::from_fn(2, 1, |i, _| d[2 * k + i]).as_ref(),
+        0.1,
+    )
+    .unwrap()
+}
