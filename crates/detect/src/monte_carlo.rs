@@ -59,10 +59,16 @@ impl Proportion {
         Ok(((centre - half).max(0.0), (centre + half).min(1.0)))
     }
 
-    /// The exact (Clopper–Pearson) interval: Beta quantiles, conservative.
+    /// The exact (Clopper–Pearson) interval at two-sided `confidence`: Beta
+    /// quantiles, and at 0 or n successes their closed forms 1 − a^{1/n} and
+    /// a^{1/n} (a = (1 − confidence)/2).  It is conservative at every count:
+    /// a test sums the binomial probabilities of the counts whose interval
+    /// covers p and finds at least the confidence, for p down to 3.5e-5
+    /// (where Wilson's interval is not: one event in 2000 runs puts its lower
+    /// end above p = 3.5e-5 at confidence 1 − 0.05/44).
     ///
     /// # Errors
-    /// No trials, or a confidence outside (0, 1).
+    /// No trials, more successes than trials, or a confidence outside (0, 1).
     ///
     /// [ref: beyond]
     pub fn clopper_pearson(&self, confidence: f64) -> Result<(f64, f64), DetectError> {
@@ -70,17 +76,24 @@ impl Proportion {
         if self.trials == 0 {
             return Err(invalid("trials", 0.0, "at least 1"));
         }
+        if self.successes > self.trials {
+            return Err(invalid("successes", self.successes as f64, "at most the trials"));
+        }
         let (k, n) = (self.successes as f64, self.trials as f64);
         let a = 0.5 * (1.0 - confidence);
-        let lo = if self.successes == 0 {
-            0.0
-        } else {
-            Beta::new(k, n - k + 1.0).map_err(|_| invalid("successes", k, "<= trials"))?.inverse_cdf(a)
+        // Both shapes are positive for 0 < k < n, the only counts that reach Beta.
+        let quantile = |shape_a: f64, shape_b: f64, p: f64| {
+            Beta::new(shape_a, shape_b).map_err(|_| invalid("successes", k, "<= trials")).map(|b| b.inverse_cdf(p))
         };
-        let hi = if self.successes == self.trials {
-            1.0
-        } else {
-            Beta::new(k + 1.0, n - k).map_err(|_| invalid("successes", k, "<= trials"))?.inverse_cdf(1.0 - a)
+        let lo = match self.successes {
+            0 => 0.0,
+            s if s == self.trials => a.powf(1.0 / n),
+            _ => quantile(k, n - k + 1.0, a)?,
+        };
+        let hi = match self.successes {
+            s if s == self.trials => 1.0,
+            0 => -(a.ln() / n).exp_m1(),
+            _ => quantile(k + 1.0, n - k, 1.0 - a)?,
         };
         Ok((lo, hi))
     }

@@ -130,6 +130,37 @@ fn proportion_intervals() {
     let (c_lo, c_hi) = q.clopper_pearson(0.95).unwrap();
     assert!(w_lo < 0.37 && 0.37 < w_hi && c_lo <= w_lo + 0.01 && c_hi >= w_hi - 0.01);
     assert!(q.wilson(1.5).is_err());
+    // All successes: the closed form a^(1/n); more successes than trials is refused.
+    let all = Proportion { successes: 10, trials: 10 }.clopper_pearson(0.95).unwrap();
+    assert!((all.0 - 0.025f64.powf(0.1)).abs() < 1e-15 && all.1 == 1.0, "{all:?}");
+    assert!(Proportion { successes: 11, trials: 10 }.clopper_pearson(0.95).is_err());
+    assert!(Proportion { successes: 0, trials: 0 }.clopper_pearson(0.95).is_err());
+}
+
+/// The exact coverage Σ_k P(k) [p in CI(k)] of the Clopper–Pearson interval
+/// is at least its confidence, near 0 too (Wilson's is not there: 6.8 % of
+/// runs with p = 3.5e-5, n = 2000 see one event, and its lower end at one
+/// event is above p).
+#[test]
+fn clopper_pearson_covers_at_least_its_confidence_at_every_p() {
+    let confidence = 1.0 - 0.05 / 44.0;
+    for n in [50u64, 2000] {
+        for p in [3.5e-5f64, 1e-3, 0.05, 0.3, 0.9] {
+            // ln P(k), carried in logs: (1 − p)^n underflows for p = 0.9.
+            let mut ln_pmf = n as f64 * (-p).ln_1p();
+            let mut covered = 0.0;
+            for k in 0..=n {
+                let (lo, hi) = Proportion { successes: k, trials: n }.clopper_pearson(confidence).unwrap();
+                if lo <= p && p <= hi {
+                    covered += ln_pmf.exp();
+                }
+                ln_pmf += ((n - k) as f64 / (k + 1) as f64).ln() + (p / (1.0 - p)).ln();
+            }
+            assert!(covered >= confidence - 1e-9, "n = {n}, p = {p}: coverage {covered}");
+        }
+    }
+    // Wilson's lower end at one event in 2000 is above p = 3.5e-5.
+    assert!(Proportion { successes: 1, trials: 2000 }.wilson(confidence).unwrap().0 > 3.5e-5);
 }
 
 /// Two sensors, one residual each, signatures: a bias of sensor 1 moves

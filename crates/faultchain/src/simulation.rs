@@ -15,12 +15,12 @@ use crate::error::FaultChainError;
 use crate::metrics::{Analysis, reported_steps};
 use crate::model::{Activity, Detector, FaultComponent, Threshold};
 use crate::windowed::WindowedDetector;
+use fdcert_detect::{Proportion, trial_rng};
 use fdcert_linsys::Dynamics;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha20Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
-use statrs::distribution::{Beta, ContinuousCDF};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Runs per random stream.
@@ -172,8 +172,7 @@ pub fn simulate_metrics_observed<D: Dynamics + Sync>(
     let counts = (0..batches)
         .into_par_iter()
         .map(|b| {
-            let mut rng = ChaCha20Rng::seed_from_u64(seed);
-            rng.set_stream(b);
+            let mut rng = trial_rng(seed, b);
             let n = SIMULATION_BATCH.min(runs - b * SIMULATION_BATCH);
             let mut counts = vec![vec![[0u64; 4]; steps.len()]; thresholds.len()];
             let mut sim = Run::new(det, comps, rule, thresholds, &steps, last);
@@ -202,15 +201,17 @@ pub fn simulate_metrics_observed<D: Dynamics + Sync>(
         .map(|per_step| {
             per_step
                 .into_iter()
-                .map(|c| SimulatedStep {
-                    p_tn: estimate(c[0]),
-                    p_fp: estimate(c[1]),
-                    p_fn: estimate(c[2]),
-                    p_tp: estimate(c[3]),
+                .map(|c| {
+                    Ok(SimulatedStep {
+                        p_tn: estimate(c[0])?,
+                        p_fp: estimate(c[1])?,
+                        p_fn: estimate(c[2])?,
+                        p_tp: estimate(c[3])?,
+                    })
                 })
                 .collect()
         })
-        .collect();
+        .collect::<Result<_, FaultChainError>>()?;
     Ok(Simulation { runs, seed, confidence, k: steps, thresholds })
 }
 
@@ -333,54 +334,11 @@ impl<'a, D: Dynamics> Run<'a, D> {
     }
 }
 
-/// The exact (Clopper–Pearson) interval of `count` in `runs` at two-sided
-/// `confidence`: Beta quantiles, conservative at every count (Wilson's
-/// interval is not near 0: one event in 2000 runs put its lower end above a
-/// true 3.5e-5 at the confidence used here).
-fn clopper_pearson(count: u64, runs: u64, confidence: f64) -> SimulatedProbability {
-    let (k, n) = (count as f64, runs as f64);
-    let a = 0.5 * (1.0 - confidence);
-    let quantile = |shape_a: f64, shape_b: f64, p: f64| {
-        Beta::new(shape_a, shape_b).expect("positive shapes for 0 < count < runs").inverse_cdf(p)
-    };
-    let ci_low = match count {
-        0 => 0.0,
-        c if c == runs => a.powf(1.0 / n),
-        _ => quantile(k, n - k + 1.0, a),
-    };
-    let ci_high = match count {
-        c if c == runs => 1.0,
-        0 => -(a.ln() / n).exp_m1(),
-        _ => quantile(k + 1.0, n - k, 1.0 - a),
-    };
-    SimulatedProbability { count, value: k / n, ci_low, ci_high }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The exact coverage Σ_k P(k) [p in CI(k)] of the interval is at least
-    /// its confidence, near 0 too (Wilson's failed here: 6.8 % of runs with
-    /// p = 3.5e-5, n = 2000 see one event, and its lower end at one event
-    /// was above p).
-    #[test]
-    fn the_intervals_cover_at_least_their_confidence_at_every_p() {
-        let confidence = 1.0 - 0.05 / 44.0;
-        for n in [50u64, 2000] {
-            for p in [3.5e-5f64, 1e-3, 0.05, 0.3, 0.9] {
-                // ln P(k), carried in logs: (1 − p)^n underflows for p = 0.9.
-                let mut ln_pmf = n as f64 * (-p).ln_1p();
-                let mut covered = 0.0;
-                for k in 0..=n {
-                    let ci = clopper_pearson(k, n, confidence);
-                    if ci.ci_low <= p && p <= ci.ci_high {
-                        covered += ln_pmf.exp();
-                    }
-                    ln_pmf += ((n - k) as f64 / (k + 1) as f64).ln() + (p / (1.0 - p)).ln();
-                }
-                assert!(covered >= confidence - 1e-9, "n = {n}, p = {p}: coverage {covered}");
-            }
-        }
-    }
+/// `count` of `runs` with its exact (Clopper–Pearson) interval at two-sided
+/// `confidence` ([`Proportion::clopper_pearson`], conservative at every count).
+fn clopper_pearson(count: u64, runs: u64, confidence: f64) -> Result<SimulatedProbability, FaultChainError> {
+    let (ci_low, ci_high) = Proportion { successes: count, trials: runs }
+        .clopper_pearson(confidence)
+        .map_err(|e| FaultChainError::Unsupported(format!("the simulated probabilities' intervals: {e}")))?;
+    Ok(SimulatedProbability { count, value: count as f64 / runs as f64, ci_low, ci_high })
 }
