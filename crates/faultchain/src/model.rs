@@ -15,7 +15,7 @@ pub enum FaultSignal {
     Bias(Vec<f64>),
     /// A ramp: λ(s) = slope·(s + 1) for s >= 0 (slope per step).
     Ramp(Vec<f64>),
-    /// Any signal: λ(s) = values[s] for s < values.len(), then the last value held.
+    /// Any signal: λ(s) = values\[s\] for s < values.len(), then the last value held.
     Samples(Vec<Vec<f64>>),
 }
 
@@ -177,7 +177,7 @@ pub struct Detector<'a, D: Dynamics> {
     pub noise: Range<usize>,
     /// Columns that are the fault input f.
     pub fault: Range<usize>,
-    /// E[η_0] (the state is known exactly at k = 0: P_0 = 0).
+    /// E\[η_0\] (the state is known exactly at k = 0: P_0 = 0).
     pub x0: Vec<f64>,
     /// u_k, one column per step k = 0..=horizon.
     pub known_input: Mat<f64>,

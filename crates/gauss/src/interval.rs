@@ -387,7 +387,7 @@ impl WithSimd for WeightedSums<'_> {
 }
 
 /// Σ_j scale·w_j·P(|Z_j| > ε) and Σ_j scale·w_j·P(|Z_j| <= ε) for
-/// Z_j ~ N(shift + offsets[j], sd²): one threshold's share of seed 000's
+/// Z_j ~ N(shift + offsets\[j\], sd²): one threshold's share of seed 000's
 /// mode-sequence sums (eqs. (10)-(11)) over one fault component's failure
 /// times, with `offsets` its responses, `weights` their probabilities and
 /// `shift`, `scale` what the other components contribute.

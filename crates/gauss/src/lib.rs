@@ -10,7 +10,7 @@
 //! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`], [`threshold_sums`] | 000 eqs. (10)-(11), 002 eqs. (30)-(31) |
 //! | bivariate normal | [`bvn_upper`], [`box_escape`], [`box_stay`] | 001 eq. (20) |
 //! | runs of exceedances of correlated frames (persistence rules) | [`prob_both_outside`], [`all_outside_bounds`], [`any_outside_upper_bound`] | 000 Sec. V |
-//! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. [9] |
+//! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. \[9\] |
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
 //! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
 //! | exact missed detection of an AR(1) residual after each failure frame | [`ar1_detection`] | 002 Sec. 2.2, 4.2 (first-order method) |

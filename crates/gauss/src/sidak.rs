@@ -121,7 +121,7 @@ pub fn extended_sidak_bound(beta0: f64, beta1: f64, threshold: f64, n: u64) -> R
 }
 
 /// The third-order bound `1 - (Q3/Q2)^(n-3) Q3` of the improving sequence seed
-/// 001 cites (Sec. IV-B, ref. [9]; eq. (20) is the second-order member), with
+/// 001 cites (Sec. IV-B, ref. \[9\]; eq. (20) is the second-order member), with
 /// `Q3 = P(|r_k| <= T, |r_{k+1}| <= T, |r_{k+2}| <= T)`.  It needs the
 /// lag-two covariance `beta2` as well.
 ///

@@ -109,7 +109,8 @@ pub(crate) fn stability_margin(a: MatRef<'_, f64>) -> f64 {
     16.0 * a.nrows() as f64 * f64::EPSILON * norm_1(a).max(1.0)
 }
 
-/// Errors unless A is Schur stable with the margin of [`stability_margin`];
+/// Errors unless A is Schur stable with the rounding margin 16 n ε max(‖A‖₁, 1),
+/// ρ(A) < 1 − margin;
 /// returns its spectral radius.
 ///
 /// # Errors

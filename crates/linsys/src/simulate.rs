@@ -114,7 +114,7 @@ impl Dynamics for LtvSystem {
 }
 
 /// An LTV system that is constant between switching steps: segment i's
-/// (A, B, C, D) holds for steps k with starts[i] <= k < starts[i+1], the
+/// (A, B, C, D) holds for steps k with starts\[i\] <= k < starts\[i+1\], the
 /// last one for ever (a gain-scheduled or phase-dependent model).  Only the
 /// segments are stored, so a long horizon costs nothing.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,9 +16,9 @@ use fdcert_linsys::faer::{Mat, MatRef};
 /// Mean and variance of the WSSR statistic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WssrMoments {
-    /// E[d] = N (tr(W⁻¹ C⁰) + mᵀ W⁻¹ m) (eq. (5-37) with a centred C⁰).
+    /// E\[d\] = N (tr(W⁻¹ C⁰) + mᵀ W⁻¹ m) (eq. (5-37) with a centred C⁰).
     pub mean: f64,
-    /// Var[d] = Σ_k Σ_j [2 tr(W⁻¹ P_kj W⁻¹ P_jk) + 4 mᵀ W⁻¹ P_kj W⁻¹ m], P_kj = C^{k−j}.
+    /// Var\[d\] = Σ_k Σ_j \[2 tr(W⁻¹ P_kj W⁻¹ P_jk) + 4 mᵀ W⁻¹ P_kj W⁻¹ m\], P_kj = C^{k−j}.
     pub variance: f64,
 }
 

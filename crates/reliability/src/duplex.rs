@@ -12,11 +12,11 @@ use serde::Serialize;
 /// The terms of seed 002 eq. (14): the four mutually exclusive failure events.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ExactTerms {
-    /// P[M_N]: the primary fails and the FDI misses it for N0 frames (eq. (9)).
+    /// P\[M_N\]: the primary fails and the FDI misses it for N0 frames (eq. (9)).
     pub missed_detection: f64,
-    /// P[F_N]: false alarm, then the backup fails within the window (eq. (10)).
+    /// P\[F_N\]: false alarm, then the backup fails within the window (eq. (10)).
     pub false_alarm: f64,
-    /// P[D_N] + P[E_N]: detection or early false alarm, and the backup fails (eq. (13)).
+    /// P\[D_N\] + P\[E_N\]: detection or early false alarm, and the backup fails (eq. (13)).
     pub detected_or_early: f64,
 }
 
@@ -156,7 +156,7 @@ impl GeometricBlock {
 /// P_S,N in closed form for geometric failures (per-frame `q1`, `q2`) and
 /// IID FDI decisions (seed 002 eqs. (22)-(24)), in O(log N).
 ///
-/// Eq. (24), `(q̂1 - P[M_N]) q̂2`, cancels when detection is poor (P[M_N] ≈ q̂1);
+/// Eq. (24), `(q̂1 - P[M_N]) q̂2`, cancels when detection is poor (P\[M_N\] ≈ q̂1);
 /// it is evaluated instead from its definition (13) as
 /// `q̂2 Σ_k q1 (1-q1)^(k-1) [P̂_D + (1 - P̂_D)(1 - (1-P_F)^(k-1))]`, every term
 /// positive, with the geometric sums formed by doubling.

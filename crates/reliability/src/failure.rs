@@ -20,7 +20,7 @@ pub enum FailureTime {
         /// Window length N in frames.
         n: u64,
     },
-    /// Nakagawa and Osaki's discrete Weibull law, P[T > k] = (1-q)^(k^β), the
+    /// Nakagawa and Osaki's discrete Weibull law, P\[T > k\] = (1-q)^(k^β), the
     /// alternative seed 002 names for ageing components; β = 1 is geometric.
     DiscreteWeibull {
         /// Failure probability of the first frame.
@@ -96,7 +96,7 @@ impl FailureTime {
         Self::geometric(-(-dt_seconds / (mtbf_hours * 3600.0)).exp_m1(), n)
     }
 
-    /// Discrete Weibull failure time, P[T > k] = (1-q)^(k^β).
+    /// Discrete Weibull failure time, P\[T > k\] = (1-q)^(k^β).
     ///
     /// # Errors
     /// `q` outside [0, 1], `beta` not positive and finite, or `n = 0`.

@@ -85,17 +85,17 @@ struct Complements {
 
 impl Flight {
     /// Validates the five probabilities: q̂1 = P[T1 <= N] and q̂2 = P[T2 <= N]
-    /// (a unit fails within the flight), P[M_N] = Σ_k M(k) P[T1 = k] (the
+    /// (a unit fails within the flight), P\[M_N\] = Σ_k M(k) P\[T1 = k\] (the
     /// primary fails and is missed, eq. (9)), P̂_F = P[T_S <= N | T1 = N + 1]
     /// (a false alarm in a flight without a primary failure), and the
     /// probability of a common-cause shock within the flight (0 without one).
     /// The complements 1 − q̂ and 1 − P̂_F are formed by subtraction (an ulp
-    /// absolute); [`Flight::from_window`] computes them directly.  P[M_N]
+    /// absolute); [`Flight::from_window`] computes them directly.  P\[M_N\]
     /// cannot exceed q̂1; a value above it by rounding only (1e-12 relative)
     /// is taken as q̂1.
     ///
     /// # Errors
-    /// A value outside [0, 1] (named), or P[M_N] above q̂1.
+    /// A value outside \[0, 1\] (named), or P\[M_N\] above q̂1.
     ///
     /// [ref: beyond]
     pub fn new(
@@ -139,7 +139,7 @@ impl Flight {
 
     /// The flight of a window analysis without a shock: q̂1, q̂2 and their
     /// complements from the laws, P̂_F and its complement from the FDI
-    /// metrics, P[M_N] by [`crate::closed_form`] for IID decisions (O(log N))
+    /// metrics, P\[M_N\] by [`crate::closed_form`] for IID decisions (O(log N))
     /// and by [`crate::exact_sum`] otherwise (O(N)).
     ///
     /// # Errors
@@ -184,7 +184,7 @@ impl Flight {
     }
 
     /// The same flight with both FDI metrics raised by the relative amount
-    /// `by` (P[M_N] held to q̂1, P̂_F to 1): by the monotonicity in the module
+    /// `by` (P\[M_N\] held to q̂1, P̂_F to 1): by the monotonicity in the module
     /// doc, the chain at these values bounds the chain at any metrics within
     /// `by` of the given ones.
     ///
@@ -216,7 +216,7 @@ impl Flight {
         self.backup_fails
     }
 
-    /// P[M_N].
+    /// P\[M_N\].
     ///
     /// [ref: support]
     pub fn missed_detection(&self) -> f64 {
