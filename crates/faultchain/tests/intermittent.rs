@@ -163,6 +163,9 @@ fn beyond_the_window_the_bounds_hold_and_tighten() {
         assert!(at_last > 0.0 && at_last < previous, "window {window}: bound {at_last} after {previous}");
         previous = at_last;
     }
+    // The older activity's moments make the bound second order in the older
+    // terms: 9.8e-4 at window 8, where their range alone gave 7.9e-3.
+    assert!(previous < 1.2e-3, "window 8: {previous}");
 }
 
 #[test]

@@ -615,6 +615,12 @@ def parity_design(spec, *, out=None) -> dict:
 
     >>> sorted(parity_design("examples/f100_design.toml"))
     ['checks', 'ensemble', 'orders', 'title']
+
+    With ``method = "frequency-sampled"`` and a ``[design.weighting]`` filter W(z) on the
+    outputs, the document names the weighting (its states and W(1)):
+
+    >>> parity_design("examples/parity_frequency.toml")["weighting"]["states"]
+    3
     """
     return _command(["parity", "design"], spec, out=out)
 
