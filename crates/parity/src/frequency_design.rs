@@ -122,10 +122,10 @@ pub fn frequency_sampled_checks(
         for (i, &lambda) in values.iter().enumerate() {
             if lambda.is_nan() || lambda <= RESOLVED_EIGENVALUE * largest {
                 return Err(invalid(
-                    "eigenvalue of the average spectrum Φ(ω) relative to its largest",
-                    lambda / largest,
-                    "above 1e-12: step (b) scales by λ^(-1/2); give every sensor and control a positive noise \
-                     variance",
+                    "eigenvalue of the average spectrum Φ(ω)",
+                    lambda,
+                    "above 1e-12 of its largest: step (b) scales by λ^(-1/2); give every sensor and control a \
+                     positive noise variance",
                 ));
             }
             let v: Vec<c64> = (0..signals).map(|k| evd.U()[(k, i)]).collect();

@@ -163,10 +163,11 @@ fn bad_input_is_refused() {
     }
     // No sensor noise: the spectrum is zero, step (b) cannot scale.
     let silent = Noise::diagonal(&[], &[0.0]).unwrap();
-    assert!(matches!(
-        frequency_sampled_checks(&ensemble, &silent, None, &window, 3).unwrap_err(),
-        ParityError::InvalidParameter { .. }
-    ));
+    let e = frequency_sampled_checks(&ensemble, &silent, None, &window, 3).unwrap_err();
+    assert!(
+        matches!(e, ParityError::InvalidParameter { name: "eigenvalue of the average spectrum Φ(ω)", value, .. } if value == 0.0),
+        "{e}"
+    );
     // An unstable second model is named by its index.
     let stable = ensemble.models()[0].clone();
     let unstable = StateSpace::new(
