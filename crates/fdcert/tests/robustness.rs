@@ -45,6 +45,10 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
     design["design"]["max_order"] = Value::Integer(0);
     let mut user = example("parity_user_model.toml");
     user["ensemble"]["size"] = Value::Integer(4);
+    let mut frequency = example("parity_frequency.toml");
+    frequency["ensemble"]["size"] = Value::Integer(4);
+    frequency["design"]["max_order"] = Value::Integer(1);
+    frequency["design"].as_table_mut().unwrap().insert("points".into(), Value::Integer(3));
     let mut kf = example("f100_kf.toml");
     kf["ensemble"]["size"] = Value::Integer(3);
     let certify_iid = example("certify_iid.toml");
@@ -69,6 +73,7 @@ fn bases() -> Vec<(&'static str, Vec<&'static str>, Value)> {
         ("f100_design", vec!["parity", "design"], design.clone()),
         ("f100_evaluate", vec!["parity", "evaluate"], design),
         ("parity_user_model", vec!["parity", "design"], user),
+        ("parity_frequency", vec!["parity", "design"], frequency),
         ("f100_kf", vec!["kf", "evaluate"], kf),
         ("f100_simulate", vec!["simulate"], sim),
         ("certify_iid", vec!["certify"], certify_iid),
