@@ -96,13 +96,22 @@ struct Chain {
 }
 
 impl Chain {
+    /// π = p_on/(p_on + p_off), the long-run fraction of time on.
+    fn stationary(&self) -> f64 {
+        self.p_on / (self.p_on + self.p_off)
+    }
+
+    /// ρ = 1 − p_on − p_off, the chain's second eigenvalue.
+    fn decay(&self) -> f64 {
+        1.0 - self.p_on - self.p_off
+    }
+
     /// P(state `to` at t + n | state `from` at t): with π = p_on/(p_on + p_off)
     /// and ρ = 1 − p_on − p_off, P(on | on) = π + (1 − π) ρⁿ, P(off | on) =
     /// (1 − π)(1 − ρⁿ), P(on | off) = π (1 − ρⁿ), P(off | off) = 1 − π + π ρⁿ;
     /// 1 − ρⁿ without cancellation when ρⁿ is near 1.
     fn transition(&self, n: usize, from_on: bool, to_on: bool) -> f64 {
-        let pi = self.p_on / (self.p_on + self.p_off);
-        let rho = 1.0 - self.p_on - self.p_off;
+        let (pi, rho) = (self.stationary(), self.decay());
         let power = rho.powi(n as i32);
         let one_minus = if power > 0.0 { -(n as f64 * rho.abs().ln()).exp_m1() } else { 1.0 - power };
         match (from_on, to_on) {
@@ -364,8 +373,7 @@ fn older_moments(older: &[f64], chain: Chain, window_first_on: bool) -> (f64, f6
     if steps == 0 || end <= 0.0 {
         return (0.0, 0.0);
     }
-    let pi = chain.p_on / (chain.p_on + chain.p_off);
-    let rho = 1.0 - chain.p_on - chain.p_off;
+    let (pi, rho) = (chain.stationary(), chain.decay());
     let (mut mean, mut diagonal, mut squares, mut cross) = (0.0, 0.0, 0.0, 0.0);
     // Σ_{d<e} c_d A_d and Σ_{d<e} c_d A_d ρ^{e−d} at the current e.
     let (mut prefix, mut geometric) = (0.0, 0.0);

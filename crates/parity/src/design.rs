@@ -5,13 +5,13 @@
 use crate::ensemble::Ensemble;
 use crate::entropy::{EntropyOptions, MinimumEntropy, minimum_entropy_parity};
 use crate::error::{ParityError, invalid};
-use crate::frequency_design::frequency_sampled_checks;
+use crate::frequency_design::sampled_checks;
 use crate::linalg::{quadratic, symmetric_eigen};
 use crate::redundancy::{
     GramMethod, ParityCheck, column_check, gram, gram_eigenvalues, model_grams, robust_detection, robust_residual,
     signal_to_noise_of,
 };
-use crate::statistics::Noise;
+use crate::statistics::{Noise, acf};
 use crate::weighting::{OutputWeighting, weighted_acf};
 use crate::window::Window;
 use fdcert_linsys::faer::{Mat, MatRef};
@@ -31,7 +31,7 @@ pub enum CheckMethod {
     /// the ACF C₀ (noise makes every Ĉ_ℓ positive definite).
     MinimumEntropy,
     /// The report's frequency-sampled design (the steps after eq. (A-2-78),
-    /// [`frequency_sampled_checks`]) at each order, on `points` frequencies
+    /// [`crate::frequency_sampled_checks`]) at each order, on `points` frequencies
     /// (p + 1 when `None`), pooled and ranked by wᵀ ACF w like the robust
     /// residual; it needs the ACF C₀.
     FrequencySampled {
@@ -186,12 +186,16 @@ pub fn design(ensemble: &Ensemble, options: &DesignOptions) -> Result<Design, Pa
             }
             CheckMethod::FrequencySampled { points } => {
                 let n = points.unwrap_or(p + 1);
-                for check in frequency_sampled_checks(ensemble, &options.noise, weighting, &window, n)? {
+                for check in sampled_checks(ensemble, &options.noise, weighting, &window, n, c0.as_ref())? {
                     candidates.push((check, window));
                 }
             }
         }
-        acfs.push(weighted_acf(ensemble, &options.noise, weighting, &window)?);
+        // The ACF for S/N and the residual's deviation: C₀ itself when C₀ is the ACF.
+        acfs.push(match options.gram {
+            GramMethod::Acf => c0,
+            GramMethod::NullSpace => acf(ensemble, &options.noise, &window)?,
+        });
     }
     if options.checks > candidates.len() {
         return Err(ParityError::TooManyChecks { requested: options.checks, available: candidates.len() });

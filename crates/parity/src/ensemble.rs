@@ -242,9 +242,9 @@ impl Ensemble {
     }
 
     /// (p_ℓ, f(model ℓ)) for every model, in model order; an error names the model.
-    pub(crate) fn per_model<F>(&self, f: F) -> Result<Vec<(f64, Mat<f64>)>, ParityError>
+    pub(crate) fn per_model<T, F>(&self, f: F) -> Result<Vec<(f64, T)>, ParityError>
     where
-        F: Fn(&StateSpace) -> Result<Mat<f64>, ParityError>,
+        F: Fn(&StateSpace) -> Result<T, ParityError>,
     {
         self.models
             .iter()

@@ -28,7 +28,7 @@ use crate::spectral::MAX_SPECTRAL_POINTS;
 use crate::statistics::Noise;
 use crate::weighting::{OutputWeighting, signal_system, weighted_acf};
 use crate::window::Window;
-use fdcert_linsys::faer::{Mat, Side, c64};
+use fdcert_linsys::faer::{Mat, MatRef, Side, c64};
 use fdcert_linsys::{output_spectrum, require_schur_stable};
 use std::f64::consts::PI;
 
@@ -97,6 +97,20 @@ pub fn frequency_sampled_checks(
     weighting: Option<&OutputWeighting>,
     window: &Window,
     points: usize,
+) -> Result<Vec<ParityCheck>, ParityError> {
+    let c0 = weighted_acf(ensemble, noise, weighting, window)?;
+    sampled_checks(ensemble, noise, weighting, window, points, c0.as_ref())
+}
+
+/// [`frequency_sampled_checks`] with the ACF C₀ of its window given (DESIGN
+/// has it already), for the metrics.
+pub(crate) fn sampled_checks(
+    ensemble: &Ensemble,
+    noise: &Noise,
+    weighting: Option<&OutputWeighting>,
+    window: &Window,
+    points: usize,
+    c0: MatRef<'_, f64>,
 ) -> Result<Vec<ParityCheck>, ParityError> {
     let (_, nc, no) = ensemble.dims();
     require_len("window outputs", no, window.outputs)?;
@@ -170,11 +184,11 @@ pub fn frequency_sampled_checks(
             vectors[(r, i)] /= norm;
         }
     }
-    let c0 = weighted_acf(ensemble, noise, weighting, window)?;
     let mut checks: Vec<ParityCheck> = (0..signals)
         .map(|i| {
-            let w: Vec<f64> = (0..window.len()).map(|r| vectors[(r, i)]).collect();
-            column_check(vectors.as_ref(), i, quadratic(&w, c0.as_ref(), &w), window)
+            let mut check = column_check(vectors.as_ref(), i, 0.0, window);
+            check.metric = quadratic(&check.coefficients, c0, &check.coefficients);
+            check
         })
         .collect();
     checks.sort_by(|a, b| a.metric.total_cmp(&b.metric));
@@ -189,18 +203,14 @@ fn average_spectrum(
     omegas: &[f64],
     signals: usize,
 ) -> Result<Vec<Mat<c64>>, ParityError> {
+    let per_model = ensemble.per_model(|model| {
+        require_schur_stable("model A", model.a())?;
+        Ok(output_spectrum(&signal_system(model, noise, weighting)?, omegas)?)
+    })?;
     let mut average = vec![Mat::<c64>::zeros(signals, signals); omegas.len()];
-    for (index, (model, &weight)) in ensemble.models().iter().zip(ensemble.weights()).enumerate() {
-        let spectra = require_schur_stable("model A", model.a())
-            .map_err(ParityError::from)
-            .and_then(|_| signal_system(model, noise, weighting))
-            .and_then(|system| Ok(output_spectrum(&system, omegas)?))
-            .map_err(|e| match e {
-                ParityError::System(source) => ParityError::Model { index, source },
-                other => other,
-            })?;
-        for (total, phi) in average.iter_mut().zip(&spectra) {
-            *total = Mat::from_fn(signals, signals, |r, c| total[(r, c)] + phi[(r, c)] * c64::new(weight, 0.0));
+    for (weight, spectra) in &per_model {
+        for (total, phi) in average.iter_mut().zip(spectra) {
+            *total = Mat::from_fn(signals, signals, |r, c| total[(r, c)] + phi[(r, c)] * c64::new(*weight, 0.0));
         }
     }
     Ok(average)

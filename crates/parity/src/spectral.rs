@@ -48,7 +48,7 @@ pub const MAX_SPECTRAL_POINTS: usize = 1 << 16;
 ///
 /// # Errors
 /// A check over other signals than the models', Q or R of the wrong size;
-/// an unstable model or a pole on the unit circle; no convergence within
+/// an unstable model (named by index) or a pole on the unit circle; no convergence within
 /// [`MAX_SPECTRAL_POINTS`] points (a pole too close to the unit circle).
 ///
 /// [ref: seed003 eqs. (A-2-72)-(A-2-76); seed003 eq. (A-2-80)]
@@ -73,8 +73,7 @@ pub fn spectral_residual_variance(
                 .collect()
         })
         .collect();
-    let mut total = 0.0;
-    for (model, weight) in ensemble.models().iter().zip(ensemble.weights()) {
+    let per_model = ensemble.per_model(|model| {
         fdcert_linsys::require_schur_stable("model A", model.a())?;
         let system = signal_system(model, noise, weighting)?;
         // The value, and the size it is resolved against: (2π)⁻¹ ∫ ‖G‖² tr Φ dω,
@@ -118,7 +117,7 @@ pub fn spectral_residual_variance(
                 break;
             }
         }
-        total += weight * value;
-    }
-    Ok(total)
+        Ok(value)
+    })?;
+    Ok(per_model.iter().map(|(weight, value)| weight * value).sum())
 }

@@ -7,7 +7,7 @@
 //! and whose lag covariances follow from one Lyapunov equation.
 
 use crate::ensemble::Ensemble;
-use crate::error::{ParityError, invalid, require_len};
+use crate::error::{ParityError, require_len};
 use crate::linalg::symmetric_eigen;
 use crate::redundancy::ParityCheck;
 use crate::statistics::{Noise, acf, window_covariance_from_lags};
@@ -112,21 +112,12 @@ pub(crate) fn signal_system(
     let unweighted = StateSpace::new(model.a(), b.as_ref(), c.as_ref(), d.as_ref(), model.dt())?;
     let Some(weighting) = weighting else { return Ok(unweighted) };
     require_len("weighting inputs (one per output)", no, weighting.filter.n_inputs())?;
-    // diag(W(z), I) on z = [y; u].
-    let w = &weighting.filter;
-    if w.dt() != model.dt() {
-        return Err(invalid("weighting sample time", w.dt(), "the models' sample time"));
-    }
-    let nw = w.n_states();
-    let b = Mat::from_fn(nw, no + nc, |i, j| if j < no { w.b()[(i, j)] } else { 0.0 });
-    let c = Mat::from_fn(no + nc, nw, |i, j| if i < no { w.c()[(i, j)] } else { 0.0 });
-    let d = Mat::from_fn(no + nc, no + nc, |i, j| match (i < no, j < no) {
-        (true, true) => w.d()[(i, j)],
-        (false, false) if i == j => 1.0,
-        _ => 0.0,
-    });
-    let on_z = StateSpace::new(w.a(), b.as_ref(), c.as_ref(), d.as_ref(), model.dt())?;
-    Ok(unweighted.series(&on_z)?)
+    // diag(W(z), I) on z = [y; u] (append checks that W has the models' sample time).
+    let identity = Mat::from_fn(nc, nc, |i, j| if i == j { 1.0 } else { 0.0 });
+    let controls = StateSpace::gain(identity.as_ref(), model.dt())?
+        .with_inputs(&[("controls", nc)])?
+        .with_outputs(&[("controls", nc)])?;
+    Ok(unweighted.series(&weighting.filter.append(&controls)?)?)
 }
 
 /// The ACF of eq. (C-8) for checks on the weighted signals ẑ = [W y; u] of

@@ -192,6 +192,9 @@ fn bad_input_is_refused() {
     assert!(OutputWeighting::new(growing).is_err());
     let two = OutputWeighting::new(StateSpace::gain(mat![[1.0, 0.0], [0.0, 1.0]].as_ref(), 1.0).unwrap()).unwrap();
     assert!(weighted_acf(&ensemble, &noise, Some(&two), &window).is_err());
+    // A weighting at another sample time than the models'.
+    let slower = OutputWeighting::new(StateSpace::gain(mat![[1.0]].as_ref(), 2.0).unwrap()).unwrap();
+    assert!(weighted_acf(&ensemble, &noise, Some(&slower), &window).is_err());
     // Settings the design refuses.
     let options = |gram, method, weighting| DesignOptions {
         max_order: 1,

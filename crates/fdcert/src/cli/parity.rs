@@ -5,10 +5,10 @@
 use super::CliError;
 use super::spec_parts::{
     Built, CheckSpec, EnsembleSpec, MatricesSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, given_checks,
-    input, out_dir, print_json, print_tables, rows_of, write_table_csv,
+    input, matrices, out_dir, print_json, print_tables, rows_of, write_table_csv,
 };
 use crate::figure::write_csv;
-use fdcert_linsys::{StateSpace, mat_from_rows};
+use fdcert_linsys::StateSpace;
 use fdcert_parity::{
     CheckMethod, Design, DesignOptions, Ensemble, GramMethod, Noise, OutputWeighting, ParityError, design, evaluate,
 };
@@ -122,15 +122,8 @@ fn setup(path: &Path, spec: &ParitySpec) -> Result<Setup, CliError> {
 
 /// `design.weighting`: W(z) at the model's sample time, its errors named by key.
 fn weighting_of(nominal: &StateSpace, w: &MatricesSpec) -> Result<OutputWeighting, String> {
-    let m = |what, rows| mat_from_rows(what, rows).map_err(|e| e.to_string());
-    let (a, b, c, d) = (
-        m("design.weighting.a", &w.a)?,
-        m("design.weighting.b", &w.b)?,
-        m("design.weighting.c", &w.c)?,
-        m("design.weighting.d", &w.d)?,
-    );
-    let filter = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), nominal.dt())
-        .map_err(|e| format!("design.weighting: {e}"))?;
+    let names = ["design.weighting.a", "design.weighting.b", "design.weighting.c", "design.weighting.d"];
+    let filter = matrices(nominal, w, names).map_err(|e| format!("design.weighting: {e}"))?;
     OutputWeighting::new(filter).map_err(|e| format!("design.weighting: {e}"))
 }
 

@@ -129,7 +129,11 @@ pub(super) fn build(path: &Path, model: &ModelSpec, ensemble: &EnsembleSpec) -> 
         }
         EnsembleSpec::Nominal => (Ensemble::uniform(vec![nominal.clone()]).map_err(bad)?, json!({"kind": "nominal"})),
         EnsembleSpec::Given { models, weights, .. } => {
-            let models = models.iter().map(|m| matrices(&nominal, m)).collect::<Result<Vec<_>, _>>()?;
+            let names = ["ensemble.models.a", "ensemble.models.b", "ensemble.models.c", "ensemble.models.d"];
+            let models = models
+                .iter()
+                .map(|m| matrices(&nominal, m, names).map_err(|e| CliError::Input(e.to_string())))
+                .collect::<Result<Vec<_>, _>>()?;
             let n = models.len();
             (Ensemble::new(models, weights.clone()).map_err(bad)?, json!({"kind": "given", "size": n}))
         }
@@ -173,17 +177,20 @@ pub(super) fn input(path: &Path, e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("{}: {e}", path.display()))
 }
 
-pub(super) fn matrices(sys: &StateSpace, m: &MatricesSpec) -> Result<StateSpace, CliError> {
-    let build = || -> Result<StateSpace, fdcert_linsys::LinsysError> {
-        let (a, b, c, d) = (
-            mat_from_rows("ensemble.models.a", &m.a)?,
-            mat_from_rows("ensemble.models.b", &m.b)?,
-            mat_from_rows("ensemble.models.c", &m.c)?,
-            mat_from_rows("ensemble.models.d", &m.d)?,
-        );
-        StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), sys.dt())
-    };
-    build().map_err(|e| CliError::Input(e.to_string()))
+/// The system of `m` at `sys`'s sample time, each matrix's errors named by
+/// its key in `names` (A, B, C, D).
+pub(super) fn matrices(
+    sys: &StateSpace,
+    m: &MatricesSpec,
+    names: [&'static str; 4],
+) -> Result<StateSpace, fdcert_linsys::LinsysError> {
+    let (a, b, c, d) = (
+        mat_from_rows(names[0], &m.a)?,
+        mat_from_rows(names[1], &m.b)?,
+        mat_from_rows(names[2], &m.c)?,
+        mat_from_rows(names[3], &m.d)?,
+    );
+    StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), sys.dt())
 }
 
 pub(super) fn print_json(doc: &serde_json::Value) -> Result<(), CliError> {
