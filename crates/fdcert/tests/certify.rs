@@ -66,6 +66,15 @@ fn the_aileron_example_gives_a_bound_over_delta_and_an_optimised_threshold() {
     assert!(
         c["false_alarm"]["value"].as_f64().unwrap() >= c["false_alarm"]["gridded_worst"]["value"].as_f64().unwrap()
     );
+    // The gridded worst case is a per-Δ bound at the grid points, no estimate and no bound over the range.
+    assert_eq!(c["false_alarm"]["gridded_worst"]["kind"], "upper bound at the grid points");
+    assert!(c["false_alarm"]["gridded_worst"]["method"].as_str().unwrap().contains("no bound over the range"));
+    // The missed detection's bound over the range comes from a Δ cell, and the table says so.
+    let cell = c["missed_detection"]["worst_delta"].as_array().unwrap();
+    assert!(cell.len() == 2 && cell[0].as_f64().unwrap() < cell[1].as_f64().unwrap(), "{cell:?}");
+    let table = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(table.contains("upper bound at the grid points, not over the range"), "{table}");
+    assert!(table.contains("(missed detection's worst Δ cell)"), "{table}");
     for file in [
         "report.md",
         "report.html",

@@ -176,6 +176,12 @@ pub(super) fn with_band(m: &Metric) -> String {
     }
 }
 
+/// What `false_alarm.gridded_worst` is: the largest per-Δ bound over the grid
+/// points, which bounds the false alarm at every grid point and at no Δ between them.
+const GRIDDED_KIND: &str = "upper bound at the grid points";
+const GRIDDED_METHOD: &str = "the largest per-Δ extended Sidak bound (Hu & Seiler eq. (20); P(|r| > H) for N = 1) over \
+     the Δ grid points: a bound on the false alarm at each grid point, not between them, so no bound over the range";
+
 /// An object of the finite entries (a number that does not exist is left out, never null or NaN).
 fn finite_entries(entries: &[(&str, f64)]) -> Value {
     Value::Object(entries.iter().filter(|(_, v)| v.is_finite()).map(|(k, v)| (k.to_string(), json!(v))).collect())
@@ -288,7 +294,8 @@ pub(super) fn document(o: &Outcome) -> Value {
         doc["missed_detection"]["worst_delta"] = json!(d);
     }
     if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
-        doc["false_alarm"]["gridded_worst"] = json!({ "value": g, "kind": "estimate", "delta": d });
+        doc["false_alarm"]["gridded_worst"] =
+            json!({ "value": g, "kind": GRIDDED_KIND, "method": GRIDDED_METHOD, "delta": d });
     }
     if let Some(d) = &o.design {
         doc["threshold_flat_interval"] = json!([d.flat_interval.0, d.flat_interval.1]);
@@ -431,15 +438,20 @@ pub(super) fn table(o: &Outcome) -> String {
     if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
         let _ = writeln!(
             s,
-            "  {:<44} {:<30} {:<12} at Δ = {:?}",
-            "  (false alarm, worst on the Δ grid)",
+            "  {:<44} {:<30} {GRIDDED_KIND}, not over the range: at Δ = {:?}",
+            "  (false alarm, largest per-Δ bound on the grid)",
             format!("{g:.6e}"),
-            "estimate",
             d
         );
     }
     if let Some(d) = &m.worst_missed_delta {
-        let _ = writeln!(s, "  {:<44} at Δ = {:?}", "  (missed detection's worst grid point)", d);
+        // A bound over the range comes from a Δ cell (its two ends), a grid estimate from a grid point.
+        let _ = match (m.missed_detection.kind, &d[..]) {
+            (Kind::UpperBound, [low, high]) => {
+                writeln!(s, "  {:<44} Δ in [{low}, {high}]", "  (missed detection's worst Δ cell)")
+            }
+            _ => writeln!(s, "  {:<44} at Δ = {:?}", "  (missed detection's worst grid point)", d),
+        };
     }
     let _ =
         writeln!(s, "  {:<44} {:.6e}, {:.6e}", "P[A1 <= N], P[A2 <= N] (independent modes)", at.q_hat.0, at.q_hat.1);
