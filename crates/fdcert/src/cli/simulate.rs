@@ -273,7 +273,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         }
     }
     if a.json {
-        return print_json(&json!({
+        let mut doc = json!({
             "title": spec.title,
             "seed": spec.seed,
             "truth": {"perturbed": spec.truth.perturbed, "seed": spec.truth.seed},
@@ -287,13 +287,17 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
             "wssr": wssr,
             "sprt": sprt,
             "truth_a": rows_of(sim.truth.a()),
-            "accommodation": spec.accommodation.as_ref().map(|acc| json!({
+        });
+        // Without [accommodation] the key is left out (never null).
+        if let Some(acc) = &spec.accommodation {
+            doc["accommodation"] = json!({
                 "blend": acc.blend,
                 "relations": relations_label(&acc.relations),
                 "estimates": run.estimates,
                 "errors": errors,
-            })),
-        }));
+            });
+        }
+        return print_json(&doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);
