@@ -31,11 +31,13 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
                                   per step, the last held beyond it)
   algorithm = \"auto\"              or superposition, shift, restricted, general-chain (Wheeler et al. Table I)
   bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
-  [decision] kind = \"persistence\", m   optional: alarm after m exceedances in a row; or kind = \"up-down\",
-                                  up, down, trip, cap (a counter; alarm while it is >= trip); exact for a
-                                  residual white given the mode sequence; otherwise bounds (persistence)
-                                  or refused (counter); or kind = \"windowed-likelihood-ratio\", window = L:
-                                  alarm when the mean of the last L residuals is beyond ε, exact for any
+  [decision] kind = \"persistence\", m   optional: alarm after m exceedances in a row (steps before 0 count as
+                                  quiet: no alarm before step m − 1); or kind = \"up-down\", up, down, trip, cap
+                                  (a count that is 0 before step 0, + up per exceedance to at most cap, − down
+                                  per quiet step to at least 0; alarm while it is >= trip); both exact for a
+                                  residual white given the mode sequence, otherwise midpoints of rigorous
+                                  bounds; or kind = \"windowed-likelihood-ratio\", window = L: alarm when the
+                                  mean of the last L residuals (r = 0 before step 0) is beyond ε, exact for any
                                   residual, with bound, algorithm and --shard as for the threshold test
   [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))
                                   or pmf = [P(τ=1), P(τ=2), …]; bias = [...] or ramp = [...] on the fault inputs;
