@@ -748,6 +748,8 @@ fn worst_case_third_order_is_the_bounds_commands_at_every_grid_point() {
         largest = largest.max(row["third_order"].as_f64().unwrap());
     }
     assert_eq!(doc["third_order_worst"]["bound"].as_f64().unwrap(), largest);
+    // A bound at the grid points, labelled so (it was "an estimate of the sup over Δ").
+    assert_eq!(doc["third_order_worst"]["kind"], "upper bound at the grid points");
     // Without the flag the key is absent.
     let out = fdcert(&["false-alarm", "worst-case", spec, "--grid-points", "7", "--json"]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -176,9 +176,9 @@ pub(super) fn with_band(m: &Metric) -> String {
     }
 }
 
-/// What `false_alarm.gridded_worst` is: the largest per-Δ bound over the grid
-/// points, which bounds the false alarm at every grid point and at no Δ between them.
-const GRIDDED_KIND: &str = "upper bound at the grid points";
+/// What `false_alarm.gridded_worst` (and worst-case's `third_order_worst`) is: the largest
+/// per-Δ bound over the grid points, which bounds the false alarm at every grid point and at no Δ between them.
+pub(super) const GRIDDED_KIND: &str = "upper bound at the grid points";
 const GRIDDED_METHOD: &str = "the largest per-Δ extended Sidak bound (Hu & Seiler eq. (20); P(|r| > H) for N = 1) over \
      the Δ grid points: a bound on the false alarm at each grid point, not between them, so no bound over the range";
 

@@ -233,7 +233,9 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             doc["third_order_worst"] = json!({
                 "delta": if delta.len() == 1 { json!(delta[0]) } else { json!(delta) },
                 "bound": v,
-                "kind": "gridded worst case of the third-order bound (an estimate of the sup over Δ)",
+                "kind": super::certify::GRIDDED_KIND,
+                "method": "the largest per-Δ third-order bound over the grid points: a bound on the false alarm at each \
+                           grid point, not between them, so no bound over the range (alpha_n2 is one)",
             });
         }
         {
