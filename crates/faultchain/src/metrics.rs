@@ -8,7 +8,7 @@ use crate::model::{Detector, FaultComponent, Threshold, require_permanent};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
 use crate::shard::Shard;
-use fdcert_gauss::{norm_sf, prob_inside, prob_outside, threshold_sums};
+use fdcert_gauss::{BRACKET_ROUNDING, Bracket, norm_sf, prob_inside, prob_outside, threshold_sums};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -129,6 +129,71 @@ pub struct StepMetrics {
     /// bounds on a correlated residual; 0 otherwise); P^F's is this over
     /// P(H_0,k).
     pub healthy_error_bound: f64,
+}
+
+/// Rigorous brackets on the six metrics of one step ([`StepMetrics::brackets`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricBrackets {
+    /// P^TN_k.
+    pub p_tn: Bracket,
+    /// P^FP_k.
+    pub p_fp: Bracket,
+    /// P^FN_k.
+    pub p_fn: Bracket,
+    /// P^TP_k.
+    pub p_tp: Bracket,
+    /// P^D_k; `None` while P(H_1,k) = 0.
+    pub p_d: Option<Bracket>,
+    /// P^F_k.
+    pub p_f: Bracket,
+}
+
+impl StepMetrics {
+    /// Whether every metric is exact (no error bound).
+    ///
+    /// [ref: support]
+    pub fn is_exact(&self) -> bool {
+        self.error_bound == 0.0 && self.healthy_error_bound == 0.0
+    }
+
+    /// The brackets the error bounds put on the metrics, given P(H_1,k) =
+    /// `p_h1` of the step ([`Analysis::p_h1`]): the joint metrics within
+    /// their bounds and below P(H_1,k) or P(H_0,k); P^D = P^TP / P(H_1,k)
+    /// (eq. (7)) and P^F = P^FP / P(H_0,k) (eq. (8)) from the joint
+    /// brackets, dividing the upper end by a lower bound on the probability
+    /// of the hypothesis and the lower end by an upper bound (P(H_1,k) to
+    /// [`BRACKET_ROUNDING`] relative, P(H_0,k) = 1 − P(H_1,k) to that and
+    /// four units of 1's last place).  P^F of a plain threshold test is
+    /// computed directly (its error bound is 0), so it keeps its value.
+    ///
+    /// # Accuracy
+    /// The ends carry [`BRACKET_ROUNDING`] of the value for the sums'
+    /// rounding; tests/intermittent.rs and tests/decision.rs check every
+    /// bracket against an enumeration of every on/off sequence and against
+    /// Monte Carlo intervals.
+    ///
+    /// [ref: seed000 eqs. (3)-(8); beyond]
+    pub fn brackets(&self, p_h1: f64) -> MetricBrackets {
+        let p_h0 = 1.0 - p_h1;
+        let (h1_low, h1_high) = (p_h1 * (1.0 - BRACKET_ROUNDING), p_h1 * (1.0 + BRACKET_ROUNDING));
+        let slack = BRACKET_ROUNDING * p_h0 + 4.0 * f64::EPSILON;
+        let (h0_low, h0_high) = (p_h0 - slack, p_h0 + slack);
+        let healthy = |v: f64| Bracket::around(v, self.healthy_error_bound).within(h0_high);
+        let failed = |v: f64| Bracket::around(v, self.error_bound).within(h1_high);
+        let (p_fp, p_tp) = (healthy(self.p_fp), failed(self.p_tp));
+        MetricBrackets {
+            p_tn: healthy(self.p_tn),
+            p_fp,
+            p_fn: failed(self.p_fn),
+            p_tp,
+            p_d: self.p_d.map(|_| p_tp.divided_by(h1_low, h1_high)),
+            p_f: if self.healthy_error_bound == 0.0 {
+                Bracket::around(self.p_f, 0.0)
+            } else {
+                p_fp.divided_by(h0_low, h0_high)
+            },
+        }
+    }
 }
 
 /// The metric series of one threshold.

@@ -375,6 +375,16 @@ fn up_down_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
                 "{rule:?} k = {k}: P^TP {} vs {s:?}",
                 counts[r][1]
             );
+            // P^F and P^D brackets, scaled back by P(H_0) and P(H_1), hold the simulated joint counts.
+            let (b, p_h1) = (s.brackets(bounds.p_h1[r]), bounds.p_h1[r]);
+            let d = b.p_d.expect("a failure is possible from step 1");
+            for (bracket, p_h, count, name) in
+                [(b.p_f, 1.0 - p_h1, counts[r][0], "P^F"), (d, p_h1, counts[r][1], "P^D")]
+            {
+                let (mid, half) =
+                    (0.5 * (bracket.lower() + bracket.upper()), 0.5 * (bracket.upper() - bracket.lower()));
+                assert!(within(count, RUNS, mid * p_h, half * p_h), "{rule:?} k = {k}: {name} {bracket:?} vs {count}");
+            }
         }
     }
     let threshold = analyze_rule(&det, &comps, &RULES[0], &[Threshold::Constant(0.8)], &at).unwrap();

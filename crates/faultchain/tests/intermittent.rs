@@ -158,6 +158,20 @@ fn beyond_the_window_the_bounds_hold_and_tighten() {
                 let allowed = if i < 2 { healthy_bound } else { bound };
                 assert!((a - b).abs() <= allowed + 1e-13 * b, "window {window}, k = {k}: {a} vs {b} ± {allowed}");
             }
+            // The brackets hold every metric, P^D = P^TP / P(H_1) and P^F = P^FP / P(H_0) included.
+            let brackets = got.thresholds[0].steps[k].brackets(got.p_h1[k]);
+            let [tn, fp, fn_, tp] = *w;
+            let truths = [(brackets.p_tn, tn), (brackets.p_fp, fp), (brackets.p_fn, fn_), (brackets.p_tp, tp)];
+            for (i, (b, truth)) in truths.into_iter().enumerate() {
+                assert!(b.contains(truth), "window {window}, k = {k}, metric {i}: {truth} outside {b:?}");
+            }
+            assert!(brackets.p_f.contains(fp / (tn + fp)), "window {window}, k = {k}: P^F outside {:?}", brackets.p_f);
+            if k > 0 {
+                let d = brackets.p_d.expect("P(H_1) > 0 after step 0");
+                assert!(d.contains(tp / (fn_ + tp)), "window {window}, k = {k}: P^D {} outside {d:?}", tp / (fn_ + tp));
+                // Not every value: the bracket is as tight as the joint bound allows.
+                assert!(d.upper() - d.lower() <= 2.0 * bound / got.p_h1[k] * (1.0 + 1e-9) + 1e-15);
+            }
         }
         let (_, _, at_last) = four(&got, LAST);
         assert!(at_last > 0.0 && at_last < previous, "window {window}: bound {at_last} after {previous}");

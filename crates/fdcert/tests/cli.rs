@@ -920,6 +920,8 @@ fn analyze_takes_a_windowed_likelihood_ratio_test() {
     let doc = json(&["analyze", &spec, "--json"]);
     assert_eq!(doc["decision"], "windowed likelihood-ratio test |b̂_k| > ε_k, b̂_k the mean of the last 5 residuals");
     assert_eq!(doc["precision"], "exact");
+    assert_eq!(doc["thresholds"][0]["kind"]["p_f"], "exact");
+    assert!(doc["thresholds"][0].get("bounds").is_none(), "exact: no bounds");
     let var_e = 0.04 / (1.0 - 0.81);
     let beta =
         |l: usize| if l == 0 { var_e + 0.09 } else { 0.9f64.powi(l as i32) * var_e + 0.9f64.powi(l as i32 - 1) * 0.06 };
@@ -1050,8 +1052,30 @@ fn analyze_takes_a_persistence_rule() {
         let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let widths = doc["thresholds"][0]["error_bound"].as_array().unwrap();
         assert!(widths.iter().any(|w| w.as_f64().unwrap() > 0.0), "{name}: bounds, not exact values: {widths:?}");
+        // Labelled as what they are: brackets, with both ends of every metric, P^D and P^F included.
+        assert_eq!(doc["precision"], "bracketed", "{name}");
+        let t = &doc["thresholds"][0];
+        assert_eq!(t["kind"]["p_d"], "bracket", "{name}");
+        for metric in ["p_tn", "p_fp", "p_fn", "p_tp", "p_d", "p_f"] {
+            let values = t[metric].as_array().unwrap();
+            let (lower, upper) =
+                (t["bounds"][metric]["lower"].as_array().unwrap(), t["bounds"][metric]["upper"].as_array().unwrap());
+            assert_eq!((lower.len(), upper.len()), (values.len(), values.len()), "{name} {metric}");
+            for ((v, lo), hi) in values.iter().zip(lower).zip(upper) {
+                let (v, lo, hi) = (v.as_f64().unwrap(), lo.as_f64().unwrap(), hi.as_f64().unwrap());
+                assert!(0.0 <= lo && lo <= v && v <= hi && hi <= 1.0, "{name} {metric}: {v} outside [{lo}, {hi}]");
+            }
+        }
+        // P^D's bracket is the joint one over P(H_1): wider than P^TP's where P(H_1) < 1.
+        let half = |m: &str, i: usize| {
+            let b = &t["bounds"][m];
+            0.5 * (b["upper"][i].as_f64().unwrap() - b["lower"][i].as_f64().unwrap())
+        };
+        let last = t["p_tp"].as_array().unwrap().len() - 1;
+        assert!(half("p_d", t["p_d"].as_array().unwrap().len() - 1) > half("p_tp", last), "{name}");
         let text = String::from_utf8_lossy(&fdcert(&["analyze", path.to_str().unwrap()]).stdout).to_string();
-        assert!(text.contains("the residual is correlated: each number is the midpoint"), "{name}: {text}");
+        assert!(text.contains("bracketed, the rule on a correlated residual is bounded"), "{name}: {text}");
+        assert!(text.contains("(P^D)") && text.contains("(P^F)"), "{name}: {text}");
     }
 }
 

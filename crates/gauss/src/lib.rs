@@ -14,6 +14,7 @@
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
 //! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
 //! | exact missed detection of an AR(1) residual after each failure frame | [`ar1_detection`] | 002 Sec. 2.2, 4.2 (first-order method) |
+//! | a probability as the interval that holds it | [`Bracket`] | beyond the papers |
 //! | sums of terms of very different sizes (Neumaier) | [`CompensatedSum`], [`compensated_sum`] | beyond the papers |
 //!
 //! Every function documents its domain and accuracy; `tests/reference.rs`
@@ -36,6 +37,7 @@
 
 mod ar1;
 mod bivariate;
+mod bracket;
 mod dd;
 mod erf;
 mod error;
@@ -52,6 +54,7 @@ mod trivariate;
 
 pub use ar1::{Ar1Detection, ar1_detection, ar1_false_alarm};
 pub use bivariate::{box_escape, box_stay, bvn_upper};
+pub use bracket::{BRACKET_ROUNDING, Bracket};
 pub use erf::{erf, erfc};
 pub use error::GaussError;
 pub use interval::{ThresholdSums, prob_inside, prob_inside_batch, prob_outside, prob_outside_batch, threshold_sums};

@@ -7,9 +7,10 @@ use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
 use fdcert_faultchain::{
     Activity, Algorithm, Analysis, AnalysisOptions, DecisionRule, Detector, FailureLaw, FaultComponent, FaultSignal,
-    PartialAnalysis, Precision, Shard, Simulation, Threshold, WindowedDetector, analyze, analyze_intermittent,
-    analyze_rule, analyze_shard, combined_system, simulate_metrics_observed,
+    MetricBrackets, PartialAnalysis, Precision, Shard, Simulation, Threshold, ThresholdSeries, WindowedDetector,
+    analyze, analyze_intermittent, analyze_rule, analyze_shard, combined_system, simulate_metrics_observed,
 };
+use fdcert_gauss::Bracket;
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{Dynamics, PiecewiseSystem};
 use serde::{Deserialize, Serialize};
@@ -669,6 +670,57 @@ fn validation_json(sim: &Simulation, result: &Analysis) -> serde_json::Value {
     })
 }
 
+/// Each metric's kind: "exact", or "bracket" where some step's value is a
+/// point of a rigorous bracket (`bounds` then has the ends).
+fn metric_kinds(s: &ThresholdSeries) -> serde_json::Value {
+    let kind = |exact: bool| if exact { "exact" } else { "bracket" };
+    let failed = kind(s.steps.iter().all(|m| m.error_bound == 0.0));
+    let healthy = kind(s.steps.iter().all(|m| m.healthy_error_bound == 0.0));
+    json!({ "p_tn": healthy, "p_fp": healthy, "p_f": healthy, "p_fn": failed, "p_tp": failed, "p_d": failed })
+}
+
+/// `bounds`: the lower and upper ends of every metric's bracket per step
+/// (P^D at the steps `p_d_k`), from [`fdcert_faultchain::StepMetrics::brackets`].
+fn bounds_json(result: &Analysis, s: &ThresholdSeries) -> serde_json::Value {
+    let brackets: Vec<MetricBrackets> = s.steps.iter().zip(&result.p_h1).map(|(m, &p)| m.brackets(p)).collect();
+    let ends = |pick: fn(&MetricBrackets) -> Option<Bracket>| {
+        let b: Vec<Bracket> = brackets.iter().filter_map(pick).collect();
+        json!({
+            "lower": b.iter().map(|b| b.lower()).collect::<Vec<_>>(),
+            "upper": b.iter().map(|b| b.upper()).collect::<Vec<_>>(),
+        })
+    };
+    json!({
+        "p_tn": ends(|b| Some(b.p_tn)),
+        "p_fp": ends(|b| Some(b.p_fp)),
+        "p_fn": ends(|b| Some(b.p_fn)),
+        "p_tp": ends(|b| Some(b.p_tp)),
+        "p_d": ends(|b| b.p_d),
+        "p_f": ends(|b| Some(b.p_f)),
+    })
+}
+
+/// The widest half-widths of the brackets over every step and threshold, of
+/// P^TN and P^FP, P^FN and P^TP, P^D, P^F; `None` when every metric is exact.
+fn widest_half_widths(result: &Analysis) -> Option<[f64; 4]> {
+    let mut widest = [0.0f64; 4];
+    let mut bracketed = false;
+    for s in &result.thresholds {
+        for (m, &p) in s.steps.iter().zip(&result.p_h1) {
+            bracketed |= !m.is_exact();
+            let b = m.brackets(p);
+            let half = |b: Bracket| 0.5 * (b.upper() - b.lower());
+            let d = b.p_d.map_or(0.0, half);
+            for (w, h) in
+                widest.iter_mut().zip([half(b.p_tn).max(half(b.p_fp)), half(b.p_fn).max(half(b.p_tp)), d, half(b.p_f)])
+            {
+                *w = w.max(h);
+            }
+        }
+    }
+    bracketed.then_some(widest)
+}
+
 /// Prints (table or `--json`) and writes (`--out`) an analysis.
 pub(super) fn show(
     context: &Context,
@@ -713,12 +765,21 @@ pub(super) fn show(
                 "p_f": s.steps.iter().map(|m| m.p_f).collect::<Vec<_>>(),
                 "error_bound": s.steps.iter().map(|m| m.error_bound).collect::<Vec<_>>(),
                 "error_bound_healthy": s.steps.iter().map(|m| m.healthy_error_bound).collect::<Vec<_>>(),
+                "kind": metric_kinds(s),
                 "mean": result.mean,
                 "std": result.std,
             })).collect::<Vec<_>>(),
             "p_h1": result.p_h1,
         });
         let mut doc = doc;
+        for (t, s) in doc["thresholds"].as_array_mut().into_iter().flatten().zip(&result.thresholds) {
+            if s.steps.iter().any(|m| !m.is_exact()) {
+                t["bounds"] = bounds_json(result, s);
+            }
+        }
+        if precision == Precision::Exact && result.thresholds.iter().flat_map(|s| &s.steps).any(|m| !m.is_exact()) {
+            doc["precision"] = json!("bracketed");
+        }
         if let Some(sim) = simulation {
             doc["validation"] = validation_json(sim, result);
         }
@@ -756,30 +817,22 @@ pub(super) fn show(
             );
         }
         if let Some(activity) = &context.activity {
-            let widest = result.thresholds.iter().flat_map(|s| &s.steps).map(|m| m.error_bound).fold(0.0, f64::max);
             println!("  {activity}");
-            if widest > 0.0 {
-                println!(
-                    "  P^FN and P^TP are midpoints of rigorous bounds, at most {widest:.1e} from either \
-                     (--json: error_bound per step; a longer activity_window narrows them)"
-                );
-            }
         }
         if let Some(rule) = &context.decision {
             println!("  alarm A_k: {rule} (P^FP, P^TP, P^D, P^F are of the alarm)");
-            let widest = result
-                .thresholds
-                .iter()
-                .flat_map(|s| &s.steps)
-                .map(|m| m.error_bound.max(m.healthy_error_bound))
-                .fold(0.0, f64::max);
-            if widest > 0.0 && bound.is_none() {
-                println!(
-                    "  the residual is correlated: each number is the midpoint of rigorous lower and upper bounds, \
-                     at most {widest:.1e} from either (--json: error_bound for P^FN, P^TP and error_bound_healthy \
-                     for P^TN, P^FP, per step)"
-                );
-            }
+        }
+        if let Some(widths) = widest_half_widths(result) {
+            let why = match (&context.activity, &context.decision) {
+                (Some(_), _) => "the activity before the window is bounded (a longer activity_window narrows them)",
+                (None, Some(_)) if bound.is_none() => "the rule on a correlated residual is bounded",
+                _ => "the sums are bounded",
+            };
+            println!(
+                "  bracketed, {why}: each number lies in a rigorous bracket of half-width at most \
+                 {:.1e} (P^TN, P^FP), {:.1e} (P^FN, P^TP), {:.1e} (P^D), {:.1e} (P^F) (--json: thresholds[].bounds)",
+                widths[0], widths[1], widths[2], widths[3]
+            );
         }
         // A probability as a table cell: 0 and 1 plainly, below a bounded run's resolution as "< bound".
         let cell = |p: f64| -> String {
