@@ -359,7 +359,7 @@ pub fn analyze_rule<D: Dynamics + Sync>(
         (_, None) => None,
         (DecisionRule::Persistence { m }, Some(_)) => Some(Windows { all: m, any: None }),
         (DecisionRule::UpDown { up, down, trip, cap }, Some(_)) => {
-            Some(Windows { all: trip.div_ceil(up), any: Some((cap - trip) / down + 1) })
+            Some(Windows { all: trip.div_ceil(up), any: Some(counter_quiet_window(down, trip, cap)) })
         }
         (DecisionRule::WindowedLikelihoodRatio { .. }, Some(_)) => unreachable!("handled above"),
     };
@@ -431,6 +431,14 @@ fn nominal_chain(machine: &Machine, plan: &Plan, eps: &[f64], last: usize) -> Ve
         machine.step(&from[j], prob_outside(eps[j], m, s), prob_inside(eps[j], m, s), &mut to[0]);
     }
     nominal
+}
+
+/// How many of the last steps must hold an exceedance while the up-down
+/// counter's alarm is on: ⌊(cap − trip)/down⌋ + 1 quiet steps take a count of
+/// at most `cap` below `trip`; with `down = 0` the count never falls, so the
+/// exceedance may be any earlier step (the whole history).
+fn counter_quiet_window(down: usize, trip: usize, cap: usize) -> usize {
+    (cap - trip).checked_div(down).map_or(usize::MAX, |w| w + 1)
 }
 
 /// The windows of a correlated residual's bounds on P(A_k = 1 | τ): at

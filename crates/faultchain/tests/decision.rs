@@ -319,10 +319,12 @@ fn the_counter_bounds_windows_hold_on_every_exceedance_sequence() {
         DecisionRule::UpDown { up: 1, down: 1, trip: 2, cap: 2 },
         DecisionRule::UpDown { up: 1, down: 1, trip: 3, cap: 7 },
         DecisionRule::UpDown { up: 3, down: 2, trip: 5, cap: 9 },
+        // Never falls: on for good after `trip` exceedances, so the window is the whole history.
+        DecisionRule::UpDown { up: 1, down: 0, trip: 2, cap: 3 },
     ];
     for rule in rules {
         let DecisionRule::UpDown { up, down, trip, cap } = rule else { unreachable!() };
-        let (m, w) = (trip.div_ceil(up), (cap - trip) / down + 1);
+        let (m, w) = (trip.div_ceil(up), (cap - trip).checked_div(down).map_or(usize::MAX, |w| w + 1));
         for len in 1..=12usize {
             for bits in 0..1u32 << len {
                 let exceed: Vec<bool> = (0..len).map(|j| bits >> j & 1 == 1).collect();
@@ -354,7 +356,13 @@ fn up_down_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
     let sys = correlated_system();
     let det = Detector { x0: vec![0.3, -0.2], ..detector(&sys, HORIZON) };
     let (comps, at) = (components(2), [1, 5, 12, 30]);
-    let rules = [RULES[2], RULES[3], DecisionRule::UpDown { up: 1, down: 1, trip: 2, cap: 2 }];
+    let rules = [
+        RULES[2],
+        RULES[3],
+        DecisionRule::UpDown { up: 1, down: 1, trip: 2, cap: 2 },
+        // down = 0 divided by zero in the bound's window (a panic).
+        DecisionRule::UpDown { up: 1, down: 0, trip: 2, cap: 3 },
+    ];
     for (i, rule) in rules.iter().enumerate() {
         let bounds = analyze_rule(&det, &comps, rule, &[Threshold::Constant(0.8)], &at).unwrap();
         let counts = simulate_alarms(&det, &comps, rule, 0.8, &at, RUNS, 60 + i as u64);
@@ -364,7 +372,10 @@ fn up_down_bounds_on_a_correlated_residual_hold_against_monte_carlo() {
                 "{rule:?}, k = {k}: P^TP {:.4e} ± {:.1e}, P^FP {:.4e} ± {:.1e}",
                 s.p_tp, s.error_bound, s.p_fp, s.healthy_error_bound
             );
-            assert!(s.error_bound > 0.0 && s.error_bound < 0.25, "{rule:?} k = {k}: ± {:e}", s.error_bound);
+            // (down = 0's upper end looks back over the whole history: no width claimed for it.)
+            let never_falls = matches!(rule, DecisionRule::UpDown { down: 0, .. });
+            assert!(s.error_bound > 0.0, "{rule:?} k = {k}: ± {:e}", s.error_bound);
+            assert!(never_falls || s.error_bound < 0.25, "{rule:?} k = {k}: ± {:e}", s.error_bound);
             assert!(
                 within(counts[r][0], RUNS, s.p_fp, s.healthy_error_bound),
                 "{rule:?} k = {k}: P^FP {} vs {s:?}",

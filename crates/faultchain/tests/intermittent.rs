@@ -8,7 +8,7 @@ use fdcert_faultchain::{
     Activity, Analysis, AnalysisOptions, Detector, FailureLaw, FaultChainError, FaultComponent, FaultSignal, Threshold,
     analyze, analyze_intermittent, residual_moments, simulate_metrics,
 };
-use fdcert_gauss::{prob_inside, prob_outside};
+use fdcert_gauss::{BRACKET_ROUNDING, prob_inside, prob_outside};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::{Dynamics, StateSpace, simulate};
 use proptest::prelude::*;
@@ -170,7 +170,9 @@ fn beyond_the_window_the_bounds_hold_and_tighten() {
                 let d = brackets.p_d.expect("P(H_1) > 0 after step 0");
                 assert!(d.contains(tp / (fn_ + tp)), "window {window}, k = {k}: P^D {} outside {d:?}", tp / (fn_ + tp));
                 // Not every value: the bracket is as tight as the joint bound allows.
-                assert!(d.upper() - d.lower() <= 2.0 * bound / got.p_h1[k] * (1.0 + 1e-9) + 1e-15);
+                let m = got.thresholds[0].steps[k];
+                let widest = 2.0 * (bound + 2.0 * BRACKET_ROUNDING * m.p_tp) / got.p_h1[k] * (1.0 + 1e-9);
+                assert!(d.upper() - d.lower() <= widest, "window {window}, k = {k}: P^D {d:?} wider than {widest:e}");
             }
         }
         let (_, _, at_last) = four(&got, LAST);
