@@ -42,7 +42,8 @@ pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{FaultSignal, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel};
 pub use validation::{
-    BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Validation, ValidationOptions, ValidationPart,
-    estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard, validation_work, window_of,
+    BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Unclamped, Validation, ValidationOptions,
+    ValidationPart, estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard,
+    validation_work, window_of,
 };
 pub use verdict::Verdict;

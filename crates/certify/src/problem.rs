@@ -43,10 +43,12 @@ pub struct Timing {
 }
 
 impl Timing {
-    /// N = hours × 3600 × rate, rounded, as `fdcert duplex` takes it.
+    /// N = hours × 3600 × rate, rounded, as `fdcert duplex` takes it, with
+    /// N0 checked against it.
     ///
     /// # Errors
-    /// A window below one frame or above 1e15 frames, a bad rate.
+    /// A window below one frame or above 1e15 frames, a bad rate, N0 outside
+    /// 1..=min(100000, N).
     ///
     /// [ref: support]
     pub fn frames(&self) -> Result<u64, CertifyError> {
@@ -54,7 +56,11 @@ impl Timing {
         require(self.hours > 0.0 && self.hours.is_finite(), "timing.hours", self.hours, "positive and finite")?;
         let n = self.hours * 3600.0 * self.rate_hz;
         require((0.5..=1e15).contains(&n), "timing.hours × 3600 × rate_hz", n, "a window of 1 to 1e15 frames")?;
-        Ok(n.round() as u64)
+        let frames = n.round() as u64;
+        require(self.n0 >= 1, "timing.n0", self.n0 as f64, "at least 1 frame")?;
+        require(self.n0 <= 100_000, "timing.n0", self.n0 as f64, "at most 100000 frames")?;
+        require(self.n0 <= frames, "timing.n0", self.n0 as f64, "at most the window's N frames")?;
+        Ok(frames)
     }
 }
 
@@ -205,9 +211,6 @@ impl Problem {
     ) -> Result<Self, CertifyError> {
         fault.check()?;
         let frames = timing.frames()?;
-        require(timing.n0 >= 1, "timing.n0", timing.n0 as f64, "at least 1 frame")?;
-        require(timing.n0 <= 100_000, "timing.n0", timing.n0 as f64, "at most 100000 frames")?;
-        require(timing.n0 <= frames, "timing.n0", timing.n0 as f64, "at most the window's N frames")?;
         let nominal_sys = model.at(&model.nominal_delta())?;
         let dt = nominal_sys.system().dt();
         require(

@@ -100,7 +100,7 @@ impl RobustMiss {
     /// the single parameter, and the envelope's cosine moments.
     ///
     /// # Errors
-    /// More than one parameter, an ill-posed loop on the range, envelope errors.
+    /// More than one parameter, envelope errors.
     pub(crate) fn new(
         model: &ResidualModel,
         fault: &FaultSignal,
@@ -113,11 +113,9 @@ impl RobustMiss {
         let n = m.n_states();
         let f_col = m.n_inputs() - 1;
         let d11 = d[(0, 0)];
-        let g_of = |delta: f64| -> Result<f64, CertifyError> {
-            let den = 1.0 - d11 * delta;
-            require(den > 0.0, "delta range", delta, "a well-posed loop (1 - D11 δ > 0 on the range)")?;
-            Ok(delta / den)
-        };
+        // The loop is well posed on the whole range (checked by the model's UncertainSystem), so
+        // 1 - D11 δ keeps one sign there and g is increasing on every cell.
+        let g_of = |delta: f64| delta / (1.0 - d11 * delta);
         let mut cells = Vec::new();
         for (step, w) in grid.windows(2).enumerate() {
             for s in 0..CELLS_PER_GRID_STEP {
@@ -127,7 +125,7 @@ impl RobustMiss {
                 } else {
                     w[0] + (w[1] - w[0]) * (s + 1) as f64 / CELLS_PER_GRID_STEP as f64
                 };
-                let (ga, gb) = (g_of(lo)?, g_of(hi)?);
+                let (ga, gb) = (g_of(lo), g_of(hi));
                 let g = Interval::outward(ga.min(gb), ga.max(gb));
                 // The closed loop's entries as intervals.
                 let a_g: Vec<Vec<Interval>> = (0..n)

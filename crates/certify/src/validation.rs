@@ -111,6 +111,47 @@ pub struct Estimate {
     /// How much the window's truncation can raise the estimate (see the
     /// module doc); `ci_low` is lowered by it.
     pub bias_allowance: f64,
+    /// The value and interval as the estimator gave them, when they left
+    /// [0, 1] and `value`, `ci_low`, `ci_high` were clamped to it (`None`
+    /// when nothing moved).  The weights can exceed 1: the false alarm's
+    /// N p1 / C counts only the alarms inside the window (large when N p1 is
+    /// not small), and the widening by the numerical error raises an upper
+    /// end at 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unclamped: Option<Unclamped>,
+}
+
+/// An estimate's numbers before they were clamped to [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Unclamped {
+    /// The estimate.
+    pub value: f64,
+    /// The interval's lower end.
+    pub ci_low: f64,
+    /// The interval's upper end.
+    pub ci_high: f64,
+}
+
+impl Estimate {
+    /// The estimate of a probability, clamped to [0, 1], the estimator's own
+    /// numbers kept in `unclamped` when any of them was outside.
+    fn as_probability(self) -> Estimate {
+        let clamp = |p: f64| p.clamp(0.0, 1.0);
+        let (value, ci_low, ci_high) = (clamp(self.value), clamp(self.ci_low), clamp(self.ci_high));
+        if (value, ci_low, ci_high) == (self.value, self.ci_low, self.ci_high) {
+            return self;
+        }
+        let unclamped = Some(Unclamped { value: self.value, ci_low: self.ci_low, ci_high: self.ci_high });
+        Estimate { value, ci_low, ci_high, unclamped, ..self }
+    }
+
+    /// Whether the estimator's value itself was outside [0, 1] (it was
+    /// clamped): no probability, so it cannot agree with any computed one.
+    ///
+    /// [ref: beyond]
+    pub fn impossible(&self) -> bool {
+        self.unclamped.is_some_and(|u| !(0.0..=1.0).contains(&u.value))
+    }
 }
 
 /// The estimates of a validation.
@@ -166,6 +207,7 @@ impl BatchSums {
             ess: if self.sum_sq > 0.0 { self.sum * self.sum / self.sum_sq } else { 0.0 },
             max_weight_share: if self.sum > 0.0 { self.max / self.sum } else { 0.0 },
             bias_allowance: 0.0,
+            unclamped: None,
         }
     }
 }
@@ -600,7 +642,7 @@ pub fn estimate_false_alarm(
     let window = window_of(beta)?;
     let s =
         Sampling { options, draws: &Draws::All, progress, estimators: 1, done: std::sync::atomic::AtomicU64::new(0) };
-    Ok((false_alarm(frames, beta, window, threshold, &s)?.0, window))
+    Ok((false_alarm(frames, beta, window, threshold, &s)?.0.as_probability(), window))
 }
 
 /// One shard of what [`validate`] samples: a contiguous part (shard `index`
@@ -734,9 +776,17 @@ fn validation(
         ess: f64::NAN,
         max_weight_share: fa.max_weight_share.max(avg.max_weight_share),
         bias_allowance: c_fa * fa.bias_allowance + c_m * avg.bias_allowance,
+        unclamped: None,
     };
     let p_system = Estimate { ci_low: (p_system.ci_low - p_system.bias_allowance).max(q1 * q2), ..p_system };
-    let validation =
-        Validation { false_alarm: fa, missed_detection: m1, missed_average: avg, p_system, window, seed: options.seed };
+    // Every estimate is of a probability: clamped to [0, 1] last, P_S,N from the estimators' own numbers.
+    let validation = Validation {
+        false_alarm: fa.as_probability(),
+        missed_detection: m1.as_probability(),
+        missed_average: avg.as_probability(),
+        p_system: p_system.as_probability(),
+        window,
+        seed: options.seed,
+    };
     Ok((validation, [fa_runs, m1_runs, avg_runs]))
 }

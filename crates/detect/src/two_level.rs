@@ -98,11 +98,12 @@ impl TwoLevel {
 
     /// The same logic whose SPRTs, at a trigger, start `samples` samples
     /// before it (0: at the trigger sample, the default); fewer at the start
-    /// of the run, when fewer samples exist.
+    /// of the run, when fewer samples exist.  The history grows with the
+    /// samples seen (up to `samples`), so any count is accepted.
     ///
     /// [ref: seed003 Sec. 5.1.3]
     pub fn with_lookback(self, samples: usize) -> Self {
-        TwoLevel { lookback: samples, history: VecDeque::with_capacity(samples), ..self }
+        TwoLevel { lookback: samples, history: VecDeque::new(), ..self }
     }
 
     /// Votes of the untriggered tests on one residual vector.

@@ -327,8 +327,11 @@ fn sprts_may_start_before_the_trigger() {
     let (events, s) = run(3);
     assert_eq!(s, llr(&samples[1..]));
     assert_eq!(events[4], vec![FdiEvent::Triggered { step: 4, trigger: 0 }, FdiEvent::Isolated { step: 4, sensor: 1 }]);
-    // A lookback longer than the run so far takes what there is.
+    // A lookback longer than the run so far takes what there is, whatever the count (nothing is
+    // allocated from it: usize::MAX was a capacity overflow).
     let (_, s) = run(50);
+    assert_eq!(s, llr(&samples));
+    let (_, s) = run(usize::MAX);
     assert_eq!(s, llr(&samples));
 }
 

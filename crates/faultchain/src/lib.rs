@@ -42,7 +42,9 @@ pub use decision::{DecisionRule, MAX_RULE_STATES, WHITENESS_TOL, analyze_rule};
 pub use error::FaultChainError;
 pub use failure::FailureLaw;
 pub use intermittent::{MAX_ACTIVITY_WINDOW, MAX_INTERMITTENT_TERMS, analyze_intermittent};
-pub use metrics::{Algorithm, Analysis, AnalysisOptions, Precision, StepMetrics, ThresholdSeries, analyze, mixture};
+pub use metrics::{
+    Algorithm, Analysis, AnalysisOptions, MIN_TOLERANCE, Precision, StepMetrics, ThresholdSeries, analyze, mixture,
+};
 pub use model::{Activity, Detector, FaultComponent, FaultSignal, Threshold, combined_system};
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
 pub use response::{fault_response, residual_moments};

@@ -63,6 +63,11 @@ pub enum Precision {
     },
 }
 
+/// The smallest tolerance of [`Precision::Bounded`]: every metric, a
+/// probability up to 1, is evaluated with a relative error below 1e-12 (see
+/// [`analyze`]'s accuracy), so no smaller absolute bound can be honoured.
+pub const MIN_TOLERANCE: f64 = 1e-12;
+
 /// How [`analyze`] runs.
 #[derive(Clone, Copy)]
 pub struct AnalysisOptions<'p> {
@@ -696,9 +701,13 @@ impl Plan {
         det.check(comps, thresholds)?;
         require_permanent(comps)?;
         if let Precision::Bounded { tol } = options.precision
-            && !(tol > 0.0 && tol < 1.0)
+            && !(MIN_TOLERANCE..1.0).contains(&tol)
         {
-            return Err(FaultChainError::InvalidParameter { name: "tolerance", value: tol, expected: "in (0, 1)" });
+            return Err(FaultChainError::InvalidParameter {
+                name: "tolerance",
+                value: tol,
+                expected: "in [1e-12, 1) (every metric's own evaluation errs by up to 1e-12 of its value)",
+            });
         }
         if comps.is_empty() {
             return Err(FaultChainError::Dimension { what: "fault components", expected: 1, found: 0 });

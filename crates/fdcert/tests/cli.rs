@@ -268,6 +268,45 @@ fn worst_case_bad_specs_exit_2_with_one_line() {
     }
 }
 
+/// A loop that is ill-posed inside the Δ range (D11 = 2: 1 − 2δ = 0 at δ = 0.5, between grid points
+/// of a 40-point grid) is refused by every command that closes Δ, by one check over the whole range;
+/// false-alarm worst-case reported a finite worst case and an H2 bound (β0 → ∞ there).
+#[test]
+fn ill_posed_loops_are_refused_over_the_whole_range() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, command, grid) in [
+        ("aileron.toml", &["false-alarm", "worst-case"][..], "grid_points = 101"),
+        ("certify_aileron_duplex.toml", &["certify"][..], "grid_points = 41"),
+    ] {
+        let text = std::fs::read_to_string(example(name)).unwrap();
+        let ill =
+            text.replacen("d = [\n  [0.0, 0.0, 0.5", "d = [\n  [2.0, 0.0, 0.5", 1).replace(grid, "grid_points = 40");
+        assert_ne!(ill, text);
+        let path = dir.path().join(name);
+        std::fs::write(&path, ill).unwrap();
+        let args: Vec<&str> = command.iter().copied().chain([path.to_str().unwrap(), "--json"]).collect();
+        let out = fdcert(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains("ill-posed inside the uncertainty ranges"), "{name}: {err}");
+    }
+}
+
+/// `known_input` has one value per known input, or none: extra (or missing) values are refused, naming both.
+#[test]
+fn analyze_refuses_a_known_input_of_another_length() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("plant_filter.toml")).unwrap();
+    let path = dir.path().join("known.toml");
+    std::fs::write(&path, text.replace("known_input = [0.5]", "known_input = [0.5, 1, 2]")).unwrap();
+    let out = fdcert(&["analyze", path.to_str().unwrap(), "--at", "10"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("model.known_input has 3 values") && err.contains("model.known gives 1"), "{err}");
+}
+
 #[test]
 fn analyze_json_has_every_documented_key() {
     let spec = example("pitot.toml");
@@ -301,6 +340,8 @@ fn analyze_bad_specs_exit_2_with_one_line() {
         ("eps.toml", text.replace("[2.0, 3.5, 5.0]", "[2.0, -1.0]"), "threshold = -1"),
         // The quoted line is the offending one, not the line before it.
         ("key.toml", text.replace("horizon = 24000", "horizn = 24000"), "`horizn = 24000`"),
+        // No sum is accurate below 1e-12 of a metric: a finer bound cannot be honoured (it ran for minutes).
+        ("bound.toml", text.replace("bound = 1e-9", "bound = 1e-300"), "must be in [1e-12, 1)"),
     ] {
         let path = dir.path().join(name);
         std::fs::write(&path, body).unwrap();

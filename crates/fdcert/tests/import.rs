@@ -141,8 +141,21 @@ fn bad_generators_exit_2_naming_the_group() {
         assert_eq!(err.lines().count(), 1, "{err}");
         assert!(err.contains(needle), "{to}: {err}");
     }
-    // The control reaching the residual is a known input of analyze.
+    // The control reaching the residual is a known input of analyze (with noise in d, which analyze needs).
     let path = dir.path().join("control.json");
-    std::fs::write(&path, base.replace("\"d\": [[0.0, 0.0, 1.0, 0.0]]", "\"d\": [[0.2, 0.0, 1.0, 0.0]]")).unwrap();
+    std::fs::write(&path, base.replace("\"d\": [[0.0, 0.0, 1.0, 0.0]]", "\"d\": [[0.2, 0.0, 1.0, 0.2]]")).unwrap();
     assert!(fdcert(&["import", path.to_str().unwrap(), "--for", "analyze"]).status.success());
+}
+
+/// examples/fditools_filter.json's noise reaches the residual only through the state, and analyze starts
+/// from a known state: its r_0 has no noise.  The import refuses, in one line, rather than write a table
+/// that analyze refuses ("residual variance Q_k = 0").
+#[test]
+fn a_filter_without_direct_noise_is_refused_for_analyze() {
+    let out = fdcert(&["import", "examples/fditools_filter.json", "--for", "analyze"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("noise 4") && stderr.contains("Q_0 = 0"), "{stderr}");
 }

@@ -439,3 +439,137 @@ fn no_input_panics_aborts_hangs_or_returns_nan() {
     }
     assert!(failures.is_empty(), "{} of {total} cases failed (listed above)", failures.len());
 }
+
+/// The documented maxima of count keys, by their last key: a value one above must be refused.
+const DOCUMENTED_MAXIMA: [(&str, u64); 9] = [
+    ("grid_points", 100_000),
+    ("n0", 100_000),
+    ("window", 1_000),
+    ("persistence", 1_000),
+    ("activity_window", 20),
+    ("wssr_window", 100_000),
+    ("size", 1_000_000),
+    ("max_order", 20),
+    ("inspection_interval_flights", 10_000_000),
+];
+
+/// Every path to a non-negative integer of a JSON document (in tables and lists).
+fn count_paths(v: &serde_json::Value, prefix: &mut Vec<Key>, out: &mut Vec<Vec<Key>>) {
+    match v {
+        serde_json::Value::Number(n) if n.as_u64().is_some() => out.push(prefix.clone()),
+        serde_json::Value::Object(m) => {
+            for (k, child) in m {
+                prefix.push(Key::Name(k.clone()));
+                count_paths(child, prefix, out);
+                prefix.pop();
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for (i, child) in a.iter().enumerate().take(3) {
+                prefix.push(Key::Index(i));
+                count_paths(child, prefix, out);
+                prefix.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn json_mut<'v>(v: &'v mut serde_json::Value, path: &[Key]) -> &'v mut serde_json::Value {
+    path.iter().fold(v, |v, k| match k {
+        Key::Name(n) => &mut v[n.as_str()],
+        Key::Index(i) => &mut v[*i],
+    })
+}
+
+/// A certify spec of `n` states: r = mean of n AR(1) states driven by one noise input, plus the fault.
+fn certify_states(n: usize) -> serde_json::Value {
+    let mut spec = serde_json::to_value(example("certify_iid.toml")).unwrap();
+    let a: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| if i == j { 0.5 } else { 0.0 }).collect()).collect();
+    spec["residual"] = serde_json::json!({
+        "dt": spec["residual"]["dt"],
+        "a": a,
+        "b": vec![[1.0, 0.0]; n],
+        "c": [vec![1.0 / n as f64; n]],
+        "d": [[1.0, 1.0]],
+    });
+    spec["timing"]["hours"] = serde_json::json!(0.01);
+    spec
+}
+
+/// Category "u64 counts": every count-like key of the example specs (horizons, windows, lookbacks,
+/// known lists, grid points, ensemble sizes, frames, orders, seeds: every non-negative integer, alone
+/// or in a list) set to 2^64 − 1, 1e9, 1e12 and one above its documented maximum, written as JSON
+/// (TOML integers end at 2^63 − 1); and the counts without a key of their own: a million thresholds,
+/// a 100000-point Δ grid over 36 frames, thousands of states.  Under `--max-work 2e9` each must
+/// finish or be refused in one line within the time and memory limits, as the rest of the suite.
+#[test]
+fn u64_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases: Vec<(String, Vec<String>)> = Vec::new();
+    let mut add = |name: String, command: &[&str], spec: &serde_json::Value| {
+        let file = dir.path().join(format!("case-{}.json", cases.len()));
+        std::fs::write(&file, serde_json::to_string(spec).unwrap()).unwrap();
+        let args = command.iter().map(|s| s.to_string()).chain([file.display().to_string(), "--json".into()]);
+        cases.push((name, args.collect()));
+    };
+    // An analyze model of kind "lti", whose known inputs are a [start, end) range of columns.
+    let lti: Value = toml::from_str(
+        "horizon = 60\nevery = 10\nthresholds = [0.5]\n\
+         [model]\nkind = \"lti\"\nknown = [0, 1]\nnoise = [1, 2]\nfault = [2, 3]\nx0 = [0.0]\nknown_input = [0.5]\n\
+         [model.system]\na = [[0.9]]\nb = [[0.0, 0.3, 0.1]]\nc = [[1.0]]\nd = [[0.0, 0.2, 1.0]]\ndt = 0.01\n\
+         [[components]]\nname = \"sensor\"\nq = 1e-3\nbias = [3.5]\n",
+    )
+    .unwrap();
+    // The optional count keys the examples leave at their defaults, given, so that they are mutated too.
+    let defaults: [(&str, &[&str], u64); 4] = [
+        ("f100_kf", &["wssr_window"], 3),
+        ("f100_simulate", &["logic", "sprt_lookback"], 0),
+        ("certify_iid", &["decision", "persistence"], 1),
+        ("certify_ar1", &["decision", "window"], 1),
+    ];
+    for (name, command, base) in bases().into_iter().chain([("lti", vec!["analyze"], lti)]) {
+        let mut base = serde_json::to_value(&base).unwrap();
+        for (_, keys, value) in defaults.iter().filter(|(n, _, _)| *n == name) {
+            let (last, tables) = keys.split_last().unwrap();
+            let table = tables.iter().fold(&mut base, |v, k| &mut v[*k]);
+            table[*last] = serde_json::json!(value);
+        }
+        let mut all = Vec::new();
+        count_paths(&base, &mut Vec::new(), &mut all);
+        for path in all {
+            let last = match path.iter().rev().find_map(|k| if let Key::Name(n) = k { Some(n.as_str()) } else { None })
+            {
+                Some(n) => n,
+                None => continue,
+            };
+            let above = DOCUMENTED_MAXIMA.iter().find(|(k, _)| *k == last).map(|&(_, max)| max + 1);
+            for value in [u64::MAX, 1_000_000_000, 1_000_000_000_000].into_iter().chain(above) {
+                let mut spec = base.clone();
+                *json_mut(&mut spec, &path) = serde_json::json!(value);
+                add(format!("{name}{} = {value}", describe(&path)), &command, &spec);
+            }
+        }
+    }
+    // The counts no key holds.
+    // A million thresholds at two steps: little work, some 7 GB of output document (an abort before).
+    // Its memory limit is stated below the suite's address-space limit, which counts more than the heap.
+    let mut pitot = serde_json::to_value(example("pitot.toml")).unwrap();
+    pitot["horizon"] = serde_json::json!(10);
+    pitot["every"] = serde_json::json!(10);
+    pitot["thresholds"] = serde_json::json!(vec![2.0; 1_000_000]);
+    add("pitot with a million thresholds".into(), &["analyze", "--max-memory-gib", "4"], &pitot);
+    let mut grid = serde_json::to_value(example("certify_aileron_duplex.toml")).unwrap();
+    grid["analysis"]["grid_points"] = serde_json::json!(100_000);
+    grid["timing"]["hours"] = serde_json::json!(0.01);
+    add("certify_aileron with 100000 grid points".into(), &["certify"], &grid);
+    add("certify with 3000 states".into(), &["certify"], &certify_states(3000));
+    let total = cases.len();
+    let start = Instant::now();
+    let failures = run_all(cases);
+    eprintln!("u64 counts: {total} cases in {:.0} s, {} failures", start.elapsed().as_secs_f64(), failures.len());
+    for f in &failures {
+        eprintln!("  {f}");
+    }
+    assert!(failures.is_empty(), "{} of {total} cases failed (listed above)", failures.len());
+}

@@ -97,6 +97,21 @@ pub enum LinsysError {
         /// Smallest over largest singular value of the loop matrix.
         rcond: f64,
     },
+    /// Δ ⋆ M is not well posed everywhere on the uncertainty ranges:
+    /// det(I − D11 Δ) does not keep one sign over the box, so it vanishes inside.
+    #[error(
+        "Δ ⋆ M is ill-posed inside the uncertainty ranges: det(I - D11 Δ) is {first:e} at Δ = {first_at:?} and {second:e} at Δ = {second_at:?}, so I - D11 Δ is singular between them (the loop must be well posed on the whole ranges: narrow them)"
+    )]
+    IllPosedOnRanges {
+        /// A corner of the box.
+        first_at: Vec<f64>,
+        /// det(I − D11 Δ) there.
+        first: f64,
+        /// A corner where the determinant has the other sign (or is 0).
+        second_at: Vec<f64>,
+        /// det(I − D11 Δ) there.
+        second: f64,
+    },
     /// A scalar parameter is outside its domain.
     #[error("invalid {name} = {value}: must be {expected}")]
     InvalidParameter {

@@ -89,6 +89,38 @@ pub struct SpectralEnvelope {
     cumulative: Vec<[f64; 4]>,
 }
 
+/// The most uncertain parameters an [`UncertainSystem`] takes (its
+/// well-posedness is checked at the 2^k corners of the ranges).
+const MAX_UNCERTAIN_PARAMETERS: usize = 16;
+
+/// Errors unless Δ ⋆ M is well posed on the whole box, not only at the
+/// points an analysis grids: with Δ = diag(δ_i), row i of I − Δ D11 is
+/// affine in δ_i, so det(I − Δ D11) is affine in each δ_i and takes its
+/// extremes over the box at the corners; it is nonzero everywhere on the box
+/// exactly when it has one sign at all 2^k corners.
+fn require_well_posed(m: &StateSpace, ranges: &[(f64, f64)]) -> Result<(), LinsysError> {
+    let k = ranges.len();
+    let d = m.d();
+    let corner = |mask: usize| -> Vec<f64> {
+        ranges.iter().enumerate().map(|(i, &(lo, hi))| if (mask >> i) & 1 == 1 { hi } else { lo }).collect()
+    };
+    let det = |delta: &[f64]| {
+        faer::Mat::from_fn(k, k, |i, j| f64::from(u8::from(i == j)) - delta[i] * d[(i, j)]).as_ref().determinant()
+    };
+    let dets: Vec<f64> = (0..1usize << k).map(|mask| det(&corner(mask))).collect();
+    // Compared with the corner farthest from singular, so that a zero corner is named beside another.
+    let reference = (0..dets.len()).fold(0, |best, i| if dets[i].abs() > dets[best].abs() { i } else { best });
+    match (0..dets.len()).find(|&i| !(dets[i] * dets[reference] > 0.0)) {
+        None => Ok(()),
+        Some(i) => Err(LinsysError::IllPosedOnRanges {
+            first_at: corner(reference),
+            first: dets[reference],
+            second_at: corner(i),
+            second: dets[i],
+        }),
+    }
+}
+
 /// Gauss-Legendre nodes on [-1, 1] (positive half) and weights, 8 points.
 const GL8: [(f64, f64); 4] = [
     (0.183_434_642_495_649_8, 0.362_683_783_378_362),
@@ -137,6 +169,14 @@ impl UncertainSystem {
                 k + 1
             )));
         }
+        if k > MAX_UNCERTAIN_PARAMETERS {
+            return Err(LinsysError::InvalidParameter {
+                name: "number of uncertain parameters",
+                value: k as f64,
+                expected: "at most 16 (well-posedness is checked at the 2^k corners of the ranges)",
+            });
+        }
+        require_well_posed(&m, ranges)?;
         Ok(UncertainSystem { m, ranges: ranges.to_vec() })
     }
 
@@ -547,6 +587,45 @@ mod tests {
                 assert!(form <= bound * (1.0 + 1e-10), "δ={d}, v={v:?}: {form} > {bound}");
             }
         }
+    }
+
+    /// det(I − Δ D11) is checked over the whole box, not at grid points: it vanishes at δ = 0.5 for
+    /// D11 = 2 (between any grid's points but its own), and at δ1 δ2 = 1 for the two-parameter
+    /// cross coupling, inside boxes whose edges are well posed except at one corner.
+    #[test]
+    fn loops_ill_posed_inside_the_ranges_are_refused() {
+        let one = |d11: f64| {
+            StateSpace::new(
+                mat![[0.5]].as_ref(),
+                mat![[0.1, 1.0]].as_ref(),
+                mat![[0.1], [1.0]].as_ref(),
+                mat![[d11, 0.0], [0.0, 1.0]].as_ref(),
+                1.0,
+            )
+            .unwrap()
+        };
+        let e = UncertainSystem::new(one(2.0), &[(-1.0, 1.0)]).unwrap_err();
+        assert!(matches!(e, LinsysError::IllPosedOnRanges { first: 3.0, second: -1.0, .. }), "{e}");
+        assert!(e.to_string().contains("Δ = [1.0]"), "{e}");
+        // Well posed on either side of the singular δ, where the determinant has one sign.
+        for range in [(-1.0, 0.4), (0.6, 1.0)] {
+            assert!(UncertainSystem::new(one(2.0), &[range]).is_ok(), "{range:?}");
+        }
+        let cross = |delta: (f64, f64)| {
+            let m = StateSpace::new(
+                mat![[0.5]].as_ref(),
+                mat![[0.1, 0.1, 1.0]].as_ref(),
+                mat![[0.1], [0.1], [1.0]].as_ref(),
+                mat![[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]].as_ref(),
+                1.0,
+            )
+            .unwrap();
+            UncertainSystem::new(m, &[delta, delta])
+        };
+        // det = 1 − δ1 δ2: -3 at the corner (2, 2), 0 at (1, 1), positive on [-0.9, 0.9]².
+        assert!(matches!(cross((0.0, 2.0)), Err(LinsysError::IllPosedOnRanges { .. })));
+        assert!(matches!(cross((-1.0, 1.0)), Err(LinsysError::IllPosedOnRanges { second: 0.0, .. })));
+        assert!(cross((-0.9, 0.9)).is_ok());
     }
 
     #[test]

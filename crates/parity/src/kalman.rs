@@ -417,6 +417,10 @@ fn ensemble_hypotheses(
     components.iter().map(|c| Gaussian::moment_match(c)).collect()
 }
 
+/// The longest WSSR window [`wssr_separability`] takes: its N lag
+/// covariances are held per truth model.
+pub const MAX_WSSR_WINDOW: usize = 100_000;
+
 /// KFRES: the pairwise Bhattacharyya table of the filter's residuals over no
 /// failure and a ± bias of the design size on each sensor (hypotheses −NO … NO
 /// as in PARCEV), each hypothesis moment-matched over the ensemble.
@@ -490,7 +494,7 @@ fn sensor_bias_hypotheses(
 /// and the table holds the pairwise distances of those scalar Gaussians.
 ///
 /// # Errors
-/// As [`kalman_separability`], and N = 0.
+/// As [`kalman_separability`], and N = 0 or above [`MAX_WSSR_WINDOW`].
 ///
 /// # Accuracy
 /// The moments are exact for the Gaussian residual (tests/kalman.rs checks
@@ -508,8 +512,8 @@ pub fn wssr_separability(
     window: usize,
     progress: ModelProgress<'_>,
 ) -> Result<SeparabilityTable, ParityError> {
-    if window == 0 {
-        return Err(invalid("WSSR window N", 0.0, "at least 1"));
+    if window == 0 || window > MAX_WSSR_WINDOW {
+        return Err(invalid("WSSR window N", window as f64, "in 1..=100000 samples (its N lag covariances are held)"));
     }
     let (hypotheses, biases) = sensor_bias_hypotheses(ensemble, bias_sizes)?;
     let expected = SteadyState::new(filter, filter.nominal(), noise, 0)?;

@@ -76,9 +76,9 @@ pub use evaluate::{Hypothesis, SeparabilityTable, evaluate, residual_lag_covaria
 pub use frequency_design::frequency_sampled_checks;
 pub use gram_expectation::{MAX_GRAM_TERMS, expected_gram};
 pub use kalman::{
-    BasePointEquations, BasePointError, KalmanFilter, ModelProgress, ResidualStatistics, ensemble_residuals,
-    ensemble_residuals_observed, kalman_separability, kalman_separability_observed, residual_statistics,
-    wssr_separability,
+    BasePointEquations, BasePointError, KalmanFilter, MAX_WSSR_WINDOW, ModelProgress, ResidualStatistics,
+    ensemble_residuals, ensemble_residuals_observed, kalman_separability, kalman_separability_observed,
+    residual_statistics, wssr_separability,
 };
 pub use redundancy::{
     GramEstimate, GramMethod, ParityCheck, augmented_window_matrix, estimate_gram, expected_gram_order0, gram,

@@ -215,6 +215,20 @@ fn wssr_moments_of_the_simulated_filter() {
     assert!(want_mean > table.densities[h0].mean()[0]);
 }
 
+/// The WSSR window sizes the lag covariances held per model: a window above
+/// MAX_WSSR_WINDOW is refused before any is computed (1e9 was an allocation
+/// failure, usize::MAX a loop without end).
+#[test]
+fn wssr_windows_beyond_the_maximum_are_refused() {
+    use fdcert_parity::{MAX_WSSR_WINDOW, ParityError};
+    let (filter, ensemble, noise, bfm, _) = setup();
+    for window in [0, MAX_WSSR_WINDOW + 1, 1_000_000_000, usize::MAX] {
+        let e = wssr_separability(&filter, &ensemble, &noise, &bfm, None, window, None).unwrap_err();
+        assert!(matches!(e, ParityError::InvalidParameter { name: "WSSR window N", .. }), "{window}: {e}");
+        assert!(e.to_string().contains("1..=100000"), "{e}");
+    }
+}
+
 /// Eq. (C-17): each entry of a base-point error is N(0, (Pe/100 · x)²). Over 20000
 /// draws the sample mean of every entry lies within 4.5 standard errors of 0 and
 /// the sample standard deviation within 4.5 of its standard errors

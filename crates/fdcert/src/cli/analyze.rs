@@ -303,15 +303,27 @@ impl Cost {
 
     /// Bytes: per step k up to the horizon, the system's step (LTV), the
     /// known input, each component's pmf and response, superposition's
-    /// running states; per reported step and threshold the metrics.
+    /// running states; per reported step and threshold the metrics; and the
+    /// output document (JSON values, then its text), per threshold and per
+    /// reported step and threshold.
     fn bytes(&self, horizon: usize, reported: usize) -> f64 {
         let k1 = horizon as f64 + 1.0;
         let system = (self.states + 1) as f64 * (self.states + self.inputs) as f64;
         let per_component = 3.0 + if self.algorithm == Algorithm::Superposition { self.states as f64 } else { 0.0 };
+        let thresholds = self.thresholds as f64;
+        let document = thresholds * (DOCUMENT_BYTES_PER_THRESHOLD + reported as f64 * DOCUMENT_BYTES_PER_STEP);
         8.0 * (k1 * (system + self.inputs as f64 + self.components as f64 * per_component)
-            + reported as f64 * (self.thresholds as f64 * 8.0 + 4.0))
+            + reported as f64 * (thresholds * 8.0 + 4.0))
+            + document
     }
 }
+
+/// The output document's bytes per threshold (its object of 14 keys) and per
+/// reported step and threshold (13 numbers, as JSON values and as text):
+/// pitot.toml at horizon 10 (2 steps) with 1e5 thresholds peaked at 719 MB
+/// with --json (82 MB of text), 7.2 kB per threshold.
+const DOCUMENT_BYTES_PER_THRESHOLD: f64 = 2400.0;
+const DOCUMENT_BYTES_PER_STEP: f64 = 2400.0;
 
 /// The activity window when the spec gives none: 2^12 on/off patterns per failure time.
 const DEFAULT_ACTIVITY_WINDOW: usize = 12;
@@ -336,6 +348,12 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         return Err(bad("every = 0: must be at least 1".into()));
     }
     let precision = match spec.bound {
+        Some(tol) if !(fdcert_faultchain::MIN_TOLERANCE..1.0).contains(&tol) => {
+            return Err(bad(format!(
+                "bound = {tol:e}: must be in [1e-12, 1) (every metric's own evaluation errs by up to 1e-12 of its \
+                 value, so no smaller bound can be honoured; omit bound for the exact sums)"
+            )));
+        }
         Some(tol) => Precision::Bounded { tol },
         None => Precision::Exact,
     };
@@ -475,9 +493,18 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         ModelSpec::Lti { system, known, noise, fault, x0, known_input } => {
             let sys = system.build().map_err(|e| bad(e.to_string()))?;
             let x0 = initial_state(&[system], x0, sys.n_states()).map_err(bad)?;
-            let u = Mat::from_fn(known[1].saturating_sub(known[0]), spec.horizon + 1, |i, _| {
-                known_input.get(i).copied().unwrap_or(0.0)
-            });
+            // The known input's rows are allocated from the range: it must lie within the inputs first.
+            if known[0] > known[1] || known[1] > sys.n_inputs() {
+                return Err(bad(format!(
+                    "model.known = [{}, {}]: must be [start, end) with start <= end <= {} (the system's inputs)",
+                    known[0],
+                    known[1],
+                    sys.n_inputs()
+                )));
+            }
+            require_known_input(known[1] - known[0], known_input).map_err(bad)?;
+            let u =
+                Mat::from_fn(known[1] - known[0], spec.horizon + 1, |i, _| known_input.get(i).copied().unwrap_or(0.0));
             let det = Detector {
                 system: &sys,
                 known: known[0]..known[1],
@@ -496,10 +523,9 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                     plant.build().map_err(|e| bad(format!("{name}plant: {e}")))?,
                     filter.build().map_err(|e| bad(format!("{name}filter: {e}")))?,
                 );
-                if known + noise + fault != p.n_inputs() {
+                if known.checked_add(*noise).and_then(|s| s.checked_add(*fault)) != Some(p.n_inputs()) {
                     return Err(bad(format!(
-                        "{name}known + noise + fault = {} but the plant has {} inputs",
-                        known + noise + fault,
+                        "{name}model.known + noise + fault = {known} + {noise} + {fault}: must be the plant's {} inputs",
                         p.n_inputs()
                     )));
                 }
@@ -515,6 +541,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             let specs: Vec<&StateSpaceSpec> =
                 [plant, filter].into_iter().chain(segments.iter().flat_map(|s| [&s.plant, &s.filter])).collect();
             let x0 = initial_state(&specs, x0, sys.n_states()).map_err(bad)?;
+            require_known_input(*known, known_input).map_err(bad)?;
             let u = Mat::from_fn(*known, spec.horizon + 1, |i, _| known_input.get(i).copied().unwrap_or(0.0));
             let det = Detector {
                 system: &sys,
@@ -898,6 +925,18 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
     };
     fig.write(dir, "metrics").map_err(out)?;
     Ok(())
+}
+
+/// `model.known_input` holds one value per known input, or none (all zero).
+fn require_known_input(known: usize, given: &[f64]) -> Result<(), String> {
+    if given.is_empty() || given.len() == known {
+        return Ok(());
+    }
+    Err(format!(
+        "model.known_input has {} values but model.known gives {known} known inputs: give one value per known input, \
+         or none (zero)",
+        given.len()
+    ))
 }
 
 /// E[x_0] as the spec gives it; zeros when a system is a descriptor system

@@ -119,11 +119,47 @@ pub(super) fn merge(parts: &[(PathBuf, Value)], json: bool, out: Option<&Path>) 
     show(Outcome { spec, problem, at, design, validation: Some(validation) }, json, out)
 }
 
+/// What a certification will cost, from the spec alone (the problem's own preparation is most of it):
+/// at every Δ of the grid (one point without uncertainty) the closed loop, its Lyapunov equation
+/// (n³, n the residual's states with a window mean's delay line) and N0 lags and fault means; per
+/// threshold evaluated (one, or the optimiser's some 200) each point's N0-frame miss bound; the
+/// hardware terms over the N frames.  Calibrated on measured runs (the commit that added it has them).
+fn certification_cost(spec: &CertifySpec, frames: f64) -> (f64, f64) {
+    let n = (spec.residual.a.len() + spec.decision.window.map_or(0, |w| w.saturating_sub(1))) as f64;
+    let parameters = spec.uncertainty.as_ref().map_or(0, |u| u.ranges.len());
+    // Beyond its maximum the count is refused by the problem itself, by name.
+    let points = spec.analysis.grid_points.min(fdcert_certify::worst_case::MAX_GRID_POINTS);
+    let grid = (points as f64).powi(parameters as i32);
+    let n0 = spec.timing.n0 as f64;
+    let thresholds = if spec.decision.optimize { 200.0 } else { 1.0 };
+    let per_point = STATE_CUBE_WORK * n.powi(3) + GRID_POINT_WORK * n0 * (n + 1.0);
+    let work = grid * (per_point + thresholds * MISS_BOUND_WORK * n0 * n0) + frames * 2e3;
+    let bytes = 8.0 * (STATE_MATRICES * n * n + grid * (4.0 * n0 + n + 16.0)) + frames * 16.0;
+    (work, bytes)
+}
+
+/// Operations (at the budget's 7e7/s) per n³ of one closed loop's preparation (its LFT and Lyapunov
+/// equation): measured 1.9 s at n = 800 and 12.7 s at n = 1600 (certify_iid.toml's fault and timing,
+/// 0.01 h, a diagonal A), 0.22 per n³; 2500 states, 55 s, are about 3.9e9.
+const STATE_CUBE_WORK: f64 = 0.25;
+/// Operations per N0 (n + 1) of one grid point's lags, fault means, miss-bound cells and envelope
+/// samples: certify_aileron_duplex.toml (n = 3, N0 = 50) at 0.01 h with a fixed threshold took 0.72 s
+/// for 500 grid points, 1.0e5 per point, half of it this part.
+const GRID_POINT_WORK: f64 = 250.0;
+/// Operations per N0² of one grid point's miss bound at one threshold: the same spec optimised (some
+/// 200 thresholds) took 65 s for 500 grid points and 315 s for 2000, 18 per N0².
+const MISS_BOUND_WORK: f64 = 20.0;
+/// n × n matrices held at once while a closed loop is prepared.
+const STATE_MATRICES: f64 = 16.0;
+
 /// The problem of a spec and its certification at the spec's threshold (or the optimised one).
 fn certification(spec: &CertifySpec, path: &Path) -> Result<(Problem, Certification, Option<Design>), CliError> {
+    let t = &spec.timing;
+    let frames =
+        fdcert_certify::Timing { rate_hz: t.rate_hz, hours: t.hours, n0: t.n0 }.frames().map_err(|e| input(path, e))?;
+    let (work, bytes) = certification_cost(spec, frames as f64);
+    super::budget::check("the certification", work, bytes)?;
     let problem = spec.problem().map_err(|e| input(path, e))?;
-    let frames = problem.frames() as f64;
-    super::budget::check("the certification", frames * 2e3, frames * 16.0)?;
     let (at, design) = match (spec.decision.threshold, spec.decision.optimize) {
         (Some(_), true) => {
             return Err(CliError::Input(format!(
@@ -199,12 +235,35 @@ fn estimate_json(e: &Estimate) -> Value {
         ("bias_allowance", e.bias_allowance),
     ]);
     v["samples"] = json!(e.samples);
+    if let Some(c) = clamped_json(e) {
+        v["clamped"] = c;
+    }
     v
 }
 
+/// `clamped`: an estimate's own numbers and why they were clamped to [0, 1], when they were.
+pub(super) fn clamped_json(e: &Estimate) -> Option<Value> {
+    e.unclamped
+        .map(|u| json!({ "value": u.value, "ci_low": u.ci_low, "ci_high": u.ci_high, "reason": clamp_reason(e) }))
+}
+
+/// Why an estimate was clamped to [0, 1].
+fn clamp_reason(e: &Estimate) -> &'static str {
+    if e.impossible() {
+        "the estimator's value left [0, 1] (its importance weights exceed 1 where alarms are not rare), so it is \
+         no probability; value and interval are clamped to [0, 1] and it agrees with nothing"
+    } else {
+        "the interval's upper end passed 1 (the statistical and numerical error added to an estimate near 1); clamped to 1"
+    }
+}
+
 /// Whether the validation agrees with a computed metric: an exact value inside
-/// the interval, a bound at or above its lower end; an estimate is not judged.
+/// the interval, a bound at or above its lower end; an estimate is not judged;
+/// an estimator's value outside [0, 1] agrees with nothing.
 pub(super) fn agrees(m: &Metric, e: &Estimate) -> Option<bool> {
+    if e.impossible() {
+        return Some(false);
+    }
     match m.kind {
         Kind::Exact => Some(e.ci_low <= m.value && m.value <= e.ci_high),
         Kind::UpperBound => Some(m.value >= e.ci_low),
@@ -355,6 +414,16 @@ pub(super) fn validation_table(s: &mut String, v: &Validation, at: &Certificatio
             "    {:<40} {:.4e} [{:.4e}, {:.4e}]  {diagnostics}  {verdict}",
             name, e.value, e.ci_low, e.ci_high
         );
+        if let Some(u) = &e.unclamped {
+            let _ = writeln!(
+                s,
+                "      clamped to [0, 1] from {:.4e} [{:.4e}, {:.4e}]: {}",
+                u.value,
+                u.ci_low,
+                u.ci_high,
+                clamp_reason(e)
+            );
+        }
     };
     est(s, "N-step false alarm", &v.false_alarm, Some(&m.false_alarm), false);
     est(s, "missed detection M(1)", &v.missed_detection, Some(&m.missed_detection), false);

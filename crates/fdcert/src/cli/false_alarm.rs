@@ -257,6 +257,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             });
         }
         if let Some((e, window)) = &validation {
+            let above = !e.impossible() && wc.worst.extended_sidak >= e.ci_low;
             doc["validation"] = json!({
                 "delta": wc.worst.delta,
                 "false_alarm": e.value, "ci_low": e.ci_low, "ci_high": e.ci_high,
@@ -264,8 +265,11 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 "window": window, "seed": a.seed,
                 "method": "importance sampling (Adler, Blanchet & Liu union estimator), 95 % interval",
                 "extended_sidak_at_delta": wc.worst.extended_sidak,
-                "bound_above_interval_low": wc.worst.extended_sidak >= e.ci_low,
+                "bound_above_interval_low": above,
             });
+            if let Some(c) = super::certify::clamped_json(e) {
+                doc["validation"]["clamped"] = c;
+            }
         }
         super::session::emit_json(&doc)?;
     } else {

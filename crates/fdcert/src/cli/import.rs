@@ -78,6 +78,16 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     let file: GeneratorFile = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: fdcert_linsys::LinsysError| input(path, e);
     let (states, descriptor) = (file.a.len(), file.e.is_some());
+    // The Markov parameters of n block rows and the reductions (a descriptor's SVDs, the Krylov bases):
+    // measured 1.95 s at n = 300 and 13.9 s at n = 600 (2 inputs), 4.5 n³ at the budget's 7e7/s; and
+    // the Toeplitz matrix of the Markov parameters, (n p) × (n m).
+    let (n, inputs) = (states as f64, file.b.first().map_or(0, Vec::len) as f64);
+    let outputs = file.c.len() as f64;
+    super::budget::check(
+        "the import",
+        n.powi(3) * (4.0 + inputs),
+        8.0 * (n * outputs.max(1.0) * n * inputs + 12.0 * n * n),
+    )?;
     let sys = StateSpaceSpec { a: file.a, b: file.b, c: file.c, d: file.d, dt: file.dt, e: file.e }
         .build_named(["a", "b", "c", "d"])
         .map_err(bad)?;
@@ -124,6 +134,21 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     let chosen =
         StateSpace::new(sys.a(), pick(sys.b()).as_ref(), sys.c(), pick(sys.d()).as_ref(), sys.dt()).map_err(bad)?;
     let reduced = minimal_realization(&chosen).map_err(bad)?;
+    if args.target == Target::Analyze {
+        // analyze starts from a known state (P_0 = 0): r_0's variance is that of D's noise columns alone.
+        let noise_cols = controls.len()..controls.len() + noise.len();
+        if noise_cols.map(|j| reduced.d()[(0, j)].powi(2)).sum::<f64>() <= 0.0 {
+            return Err(input(
+                path,
+                format!(
+                    "noise {}: no noise column reaches the residual directly (d is 0 there), and analyze starts \
+                     from a known state (P_0 = 0), so r_0 would have variance Q_0 = 0; analyze needs noise in d \
+                     (certify, which starts from the stationary state, takes this filter)",
+                    one_based(&noise)
+                ),
+            ));
+        }
+    }
     let source = path.display();
     if !file.title.is_empty() {
         println!("# {}", file.title);

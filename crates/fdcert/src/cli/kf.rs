@@ -139,6 +139,16 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
             Some((BasePointError::draw(&bp.x, &bp.u, &bp.y, bp.percent, n, bp.seed).map_err(bad)?, eq))
         }
     };
+    // Per truth model: the steady state of the augmented system (n = truth + filter states, t sensors),
+    // then the WSSR's N lag covariances (held) and every hypothesis's moments over them.
+    let models = built.ensemble.models().len() as f64;
+    let (n, t) = ((2 * built.nominal.n_states()) as f64, built.nominal.n_outputs() as f64);
+    let (window, hypotheses) = (spec.wssr_window as f64, 2.0 * t + 1.0);
+    super::budget::check(
+        "the WSSR window",
+        models * (30.0 * n.powi(3) + window * (2.0 * t * n * n + hypotheses * 4.0 * t.powi(3))),
+        window * (8.0 * t * t + 64.0),
+    )?;
     let bar = super::progress::Progress::new("truth models", built.ensemble.models().len() as u64, a.json);
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let table = kalman_separability_observed(

@@ -203,7 +203,10 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
     }
     let frames = spec.duration / nominal.dt();
     let signals = (nominal.n_states() + 2 * nominal.n_outputs() + nominal.n_inputs() + 3 * checks.len() + 8) as f64;
-    super::budget::check("this simulation", frames * signals * signals, frames * signals * 8.0 * 2.0)?;
+    // The SPRTs' lookback keeps up to that many residual vectors (at most one per frame).
+    let lookback = spec.logic.as_ref().map_or(0.0, |l| (l.sprt_lookback as f64).min(frames));
+    let history = lookback * (nominal.n_outputs() as f64 * 8.0 + 64.0);
+    super::budget::check("this simulation", frames * signals * signals, frames * signals * 8.0 * 2.0 + history)?;
     let sim = Simulation {
         truth,
         input: input_model,
