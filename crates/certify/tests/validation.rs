@@ -186,3 +186,28 @@ fn a_false_alarm_whose_alarms_never_cluster_in_the_samples_keeps_a_valid_interva
             .contains("give more lags")
     );
 }
+
+/// Every estimate is a probability: at a threshold of 1e-300 every frame alarms and the union
+/// estimator's weights N p1 / C reach N / (2L + 1), far above 1 (it reported 1031.9 and a P_S,N of
+/// 1.03); an undetectable fault (size 0 at 14 σ: M = 1) widened its interval past 1.  Both are
+/// clamped to [0, 1] with the estimator's own numbers kept; only the first is impossible.
+#[test]
+fn estimates_are_clamped_to_probabilities_and_impossible_ones_are_marked() {
+    let options = ValidationOptions { samples: 2000, seed: 1, rel_target: None };
+    let p = problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 3.5);
+    let v = validate(&p, 1e-300, &options).unwrap();
+    for e in [&v.false_alarm, &v.missed_detection, &v.missed_average, &v.p_system] {
+        assert!((0.0..=1.0).contains(&e.value) && e.ci_low <= e.ci_high && e.ci_high <= 1.0, "{e:?}");
+    }
+    let raw = v.false_alarm.unclamped.expect("the false alarm was clamped");
+    assert!(raw.value > 1.0 && v.false_alarm.impossible(), "{raw:?}");
+    assert!(v.p_system.impossible(), "{:?}", v.p_system);
+    let undetectable = problem(mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]], 0.0);
+    let v = validate(&undetectable, 10.0, &options).unwrap();
+    let m = &v.missed_detection;
+    assert_eq!((m.value, m.ci_high), (1.0, 1.0), "{m:?}");
+    assert!(m.unclamped.is_some_and(|u| u.ci_high > 1.0) && !m.impossible(), "{m:?}");
+    // An estimate inside [0, 1] is left as it was.
+    let v = validate(&p, 5.0, &options).unwrap();
+    assert!(v.false_alarm.unclamped.is_none() && !v.false_alarm.impossible());
+}

@@ -110,7 +110,9 @@ fn require_well_posed(m: &StateSpace, ranges: &[(f64, f64)]) -> Result<(), Linsy
     let dets: Vec<f64> = (0..1usize << k).map(|mask| det(&corner(mask))).collect();
     // Compared with the corner farthest from singular, so that a zero corner is named beside another.
     let reference = (0..dets.len()).fold(0, |best, i| if dets[i].abs() > dets[best].abs() { i } else { best });
-    match (0..dets.len()).find(|&i| !(dets[i] * dets[reference] > 0.0)) {
+    // A product that is not positive (zero, the other sign, or NaN) is a corner where the loop fails.
+    let well_posed = |i: usize| (dets[i] * dets[reference]).partial_cmp(&0.0) == Some(std::cmp::Ordering::Greater);
+    match (0..dets.len()).find(|&i| !well_posed(i)) {
         None => Ok(()),
         Some(i) => Err(LinsysError::IllPosedOnRanges {
             first_at: corner(reference),

@@ -30,7 +30,7 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
   title, horizon (last step k), every (report stride, 1), thresholds = [ε, …] (an ε may be a list ε_0, ε_1, …
                                   per step, the last held beyond it)
   algorithm = \"auto\"              or superposition, shift, restricted, general-chain (Wheeler et al. Table I)
-  bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
+  bound = 1e-9                    optional: bounded mode (1e-12 <= bound < 1), every metric within the bound; exact when absent
   [decision] kind = \"persistence\", m   optional: alarm after m exceedances in a row; or kind = \"up-down\",
                                   up, down, trip, cap (a counter; alarm while it is >= trip); exact for a
                                   residual white given the mode sequence; otherwise bounds (persistence)
@@ -89,7 +89,7 @@ SPEC (TOML or JSON; start from examples/f100_kf.toml):
   bias_sizes
   [filter] gain (rows)            or process_inputs (columns of B) with process_variances: a Riccati design
   [base_points]                   optional: percent, seed, equations (\"main-body\" or \"kfres\"), x, u, y
-  wssr_window = 3                 optional: N of the WSSR statistic whose distinguishability table follows
+  wssr_window = 3                 optional: N (1 to 100000) of the WSSR statistic whose distinguishability table follows
                                   the residuals' (Sec. 5.2.4)";
 
 /// `fdcert simulate --help`.
