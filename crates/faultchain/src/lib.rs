@@ -43,7 +43,8 @@ pub use error::FaultChainError;
 pub use failure::FailureLaw;
 pub use intermittent::{MAX_ACTIVITY_WINDOW, MAX_INTERMITTENT_TERMS, analyze_intermittent};
 pub use metrics::{
-    Algorithm, Analysis, AnalysisOptions, MetricBrackets, Precision, StepMetrics, ThresholdSeries, analyze, mixture,
+    Algorithm, Analysis, AnalysisOptions, MIN_TOLERANCE, MetricBrackets, Precision, StepMetrics, ThresholdSeries,
+    analyze, mixture,
 };
 pub use model::{Activity, Detector, FaultComponent, FaultSignal, Threshold, combined_system};
 pub use oracle::{MarkovChain, analyze_chain, fail_permanent_chain};
