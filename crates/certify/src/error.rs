@@ -9,7 +9,7 @@ use fdcert_reliability::ReliabilityError;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CertifyError {
     /// An input is out of range: names the field and the value.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The field (spec key or argument).
         name: &'static str,

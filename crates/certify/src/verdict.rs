@@ -69,17 +69,19 @@ impl Verdict {
     ///
     /// [ref: support]
     pub fn describe(&self) -> String {
+        // Three decimals, with an exponent for a factor too large to print in full.
+        let shown = |f: f64| if f < 1e6 { format!("{f:.3}") } else { format!("{f:.3e}") };
         match *self {
-            Verdict::Meets { factor } => format!("meets the requirement (a factor {factor:.3} below it)"),
-            Verdict::Fails { factor } => format!("fails the requirement (a factor {factor:.3} above it)"),
+            Verdict::Meets { factor } => format!("meets the requirement (a factor {} below it)", shown(factor)),
+            Verdict::Fails { factor } => format!("fails the requirement (a factor {} above it)", shown(factor)),
             Verdict::Undecided => "no verdict: the requirement lies inside the number's error band".into(),
-            Verdict::NotShown { factor } => {
-                format!(
-                    "not shown: the upper bound is a factor {factor:.3} above the requirement (the truth may meet it)"
-                )
-            }
+            Verdict::NotShown { factor } => format!(
+                "not shown: the upper bound is a factor {} above the requirement (the truth may meet it)",
+                shown(factor)
+            ),
             Verdict::EstimateOnly { factor } => format!(
-                "no verdict from an estimate (it is a factor {factor:.3} below the requirement, but an estimate is not a bound)"
+                "no verdict from an estimate (it is a factor {} below the requirement, but an estimate is not a bound)",
+                shown(factor)
             ),
         }
     }

@@ -19,7 +19,7 @@ pub enum WorstCaseError {
     #[error(transparent)]
     Bound(#[from] GaussError),
     /// An analysis option is out of range.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidOption {
         /// The option.
         name: &'static str,

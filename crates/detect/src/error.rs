@@ -8,7 +8,7 @@ use fdcert_parity::ParityError;
 #[non_exhaustive]
 pub enum DetectError {
     /// A parameter is outside its domain.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The parameter.
         name: &'static str,

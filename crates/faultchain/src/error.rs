@@ -7,7 +7,7 @@ use fdcert_linsys::LinsysError;
 #[non_exhaustive]
 pub enum FaultChainError {
     /// A parameter is outside its domain.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The parameter.
         name: &'static str,

@@ -261,8 +261,12 @@ impl Figure {
         let size = (self.panel_size.0, self.panel_size.1 * self.panels.len().max(1) as u32);
         let svg = dir.join(format!("{stem}.svg"));
         let png = dir.join(format!("{stem}.png"));
-        draw_all(SVGBackend::new(&svg, size).into_drawing_area(), self).map_err(|e| OutputError::new(&svg, e))?;
-        draw_all(BitMapBackend::new(&png, size).into_drawing_area(), self).map_err(|e| OutputError::new(&png, e))?;
+        replace_file(&svg, |tmp| {
+            draw_all(SVGBackend::new(tmp, size).into_drawing_area(), self).map_err(|e| e.to_string())
+        })?;
+        replace_file(&png, |tmp| {
+            draw_all(BitMapBackend::new(tmp, size).into_drawing_area(), self).map_err(|e| e.to_string())
+        })?;
         record(&svg);
         record(&png);
         Ok([svg, png])
@@ -287,7 +291,8 @@ pub fn take_written() -> Vec<PathBuf> {
     WRITTEN.with(|w| std::mem::take(&mut *w.borrow_mut()))
 }
 
-/// Writes a text file (a report), creating its folder, and records it.
+/// Writes a text file (a report), creating its folder, and records it; an
+/// existing file or link of that name is replaced, never written through.
 ///
 /// # Errors
 /// [`OutputError`] naming the file.
@@ -297,9 +302,37 @@ pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
     }
-    std::fs::write(path, text).map_err(|e| OutputError::new(path, e))?;
+    replace_file(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))?;
     record(path);
     Ok(())
+}
+
+/// Writes `path` by `write` into a new temporary file beside it, renamed over
+/// `path` once complete: an existing `path`, a symbolic link included, is
+/// replaced and never written through, so nothing is written outside the
+/// folder, and a failed write leaves no partial file.
+///
+/// # Errors
+/// [`OutputError`] naming `path` (the temporary file is removed).
+pub(crate) fn replace_file(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), OutputError> {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| OutputError::new(path, "not a file name"))?;
+    let serial = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    // Hidden, this run's own, and with the file's extension (the PNG encoder goes by it).
+    let mut tmp_name = std::ffi::OsString::from(format!(".fdcert-{}-{serial}-", std::process::id()));
+    tmp_name.push(name);
+    let tmp = dir.join(tmp_name);
+    // create_new: the temporary name is this run's own, never an existing file or link.
+    std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp).map_err(|e| OutputError::new(path, e))?;
+    let written = write(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    written.map_err(|message| {
+        let _ = std::fs::remove_file(&tmp);
+        OutputError::new(path, message)
+    })
 }
 
 /// Writes a CSV table with a header row; numbers in shortest round-trip form.
@@ -326,10 +359,5 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), 
         let cells: Vec<String> = row.iter().map(|&v| cell(v)).collect();
         let _ = writeln!(text, "{}", cells.join(","));
     }
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
-    }
-    std::fs::write(path, text).map_err(|e| OutputError::new(path, e))?;
-    record(path);
-    Ok(())
+    write_file(path, &text)
 }

@@ -439,3 +439,402 @@ fn no_input_panics_aborts_hangs_or_returns_nan() {
     }
     assert!(failures.is_empty(), "{} of {total} cases failed (listed above)", failures.len());
 }
+
+fn strings(args: &[&str]) -> Vec<String> {
+    args.iter().map(|s| s.to_string()).collect()
+}
+
+/// Runs the cases on every core and fails listing each one that `judge` or
+/// `also` (the case's own expectation) finds wrong.
+fn assert_answered(cases: Vec<(String, Vec<String>)>, also: impl Fn(&str, &Outcome) -> Option<String> + Sync) {
+    let total = cases.len();
+    let next = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some((name, args)) = cases.get(i) else { break };
+                    let o = run(args);
+                    if let Some(why) = judge(&o, args.iter().any(|a| a == "--json")).or_else(|| also(name, &o)) {
+                        failures.lock().unwrap().push(format!("{name}: {why}"));
+                    }
+                }
+            });
+        }
+    });
+    let mut failures = failures.into_inner().unwrap();
+    failures.sort();
+    assert!(failures.is_empty(), "{} of {total} cases failed:\n  {}", failures.len(), failures.join("\n  "));
+}
+
+/// Exit 2 (the input is refused, not answered).
+fn refused(o: &Outcome) -> Option<String> {
+    (o.code != Some(2)).then(|| format!("exit {:?}, not a refusal: {}", o.code, o.stderr.trim()))
+}
+
+/// Every command that reads a file argument, the file last.
+const FILE_COMMANDS: [&[&str]; 9] = [
+    &["analyze"],
+    &["certify"],
+    &["false-alarm", "worst-case"],
+    &["parity", "design"],
+    &["parity", "evaluate"],
+    &["kf", "evaluate"],
+    &["simulate"],
+    &["import", "--for", "certify", "--fault", "1"],
+    &["merge"],
+];
+
+/// File system: a spec (or part) that is a directory, a FIFO with no writer
+/// (which would block in open), missing, or named with a newline is refused
+/// in one line by every command that reads one; `--out` replaces a symbolic
+/// link it finds instead of writing through it, and refuses a folder that
+/// is a file.  (An unreadable file is not tried: the suite may run as root.)
+#[test]
+fn file_system_inputs_get_an_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let newline = dir.path().join("two\nlines.toml");
+    std::fs::write(&newline, "bogus = 1\n").unwrap();
+    let missing = dir.path().join("missing.toml");
+    let mut cases = Vec::new();
+    for (what, file) in [("a directory", dir.path()), ("a FIFO", &fifo), ("missing", &missing), ("a newline", &newline)]
+    {
+        for command in FILE_COMMANDS {
+            let mut args = strings(command);
+            args.push(file.display().to_string());
+            if command[0] != "import" {
+                args.push("--json".into());
+            }
+            cases.push((format!("{} on {what}", command.join(" ")), args));
+        }
+    }
+    // --out: every file a command writes already there as a link to a file outside the folder, or the folder a file.
+    let specs = dir.path().join("specs");
+    std::fs::create_dir(&specs).unwrap();
+    let victim = dir.path().join("victim.txt");
+    std::fs::write(&victim, "not fdcert's").unwrap();
+    let a_file = dir.path().join("a_file");
+    std::fs::write(&a_file, "").unwrap();
+    let wanted = ["pitot", "aileron", "parity_user_model", "f100_kf", "f100_simulate", "certify_iid"];
+    let mut writers: Vec<(String, Vec<String>)> = vec![("duplex".into(), strings(&["duplex"]))];
+    for (name, command, spec) in bases().into_iter().filter(|b| wanted.contains(&b.0)) {
+        let file = specs.join(format!("{name}.toml"));
+        std::fs::write(&file, toml::to_string(&spec).unwrap()).unwrap();
+        let mut args = strings(&command);
+        args.push(file.display().to_string());
+        writers.push((name.to_string(), args));
+    }
+    for (i, (name, args)) in writers.iter().enumerate() {
+        let fresh = dir.path().join(format!("fresh{i}"));
+        let with_out = |out: &Path| -> Vec<String> {
+            args.iter().cloned().chain(["--out".into(), out.display().to_string()]).collect()
+        };
+        let o = run(&with_out(&fresh));
+        assert_eq!(o.code, Some(0), "{name} --out: {}", o.stderr);
+        let linked = dir.path().join(format!("linked{i}"));
+        assert!(!walk(&fresh).is_empty(), "{name} --out wrote nothing");
+        for entry in walk(&fresh) {
+            let link = linked.join(entry.strip_prefix(&fresh).unwrap());
+            std::fs::create_dir_all(link.parent().unwrap()).unwrap();
+            std::os::unix::fs::symlink(&victim, &link).unwrap();
+        }
+        let o = run(&with_out(&linked));
+        assert_eq!(o.code, Some(0), "{name} --out over links: {}", o.stderr);
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "not fdcert's", "{name} --out wrote through a link");
+        for entry in walk(&linked) {
+            assert!(std::fs::symlink_metadata(&entry).unwrap().is_file(), "{name}: {} is not a file", entry.display());
+        }
+        cases.push((format!("{name} --out a file"), with_out(&a_file)));
+    }
+    let tree = dir.path().join("tree.xml");
+    std::os::unix::fs::symlink(&victim, &tree).unwrap();
+    let o = run(&strings(&[
+        "certify",
+        &specs.join("certify_iid.toml").display().to_string(),
+        "--open-psa",
+        &tree.display().to_string(),
+    ]));
+    assert_eq!(o.code, Some(0), "--open-psa over a link: {}", o.stderr);
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "not fdcert's", "--open-psa wrote through a link");
+    assert_answered(cases, |_, o| refused(o));
+}
+
+/// The files under a folder, recursively.
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() { files.extend(walk(&path)) } else { files.push(path) }
+    }
+    files
+}
+
+/// The first path (in `paths` order) to a value of this kind.
+fn first_path(spec: &Value, kind: fn(&Value) -> bool) -> Option<Vec<Key>> {
+    let mut all = Vec::new();
+    paths(spec, &mut Vec::new(), &mut all);
+    all.into_iter().find(|p| kind(get_mut(&mut spec.clone(), p)))
+}
+
+/// Structural TOML: a table where an array belongs, an array of tables where
+/// a table belongs, a duplicated key, a 300 kB line (as TOML and as JSON),
+/// arrays nested 100 000 deep, an unknown top-level table, an empty file and
+/// invalid UTF-8, in the spec of every command: each is refused in one line
+/// of at most 1000 characters (quoted input is cut).
+#[test]
+fn structural_toml_gets_one_short_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bases = bases();
+    let import =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fditools_filter.json"));
+    let import: serde_json::Value = serde_json::from_str(&import.unwrap()).unwrap();
+    bases.push(("import", vec!["import", "--for", "certify", "--fault", "1"], toml::Value::try_from(import).unwrap()));
+    let mut cases = Vec::new();
+    for (name, command, base) in bases {
+        let text = toml::to_string(&base).unwrap();
+        let mut variants: Vec<(&str, &str, Vec<u8>)> = Vec::new();
+        let edited = |kind: fn(&Value) -> bool, to: &dyn Fn(&Value) -> Value| {
+            first_path(&base, kind).map(|p| {
+                let mut spec = base.clone();
+                let at = get_mut(&mut spec, &p);
+                *at = to(at);
+                toml::to_string(&spec).unwrap().into_bytes()
+            })
+        };
+        let mut table = toml::value::Table::new();
+        table.insert("a".into(), Value::Integer(1));
+        if let Some(t) = edited(Value::is_array, &|_| Value::Table(table.clone())) {
+            variants.push(("a table for an array", "toml", t));
+        }
+        if let Some(t) = edited(Value::is_table, &|v| Value::Array(vec![v.clone(), v.clone()])) {
+            variants.push(("an array of tables for a table", "toml", t));
+        }
+        let long = "x".repeat(300_000);
+        if let Some(t) = edited(|v| v.is_float() || v.is_integer(), &|_| Value::String(long.clone())) {
+            variants.push(("a 300 kB string for a number", "toml", t));
+        }
+        let first_key = text.lines().position(|l| l.contains(" = ")).unwrap();
+        let mut lines: Vec<&str> = text.lines().collect();
+        lines.insert(first_key, lines[first_key]);
+        variants.push(("a duplicated key", "toml", lines.join("\n").into_bytes()));
+        let numbers = vec!["1.0"; 60_000].join(", ");
+        variants.push(("a 300 kB line", "toml", format!("long = [{numbers}, \"x\"]\n{text}").into_bytes()));
+        let mut json: serde_json::Value = serde_json::to_value(&base).unwrap();
+        if let Some(p) = first_path(&base, |v| v.is_float() || v.is_integer()) {
+            let mut at = &mut json;
+            for k in &p {
+                at = match k {
+                    Key::Name(n) => &mut at[n.as_str()],
+                    Key::Index(i) => &mut at[*i],
+                };
+            }
+            *at = serde_json::Value::String(long.clone());
+            variants.push(("a 300 kB string for a number", "json", serde_json::to_vec(&json).unwrap()));
+        }
+        let deep = format!("{}1{}", "[".repeat(100_000), "]".repeat(100_000));
+        variants.push(("arrays nested 100 000 deep", "toml", format!("deep = {deep}\n{text}").into_bytes()));
+        variants.push(("arrays nested 100 000 deep", "json", format!("{{\"deep\": {deep}}}").into_bytes()));
+        variants.push(("an unknown top-level table", "toml", format!("{text}\n[bogus]\nx = 1\n").into_bytes()));
+        variants.push(("an empty file", "toml", Vec::new()));
+        let mut invalid = text.clone().into_bytes();
+        invalid.splice(0..0, [b'#', 0xff, 0xfe, b'\n']);
+        variants.push(("invalid UTF-8", "toml", invalid));
+        for (i, (what, ext, bytes)) in variants.into_iter().enumerate() {
+            let file = dir.path().join(format!("{name}-{i}.{ext}"));
+            std::fs::write(&file, bytes).unwrap();
+            let mut args = strings(&command);
+            args.push(file.display().to_string());
+            if name != "import" {
+                args.push("--json".into());
+            }
+            cases.push((format!("{name}: {what} ({ext})"), args));
+        }
+    }
+    assert_answered(cases, |_, o| {
+        refused(o).or_else(|| (o.stderr.len() > 1000).then(|| format!("a message of {} bytes", o.stderr.len())))
+    });
+}
+
+/// A flag, after the flags it needs.
+type Flag<'a> = (&'a [&'a str], &'a str);
+
+/// Flags: a negative value of every numeric flag reaches its value parser
+/// (refused naming the flag, never "unexpected argument"; a flag that takes
+/// negative numbers answers); a command group without its subcommand prints
+/// one line naming them; a flag that only applies with another is refused
+/// alone; the work and memory limits bind every command alike.
+#[test]
+fn flags_get_an_answer_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = |name: &str| {
+        let (_, _, base) = bases().into_iter().find(|b| b.0 == name).unwrap();
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, toml::to_string(&base).unwrap()).unwrap();
+        file.display().to_string()
+    };
+    let (pitot, aileron, certify, design) = (spec("pitot"), spec("aileron"), spec("certify_iid"), spec("f100_design"));
+    let (kf, simulate) = (spec("f100_kf"), spec("f100_simulate"));
+    let import =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/fditools_filter.json").display().to_string();
+    let bounds = ["--beta0", "1", "--beta1", "0.5", "--threshold", "4", "--frames", "100"];
+    // Each command (with what it needs) and its numeric flags, each with the flags it needs.
+    let validate: &[&str] = &["--validate", "100"];
+    let threshold: &[&str] = &["--threshold", "5"];
+    let commands: Vec<(Vec<&str>, Vec<Flag>)> = vec![
+        (
+            vec!["duplex"],
+            [
+                "--mtbf-hours",
+                "--backup-mtbf-hours",
+                "--rate-hz",
+                "--n0",
+                "--hours",
+                "--f-over-sigma",
+                "--threshold",
+                "--weibull-beta",
+                "--backup-weibull-beta",
+                "--common-cause-mtbf-hours",
+                "--inspection-interval-flights",
+                "--validate",
+            ]
+            .map(|f| (&[][..], f))
+            .into_iter()
+            .chain([(validate, "--seed"), (threshold, "--intermittent"), (threshold, "--backup-intermittent")])
+            .collect(),
+        ),
+        (
+            ["false-alarm", "bounds"].into_iter().chain(bounds).collect(),
+            ["--beta0", "--beta1", "--threshold", "--frames", "--beta2"].map(|f| (&[][..], f)).to_vec(),
+        ),
+        (
+            vec!["certify", &certify],
+            vec![(&[][..], "--validate"), (validate, "--seed"), (validate, "--validate-rel"), (validate, "--shard")],
+        ),
+        (
+            vec!["analyze", &pitot],
+            vec![(&[][..], "--at"), (&[], "--shard"), (&[], "--validate"), (&["--validate", "10"], "--seed")],
+        ),
+        (
+            vec!["false-alarm", "worst-case", &aileron],
+            vec![(&[][..], "--grid-points"), (&[], "--envelope-tol"), (&[], "--validate"), (validate, "--seed")],
+        ),
+        (vec!["parity", "design", &design], vec![]),
+        (vec!["parity", "evaluate", &design], vec![]),
+        (vec!["kf", "evaluate", &kf], vec![]),
+        (vec!["simulate", &simulate], vec![]),
+        (vec!["import", &import, "--for", "certify"], vec![(&[][..], "--fault")]),
+    ];
+    // The flags that take negative numbers.
+    let signed = ["--f-over-sigma", "--beta1", "--beta2"];
+    let mut cases: Vec<(String, Vec<String>, &str)> = Vec::new();
+    for (command, flags) in &commands {
+        let title = command.iter().take_while(|a| !a.contains('/')).copied().collect::<Vec<_>>().join(" ");
+        let json = command[0] != "import";
+        // The limits are flags of every command.
+        for &(needs, flag) in flags.iter().chain(&[(&[][..], "--max-work"), (&[], "--max-memory-gib")]) {
+            let mut values = vec!["-1", "-0.5", "-1e-300"];
+            values.extend(match flag {
+                "--at" => &["-2,-1"][..],
+                "--shard" => &["-1/2"],
+                "--intermittent" | "--backup-intermittent" => &["-0.1,0.5"],
+                _ => &[],
+            });
+            for value in values {
+                let mut args = strings(command);
+                match args.iter().position(|a| a == flag) {
+                    Some(i) => args[i + 1] = value.into(),
+                    None => args.extend(needs.iter().map(|s| s.to_string()).chain([flag.into(), value.into()])),
+                }
+                args.extend(json.then(|| "--json".to_string()));
+                let expect = if signed.contains(&flag) { "" } else { flag };
+                cases.push((format!("{title} {} {flag} {value}", needs.join(" ")), args, expect));
+            }
+        }
+        // A flag that applies only with another, alone.
+        for &(needs, lone) in flags.iter().filter(|f| !f.0.is_empty()) {
+            let value = match lone {
+                "--shard" => "0/2",
+                "--intermittent" | "--backup-intermittent" => "0.05,0.025",
+                _ => "5",
+            };
+            let mut args = strings(command);
+            args.extend([lone.to_string(), value.to_string()]);
+            cases.push((format!("{title} {lone} alone"), args, needs[0]));
+        }
+        // Limits that no run fits in.
+        for (limit, value) in [("--max-work", "0"), ("--max-memory-gib", "1e-300")] {
+            let mut args = strings(command);
+            args.extend([limit.to_string(), value.to_string()]);
+            cases.push((format!("{title} {limit} {value}"), args, limit));
+        }
+    }
+    let optimize = strings(&["duplex", "--optimize", "--intermittent", "0.05,0.025", "--json"]);
+    cases.push(("duplex --optimize --intermittent".into(), optimize, "--threshold"));
+    cases.push(("analyze --at 5,3,200".into(), strings(&["analyze", &pitot, "--at", "5,3,200"]), "increasing"));
+    for group in [&[][..], &["parity"], &["false-alarm"], &["kf"]] {
+        let names = match group.first() {
+            None => "certify, analyze, duplex, false-alarm, parity, kf, simulate, import, merge",
+            Some(&"parity") => "design, evaluate",
+            Some(&"false-alarm") => "bounds, worst-case",
+            Some(_) => "evaluate",
+        };
+        cases.push((format!("fdcert {} without a subcommand", group.join(" ")), strings(group), names));
+    }
+    let expected: std::collections::HashMap<String, &str> = cases.iter().map(|(n, _, e)| (n.clone(), *e)).collect();
+    assert_eq!(expected.len(), cases.len(), "case names are unique");
+    let cases = cases.into_iter().map(|(n, a, _)| (n, a)).collect();
+    assert_answered(cases, |name, o| {
+        let line = o.stderr.trim();
+        let needs = expected[name];
+        match o.code {
+            // A negative value the flag takes (a fault or a covariance), answered.
+            Some(0) if needs.is_empty() => None,
+            Some(2) if line.contains(needs) && !line.contains("unexpected argument") => None,
+            _ => Some(format!("exit {:?}: not a refusal naming {needs:?}: {line}", o.code)),
+        }
+    });
+    let help = run(&strings(&["parity", "--help"]));
+    assert!(help.code == Some(0) && help.stdout.lines().count() > 5, "--help stays long: {}", help.stdout);
+}
+
+/// No number is printed positionally (1e300 as 301 digits, 1e-300 as 300
+/// zeros) in a table or a message: every numeric key of certify's,
+/// worst-case's and kf's specs and every numeric flag of duplex set to
+/// ±1e300 and 1e-300, without `--json`.
+#[test]
+fn numbers_are_printed_in_shortest_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cases = Vec::new();
+    for (name, command, base) in bases().into_iter().filter(|b| ["certify_iid", "aileron", "f100_kf"].contains(&b.0)) {
+        let mut all = Vec::new();
+        paths(&base, &mut Vec::new(), &mut all);
+        for path in all.into_iter().filter(|p| get_mut(&mut base.clone(), p).is_float()) {
+            for value in [1e300, -1e300, 1e-300] {
+                let mut spec = base.clone();
+                *get_mut(&mut spec, &path) = Value::Float(value);
+                let file = dir.path().join(format!("{name}-{}.toml", cases.len()));
+                std::fs::write(&file, toml::to_string(&spec).unwrap()).unwrap();
+                let mut args = strings(&command);
+                args.push(file.display().to_string());
+                cases.push((format!("{name}{} = {value:e}", describe(&path)), args));
+            }
+        }
+    }
+    let flags = ["--mtbf-hours", "--rate-hz", "--hours", "--f-over-sigma", "--threshold", "--weibull-beta"];
+    for flag in flags {
+        for value in ["1e300", "-1e300", "1e-300"] {
+            cases.push((format!("duplex {flag} {value}"), strings(&["duplex", flag, value])));
+        }
+    }
+    assert_answered(cases, |_, o| {
+        [&o.stdout, &o.stderr].into_iter().find_map(|text| {
+            let run = text.split(|c: char| !c.is_ascii_digit()).find(|run| run.len() > 24)?;
+            Some(format!("{} digits in a row: {}", run.len(), text.chars().take(300).collect::<String>()))
+        })
+    });
+}

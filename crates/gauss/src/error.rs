@@ -8,7 +8,7 @@
 #[non_exhaustive]
 pub enum GaussError {
     /// A parameter is outside the domain of the function.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The parameter's name as in the function signature.
         name: &'static str,

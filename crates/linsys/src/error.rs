@@ -35,7 +35,7 @@ pub enum LinsysError {
         rcond: f64,
     },
     /// A matrix has a NaN or infinite entry.
-    #[error("{what}[{row}, {col}] = {value} is not finite")]
+    #[error("{what}[{row}, {col}] = {value:?} is not finite")]
     NonFinite {
         /// Which matrix.
         what: &'static str,
@@ -48,7 +48,7 @@ pub enum LinsysError {
     },
     /// A steady-state solve needs a Schur-stable A.
     #[error(
-        "{what} is not Schur stable: spectral radius {spectral_radius} is not below 1 - {margin:.1e} \
+        "{what} is not Schur stable: spectral radius {spectral_radius:?} is not below 1 - {margin:.1e} \
          (1 less the eigenvalues' rounding margin; poles on the unit circle count as unstable)"
     )]
     NotStable {
@@ -98,7 +98,7 @@ pub enum LinsysError {
         rcond: f64,
     },
     /// A scalar parameter is outside its domain.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The parameter.
         name: &'static str,

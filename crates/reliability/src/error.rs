@@ -5,7 +5,7 @@
 #[non_exhaustive]
 pub enum ReliabilityError {
     /// A parameter is outside its domain.
-    #[error("invalid {name} = {value}: must be {expected}")]
+    #[error("invalid {name} = {value:?}: must be {expected}")]
     InvalidParameter {
         /// The parameter's name.
         name: &'static str,
@@ -15,7 +15,7 @@ pub enum ReliabilityError {
         expected: &'static str,
     },
     /// An entry of a user-supplied probability array is not a probability.
-    #[error("{what}[{index}] = {value} is not a probability in [0, 1]")]
+    #[error("{what}[{index}] = {value:?} is not a probability in [0, 1]")]
     NotAProbability {
         /// Which array.
         what: &'static str,
@@ -25,7 +25,7 @@ pub enum ReliabilityError {
         value: f64,
     },
     /// A probability mass function does not sum to one.
-    #[error("{what} sums to {sum}, not 1 (tolerance 1e-12)")]
+    #[error("{what} sums to {sum:?}, not 1 (tolerance 1e-12)")]
     NotNormalized {
         /// Which pmf.
         what: &'static str,

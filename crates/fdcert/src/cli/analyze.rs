@@ -22,8 +22,8 @@ use std::path::PathBuf;
 pub struct AnalyzeArgs {
     /// The spec file (TOML, or JSON with a .json extension); see examples/pitot.toml.
     spec: PathBuf,
-    /// Only these steps k (comma separated), instead of the spec's sampling.
-    #[arg(long, value_delimiter = ',')]
+    /// Only these steps k (comma separated, increasing, at most the horizon), instead of the spec's sampling.
+    #[arg(long, value_delimiter = ',', value_parser = step)]
     at: Option<Vec<usize>>,
     /// Print a JSON document instead of a table.
     #[arg(long)]
@@ -44,6 +44,12 @@ pub struct AnalyzeArgs {
     /// The simulation's seed.
     #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
     seed: u64,
+}
+
+/// A step k of `--at`: a count.
+fn step(s: &str) -> Result<usize, String> {
+    let k = super::count(s)?;
+    usize::try_from(k).map_err(|_| format!("{k} is not a step of this machine"))
 }
 
 /// `I/N`, 0 <= I < N.
@@ -396,7 +402,25 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     let reported = spec.horizon as f64 / spec.every as f64 + 2.0;
     super::budget::check("the reported steps", 0.0, 8.0 * reported)?;
     let steps: Vec<usize> = match &a.at {
-        Some(at) => at.clone(),
+        Some(at) => {
+            let list = || at.iter().map(usize::to_string).collect::<Vec<_>>().join(",");
+            if let Some(w) = at.windows(2).find(|w| w[1] <= w[0]) {
+                return Err(CliError::Input(format!(
+                    "--at {}: the steps must be strictly increasing ({} follows {})",
+                    list(),
+                    w[1],
+                    w[0]
+                )));
+            }
+            if let Some(&k) = at.iter().find(|&&k| k > spec.horizon) {
+                return Err(CliError::Input(format!(
+                    "--at {}: step {k} is beyond the horizon (steps in 0..={})",
+                    list(),
+                    spec.horizon
+                )));
+            }
+            at.clone()
+        }
         None => {
             let mut s: Vec<usize> = (0..=spec.horizon).step_by(spec.every).collect();
             if s.last() != Some(&spec.horizon) {

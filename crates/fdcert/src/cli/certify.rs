@@ -3,7 +3,7 @@
 //! number labelled exact, upper bound or estimate, a requirement verdict, and
 //! optionally a rare-event validation.
 
-use super::CliError;
+use super::{CliError, fixed, num};
 use crate::spec::CertifySpec;
 use fdcert_certify::{
     BATCH, Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation,
@@ -34,7 +34,7 @@ pub struct CertifyArgs {
     #[arg(long, value_name = "SAMPLES", value_parser = super::count_from_1)]
     pub(super) validate: Option<u64>,
     /// The validation's seed.
-    #[arg(long, default_value_t = 1, value_parser = super::count)]
+    #[arg(long, default_value_t = 1, value_parser = super::count, requires = "validate")]
     pub(super) seed: u64,
     /// Stop each validation estimator once its 95 % half-width is at most this fraction of it.
     #[arg(long, value_name = "REL", value_parser = super::positive, requires = "validate")]
@@ -65,8 +65,9 @@ pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
     let (problem, at, design) = certification(&spec, &args.spec)?;
     if let Some(file) = &args.open_psa {
         let name = args.spec.file_stem().map_or("fdcert".into(), |s| s.to_string_lossy().into_owned());
-        std::fs::write(file, open_psa(&at, &name))
-            .map_err(|e| CliError::Input(format!("--open-psa {}: {e}", file.display())))?;
+        let text = open_psa(&at, &name);
+        crate::figure::replace_file(file, |tmp| std::fs::write(tmp, &text).map_err(|e| e.to_string()))
+            .map_err(|e| CliError::Input(format!("--open-psa {}: {}", file.display(), e.message)))?;
     }
     let options =
         args.validate.map(|samples| ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel });
@@ -374,16 +375,16 @@ pub(super) fn table(o: &Outcome) -> String {
         let _ = writeln!(s, "{}", o.spec.title);
     }
     let fault = match *o.problem.fault() {
-        fdcert_certify::FaultSignal::Bias { size } => format!("bias {size}"),
-        fdcert_certify::FaultSignal::Ramp { slope } => format!("ramp {slope} per frame"),
+        fdcert_certify::FaultSignal::Bias { size } => format!("bias {}", num(size)),
+        fdcert_certify::FaultSignal::Ramp { slope } => format!("ramp {} per frame", num(slope)),
     };
     let _ = writeln!(
         s,
-        "certification (Hu & Seiler 2015 duplex analysis): residual {}, σ = {:.6}; fault {fault}; threshold H = {:.6} ({:.4} σ){}",
+        "certification (Hu & Seiler 2015 duplex analysis): residual {}, σ = {}; fault {fault}; threshold H = {} ({} σ){}",
         class_name(at.class),
-        sd,
-        at.threshold,
-        at.threshold / sd,
+        fixed(sd, 6),
+        fixed(at.threshold, 6),
+        fixed(at.threshold / sd, 4),
         if o.design.is_some() { ", optimised" } else { "" }
     );
     if let Some(m) = o.spec.decision.persistence {
@@ -399,7 +400,10 @@ pub(super) fn table(o: &Outcome) -> String {
     let _ = writeln!(
         s,
         "  window N = {} frames ({} h at {} Hz), N0 = {}; the residual is stationary at frame 1 (no fault before the failure frame)",
-        at.frames, t.hours, t.rate_hz, t.n0
+        at.frames,
+        num(t.hours),
+        num(t.rate_hz),
+        t.n0
     );
     let beta = o.problem.nominal_statistics().0;
     let _ = writeln!(
@@ -415,12 +419,12 @@ pub(super) fn table(o: &Outcome) -> String {
     let peak = means.iter().fold(0.0f64, |a, m| if m.abs() > a.abs() { *m } else { a });
     let _ = writeln!(
         s,
-        "  fault response over the N0 frames from the failure: {:.6} at the first, {:.6} ({:.3} σ) at the last, largest {:.6} ({:.3} σ)",
-        means[0],
-        last,
-        last / sd,
-        peak,
-        peak / sd
+        "  fault response over the N0 frames from the failure: {} at the first, {} ({} σ) at the last, largest {} ({} σ)",
+        fixed(means[0], 6),
+        fixed(last, 6),
+        fixed(last / sd, 3),
+        fixed(peak, 6),
+        fixed(peak / sd, 3)
     );
     let row = |s: &mut String, name: &str, m: &Metric| {
         let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", name, with_band(m), m.kind.name(), m.method);
@@ -461,12 +465,12 @@ pub(super) fn table(o: &Outcome) -> String {
     if let Some(d) = &o.design {
         let _ = writeln!(
             s,
-            "  threshold search on [{:.4}, {:.4}]: {} within 1.01 of its minimum for H in [{:.4}, {:.4}]",
-            d.searched.0,
-            d.searched.1,
+            "  threshold search on [{}, {}]: {} within 1.01 of its minimum for H in [{}, {}]",
+            fixed(d.searched.0, 4),
+            fixed(d.searched.1, 4),
             if at.interval.is_some() { "the interval's average" } else { "P_S,N" },
-            d.flat_interval.0,
-            d.flat_interval.1
+            fixed(d.flat_interval.0, 4),
+            fixed(d.flat_interval.1, 4)
         );
     }
     if let Some(v) = &o.validation {

@@ -1,12 +1,12 @@
 //! `fdcert duplex`: seed 002's duplex actuator analysis for one fault level.
 
-use super::{CliError, finite, non_negative, positive};
+use super::{CliError, finite, non_negative, num, positive};
 use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
 use fdcert_certify::{BATCH, Certification, Validation, ValidationOptions, validate_observed, validation_work};
 use fdcert_reliability::{
-    FailureTime, FdiPerformance, Intermittency, ReliabilityError, ThresholdDuplex, ThresholdEvaluation, approximate,
-    intermittent_duplex, threshold_test,
+    FailureTime, FdiPerformance, Intermittency, MAX_OPTIMIZED_FAULT, ReliabilityError, ThresholdDuplex,
+    ThresholdEvaluation, approximate, intermittent_duplex, threshold_test,
 };
 use serde_json::json;
 use std::path::PathBuf;
@@ -76,6 +76,9 @@ pub struct DuplexArgs {
     out: Option<PathBuf>,
 }
 
+/// Thresholds of the figures' sweep.
+const SWEEP_POINTS: usize = 601;
+
 /// What the intermittent-fault chain does not take (geometric laws, one window, no figures).
 const INTERMITTENT_CONFLICTS: [&str; 6] = [
     "weibull_beta",
@@ -127,6 +130,9 @@ pub(crate) fn run(args: &DuplexArgs) -> Result<(), CliError> {
     }
     let example = example_of(args);
     let system = example.system().map_err(input)?;
+    // The closed form: some hundreds of operations per threshold, on the optimiser's grid and the figures' sweep.
+    let thresholds = (args.f_over_sigma.abs().min(MAX_OPTIMIZED_FAULT) + 12.0) / 0.01 + SWEEP_POINTS as f64;
+    super::budget::check("the duplex analysis", thresholds * 1e3, thresholds * 16.0)?;
     if system.n0 > system.n {
         return Err(CliError::Input(format!(
             "--n0 {}: at most the window's N = {} frames (a detection latency beyond the window's end is outside \
@@ -212,14 +218,20 @@ fn print_table(
 ) {
     println!(
         "duplex actuator system (Hu & Seiler 2015): MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames ({} h)",
-        ex.mtbf_hours, ex.backup_mtbf_hours, ex.rate_hz, system.n0, system.n, ex.hours
+        num(ex.mtbf_hours),
+        num(ex.backup_mtbf_hours),
+        num(ex.rate_hz),
+        system.n0,
+        system.n,
+        num(ex.hours)
     );
     match flat {
         Some((lo, hi)) => println!(
-            "fault f/σ = {f}, threshold H/σ = {:.4} (optimised; P_S,N within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
+            "fault f/σ = {}, threshold H/σ = {:.4} (optimised; P_S,N within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
+            num(f),
             at.h_over_sigma
         ),
-        None => println!("fault f/σ = {f}, threshold H/σ = {}", at.h_over_sigma),
+        None => println!("fault f/σ = {}, threshold H/σ = {}", num(f), num(at.h_over_sigma)),
     }
     let rows: [(&str, f64); 16] = [
         ("q, per-frame failure probability", system.q1),
@@ -253,7 +265,7 @@ fn write_outputs(
     triplex: f64,
 ) -> Result<(), CliError> {
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
-    let hs = grid(0.0, f.abs() + 12.0, 601);
+    let hs = grid(0.0, f.abs() + 12.0, SWEEP_POINTS);
     let sweep = threshold_sweep(system, f, &hs).map_err(input)?;
     let rows: Vec<Vec<f64>> = sweep
         .iter()
@@ -292,7 +304,7 @@ fn write_outputs(
     let flat_line = |v: f64| vec![(hs[0], v), (hs[hs.len() - 1], v)];
     let fig = Figure {
         panels: vec![Panel {
-            title: format!("Duplex P_S,N vs threshold, f/σ = {f}"),
+            title: format!("Duplex P_S,N vs threshold, f/σ = {}", num(f)),
             x: Axis { label: "threshold H/σ".into(), range: (hs[0], hs[hs.len() - 1]), scale: Scale::Linear },
             // Whole decades; the top one (above the single actuator's level) keeps the legend off the curves.
             y: Axis {
@@ -388,7 +400,8 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
             (d.at.clone(), Some(d.flat_interval))
         }
     };
-    let law = |beta: Option<f64>| beta.map_or("geometric".to_string(), |b| format!("discrete Weibull, beta = {b}"));
+    let law =
+        |beta: Option<f64>| beta.map_or("geometric".to_string(), |b| format!("discrete Weibull, beta = {}", num(b)));
     if args.json {
         let mut doc = json!({
             "reference": crate::papers::HU_SEILER_2015.json(),
@@ -425,16 +438,17 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     println!(
         "duplex actuator system (Hu & Seiler 2015, eq. (16)): primary {} (q from MTBF {} h), backup {} (q from MTBF {} h), {} Hz, N0 = {}, N = {} frames",
         law(args.weibull_beta),
-        args.mtbf_hours,
+        num(args.mtbf_hours),
         law(args.backup_weibull_beta),
-        args.backup_mtbf_hours.unwrap_or(args.mtbf_hours),
-        args.rate_hz,
+        num(args.backup_mtbf_hours.unwrap_or(args.mtbf_hours)),
+        num(args.rate_hz),
         args.n0,
         at.frames
     );
     if let Some(cc) = args.common_cause_mtbf_hours {
         println!(
-            "common-cause shock failing both at once: MTBF {cc} h, P[shock within the window] = {:.4e}",
+            "common-cause shock failing both at once: MTBF {} h, P[shock within the window] = {:.4e}",
+            num(cc),
             at.common_cause_hat
         );
     }
@@ -442,9 +456,10 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     match flat {
         Some((lo, hi)) => println!(
             "fault f/σ = {}, threshold H/σ = {:.4} (optimised; {objective} within 1 % of its minimum for H/σ in [{lo:.3}, {hi:.3}])",
-            args.f_over_sigma, at.threshold
+            num(args.f_over_sigma),
+            at.threshold
         ),
-        None => println!("fault f/σ = {}, threshold H/σ = {}", args.f_over_sigma, at.threshold),
+        None => println!("fault f/σ = {}, threshold H/σ = {}", num(args.f_over_sigma), num(at.threshold)),
     }
     let rows = [
         ("hat Q1, primary fails within the window", at.q_hat.0),
@@ -477,8 +492,15 @@ fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
     let example = example_of(args);
     let system = example.system().map_err(input)?;
     let frames = (system.n + system.n0) as f64;
+    // clap drops the requirement of --threshold when --optimize, which conflicts with it, is given.
+    let Some(h) = args.threshold else {
+        return Err(CliError::Input(
+            "--intermittent, --backup-intermittent: need --threshold H (the threshold is not optimised with \
+             intermittent faults; drop --optimize)"
+                .into(),
+        ));
+    };
     super::budget::check("the intermittent-fault chain", frames * system.n0 as f64 * 200.0, frames * 16.0)?;
-    let h = args.threshold.expect("clap requires --threshold");
     let frame = threshold_test(h, args.f_over_sigma).map_err(input)?;
     let primary = FailureTime::geometric(system.q1, system.n).map_err(input)?;
     let backup = FailureTime::geometric(system.q2, system.n).map_err(input)?;
@@ -490,7 +512,7 @@ fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
     let permanent =
         intermittent_duplex(&primary, &backup, [Intermittency::PERMANENT; 2], frame, system.n0).map_err(input)?;
     let describe = |a: Option<Intermittency>| match a {
-        Some(a) => format!("intermittent (off {}, on {} per frame)", a.p_off, a.p_on),
+        Some(a) => format!("intermittent (off {}, on {} per frame)", num(a.p_off), num(a.p_on)),
         None => "permanent".to_string(),
     };
     if args.json {
@@ -518,13 +540,19 @@ fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
          MTBF {} h / {} h, {} Hz, N0 = {}, N = {} frames",
         describe(args.intermittent),
         describe(args.backup_intermittent),
-        example.mtbf_hours,
-        example.backup_mtbf_hours,
-        args.rate_hz,
+        num(example.mtbf_hours),
+        num(example.backup_mtbf_hours),
+        num(args.rate_hz),
         system.n0,
         system.n
     );
-    println!("  H/σ = {h}, f/σ = {}: P_F = {:.4e}, P_D = {:.4e} per frame", args.f_over_sigma, frame.p_f, frame.p_d);
+    println!(
+        "  H/σ = {}, f/σ = {}: P_F = {:.4e}, P_D = {:.4e} per frame",
+        num(h),
+        num(args.f_over_sigma),
+        frame.p_f,
+        frame.p_d
+    );
     println!(
         "  P_S,N = {:.4e} (primary selected {:.4e}, backup selected {:.4e})",
         got.p_system(),

@@ -4,7 +4,7 @@
 //! (7), (19), (20)); `fdcert false-alarm worst-case SPEC`: the same over an
 //! uncertain system, gridded, with the spectral-envelope bound α_N^(2).
 
-use super::{CliError, positive};
+use super::{CliError, fixed, num, positive};
 use crate::figure::write_csv;
 use crate::spec::WorstCaseSpec;
 use crate::worst_case::{EnvelopeBound, Options, Test, WorstCase, WorstCaseError, worst_case_observed};
@@ -134,12 +134,12 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
         super::session::emit_json(&doc)?;
     } else {
         println!(
-            "zero-mean stationary Gaussian residual: β0 = {}, β1 = {} (ρ = {:.6}), threshold T = {} ({:.4} σ), N = {} frames",
-            a.beta0,
-            a.beta1,
+            "zero-mean stationary Gaussian residual: β0 = {}, β1 = {} (ρ = {:.6}), threshold T = {} ({} σ), N = {} frames",
+            num(a.beta0),
+            num(a.beta1),
             a.beta1 / a.beta0,
-            a.threshold,
-            a.threshold / a.beta0.sqrt(),
+            num(a.threshold),
+            fixed(a.threshold / a.beta0.sqrt(), 4),
             a.frames
         );
         println!("  {:<48} {:>12.4e}", "P1, per-frame false alarm (Hu & Seiler eq. (7))", p1);
@@ -170,7 +170,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         ..Options::default()
     };
     if !(test.threshold > 0.0 && test.threshold.is_finite()) {
-        return Err(spec_error(&a.spec, format!("threshold = {}: must be positive and finite", test.threshold)));
+        return Err(spec_error(&a.spec, format!("threshold = {}: must be positive and finite", num(test.threshold))));
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
     super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
@@ -285,8 +285,8 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         }
         if let Some((delta, v)) = &third_worst {
             println!(
-                "  third-order bound: gridded worst case {v:.6e} at delta = {delta:?} (ratio to the extended Sidak worst case {:.5})",
-                v / wc.worst.extended_sidak
+                "  third-order bound: gridded worst case {v:.6e} at delta = {delta:?} (ratio to the extended Sidak worst case {})",
+                ratio(*v, wc.worst.extended_sidak)
             );
         }
     }
@@ -313,6 +313,11 @@ fn validate_worst(
     estimate_false_alarm(&beta, test.frames, test.threshold, &options, Some(&report)).map_err(|e| e.to_string())
 }
 
+/// `a / b` to five decimals, or why there is none (`b` is 0: a false alarm too rare to represent).
+fn ratio(a: f64, b: f64) -> String {
+    if b > 0.0 { format!("{:.5}", a / b) } else { "none (the worst case is 0)".into() }
+}
+
 fn operator_name(op: BoundaryOperator) -> &'static str {
     match op {
         BoundaryOperator::Lower => "M-",
@@ -326,18 +331,20 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
     }
     println!(
         "worst-case false alarm (Hu & Seiler): threshold T = {}, N = {} frames, {} grid points per parameter",
-        spec.threshold, spec.frames, options.grid_points
+        num(spec.threshold),
+        spec.frames,
+        options.grid_points
     );
-    let delta_text = |d: &[f64]| d.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(", ");
+    let delta_text = |d: &[f64]| d.iter().map(|&v| fixed(v, 4)).collect::<Vec<_>>().join(", ");
     let width = 10.max(8 * wc.worst.delta.len());
     println!("  {:>width$} {:>12} {:>12} {:>12} {:>12} {:>12}", "delta", "beta0", "beta1", "P1", "Sidak", "ext. Sidak");
     let step = wc.grid.len().div_ceil(21).max(1);
     for g in wc.grid.iter().step_by(step) {
         println!(
-            "  {:>width$} {:>12.6} {:>12.6} {:>12.4e} {:>12.4e} {:>12.4e}",
+            "  {:>width$} {:>12} {:>12} {:>12.4e} {:>12.4e} {:>12.4e}",
             delta_text(&g.delta),
-            g.beta0,
-            g.beta1,
+            fixed(g.beta0, 6),
+            fixed(g.beta1, 6),
             g.p1,
             g.sidak,
             g.extended_sidak
@@ -354,17 +361,18 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
     {
         let env = &wc.envelope;
         println!(
-            "  spectral-envelope bound α_N^(2) = {:.6e}, attained on the {} edge of the (β0, β1) set at the switching frequency c = {:.4} rad/frame ({} frequency panels, last change {:.1e}); ratio to the gridded worst case {:.5}",
+            "  spectral-envelope bound α_N^(2) = {:.6e}, attained on the {} edge of the (β0, β1) set at the switching frequency c = {:.4} rad/frame ({} frequency panels, last change {:.1e}); ratio to the gridded worst case {}",
             env.alpha_n2,
             if env.attained_at.operator == BoundaryOperator::Lower { "lower (M⁻)" } else { "upper (M⁺)" },
             env.attained_at.c,
             env.panels,
             env.last_change,
-            env.alpha_n2 / w.extended_sidak
+            ratio(env.alpha_n2, w.extended_sidak)
         );
         println!(
-            "  robust H2: the worst-case variance β0* <= {:.6} (envelope, eq. (30)); the worst-case Sidak bound from it {:.6e}",
-            env.beta0_range.1, env.robust_sidak
+            "  robust H2: the worst-case variance β0* <= {} (envelope, eq. (30)); the worst-case Sidak bound from it {:.6e}",
+            fixed(env.beta0_range.1, 6),
+            env.robust_sidak
         );
         if wc.worst.delta.len() > 1 {
             println!(

@@ -33,8 +33,8 @@ pub(crate) struct ImportArgs {
     pub(super) target: Target,
     /// Which fault (1-based within the faults group): certify's one fault; for
     /// analyze, all faults when absent.
-    #[arg(long)]
-    pub(super) fault: Option<usize>,
+    #[arg(long, value_parser = super::count_from_1)]
+    pub(super) fault: Option<u64>,
 }
 
 /// The spec table `fdcert import` writes.
@@ -102,7 +102,7 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
         }
         None => faults,
         Some(k) => {
-            let Some(&col) = k.checked_sub(1).and_then(|i| faults.get(i)) else {
+            let Some(&col) = usize::try_from(k - 1).ok().and_then(|i| faults.get(i)) else {
                 return Err(input(path, format!("--fault {k}: the faults group has {} columns", faults.len())));
             };
             vec![col]
@@ -124,7 +124,7 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     let chosen =
         StateSpace::new(sys.a(), pick(sys.b()).as_ref(), sys.c(), pick(sys.d()).as_ref(), sys.dt()).map_err(bad)?;
     let reduced = minimal_realization(&chosen).map_err(bad)?;
-    let source = path.display();
+    let source = super::escaped(&path.display().to_string());
     if !file.title.is_empty() {
         println!("# {}", file.title);
     }

@@ -2,11 +2,11 @@
 //! sensor-bias hypotheses in the residuals of a nominal Kalman filter under
 //! model error, sensor noise and (optionally) base-point errors.
 
-use super::CliError;
 use super::spec_parts::{
     EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, input, print_json, print_tables, rows_of,
     write_table_csv,
 };
+use super::{CliError, fixed};
 use fdcert_linsys::faer::Mat;
 use fdcert_linsys::mat_from_rows;
 use fdcert_parity::{
@@ -196,7 +196,11 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     println!(
         "equivalent continuous eigenvalues of A(I − K C), (λ − 1)/Δt: {}",
         eig.iter()
-            .map(|(re, im)| if im.abs() > 0.0 { format!("{re:.3}{im:+.3}i") } else { format!("{re:.3}") })
+            .map(|&(re, im)| if im.abs() > 0.0 {
+                format!("{}{}{}i", fixed(re, 3), if im > 0.0 { "+" } else { "" }, fixed(im, 3))
+            } else {
+                fixed(re, 3)
+            })
             .collect::<Vec<_>>()
             .join(", ")
     );

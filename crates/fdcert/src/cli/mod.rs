@@ -96,7 +96,8 @@ pub enum CliError {
 ///
 /// [ref: support]
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let cli = match parse(&args) {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -104,11 +105,7 @@ pub fn main() -> ExitCode {
                 print!("{e}");
                 return ExitCode::SUCCESS;
             }
-            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                eprint!("{e}");
-                return ExitCode::from(2);
-            }
-            eprintln!("fdcert: {}", one_line(&e.to_string()));
+            eprintln!("fdcert: {}", escaped(&parse_error(&e, &args)));
             return ExitCode::from(2);
         }
     };
@@ -119,25 +116,81 @@ pub fn main() -> ExitCode {
             let written = crate::figure::take_written();
             if !written.is_empty() {
                 let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-                eprintln!("fdcert: wrote {} files: {}", names.len(), names.join(", "));
+                eprintln!("fdcert: wrote {} files: {}", names.len(), escaped(&names.join(", ")));
             }
             ExitCode::SUCCESS
         }
         Err(CliError::Input(m)) => {
-            eprintln!("fdcert: {m}");
+            eprintln!("fdcert: {}", escaped(&m));
             ExitCode::from(2)
         }
         Err(CliError::Internal(m)) => {
-            eprintln!("fdcert: internal error: {m}");
+            eprintln!("fdcert: internal error: {}", escaped(&m));
             ExitCode::from(1)
         }
     }
 }
 
+/// The command line parsed, every option's value allowed to start with a
+/// hyphen: a negative number (`-0.1`, `-1e-300`, `-0.1,0.5`) reaches the
+/// option's value parser, which states the accepted range, instead of being
+/// taken for a flag.
+fn parse<S: Into<std::ffi::OsString> + Clone>(args: &[S]) -> Result<Cli, clap::Error> {
+    use clap::{CommandFactory, FromArgMatches};
+    fn hyphen_values(command: clap::Command) -> clap::Command {
+        let subcommands: Vec<String> = command.get_subcommands().map(|s| s.get_name().to_string()).collect();
+        let command = command.mut_args(|a| {
+            let takes_value = a.get_action().takes_values() && !a.is_positional();
+            if takes_value { a.allow_hyphen_values(true) } else { a }
+        });
+        subcommands.iter().fold(command, |c, name| c.mut_subcommand(name, hyphen_values))
+    }
+    let matches = hyphen_values(Cli::command()).try_get_matches_from(args.iter().cloned())?;
+    Cli::from_arg_matches(&matches)
+}
+
+/// A message with its control characters escaped (`\n`, `\u{1b}`, …), so
+/// that a path or a value holding a newline still prints as one line.
+fn escaped(message: &str) -> String {
+    message.chars().map(|c| if c.is_control() { c.escape_debug().to_string() } else { c.to_string() }).collect()
+}
+
+/// The one line for a command line clap refused: for a command group given
+/// without its subcommand the group and its subcommands (the help stays for
+/// `--help`), otherwise clap's message.
+fn parse_error<S: AsRef<std::ffi::OsStr>>(e: &clap::Error, args: &[S]) -> String {
+    use clap::CommandFactory;
+    use clap::error::ErrorKind;
+    if !matches!(e.kind(), ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand) {
+        return one_line(&e.to_string());
+    }
+    // The group: the subcommands named so far.
+    let mut group = Cli::command();
+    let mut path = Vec::new();
+    for arg in args.iter().skip(1).filter_map(|a| a.as_ref().to_str()) {
+        if let Some(sub) = group.find_subcommand(arg).cloned() {
+            path.push(sub.get_name().to_string());
+            group = sub;
+        }
+    }
+    let names: Vec<&str> = group.get_subcommands().map(clap::Command::get_name).collect();
+    let (names, path) = (names.join(", "), path.join(" "));
+    let help = if path.is_empty() { "fdcert --help".to_string() } else { format!("fdcert {path} --help") };
+    let group = if path.is_empty() { String::new() } else { format!("{path}: ") };
+    format!("{group}a subcommand is needed: {names} (`{help}` describes them)")
+}
+
+/// Operations every run takes at least (parsing its arguments and input, writing its output).
+const RUN_WORK: f64 = 1e4;
+/// Bytes every run holds at least (the program's code and stack).
+const RUN_BYTES: f64 = 4.0 * 1024.0 * 1024.0;
+
 /// Runs a parsed command line on this thread, with its work and memory limits.
 fn execute(cli: Cli) -> Result<(), CliError> {
     budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
     progress::set(cli.progress);
+    // What every run needs whatever it computes, so that a limit below it binds every command alike.
+    budget::check("any run (reading its input and the program itself)", RUN_WORK, RUN_BYTES)?;
     match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Certify(args) => certify::run(&args),
@@ -172,17 +225,18 @@ fn count(s: &str) -> Result<u64, String> {
     if let Ok(v) = s.parse::<u64>() {
         return Ok(v);
     }
-    let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a count"))?;
-    if v >= 0.0 && v.fract() == 0.0 && v <= 9.007_199_254_740_992e15 {
-        Ok(v as u64)
-    } else {
-        Err(format!("'{s}' is not a whole number of at most 2^53"))
-    }
+    let bad = || format!("'{s}' is not a whole number in 0..=2^53");
+    let v: f64 = s.parse().map_err(|_| bad())?;
+    if v >= 0.0 && v.fract() == 0.0 && v <= 9.007_199_254_740_992e15 { Ok(v as u64) } else { Err(bad()) }
 }
 
 fn count_in(s: &str, lo: u64, hi: u64) -> Result<u64, String> {
     let v = count(s)?;
-    if (lo..=hi).contains(&v) { Ok(v) } else { Err(format!("{v} is not in {lo}..={hi}")) }
+    match v {
+        _ if (lo..=hi).contains(&v) => Ok(v),
+        _ if hi == u64::MAX => Err(format!("{v}: must be at least {lo}")),
+        _ => Err(format!("{v} is not in {lo}..={hi}")),
+    }
 }
 
 /// A count of at least 1.
@@ -238,4 +292,24 @@ fn non_negative(s: &str) -> Result<f64, String> {
 fn finite(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("'{s}' is not a number"))?;
     if v.is_finite() { Ok(v) } else { Err(format!("must be finite, got {s}")) }
+}
+
+/// A number a message or a table echoes, in its shortest round-trip form:
+/// plain in a moderate range, with an exponent beyond it (Rust's `{:?}`:
+/// 0.05, 45, 1e300, 1e-300, never 301 digits), a whole number without `.0`.
+fn num(v: f64) -> String {
+    let s = format!("{v:?}");
+    s.strip_suffix(".0").map_or_else(|| s.clone(), str::to_string)
+}
+
+/// A number with `decimals` decimals (`{:.N}`) where that shows it, else
+/// with an exponent (`{:.Ne}`): a huge value is not printed in full, a
+/// tiny one not as zeros.
+fn fixed(v: f64, decimals: usize) -> String {
+    let a = v.abs();
+    if a == 0.0 || (a >= 10f64.powi(-(decimals as i32)) && a < 1e9) || !a.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.decimals$e}")
+    }
 }

@@ -33,8 +33,8 @@ SPEC (TOML or JSON; start from examples/pitot.toml or examples/plant_filter.toml
   bound = 1e-9                    optional: bounded mode, every metric within the bound; exact when absent
   [decision] kind = \"persistence\", m   optional: alarm after m exceedances in a row; or kind = \"up-down\",
                                   up, down, trip, cap (a counter; alarm while it is >= trip); exact for a
-                                  residual white given the mode sequence; otherwise bounds (persistence)
-                                  or refused (counter); or kind = \"windowed-likelihood-ratio\", window = L:
+                                  residual white given the mode sequence; otherwise bounds (both rules);
+                                  or kind = \"windowed-likelihood-ratio\", window = L:
                                   alarm when the mean of the last L residuals is beyond ε, exact for any
                                   residual, with bound, algorithm and --shard as for the threshold test
   [[components]] name             one of q (per-step failure probability), mttf_hours (q = 1 - exp(-dt/MTTF))

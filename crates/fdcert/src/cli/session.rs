@@ -2,9 +2,8 @@
 //! the arguments as strings, spec documents handed over as JSON text instead
 //! of files, and the JSON document returned instead of printed.
 
-use super::{Cli, CliError, execute, one_line};
+use super::{CliError, execute, parse, parse_error};
 use crate::spec::SpecError;
-use clap::Parser;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 use std::cell::RefCell;
@@ -58,8 +57,8 @@ impl Drop for Reset {
 ///
 /// [ref: support]
 pub fn document(args: &[String], inputs: &[(String, String)]) -> Result<Document, CliError> {
-    let cli = Cli::try_parse_from(std::iter::once("fdcert".to_string()).chain(args.iter().cloned()))
-        .map_err(|e| CliError::Input(one_line(&e.to_string())))?;
+    let args: Vec<String> = std::iter::once("fdcert".to_string()).chain(args.iter().cloned()).collect();
+    let cli = parse(&args).map_err(|e| CliError::Input(parse_error(&e, &args)))?;
     let _reset = Reset;
     CAPTURE.with(|c| *c.borrow_mut() = Some(Capture { inputs: inputs.to_vec(), json: None }));
     crate::figure::take_written();

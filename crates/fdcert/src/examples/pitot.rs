@@ -30,6 +30,10 @@ pub const C4: f64 = 2.0 / 7.0;
 /// Sea-level pressure, Pa.
 pub const P0: f64 = 101_325.0;
 
+/// The largest airspeed, m/s: the speed of sound at sea level, C3/√5 (φ's
+/// airspeed law is the subsonic one of a pitot tube).
+const MAX_AIRSPEED: f64 = 340.07;
+
 /// How the continuous system (15) becomes a per-step discrete one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Discretization {
@@ -165,19 +169,23 @@ impl PitotExample {
     /// The per-step system of eq. (15) over k = 0..=horizon.
     ///
     /// # Errors
-    /// Non-positive Δt, washout or noise variance.
+    /// Non-positive Δt, washout or noise variance, an airspeed outside
+    /// (0, 340.07] m/s (subsonic), or a trajectory whose altitude leaves
+    /// φ's domain within the horizon.
     ///
     /// [ref: seed000 eq. (15)]
     pub fn model(&self, horizon: usize) -> Result<PitotModel, LinsysError> {
-        for (name, v) in [
-            ("dt", self.dt),
-            ("washout", self.washout),
-            ("noise_variance", self.noise_variance),
-            ("airspeed", self.airspeed),
-        ] {
+        for (name, v) in [("dt", self.dt), ("washout", self.washout), ("noise_variance", self.noise_variance)] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(LinsysError::InvalidParameter { name, value: v, expected: "positive and finite" });
             }
+        }
+        if !(self.airspeed > 0.0 && self.airspeed <= MAX_AIRSPEED) {
+            return Err(LinsysError::InvalidParameter {
+                name: "airspeed",
+                value: self.airspeed,
+                expected: "in (0, 340.07] m/s (φ's airspeed law is subsonic: at most the speed of sound at sea level)",
+            });
         }
         if self.gamma_deg.is_nan() || self.gamma_deg.abs() >= 90.0 {
             return Err(LinsysError::InvalidParameter {
@@ -186,8 +194,16 @@ impl PitotExample {
                 expected: "a flight-path angle in (-90, 90) degrees",
             });
         }
-        if !self.h0.is_finite() {
-            return Err(LinsysError::InvalidParameter { name: "h0", value: self.h0, expected: "finite" });
+        // The altitude is linear in k: its ends bound it.
+        let end = self.h0 + self.airspeed * self.gamma_deg.to_radians().sin() * horizon as f64 * self.dt;
+        for (name, h) in [("h0", self.h0), ("the altitude at the horizon, h0 + V sin γ · horizon · dt", end)] {
+            if h.is_nan() || h.abs() >= C1 {
+                return Err(LinsysError::InvalidParameter {
+                    name,
+                    value: h,
+                    expected: "in (-44331, 44331) m (C1: where φ's static pressure stays positive)",
+                });
+            }
         }
         let (a, dt) = (self.washout, self.dt);
         let (decay, gain) = match self.discretization {
