@@ -33,6 +33,14 @@ pub enum CertifyError {
     /// The rare-event validation cannot be run for this residual.
     #[error("validation: {0}")]
     Validation(String),
+    /// One of the parts given to [`merge_validation`](crate::merge_validation) is refused.
+    #[error("validation: the validation shards do not make one run: part {part}: {reason}")]
+    ShardPart {
+        /// Its position among the parts given, from 0.
+        part: usize,
+        /// The field and why, in words.
+        reason: String,
+    },
 }
 
 /// `Err(InvalidParameter)` unless `ok`.

@@ -9,13 +9,13 @@ use crate::problem::{Actuator, Duplex, Problem, Timing};
 use crate::residual::{FaultSignal, ResidualModel};
 use crate::worst_case::Options;
 use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, descriptor_to_state_space, mat_from_rows};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A discrete LTI system x⁺ = A x + B u, y = C x + D u, or with `e` the
 /// descriptor system E x⁺ = A x + B u (the form FDITOOLS and
 /// FaultDetectionTools.jl give), converted by
 /// [`fdcert_linsys::descriptor_to_state_space`].
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StateSpaceSpec {
     /// A, rows.
@@ -96,7 +96,7 @@ impl StateSpaceSpec {
 }
 
 /// The uncertainty of Δ ⋆ M: one interval per real uncertain parameter.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct UncertaintySpec {
     /// [lower, upper] for each parameter, in the order of M's first inputs/outputs.
@@ -104,7 +104,7 @@ pub struct UncertaintySpec {
 }
 
 /// Grid and tolerance settings of `fdcert false-alarm worst-case`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AnalysisSpec {
     /// Grid points per uncertain parameter.
@@ -172,7 +172,7 @@ impl WorstCaseSpec {
 
 /// The spec of `fdcert certify`: the residual generator, its fault, the
 /// decision rule, the timing and the architecture (docs/certify.md).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CertifySpec {
     /// A free-text description.
@@ -198,7 +198,7 @@ pub struct CertifySpec {
 }
 
 /// `[fault]`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum FaultSpec {
     /// f = size from the failure frame on.
@@ -215,7 +215,7 @@ pub enum FaultSpec {
 
 /// `[decision]`: the threshold test |r| > H, or with `window` the windowed
 /// likelihood-ratio test |b̂| > H on the mean b̂ of the last `window` frames.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DecisionSpec {
     /// H, in the residual's units.
@@ -233,7 +233,7 @@ pub struct DecisionSpec {
 }
 
 /// `[timing]`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimingSpec {
     /// Frames per second (the residual's dt must be 1/rate_hz).
@@ -245,7 +245,7 @@ pub struct TimingSpec {
 }
 
 /// `[architecture]`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum ArchitectureSpec {
     /// Hu & Seiler 2015: a primary monitored by the FDI test, a backup switched in on an alarm.

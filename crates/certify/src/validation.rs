@@ -642,42 +642,131 @@ pub fn validate_shard(
     Ok(ValidationPart { index, count, options: *options, threshold, estimators })
 }
 
-/// [`validate`]'s result from all its shards (any order): every estimator's
-/// batch sums added in batch order, as the whole run adds them, so the result
-/// is the same bit for bit.
+impl BatchSums {
+    /// A batch's sums as they can be: [`BATCH`] weights, each non-negative
+    /// and finite, so the sums are finite, non-negative, the largest weight at
+    /// most their sum and its square at most the sum of squares.
+    fn check(&self) -> Result<(), String> {
+        if self.n != BATCH {
+            return Err(format!("n = {}: a batch has {BATCH} samples", self.n));
+        }
+        for (name, v) in [("sum", self.sum), ("sum_sq", self.sum_sq), ("max", self.max)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v}: must be non-negative and finite"));
+            }
+        }
+        if self.max > self.sum || self.max * self.max > self.sum_sq {
+            return Err(format!(
+                "max = {}: the largest weight must be at most sum = {} and its square at most sum_sq = {}",
+                self.max, self.sum, self.sum_sq
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl ValidationPart {
+    /// What one part of the validation of `threshold` with `options` must
+    /// hold: its place among `count` >= 1 shards, those options and that
+    /// threshold, and per estimator the run's number of batches, its own
+    /// batches inside them and every batch's sums in range.
+    fn check(&self, threshold: f64, options: &ValidationOptions) -> Result<(), String> {
+        if self.count == 0 {
+            return Err("count = 0: at least 1 shard".into());
+        }
+        if self.index >= self.count {
+            return Err(format!("index = {}: below the shard count {} (from 0)", self.index, self.count));
+        }
+        if self.options != *options {
+            return Err(format!(
+                "options (samples {}, seed {}) differ from the run's (samples {}, seed {})",
+                self.options.samples, self.options.seed, options.samples, options.seed
+            ));
+        }
+        if self.threshold.to_bits() != threshold.to_bits() {
+            return Err(format!("threshold = {}: the certification's is {threshold}", self.threshold));
+        }
+        let batches = options.samples.div_ceil(BATCH).max(2);
+        for (e, run) in self.estimators.iter().enumerate() {
+            if run.total != batches {
+                return Err(format!(
+                    "estimators[{e}].total = {}: {} samples make {batches} batches",
+                    run.total, options.samples
+                ));
+            }
+            if run.first.checked_add(run.sums.len() as u64).is_none_or(|end| end > batches) {
+                return Err(format!(
+                    "estimators[{e}]: batches {}..{}+{} outside the run's {batches}",
+                    run.first,
+                    run.first,
+                    run.sums.len()
+                ));
+            }
+            for (b, sums) in run.sums.iter().enumerate() {
+                sums.check().map_err(|m| format!("estimators[{e}].sums[{b}].{m}"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// [`validate`]'s result at `threshold` with `options` from all its shards
+/// (any order): every estimator's batch sums added in batch order, as the
+/// whole run adds them, so the result is the same bit for bit.  Nothing is
+/// allocated by a count a part states: the parts are ordered among themselves.
 ///
 /// # Errors
-/// No parts; parts of other options, thresholds or shard counts; a shard
-/// missing or given twice; and those of [`validate`].
+/// No parts; a part of other options, another threshold or shard count, or
+/// with sums out of range ([`CertifyError::ShardPart`], naming it and the
+/// field); a shard missing or given twice; and those of [`validate`].
 ///
 /// [ref: beyond]
-pub fn merge_validation(problem: &Problem, parts: &[ValidationPart]) -> Result<Validation, CertifyError> {
+pub fn merge_validation(
+    problem: &Problem,
+    threshold: f64,
+    options: &ValidationOptions,
+    parts: &[ValidationPart],
+) -> Result<Validation, CertifyError> {
     let refuse = |m: String| Err(CertifyError::Validation(format!("the validation shards do not make one run: {m}")));
     let Some(first) = parts.first() else { return refuse("none given".into()) };
-    let mut ordered: Vec<Option<&ValidationPart>> = vec![None; first.count as usize];
-    for p in parts {
-        if p.count != first.count || p.options != first.options || p.threshold.to_bits() != first.threshold.to_bits() {
-            return refuse(format!("shard {}/{} has other options, threshold or shard count", p.index, p.count));
-        }
-        match ordered.get_mut(p.index as usize) {
-            Some(slot @ None) => *slot = Some(p),
-            _ => return refuse(format!("shard {}/{} is given twice", p.index, p.count)),
+    let count = first.count;
+    for (part, p) in parts.iter().enumerate() {
+        p.check(threshold, options).map_err(|reason| CertifyError::ShardPart { part, reason })?;
+        if p.count != count {
+            return Err(CertifyError::ShardPart {
+                part,
+                reason: format!("count = {}, the first part's is {count}", p.count),
+            });
         }
     }
+    let mut ordered: Vec<(usize, &ValidationPart)> = parts.iter().enumerate().collect();
+    ordered.sort_by_key(|(_, p)| p.index);
     let mut sums: [Vec<BatchSums>; 3] = Default::default();
-    for (i, p) in ordered.iter().enumerate() {
-        let Some(p) = p else { return refuse(format!("shard {i}/{} is missing", first.count)) };
+    for (i, &(part, p)) in ordered.iter().enumerate() {
+        match p.index.cmp(&(i as u64)) {
+            std::cmp::Ordering::Less => {
+                return Err(CertifyError::ShardPart {
+                    part,
+                    reason: format!("shard {}/{count} is given twice", p.index),
+                });
+            }
+            std::cmp::Ordering::Greater => return refuse(format!("shard {i}/{count} is missing")),
+            std::cmp::Ordering::Equal => {}
+        }
         for (all, run) in sums.iter_mut().zip(&p.estimators) {
             if run.first != all.len() as u64 {
-                return refuse(format!("shard {i}/{}: its batches do not follow the previous shard's", first.count));
+                return refuse(format!("shard {i}/{count}: its batches do not follow the previous shard's"));
             }
             all.extend(&run.sums);
         }
     }
+    if (ordered.len() as u64) < count {
+        return refuse(format!("shard {}/{count} is missing", ordered.len()));
+    }
     if sums.iter().zip(&first.estimators).any(|(all, run)| all.len() as u64 != run.total) {
         return refuse("the batches do not add up to the run's".into());
     }
-    Ok(validation(problem, first.threshold, &first.options, &Draws::Replay(&sums), None)?.0)
+    Ok(validation(problem, threshold, options, &Draws::Replay(&sums), None)?.0)
 }
 
 /// The validation, drawing (or replaying) batches as `draws` says, and every

@@ -115,16 +115,39 @@ fn sharded_validation_merges_into_the_whole_run_bit_for_bit() {
                     serde_json::from_str(&serde_json::to_string(&part).unwrap()).unwrap()
                 })
                 .collect();
-            assert_eq!(bits(&merge_validation(&p, &parts).unwrap()), bits(&whole), "{count} shards");
+            assert_eq!(bits(&merge_validation(&p, h * sd, &options, &parts).unwrap()), bits(&whole), "{count} shards");
         }
         let part = |i, n| validate_shard(&p, h * sd, &options, i, n).unwrap();
-        let refused = |parts: &[ValidationPart]| merge_validation(&p, parts).unwrap_err().to_string();
+        let refused = |parts: &[ValidationPart]| merge_validation(&p, h * sd, &options, parts).unwrap_err().to_string();
         assert!(refused(&[part(0, 3), part(2, 3)]).contains("shard 1/3 is missing"));
-        assert!(refused(&[part(0, 2), part(0, 2), part(1, 2)]).contains("shard 0/2 is given twice"));
+        assert!(refused(&[part(0, 2), part(0, 2), part(1, 2)]).contains("part 1: shard 0/2 is given twice"));
         assert!(refused(&[]).contains("none given"));
         let other = ValidationOptions { seed: 12, ..options };
         let mixed = [part(0, 2), validate_shard(&p, h * sd, &other, 1, 2).unwrap()];
-        assert!(refused(&mixed).contains("other options"));
+        assert!(refused(&mixed).contains("part 1: options (samples 9000, seed 12) differ from the run's"));
+        // Parts edited after they were written (as JSON): a count of 0 or 1e15, an index past the
+        // count, another threshold or sample count, sums no batch of weights can have.
+        let edited = |i: u64, f: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = serde_json::to_value(part(i, 2)).unwrap();
+            f(&mut v);
+            serde_json::from_value::<ValidationPart>(v).unwrap()
+        };
+        let zero = [edited(0, &|v| v["count"] = 0.into()), edited(1, &|v| v["count"] = 0.into())];
+        assert!(refused(&zero).contains("part 0: count = 0: at least 1 shard"));
+        let huge = |v: &mut serde_json::Value| v["count"] = 1_000_000_000_000_000u64.into();
+        assert!(refused(&[edited(0, &huge), edited(1, &huge)]).ends_with("shard 2/1000000000000000 is missing"));
+        assert!(refused(&[part(0, 2), edited(1, &|v| v["index"] = 5.into())]).contains("part 1: index = 5"));
+        let threshold = |v: &mut serde_json::Value| v["threshold"] = (h * sd * 1.01).into();
+        assert!(refused(&[edited(0, &threshold), edited(1, &threshold)]).contains("part 0: threshold = "));
+        let samples = |v: &mut serde_json::Value| v["options"]["samples"] = 8000.into();
+        assert!(refused(&[edited(0, &samples), edited(1, &samples)]).contains("part 0: options (samples 8000"));
+        for (field, value) in [("sum", -1.0), ("sum_sq", -1.0), ("max", 1e300), ("n", 999.0)] {
+            let sums = |v: &mut serde_json::Value| {
+                v["estimators"][0]["sums"][0][field] = if field == "n" { (value as u64).into() } else { value.into() };
+            };
+            let m = refused(&[part(0, 2), edited(1, &sums)]);
+            assert!(m.contains(&format!("part 1: estimators[0].sums[0].{field} = ")), "{m}");
+        }
         let with_target = ValidationOptions { rel_target: Some(0.1), ..options };
         assert!(validate_shard(&p, h * sd, &with_target, 0, 2).unwrap_err().to_string().contains("relative target"));
         assert!(validate_shard(&p, h * sd, &options, 2, 2).is_err());

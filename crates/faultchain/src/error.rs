@@ -36,4 +36,12 @@ pub enum FaultChainError {
     /// Shards given to [`merge`](crate::merge) do not make one analysis.
     #[error("the shards do not make one analysis: {0}")]
     Shards(String),
+    /// One of the parts given to [`merge`](crate::merge) is refused.
+    #[error("the shards do not make one analysis: part {part}: {reason}")]
+    ShardPart {
+        /// Its position among the parts given, from 0.
+        part: usize,
+        /// The field and why, in words.
+        reason: String,
+    },
 }

@@ -143,7 +143,7 @@ impl Threshold {
         }
     }
 
-    fn check(&self) -> Result<(), FaultChainError> {
+    pub(crate) fn check(&self) -> Result<(), FaultChainError> {
         let bad = |v: f64| !(v > 0.0 && v.is_finite());
         match self {
             Threshold::Constant(e) if bad(*e) => {

@@ -19,11 +19,29 @@ use fdcert_linsys::Dynamics;
 use serde::{Deserialize, Serialize};
 
 /// Shard `index` of `count` (0-based): which contiguous part of every
-/// step's chunks it computes.
+/// step's chunks it computes.  Read back through [`Shard::new`], so a
+/// document cannot hold a shard that does not exist.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "ShardFields")]
 pub struct Shard {
     index: usize,
     count: usize,
+}
+
+/// A [`Shard`] as a document holds it, before [`Shard::new`] checks it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShardFields {
+    index: usize,
+    count: usize,
+}
+
+impl TryFrom<ShardFields> for Shard {
+    type Error = FaultChainError;
+
+    fn try_from(f: ShardFields) -> Result<Shard, FaultChainError> {
+        Shard::new(f.index, f.count)
+    }
 }
 
 impl Shard {
@@ -162,53 +180,144 @@ fn mismatch(what: &str) -> FaultChainError {
     FaultChainError::Shards(format!("their {what} differ"))
 }
 
+/// Part `part` of those given to [`merge`] is refused: `reason` names the field.
+fn refuse(part: usize, reason: String) -> FaultChainError {
+    FaultChainError::ShardPart { part, reason }
+}
+
+/// The probabilities a part carries are in [0, 1]; a sum of them may exceed
+/// its exact value by the sums' rounding, at most this (seed 000's sums hold
+/// a relative error below 1e-12).
+const SUM_ROUNDING: f64 = 1e-12;
+
+/// `Err` naming `field` unless `v` is in [0, 1].
+fn probability(field: impl FnOnce() -> String, v: f64) -> Result<(), String> {
+    if (0.0..=1.0).contains(&v) { Ok(()) } else { Err(format!("{} = {v}: must be a probability in [0, 1]", field())) }
+}
+
+impl PartialAnalysis {
+    /// What one part must hold whatever the others: one entry per step in
+    /// every series, valid thresholds, a finite fault-free mean, a positive
+    /// deviation, probabilities in [0, 1] with P(no failure) + P(H_1) = 1,
+    /// the directly summed terms in shard 0 only, one entry per threshold in
+    /// every chunk, and chunk ranges inside the step's chunks.
+    fn check(&self) -> Result<(), String> {
+        let steps = self.k.len();
+        for (name, len) in
+            [("mean", self.mean.len()), ("std", self.std.len()), ("p_h1", self.p_h1.len()), ("steps", self.steps.len())]
+        {
+            if len != steps {
+                return Err(format!("{name} has {len} entries for {steps} steps k"));
+            }
+        }
+        for (j, t) in self.thresholds.iter().enumerate() {
+            t.check().map_err(|e| format!("thresholds[{j}]: {e}"))?;
+        }
+        let n_thr = self.thresholds.len();
+        for (s, st) in self.steps.iter().enumerate() {
+            let (mean, sd, p_h1) = (self.mean[s], self.std[s], self.p_h1[s]);
+            if !mean.is_finite() {
+                return Err(format!("mean[{s}] = {mean}: must be finite"));
+            }
+            if !(sd > 0.0 && sd.is_finite()) {
+                return Err(format!("std[{s}] = {sd}: must be positive and finite"));
+            }
+            probability(|| format!("p_h1[{s}]"), p_h1)?;
+            probability(|| format!("steps[{s}].healthy"), st.healthy)?;
+            if (st.healthy + p_h1 - 1.0).abs() > SUM_ROUNDING {
+                return Err(format!(
+                    "steps[{s}].healthy = {} with p_h1[{s}] = {p_h1}: P(no failure) + P(H_1) must be 1",
+                    st.healthy
+                ));
+            }
+            if st.base.is_some() && self.shard.index != 0 {
+                return Err(format!("steps[{s}].base: only shard 0 carries the directly summed terms"));
+            }
+            let base = st.base.iter().map(|b| ("base".to_string(), b));
+            let chunks = st.chunks.iter().enumerate().map(|(c, v)| (format!("chunks[{c}]"), v));
+            for (name, terms) in base.chain(chunks) {
+                if terms.len() != n_thr {
+                    return Err(format!("steps[{s}].{name} has {} entries for {n_thr} thresholds", terms.len()));
+                }
+                for (j, term) in terms.iter().enumerate() {
+                    for (i, &v) in term.iter().enumerate() {
+                        probability(|| format!("steps[{s}].{name}[{j}][{i}]"), v)?;
+                    }
+                }
+            }
+            if st.first_chunk.checked_add(st.chunks.len()).is_none_or(|end| end > st.total_chunks) {
+                return Err(format!(
+                    "steps[{s}]: chunks {}..{}+{} outside the step's {} chunks",
+                    st.first_chunk,
+                    st.first_chunk,
+                    st.chunks.len(),
+                    st.total_chunks
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The analysis from all its shards (in any order): every step's chunks
-/// added in chunk order, exactly as the unsharded run adds them.
+/// added in chunk order, exactly as the unsharded run adds them.  Nothing is
+/// allocated by a count a part states: the parts are ordered among themselves.
 ///
 /// # Errors
-/// No parts; parts of different analyses (steps, thresholds, algorithm,
-/// moments or shard counts differ); a shard missing or given twice; chunk
-/// ranges that do not tile a step.
+/// No parts; a part whose own values are out of range, or of another
+/// analysis (steps, thresholds, algorithm, moments, P(no failure) or shard
+/// counts differ): [`FaultChainError::ShardPart`] naming it and the field; a
+/// shard missing or given twice; chunk ranges that do not tile a step;
+/// merged sums P^TP + P^FN above P(H_1).
 ///
 /// [ref: beyond]
 pub fn merge(parts: &[PartialAnalysis]) -> Result<Analysis, FaultChainError> {
     let first = parts.first().ok_or_else(|| FaultChainError::Shards("none given".into()))?;
     let count = first.shard.count;
-    let mut by_index: Vec<Option<&PartialAnalysis>> = vec![None; count];
-    for p in parts {
+    // Bit comparison: the shards must have run the same model.
+    let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    for (i, p) in parts.iter().enumerate() {
+        p.check().map_err(|m| refuse(i, m))?;
+        let differs = |what: &str| Err(refuse(i, format!("{what} differ from the first part's")));
         if p.shard.count != count {
-            return Err(mismatch("shard counts"));
+            return Err(refuse(i, format!("shard.count = {}, the first part's is {count}", p.shard.count)));
         }
         if p.algorithm != first.algorithm {
-            return Err(mismatch("algorithms"));
+            return differs("algorithm");
         }
-        if p.k != first.k || p.steps.len() != first.k.len() {
-            return Err(mismatch("steps"));
+        if p.k != first.k {
+            return differs("steps k");
         }
         if p.thresholds != first.thresholds {
-            return Err(mismatch("thresholds"));
+            return differs("thresholds");
         }
-        // Bit comparison: the shards must have run the same model.
-        let same =
-            |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
         if !same(&p.mean, &first.mean) || !same(&p.std, &first.std) || !same(&p.p_h1, &first.p_h1) {
-            return Err(mismatch("fault-free moments"));
+            return differs("fault-free moments (mean, std, p_h1)");
         }
-        let slot = &mut by_index[p.shard.index];
-        if slot.is_some() {
-            return Err(FaultChainError::Shards(format!("shard {}/{count} is given twice", p.shard.index)));
+        if p.steps.iter().zip(&first.steps).any(|(a, b)| a.healthy.to_bits() != b.healthy.to_bits()) {
+            return differs("steps[].healthy");
         }
-        *slot = Some(p);
     }
-    let ordered: Vec<&PartialAnalysis> = by_index
-        .iter()
-        .enumerate()
-        .map(|(i, s)| s.ok_or_else(|| FaultChainError::Shards(format!("shard {i}/{count} is missing"))))
-        .collect::<Result<_, _>>()?;
+    let mut ordered: Vec<(usize, &PartialAnalysis)> = parts.iter().enumerate().collect();
+    ordered.sort_by_key(|(_, p)| p.shard.index);
+    for (i, &(at, p)) in ordered.iter().enumerate() {
+        match p.shard.index.cmp(&i) {
+            std::cmp::Ordering::Less => {
+                return Err(refuse(at, format!("shard {}/{count} is given twice", p.shard.index)));
+            }
+            std::cmp::Ordering::Greater => {
+                return Err(FaultChainError::Shards(format!("shard {i}/{count} is missing")));
+            }
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    if ordered.len() < count {
+        return Err(FaultChainError::Shards(format!("shard {}/{count} is missing", ordered.len())));
+    }
     let n_thr = first.thresholds.len();
     let mut out: Vec<Vec<StepMetrics>> = Vec::with_capacity(first.k.len());
     for (s, &k) in first.k.iter().enumerate() {
-        let steps: Vec<&PartialStep> = ordered.iter().map(|p| &p.steps[s]).collect();
+        let steps: Vec<&PartialStep> = ordered.iter().map(|(_, p)| &p.steps[s]).collect();
         let mut next = 0;
         for st in &steps {
             if st.first_chunk != next || st.total_chunks != steps[0].total_chunks {
@@ -216,12 +325,20 @@ pub fn merge(parts: &[PartialAnalysis]) -> Result<Analysis, FaultChainError> {
             }
             next += st.chunks.len();
         }
-        if next != steps[0].total_chunks || steps.iter().any(|st| st.chunks.iter().any(|c| c.len() != n_thr)) {
+        if next != steps[0].total_chunks {
             return Err(mismatch("chunk ranges"));
         }
         let base = steps.iter().find_map(|st| st.base.as_deref());
         let chunks = steps.iter().flat_map(|st| st.chunks.iter().map(Vec::as_slice));
         let failed = StepParts::total(base, chunks, n_thr);
+        if let Some(j) = failed.iter().position(|&[tp, fn_, _]| tp + fn_ - first.p_h1[s] > SUM_ROUNDING) {
+            let [tp, fn_, _] = failed[j];
+            return Err(FaultChainError::Shards(format!(
+                "at step k = {k}, threshold {j}: the chunks add up to P^TP + P^FN = {} above P(H_1) = {}",
+                tp + fn_,
+                first.p_h1[s]
+            )));
+        }
         let eps: Vec<f64> = first.thresholds.iter().map(|t| t.at(k)).collect();
         out.push(step_metrics(&eps, first.mean[s], first.std[s], steps[0].healthy, &failed, first.p_h1[s]));
     }

@@ -153,14 +153,18 @@ fn merge_refuses_what_does_not_tile_one_analysis() {
     let (a0, a1, a2) = (part(0, 3, &[k]), part(1, 3, &[k]), part(2, 3, &[k]));
     let refused = |r: Result<Analysis, FaultChainError>| match r {
         Err(FaultChainError::Shards(m)) => m,
+        Err(FaultChainError::ShardPart { part, reason }) => format!("part {part}: {reason}"),
         other => panic!("not refused: {other:?}"),
     };
     assert!(merge(&[a0.clone(), a1.clone(), a2.clone()]).is_ok());
     assert_eq!(refused(merge(&[])), "none given");
     assert_eq!(refused(merge(&[a0.clone(), a2.clone()])), "shard 1/3 is missing");
-    assert_eq!(refused(merge(&[a0.clone(), a1.clone(), a1.clone(), a2.clone()])), "shard 1/3 is given twice");
-    assert_eq!(refused(merge(&[a0.clone(), a1.clone(), part(2, 3, &[k - 1])])), "their steps differ");
-    assert_eq!(refused(merge(&[a0, part(1, 2, &[k])])), "their shard counts differ");
+    assert_eq!(refused(merge(&[a0.clone(), a1.clone(), a1.clone(), a2.clone()])), "part 2: shard 1/3 is given twice");
+    assert_eq!(
+        refused(merge(&[a0.clone(), a1.clone(), part(2, 3, &[k - 1])])),
+        "part 2: steps k differ from the first part's"
+    );
+    assert_eq!(refused(merge(&[a0, part(1, 2, &[k])])), "part 1: shard.count = 2, the first part's is 3");
     assert!(matches!(Shard::new(3, 3), Err(FaultChainError::InvalidParameter { name: "shard index", .. })));
     assert!(matches!(Shard::new(0, 0), Err(FaultChainError::InvalidParameter { name: "shard count", .. })));
     let restricted = AnalysisOptions { algorithm: Algorithm::Restricted, ..AnalysisOptions::default() };
@@ -168,6 +172,79 @@ fn merge_refuses_what_does_not_tile_one_analysis() {
         analyze_shard(&det, &comps, &thresholds, &[5], &restricted, Shard::WHOLE),
         Err(FaultChainError::Unsupported(_))
     ));
+}
+
+/// Parts edited after they were written (as JSON, the only way in): a shard
+/// that does not exist is not read back; a count far above the parts given
+/// is a missing shard (nothing sized by it); a P(no failure) that does not
+/// complement P(H_1), directly summed terms outside shard 0, a negative or
+/// scaled chunk and a P(no failure) that differs between parts are refused,
+/// naming the part and the field.
+#[test]
+fn merge_refuses_edited_parts_naming_the_part_and_field() {
+    let k = 600;
+    let sys = lti(0.5, 1.0);
+    let det = Detector {
+        system: &sys,
+        known: 0..0,
+        noise: 0..1,
+        fault: 1..4,
+        x0: vec![0.0],
+        known_input: Mat::zeros(0, k + 1),
+    };
+    let comps = components(2, 3, k);
+    let thresholds = [Threshold::Constant(2.0)];
+    let bounded = AnalysisOptions { precision: Precision::Bounded { tol: 1e-9 }, ..AnalysisOptions::default() };
+    let parts: Vec<serde_json::Value> = (0..2)
+        .map(|i| {
+            let p = analyze_shard(&det, &comps, &thresholds, &[k / 2, k], &bounded, Shard::new(i, 2).unwrap()).unwrap();
+            serde_json::to_value(&p).unwrap()
+        })
+        .collect();
+    let read = |v: &serde_json::Value| serde_json::from_value::<PartialAnalysis>(v.clone());
+    let merged = |docs: &[serde_json::Value]| {
+        let parts: Vec<PartialAnalysis> = docs.iter().map(|d| read(d).unwrap()).collect();
+        match merge(&parts) {
+            Err(FaultChainError::Shards(m)) => m,
+            Err(FaultChainError::ShardPart { part, reason }) => format!("part {part}: {reason}"),
+            other => panic!("not refused: {other:?}"),
+        }
+    };
+    assert!(merge(&parts.iter().map(|d| read(d).unwrap()).collect::<Vec<_>>()).is_ok());
+    let edit = |part: usize, f: &dyn Fn(&mut serde_json::Value)| {
+        let mut docs = parts.clone();
+        f(&mut docs[part]);
+        docs
+    };
+    let shard =
+        |index: u64, count: u64| edit(1, &|d| d["shard"] = serde_json::json!({ "index": index, "count": count }));
+    assert!(read(&shard(0, 0)[1]).unwrap_err().to_string().contains("shard count = 0"));
+    assert!(read(&shard(5, 2)[1]).unwrap_err().to_string().contains("shard index = 5"));
+    let huge = [
+        edit(0, &|d| d["shard"]["count"] = 1_000_000_000_000u64.into())[0].clone(),
+        shard(1, 1_000_000_000_000)[1].clone(),
+    ];
+    assert_eq!(merged(&huge), "shard 2/1000000000000 is missing");
+    let healthy = merged(&edit(1, &|d| d["steps"][1]["healthy"] = 0.5.into()));
+    assert!(healthy.starts_with("part 1: steps[1].healthy = 0.5 with p_h1[1] = "), "{healthy}");
+    let base = merged(&edit(1, &|d| d["steps"][0]["base"] = serde_json::json!([[0.1, 0.1, 0.0]])));
+    assert_eq!(base, "part 1: steps[0].base: only shard 0 carries the directly summed terms");
+    let negative = merged(&edit(1, &|d| d["steps"][0]["chunks"][0][0][0] = (-0.1).into()));
+    assert_eq!(negative, "part 1: steps[0].chunks[0][0][0] = -0.1: must be a probability in [0, 1]");
+    let scale = |d: &mut serde_json::Value| {
+        for step in d["steps"].as_array_mut().unwrap() {
+            for v in step["chunks"].as_array_mut().unwrap().iter_mut().flat_map(|c| c.as_array_mut().unwrap()) {
+                v[0] = (v[0].as_f64().unwrap() * 5.0).into();
+            }
+        }
+    };
+    let scaled = merged(&[edit(0, &scale)[0].clone(), edit(1, &scale)[1].clone()]);
+    assert!(scaled.starts_with("at step k = 300, threshold 0: the chunks add up to P^TP + P^FN = "), "{scaled}");
+    let healthy_ulp = |d: &mut serde_json::Value| {
+        let h = d["steps"][1]["healthy"].as_f64().unwrap();
+        d["steps"][1]["healthy"] = f64::from_bits(h.to_bits() - 1).into();
+    };
+    assert_eq!(merged(&edit(1, &healthy_ulp)), "part 1: steps[].healthy differ from the first part's");
 }
 
 #[test]

@@ -439,3 +439,185 @@ fn no_input_panics_aborts_hangs_or_returns_nan() {
     }
     assert!(failures.is_empty(), "{} of {total} cases failed (listed above)", failures.len());
 }
+
+/// The shard of a partial document: `payload` (or, before partial documents had an envelope, `partial`),
+/// and inside it the analysis part's `partial` where there is one.
+fn shard_part(doc: &mut serde_json::Value) -> &mut serde_json::Value {
+    let outer = if doc.get("payload").is_some() { &mut doc["payload"] } else { &mut doc["partial"] };
+    if outer.get("partial").is_some() { &mut outer["partial"] } else { outer }
+}
+
+/// Tampered shards: real partial documents of a short pitot analysis (bounded sums, two components)
+/// and of a validated certification, merged after each edit a mistaken or careless user could make
+/// (a count of 0, an index past the count, a count of 1e12 or 1e15, a part of another spec, an added
+/// base, an edited P(no failure), scaled chunks, an edited threshold or sample count, edited sums, a
+/// part given twice or left out, another format, a stripped digest): each must exit 2 with one line;
+/// the honest merge exits 0 with the unsharded run's document byte for byte.
+#[test]
+fn tampered_shards_are_refused_with_one_line() {
+    use serde_json::json;
+    let dir = tempfile::tempdir().unwrap();
+    let strings = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let write_spec = |name: &str, spec: &Value| {
+        let file = dir.path().join(name);
+        std::fs::write(&file, toml::to_string(spec).unwrap()).unwrap();
+        file.display().to_string()
+    };
+    let mut pitot = example("pitot.toml");
+    pitot["horizon"] = Value::Integer(1200);
+    let mut other_pitot = pitot.clone();
+    other_pitot["components"][0]["bias"][0] = Value::Float(-41.0);
+    let mut certify = example("certify_ar1.toml");
+    certify["timing"]["hours"] = Value::Float(0.01);
+    let mut other_certify = certify.clone();
+    other_certify["fault"]["size"] = Value::Float(other_certify["fault"]["size"].as_float().unwrap() * 1.01);
+    let specs = [
+        (["analyze"].as_slice(), write_spec("pitot.toml", &pitot), write_spec("other_pitot.toml", &other_pitot)),
+        (
+            ["certify", "--validate", "4000", "--seed", "3"].as_slice(),
+            write_spec("certify.toml", &certify),
+            write_spec("other_certify.toml", &other_certify),
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (command, spec, other) in &specs {
+        let with = |spec: &str, extra: &[&str]| {
+            let mut args = strings(&command[..1]);
+            args.push(spec.to_string());
+            args.extend(strings(&command[1..]));
+            args.extend(strings(extra));
+            args
+        };
+        let shard = |spec: &str, i: usize| -> serde_json::Value {
+            let o = run(&with(spec, &["--shard", &format!("{i}/2")]));
+            assert_eq!(o.code, Some(0), "{command:?} shard {i}/2: {}", o.stderr);
+            serde_json::from_str(&o.stdout).unwrap()
+        };
+        let whole = run(&with(spec, &["--json"]));
+        assert_eq!(whole.code, Some(0), "{command:?}: {}", whole.stderr);
+        let parts = [shard(spec, 0), shard(spec, 1)];
+        let merge = |docs: &[serde_json::Value]| {
+            let mut args = strings(&["merge", "--json"]);
+            for (i, d) in docs.iter().enumerate() {
+                let file = dir.path().join(format!("{}-part{i}.json", command[0]));
+                std::fs::write(&file, serde_json::to_string(d).unwrap()).unwrap();
+                args.push(file.display().to_string());
+            }
+            run(&args)
+        };
+        let honest = merge(&parts);
+        if honest.code != Some(0) || honest.stdout != whole.stdout {
+            failures.push(format!("{}: the honest merge is not the whole run: {}", command[0], honest.stderr));
+        }
+        // Each edit of parts 0 and 1 (a closure over both documents), by name.
+        type Edit = Box<dyn Fn(&mut [serde_json::Value; 2])>;
+        let set_count = |n: u64| -> Edit {
+            Box::new(move |p| {
+                for d in p.iter_mut() {
+                    let s = shard_part(d);
+                    let place = if s.get("shard").is_some() { &mut s["shard"] } else { s };
+                    place["count"] = json!(n);
+                }
+            })
+        };
+        let huge: u64 = if command[0] == "analyze" { 1_000_000_000_000 } else { 1_000_000_000_000_000 };
+        let mut edits: Vec<(&str, Edit)> = vec![
+            ("count 0", set_count(0)),
+            ("count 1e12 / 1e15", set_count(huge)),
+            (
+                "index past the count",
+                Box::new(|p| {
+                    let s = shard_part(&mut p[1]);
+                    let place = if s.get("shard").is_some() { &mut s["shard"] } else { s };
+                    place["index"] = json!(5);
+                }),
+            ),
+            ("another format", Box::new(|p| p[0]["format"] = json!(99))),
+            (
+                "a stripped digest",
+                Box::new(|p| {
+                    for d in p.iter_mut() {
+                        d.as_object_mut().unwrap().remove("part_digest");
+                    }
+                }),
+            ),
+        ];
+        let other_part = shard(other, 1);
+        edits.push(("a part of another spec", Box::new(move |p| p[1] = other_part.clone())));
+        if command[0] == "analyze" {
+            edits.push((
+                "an added base",
+                Box::new(|p| shard_part(&mut p[1])["steps"][1]["base"] = json!(vec![[0.1, 0.1, 0.0]; 3])),
+            ));
+            for i in 0..2 {
+                let name = if i == 0 { "healthy edited in shard 0" } else { "healthy edited in shard 1" };
+                edits.push((name, Box::new(move |p| shard_part(&mut p[i])["steps"][1]["healthy"] = json!(0.5))));
+            }
+            edits.push((
+                "scaled chunks",
+                Box::new(|p| {
+                    for d in p.iter_mut() {
+                        for step in shard_part(d)["steps"].as_array_mut().unwrap() {
+                            for chunk in step["chunks"].as_array_mut().unwrap() {
+                                for term in chunk.as_array_mut().unwrap() {
+                                    for v in term.as_array_mut().unwrap() {
+                                        *v = json!(v.as_f64().unwrap() * 5.0);
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }),
+            ));
+        } else {
+            let both = |f: fn(&mut serde_json::Value)| -> Edit {
+                Box::new(move |p| {
+                    for d in p.iter_mut() {
+                        f(d)
+                    }
+                })
+            };
+            edits.push((
+                "the part's threshold edited in both",
+                both(|d| {
+                    let t = shard_part(d)["threshold"].as_f64().unwrap();
+                    shard_part(d)["threshold"] = json!(t * 1.01);
+                }),
+            ));
+            edits.push((
+                "the spec's threshold edited in both",
+                both(|d| {
+                    let t = d["spec"]["decision"]["threshold"].as_f64().unwrap();
+                    d["spec"]["decision"]["threshold"] = json!(t * 1.01);
+                }),
+            ));
+            edits
+                .push(("the sample count edited in both", both(|d| shard_part(d)["options"]["samples"] = json!(3000))));
+            edits.push((
+                "edited sums",
+                Box::new(|p| shard_part(&mut p[0])["estimators"][0]["sums"][0]["sum"] = json!(-1.0)),
+            ));
+        }
+        for (name, edit) in &edits {
+            let mut p = parts.clone();
+            edit(&mut p);
+            let o = merge(&p);
+            if o.code != Some(2) || judge(&o, true).is_some() {
+                failures.push(format!("{} {name}: exit {:?}, {:?}", command[0], o.code, o.stderr));
+            }
+        }
+        for (name, docs) in [
+            ("a part given twice", vec![parts[0].clone(), parts[0].clone()]),
+            ("a part missing", vec![parts[1].clone()]),
+        ] {
+            let o = merge(&docs);
+            if o.code != Some(2) || judge(&o, true).is_some() {
+                failures.push(format!("{} {name}: exit {:?}, {:?}", command[0], o.code, o.stderr));
+            }
+        }
+    }
+    for f in &failures {
+        eprintln!("  {f}");
+    }
+    assert!(failures.is_empty(), "{} tampered merges were not refused (listed above)", failures.len());
+}

@@ -89,7 +89,8 @@ fn parts_that_do_not_make_one_analysis_are_refused() {
     let other = write("other.json", &["analyze", spec, "--shard", "2/3", "--at", "5,10"]);
     assert!(refused(&["merge", &p0, &p1]).contains("shard 2/3 is missing"));
     assert!(refused(&["merge", &p0, &p1, &p1]).contains("shard 1/3 is given twice"));
-    assert!(refused(&["merge", &p0, &p1, &other]).contains("a shard of another analysis"));
+    assert!(refused(&["merge", &p0, &p1, &other]).contains("other.json: run_digest = \"sha256:"));
+    assert!(refused(&["merge", &p0, &p1, &other]).contains("a shard of another run than"));
     assert!(refused(&["analyze", spec, "--shard", "3/3"]).contains("below the shard count"));
     assert!(refused(&["analyze", spec, "--shard", "two"]).contains("is not I/N"));
     assert!(refused(&["analyze", spec, "--shard", "0/2", "--json"]).contains("cannot be used with"));
@@ -125,4 +126,24 @@ fn merged_validation_shards_print_what_the_whole_validation_does() {
         refused(&["certify", spec, "--validate", "100", "--validate-rel", "0.1", "--shard", "0/2"])
             .contains("cannot be used with")
     );
+}
+
+/// The run digest is of the normalised spec (parsed and written again), not of the file: shards of
+/// one spec written as TOML and as JSON, with keys in another order, merge into the whole run.
+#[test]
+fn shards_of_one_spec_in_toml_and_json_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml_spec = &specs(dir.path())[0];
+    let table: toml::Value = toml::from_str(&std::fs::read_to_string(toml_spec).unwrap()).unwrap();
+    let json_spec = dir.path().join("pitot_short.json");
+    std::fs::write(&json_spec, serde_json::to_string(&table).unwrap()).unwrap();
+    let write = |name: &str, spec: &str, shard: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, ok(fdcert(&["analyze", spec, "--at", "250,3000", "--shard", shard]))).unwrap();
+        p.display().to_string()
+    };
+    let p0 = write("p0.json", toml_spec, "0/2");
+    let p1 = write("p1.json", json_spec.to_str().unwrap(), "1/2");
+    let whole = ok(fdcert(&["analyze", toml_spec, "--at", "250,3000", "--json"]));
+    assert!(ok(fdcert(&["merge", &p0, &p1, "--json"])) == whole, "merged differs from the whole run");
 }

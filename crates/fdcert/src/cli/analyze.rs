@@ -73,18 +73,30 @@ pub(super) struct Context {
     pub activity: Option<String>,
 }
 
-/// The partial document of `analyze --shard`.
+/// What a shard of `analyze --shard` carries in its partial document.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct PartialDocument {
-    /// Always "analyze": what `fdcert merge` merges.
-    pub fdcert_partial: String,
+pub(super) struct AnalyzePart {
     pub context: Context,
     pub partial: PartialAnalysis,
 }
 
+/// The flags of `analyze` that change a shard's numbers.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ShardOptions {
+    /// `--at`.
+    at: Option<Vec<usize>>,
+}
+
+impl super::partial::Payload for AnalyzePart {
+    const COMMAND: &'static str = "analyze";
+    type Spec = AnalyzeSpec;
+    type Options = ShardOptions;
+}
+
 /// The model: an LTI combined system (eq. (11)) or the pitot example (LTV).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 enum ModelSpec {
     /// x⁺ = A x + B [u; v; f], r = C x + D [u; v; f] with the input partition given.
@@ -160,7 +172,7 @@ fn pitot_zoh() -> String {
 
 /// One fail-permanent component; its failure-time law is one of q,
 /// mttf_hours and pmf.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ComponentSpec {
     name: String,
@@ -185,7 +197,7 @@ struct ComponentSpec {
 }
 
 /// `intermittent = { p_off, p_on }`: per-step probabilities of switching off and back on.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct IntermittentSpec {
     p_off: f64,
@@ -193,9 +205,9 @@ struct IntermittentSpec {
 }
 
 /// The spec of `fdcert analyze`.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct AnalyzeSpec {
+pub(super) struct AnalyzeSpec {
     #[serde(default)]
     title: String,
     /// Last step k.
@@ -224,7 +236,7 @@ struct AnalyzeSpec {
 }
 
 /// `[[model.segments]]`: the plant and filter from step `from` on.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SegmentSpec {
     from: usize,
@@ -233,7 +245,7 @@ struct SegmentSpec {
 }
 
 /// A constant threshold or one per step.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(untagged)]
 enum ThresholdSpec {
     Constant(f64),
@@ -556,7 +568,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         }
     };
     let context = Context {
-        title: spec.title,
+        title: spec.title.clone(),
         discretization,
         bound: spec.bound,
         dt,
@@ -582,8 +594,8 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     match result {
         Sums::Whole(result) => show(&context, &result, simulation.as_ref(), a.json, a.out.as_deref()),
         Sums::Part(partial) => {
-            let doc = PartialDocument { fdcert_partial: "analyze".into(), context, partial };
-            super::session::emit_json(&serde_json::to_value(doc).map_err(|e| CliError::Internal(e.to_string()))?)
+            let options = ShardOptions { at: a.at.clone() };
+            super::partial::PartialDocument::new(&a.spec, spec, options, AnalyzePart { context, partial })?.emit()
         }
     }
 }

@@ -4,6 +4,7 @@
 //! optionally a rare-event validation.
 
 use super::CliError;
+use super::partial::{PartialDocument, Payload};
 use crate::spec::CertifySpec;
 use fdcert_certify::{
     BATCH, Certification, CertifyError, Design, Estimate, Kind, Metric, Problem, ResidualClass, Validation,
@@ -77,9 +78,8 @@ pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
     if let (Some((index, count)), Some(o)) = (args.shard, &options) {
         let partial = validate_shard(&problem, at.threshold, o, index, count).map_err(|e| input(&args.spec, e))?;
         // The spec itself travels with the part, so that `fdcert merge` needs nothing else.
-        let spec: Value = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
-        let doc = json!({ "fdcert_partial": "certify", "spec_name": args.spec.display().to_string(), "spec": spec, "partial": partial });
-        return super::session::emit_json(&doc);
+        let flags = ShardOptions { validate: o.samples, seed: o.seed };
+        return PartialDocument::new(&args.spec, spec, flags, partial)?.emit();
     }
     let validation = match &options {
         None => None,
@@ -93,29 +93,38 @@ pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
     show(Outcome { spec, problem, at, design, validation }, args.json, args.out.as_deref())
 }
 
+/// The flags of `certify` that change a validation shard's numbers.
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ShardOptions {
+    /// `--validate`: samples per estimator.
+    validate: u64,
+    /// `--seed`.
+    seed: u64,
+}
+
+impl Payload for ValidationPart {
+    const COMMAND: &'static str = "certify";
+    type Spec = CertifySpec;
+    type Options = ShardOptions;
+}
+
 /// `fdcert merge` of `certify --shard` parts: the certification of their spec
 /// with the validation joined from every part.
-pub(super) fn merge(parts: &[(PathBuf, Value)], json: bool, out: Option<&Path>) -> Result<(), CliError> {
-    let (first_path, first) = &parts[0];
-    if let Some((p, _)) = parts.iter().find(|(_, d)| d["spec"] != first["spec"]) {
-        return Err(CliError::Input(format!(
-            "{}: a shard of another certification (its spec differs from {}'s)",
-            p.display(),
-            first_path.display()
-        )));
-    }
-    let name = PathBuf::from(first["spec_name"].as_str().unwrap_or("spec"));
-    let spec: CertifySpec = serde_json::from_value(first["spec"].clone())
-        .map_err(|e| CliError::Input(format!("{}: spec: {e}", first_path.display())))?;
-    let partials = parts
-        .iter()
-        .map(|(p, d)| {
-            serde_json::from_value(d["partial"].clone())
-                .map_err(|e| CliError::Input(format!("{}: partial: {e}", p.display())))
-        })
-        .collect::<Result<Vec<ValidationPart>, _>>()?;
-    let (problem, at, design) = certification(&spec, &name)?;
-    let validation = merge_validation(&problem, &partials).map_err(|e| input(&name, e))?;
+pub(super) fn merge(docs: &[(PathBuf, Value)], json: bool, out: Option<&Path>) -> Result<(), CliError> {
+    let mut parts = super::partial::read_all::<ValidationPart>(docs)?;
+    let name = PathBuf::from(&parts[0].spec_name);
+    let (problem, at, design) = certification(&parts[0].spec, &name)?;
+    let ShardOptions { validate: samples, seed } = parts[0].options;
+    let options = ValidationOptions { samples, seed, rel_target: None };
+    let payloads: Vec<ValidationPart> = parts.iter().map(|p| p.payload.clone()).collect();
+    let validation = merge_validation(&problem, at.threshold, &options, &payloads).map_err(|e| match e {
+        CertifyError::ShardPart { part, reason } => {
+            CliError::Input(format!("{}: payload: {reason}", docs[part].0.display()))
+        }
+        e => input(&name, e),
+    })?;
+    let spec = parts.swap_remove(0).spec;
     show(Outcome { spec, problem, at, design, validation: Some(validation) }, json, out)
 }
 

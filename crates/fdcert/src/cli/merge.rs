@@ -3,9 +3,8 @@
 //! prints and writes.
 
 use super::CliError;
-use super::analyze::{PartialDocument, show};
-use fdcert_faultchain::{PartialAnalysis, merge};
-use serde::Deserialize;
+use super::analyze::{AnalyzePart, show};
+use fdcert_faultchain::{FaultChainError, PartialAnalysis, merge};
 use serde_json::Value;
 use std::path::PathBuf;
 
@@ -49,19 +48,21 @@ pub(crate) fn run(a: &MergeArgs) -> Result<(), CliError> {
     if first == "certify" {
         return super::certify::merge(&docs, a.json, a.out.as_deref());
     }
-    let parts = docs
-        .iter()
-        .map(|(p, d)| PartialDocument::deserialize(d).map_err(|e| CliError::Input(format!("{}: {e}", p.display()))))
-        .collect::<Result<Vec<_>, _>>()?;
-    let context = parts[0].context.clone();
-    if let Some((p, _)) = docs.iter().zip(&parts).find(|(_, d)| d.context != context) {
+    let parts = super::partial::read_all::<AnalyzePart>(&docs)?;
+    let context = parts[0].payload.context.clone();
+    if let Some((p, _)) = docs.iter().zip(&parts).find(|(_, d)| d.payload.context != context) {
         return Err(CliError::Input(format!(
-            "{}: a shard of another analysis (its title, thresholds, tolerance or model differ from {}'s)",
+            "{}: payload.context: a shard of another analysis (its title, thresholds, tolerance or model differ from {}'s)",
             p.0.display(),
             docs[0].0.display()
         )));
     }
-    let partials: Vec<PartialAnalysis> = parts.into_iter().map(|d| d.partial).collect();
-    let result = merge(&partials).map_err(|e| CliError::Input(format!("merge: {e}")))?;
+    let partials: Vec<PartialAnalysis> = parts.into_iter().map(|d| d.payload.partial).collect();
+    let result = merge(&partials).map_err(|e| match e {
+        FaultChainError::ShardPart { part, reason } => {
+            CliError::Input(format!("{}: payload.partial: {reason}", docs[part].0.display()))
+        }
+        e => CliError::Input(format!("merge: {e}")),
+    })?;
     show(&context, &result, None, a.json, a.out.as_deref())
 }

@@ -13,6 +13,7 @@ mod import;
 mod kf;
 mod merge;
 mod parity;
+mod partial;
 mod progress;
 mod schema;
 mod session;
