@@ -231,15 +231,19 @@ fn merge_refuses_edited_parts_naming_the_part_and_field() {
     assert_eq!(base, "part 1: steps[0].base: only shard 0 carries the directly summed terms");
     let negative = merged(&edit(1, &|d| d["steps"][0]["chunks"][0][0][0] = (-0.1).into()));
     assert_eq!(negative, "part 1: steps[0].chunks[0][0][0] = -0.1: must be a probability in [0, 1]");
-    let scale = |d: &mut serde_json::Value| {
-        for step in d["steps"].as_array_mut().unwrap() {
-            for v in step["chunks"].as_array_mut().unwrap().iter_mut().flat_map(|c| c.as_array_mut().unwrap()) {
-                v[0] = (v[0].as_f64().unwrap() * 5.0).into();
+    let scaled = |factor: f64| {
+        let scale = |d: &mut serde_json::Value| {
+            for v in d["steps"][0]["chunks"].as_array_mut().unwrap().iter_mut().flat_map(|c| c.as_array_mut().unwrap())
+            {
+                v[0] = (v[0].as_f64().unwrap() * factor).into();
             }
-        }
+        };
+        merged(&[edit(0, &scale)[0].clone(), edit(1, &scale)[1].clone()])
     };
-    let scaled = merged(&[edit(0, &scale)[0].clone(), edit(1, &scale)[1].clone()]);
-    assert!(scaled.starts_with("at step k = 300, threshold 0: the chunks add up to P^TP + P^FN = "), "{scaled}");
+    // P^TP at k = 300 five times over: a chunk above 1; a fifth more: each chunk a probability, their sum not.
+    assert!(scaled(5.0).starts_with("part 0: steps[0].chunks[0][0][0] = "), "{}", scaled(5.0));
+    let fifth = scaled(1.2);
+    assert!(fifth.starts_with("at step k = 300, threshold 0: the chunks add up to P^TP + P^FN = "), "{fifth}");
     let healthy_ulp = |d: &mut serde_json::Value| {
         let h = d["steps"][1]["healthy"].as_f64().unwrap();
         d["steps"][1]["healthy"] = f64::from_bits(h.to_bits() - 1).into();
