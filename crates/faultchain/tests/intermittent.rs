@@ -176,6 +176,7 @@ fn beyond_the_window_the_bounds_hold_and_tighten() {
             }
         }
         let (_, _, at_last) = four(&got, LAST);
+        assert!(!got.thresholds[0].steps[LAST].is_exact() && got.thresholds[0].steps[1].is_exact(), "window {window}");
         assert!(at_last > 0.0 && at_last < previous, "window {window}: bound {at_last} after {previous}");
         previous = at_last;
     }

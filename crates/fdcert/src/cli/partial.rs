@@ -74,7 +74,7 @@ fn sha256(value: &impl Serialize) -> Result<String, CliError> {
 
 impl<P: Payload> PartialDocument<P> {
     /// The part of a run, sealed with its digests.
-    pub fn new(spec_name: &Path, spec: P::Spec, options: P::Options, payload: P) -> Result<Self, CliError> {
+    pub(crate) fn new(spec_name: &Path, spec: P::Spec, options: P::Options, payload: P) -> Result<Self, CliError> {
         let mut doc = PartialDocument {
             fdcert_partial: P::COMMAND.into(),
             format: FORMAT,
@@ -103,7 +103,7 @@ impl<P: Payload> PartialDocument<P> {
     }
 
     /// Prints the document (or hands it to the Python package).
-    pub fn emit(&self) -> Result<(), CliError> {
+    pub(crate) fn emit(&self) -> Result<(), CliError> {
         super::session::emit_json(&serde_json::to_value(self).map_err(|e| CliError::Internal(e.to_string()))?)
     }
 
