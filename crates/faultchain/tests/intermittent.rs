@@ -171,7 +171,9 @@ fn beyond_the_window_the_bounds_hold_and_tighten() {
                 assert!(d.contains(tp / (fn_ + tp)), "window {window}, k = {k}: P^D {} outside {d:?}", tp / (fn_ + tp));
                 // Not every value: the bracket is as tight as the joint bound allows.
                 let m = got.thresholds[0].steps[k];
-                let widest = 2.0 * (bound + 2.0 * BRACKET_ROUNDING * m.p_tp) / got.p_h1[k] * (1.0 + 1e-9);
+                // (and the ends' own rounding: a few units in the last place of P^D)
+                let widest =
+                    2.0 * (bound + 2.0 * BRACKET_ROUNDING * m.p_tp) / got.p_h1[k] * (1.0 + 1e-9) + 4.0 * f64::EPSILON;
                 assert!(d.upper() - d.lower() <= widest, "window {window}, k = {k}: P^D {d:?} wider than {widest:e}");
             }
         }
