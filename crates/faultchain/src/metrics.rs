@@ -739,11 +739,11 @@ pub(crate) fn reported_steps(horizon: usize, at: &[usize]) -> Result<Vec<usize>,
             expected: "within the horizon of the known input",
         });
     }
-    if steps.windows(2).any(|w| w[1] <= w[0]) {
+    if let Some(w) = steps.windows(2).find(|w| w[1] <= w[0]) {
         return Err(FaultChainError::InvalidParameter {
-            name: "steps",
-            value: f64::NAN,
-            expected: "strictly increasing",
+            name: "step",
+            value: w[1] as f64,
+            expected: "after the step before it (the steps must be strictly increasing)",
         });
     }
     Ok(steps)

@@ -313,3 +313,14 @@ fn three_rare_components_agree_with_the_enumeration_over_a_long_horizon() {
         |alg| analyze(&det, &comps, &[Threshold::Constant(0.6), Threshold::Constant(1.5)], &at, &opts(alg)).unwrap();
     assert_same(&run(Algorithm::Restricted), &run(Algorithm::Superposition), "ℓ = 3, q = 1e-7, k = 60");
 }
+
+/// Steps out of order are refused naming the step that breaks the order (the
+/// error said `steps = NaN`).
+#[test]
+fn steps_out_of_order_name_the_step() {
+    let sys = ltv();
+    let err = analyze(&detector(&sys), &components(), &thresholds(), &[5, 3, 7], &opts(Algorithm::Superposition))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("step = 3") && err.contains("strictly increasing") && !err.contains("NaN"), "{err}");
+}

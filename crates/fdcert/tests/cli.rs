@@ -375,7 +375,7 @@ fn analyze_combines_a_plant_and_a_filter() {
     std::fs::write(&path, bad).unwrap();
     let out = fdcert(&["analyze", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("the plant has 3 inputs"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("must be the plant's 3 inputs"));
 }
 
 #[test]

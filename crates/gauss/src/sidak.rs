@@ -186,7 +186,8 @@ pub fn third_order_sidak_bound(beta0: f64, beta1: f64, beta2: f64, threshold: f6
 /// when ln_ratio = −∞ (the ratio underflowed: 0·∞ would be NaN).
 fn bound_from_logs(m: u64, ln_ratio: f64, ln_q: f64) -> f64 {
     let repeated = if m == 0 { 0.0 } else { m as f64 * ln_ratio };
-    (-(repeated + ln_q).exp_m1()).clamp(0.0, 1.0)
+    // `+ 0.0`: a zero exponent gives −expm1(0) = −0 (clamp keeps it), printed as "-0"; the bound is 0.
+    (-(repeated + ln_q).exp_m1()).clamp(0.0, 1.0) + 0.0
 }
 
 #[cfg(test)]
@@ -208,6 +209,10 @@ mod tests {
         bad(extended_sidak_bound(1.0, f64::NAN, 1.0, 10), "beta1");
         bad(extended_sidak_bound(1.0, 0.5, 0.0, 10), "threshold");
         bad(extended_sidak_bound(1.0, 0.5, 1.0, 1), "n");
+        // A threshold no frame reaches: the bound is +0, not −0 (which printed as "-0").
+        for b in [extended_sidak_bound(1.0, 0.5, 1e300, 10).unwrap(), sidak_bound(0.0, 10).unwrap()] {
+            assert!(b == 0.0 && b.is_sign_positive(), "{b:?}");
+        }
         let msg = extended_sidak_bound(1.0, 0.5, -2.0, 10).unwrap_err().to_string();
         assert!(msg.contains("threshold = -2"), "{msg}");
     }

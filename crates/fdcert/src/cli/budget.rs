@@ -51,9 +51,9 @@ pub(super) fn check(what: &str, work: f64, bytes: f64) -> Result<(), CliError> {
     }
     if bytes.is_nan() || bytes > b.max_bytes {
         return Err(CliError::Input(format!(
-            "{what}: about {:.3} GiB of memory, above the limit {:.3} GiB (raise it with --max-memory-gib G)",
-            bytes / GIB,
-            b.max_bytes / GIB
+            "{what}: about {} GiB of memory, above the limit {} GiB (raise it with --max-memory-gib G)",
+            super::fixed(bytes / GIB, 3),
+            super::fixed(b.max_bytes / GIB, 3)
         )));
     }
     if work > LONG_WORK && std::io::stderr().is_terminal() {
