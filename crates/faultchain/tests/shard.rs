@@ -37,6 +37,11 @@ fn lti(a: f64, g: f64) -> StateSpace {
     .unwrap()
 }
 
+/// The detector of [`lti`]'s one-state system over `k` steps: noise on input 0, faults on 1..4.
+fn scalar_detector(sys: &StateSpace, k: usize) -> Detector<'_, StateSpace> {
+    Detector { system: sys, known: 0..0, noise: 0..1, fault: 1..4, x0: vec![0.0], known_input: Mat::zeros(0, k + 1) }
+}
+
 fn components(l: usize, fault_inputs: usize, k: usize) -> Vec<FaultComponent> {
     (0..l)
         .map(|i| {
@@ -92,7 +97,7 @@ proptest! {
         // ℓ = 3 exact is O(k³) per step: keep it short.
         let k = if l == 3 && !bounded { k / 8 } else { k };
         let sys = lti(a, g);
-        let det = Detector { system: &sys, known: 0..0, noise: 0..1, fault: 1..4, x0: vec![0.0], known_input: Mat::zeros(0, k + 1) };
+        let det = scalar_detector(&sys, k);
         let comps = components(l, 3, k);
         let thresholds = [Threshold::Constant(2.0), Threshold::Constant(3.5)];
         let at = [k / 3, k];
@@ -137,14 +142,7 @@ fn ltv_superposition_shards_merge_bit_identically() {
 fn merge_refuses_what_does_not_tile_one_analysis() {
     let k = 600;
     let sys = lti(0.5, 1.0);
-    let det = Detector {
-        system: &sys,
-        known: 0..0,
-        noise: 0..1,
-        fault: 1..4,
-        x0: vec![0.0],
-        known_input: Mat::zeros(0, k + 1),
-    };
+    let det = scalar_detector(&sys, k);
     let comps = components(2, 3, k);
     let thresholds = [Threshold::Constant(2.0)];
     let options = AnalysisOptions::default();
@@ -184,14 +182,7 @@ fn merge_refuses_what_does_not_tile_one_analysis() {
 fn merge_refuses_edited_parts_naming_the_part_and_field() {
     let k = 600;
     let sys = lti(0.5, 1.0);
-    let det = Detector {
-        system: &sys,
-        known: 0..0,
-        noise: 0..1,
-        fault: 1..4,
-        x0: vec![0.0],
-        known_input: Mat::zeros(0, k + 1),
-    };
+    let det = scalar_detector(&sys, k);
     let comps = components(2, 3, k);
     let thresholds = [Threshold::Constant(2.0)];
     let bounded = AnalysisOptions { precision: Precision::Bounded { tol: 1e-9 }, ..AnalysisOptions::default() };

@@ -292,6 +292,15 @@ fn bad_number(v: &serde_json::Value, at: &str) -> Option<String> {
 
 /// Runs cases on every core; returns the failures.
 fn run_all(cases: Vec<(String, Vec<String>)>) -> Vec<String> {
+    run_all_with(cases, |_, _| None)
+}
+
+/// Runs cases on every core; returns, sorted, those that `judge` or `also`
+/// (the case's own expectation) finds wrong.
+fn run_all_with(
+    cases: Vec<(String, Vec<String>)>,
+    also: impl Fn(&str, &Outcome) -> Option<String> + Sync,
+) -> Vec<String> {
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -302,7 +311,7 @@ fn run_all(cases: Vec<(String, Vec<String>)>) -> Vec<String> {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some((name, args)) = cases.get(i) else { break };
                     let o = run(args);
-                    if let Some(why) = judge(&o, args.iter().any(|a| a == "--json")) {
+                    if let Some(why) = judge(&o, args.iter().any(|a| a == "--json")).or_else(|| also(name, &o)) {
                         failures.lock().unwrap().push(format!("{name}: {why}"));
                     }
                 }
@@ -582,25 +591,7 @@ fn strings(args: &[&str]) -> Vec<String> {
 /// `also` (the case's own expectation) finds wrong.
 fn assert_answered(cases: Vec<(String, Vec<String>)>, also: impl Fn(&str, &Outcome) -> Option<String> + Sync) {
     let total = cases.len();
-    let next = AtomicUsize::new(0);
-    let failures = Mutex::new(Vec::new());
-    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some((name, args)) = cases.get(i) else { break };
-                    let o = run(args);
-                    if let Some(why) = judge(&o, args.iter().any(|a| a == "--json")).or_else(|| also(name, &o)) {
-                        failures.lock().unwrap().push(format!("{name}: {why}"));
-                    }
-                }
-            });
-        }
-    });
-    let mut failures = failures.into_inner().unwrap();
-    failures.sort();
+    let failures = run_all_with(cases, also);
     assert!(failures.is_empty(), "{} of {total} cases failed:\n  {}", failures.len(), failures.join("\n  "));
 }
 
