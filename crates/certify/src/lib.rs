@@ -35,12 +35,12 @@ mod verdict;
 pub mod worst_case;
 
 pub use error::CertifyError;
-pub use metrics::{FdiMetrics, Kind, Metric, Missed};
-pub use miss_bound::{MissBound, halfspace_miss_bound};
+pub use metrics::{FdiMetrics, Kind, LowerPoint, Metric, Missed};
+pub use miss_bound::{MissBound, MissLowerBound, halfspace_miss_bound, tilted_miss_lower_bound};
 pub use open_psa::open_psa;
 pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
-pub use residual::{FaultSignal, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel};
+pub use residual::{FaultSignal, MAX_TAIL_LAGS, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel, TAIL_TARGET};
 pub use validation::{
     BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Unclamped, Validation, ValidationOptions,
     ValidationPart, estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard,

@@ -10,14 +10,21 @@
 //! | general | upper bound: min of the extended Sidak (eq. (20)) and third-order bounds | upper bound: [`halfspace_miss_bound`] |
 //! | uncertain, one parameter | upper bound over Δ: the spectral envelope α_N^(2) | upper bound over Δ: [`crate::robust_miss`] |
 //! | uncertain, several | upper bound over Δ: the spectral envelope α_N^(2) (branch-and-bound envelope) | estimate: worst per-Δ bound on the Δ grid |
+//!
+//! Every metric also carries a rigorous lower end, so that it is a bracket:
+//! an exact value's own band; for a general residual
+//! [`fdcert_gauss::union_lower_bound`] (the false alarm) and
+//! [`tilted_miss_lower_bound`] (the missed detection); over Δ, the lower
+//! bounds at one Δ of the grid (the worst case is at least the value there).
 
 use crate::error::CertifyError;
-use crate::miss_bound::{MissBound, halfspace_miss_bound};
+use crate::miss_bound::{MissBound, halfspace_miss_bound, tilted_miss_lower_bound};
 use crate::residual::ResidualClass;
 use crate::robust_miss::RobustMissBound;
 use crate::worst_case::{EnvelopeBound, Test};
 use fdcert_gauss::{
-    ar1_detection, box_escape, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
+    Bracket, ar1_detection, box_escape, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound,
+    union_lower_bound,
 };
 use fdcert_reliability::{FdiPerformance, SingleFrame};
 use serde::Serialize;
@@ -69,6 +76,41 @@ pub struct Metric {
     /// The documented relative accuracy of the computation (for a bound: of
     /// evaluating the bound); an estimate over a grid has none (NaN).
     pub rel_error: f64,
+    /// A rigorous lower bound on the quantity, its evaluation error included
+    /// (an exact value lowered by its error; 0 where nothing better is known).
+    pub lower: f64,
+}
+
+impl Metric {
+    /// The bracket that holds the quantity: [`Metric::lower`] and the value
+    /// raised by its error (an exact value or an upper bound), or 1 for an
+    /// estimate, which bounds nothing from above.
+    ///
+    /// [ref: beyond]
+    pub fn bracket(&self) -> Bracket {
+        let e = if self.rel_error.is_nan() { 0.0 } else { self.rel_error };
+        let upper = match self.kind {
+            Kind::Estimate => 1.0,
+            Kind::Exact | Kind::UpperBound => self.value * (1.0 + e),
+        };
+        Bracket::new(self.lower, upper)
+    }
+
+    /// The metric with its lower end raised to `lower` (never above the value).
+    pub(crate) fn at_least(mut self, lower: f64) -> Metric {
+        self.lower = self.lower.max(lower.min(self.value));
+        self
+    }
+}
+
+/// Lower bounds on both metrics at one residual (one Δ): the form a lower
+/// bound on P_S,N takes (eq. (16) at the lower metrics of one residual).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LowerPoint {
+    /// A lower bound on the N-step false alarm.
+    pub false_alarm: f64,
+    /// Lower bounds on M(k), k = 1..=N.
+    pub missed: Vec<f64>,
 }
 
 /// The missed-detection table M(k), k = 1..=N.
@@ -100,6 +142,9 @@ pub struct FdiMetrics {
     pub worst_false_alarm_delta: Option<Vec<f64>>,
     /// The gridded false-alarm worst case, beside a rigorous envelope bound.
     pub gridded_false_alarm: Option<f64>,
+    /// Lower bounds on both metrics at the residuals (Δs) they were found at;
+    /// empty when both metrics are exact (their own bands bracket P_S,N).
+    pub lower_points: Vec<LowerPoint>,
 }
 
 impl FdiMetrics {
@@ -113,7 +158,14 @@ impl FdiMetrics {
             gridded_missed: None,
             worst_false_alarm_delta: None,
             gridded_false_alarm: None,
+            lower_points: Vec::new(),
         }
+    }
+
+    /// The metrics with the lower bounds of one residual.
+    pub(crate) fn with_lower_point(mut self, point: LowerPoint) -> Self {
+        self.lower_points = vec![point];
+        self
     }
 
     /// The metrics in the form the duplex analysis takes.
@@ -136,8 +188,10 @@ impl FdiMetrics {
 pub(crate) struct PointData {
     pub delta: Vec<f64>,
     pub class: ResidualClass,
-    /// β_0 … β_max(N0-1, 2).
+    /// β_0 … β_L, L >= max(N0, 3) (as far as [`crate::Residual::autocovariances_with_tail`] went).
     pub beta: Vec<f64>,
+    /// A bound on |β_d|/β_0 for every d > L, when one is known.
+    pub tail: Option<f64>,
     /// The fault's residual means in frames k … k+N0-1.
     pub means: Vec<f64>,
 }
@@ -147,8 +201,17 @@ const IID_ACCURACY: f64 = 1e-13;
 const AR1_ACCURACY: f64 = 1e-10;
 const BOUND_ACCURACY: f64 = 1e-10;
 
-fn metric(value: f64, kind: Kind, method: &str, rel_error: f64) -> Metric {
-    Metric { value, kind, method: method.to_string(), rel_error }
+/// A metric; an exact one's lower end is its value lowered by its error, a bound's is 0 until raised.
+pub(crate) fn metric(value: f64, kind: Kind, method: &str, rel_error: f64) -> Metric {
+    let lower = if kind == Kind::Exact { value * (1.0 - rel_error) } else { 0.0 };
+    Metric { value, kind, method: method.to_string(), rel_error, lower }
+}
+
+/// Lower bounds on both metrics of one general residual.
+pub(crate) fn lower_point(p: &PointData, threshold: f64, n: u64) -> Result<LowerPoint, CertifyError> {
+    let false_alarm = union_lower_bound(&p.beta, p.tail, threshold, n)?;
+    let missed = tilted_miss_lower_bound(&p.beta, &p.means, threshold)?;
+    Ok(LowerPoint { false_alarm, missed: missed.table(&p.beta, p.tail, threshold, n) })
 }
 
 /// The false alarm of one residual (no uncertainty).
@@ -171,9 +234,10 @@ pub(crate) fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Me
             BOUND_ACCURACY,
         ),
         ResidualClass::General => {
+            let lower = union_lower_bound(&p.beta, p.tail, threshold, n)?;
             let ext = extended_sidak_bound(p.beta[0], p.beta[1], threshold, n)?;
             let third = third_order_sidak_bound(p.beta[0], p.beta[1], p.beta[2], threshold, n)?;
-            if third <= ext {
+            let upper = if third <= ext {
                 metric(third, Kind::UpperBound, "third-order Sidak-type bound 1 - (Q3/Q2)^(N-3) Q3", BOUND_ACCURACY)
             } else {
                 metric(
@@ -182,7 +246,8 @@ pub(crate) fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Me
                     "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))",
                     BOUND_ACCURACY,
                 )
-            }
+            };
+            upper.at_least(lower)
         }
     })
 }
@@ -230,7 +295,9 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
             } else {
                 "single-frame bound min_i P(|r_i| <= H)"
             };
-            Ok(with(false_alarm, metric(b.value, Kind::UpperBound, method, BOUND_ACCURACY), Missed::Constant(b.value)))
+            let low = lower_point(p, threshold, n)?;
+            let missed_detection = metric(b.value, Kind::UpperBound, method, BOUND_ACCURACY).at_least(low.missed[0]);
+            Ok(with(false_alarm, missed_detection, Missed::Constant(b.value)).with_lower_point(low))
         }
     }
 }
@@ -263,6 +330,14 @@ pub(crate) fn metrics_over(
     }
     let (missed, at_missed) = worst_missed.expect("a grid has points");
     let (gridded, at_fa) = worst_fa.expect("a grid has points");
+    // The worst case over Δ is at least the value at any Δ: the lower bounds at the two grid points
+    // where the metrics' upper bounds are largest.
+    let mut lower_points = vec![lower_point(at_fa, threshold, n)?];
+    if at_missed.delta != at_fa.delta {
+        lower_points.push(lower_point(at_missed, threshold, n)?);
+    }
+    let fa_lower = lower_points.iter().map(|l| l.false_alarm).fold(0.0, f64::max);
+    let missed_lower = lower_points.iter().map(|l| l.missed[0]).fold(0.0, f64::max);
     let false_alarm = match envelope {
         Some(env) => {
             let test = Test { threshold, frames: n };
@@ -276,13 +351,15 @@ pub(crate) fn metrics_over(
                 "spectral-envelope bound α_N^(2) over every Δ in the range (Hu & Seiler, worst-case false alarm, Sec. IV-B)",
                 BOUND_ACCURACY.max(env.last_change),
             )
+            .at_least(fa_lower)
         }
         None => metric(
             gridded,
             Kind::Estimate,
             "worst extended Sidak bound on the Δ grid (a grid is not a bound over Δ)",
             f64::NAN,
-        ),
+        )
+        .at_least(fa_lower),
     };
     let (missed_detection, worst_missed_delta) = match robust_missed {
         Some(r) => (
@@ -291,7 +368,8 @@ pub(crate) fn metrics_over(
                 Kind::UpperBound,
                 "half-space bound over every Δ in the range: interval fault response on Δ cells, envelope variance",
                 BOUND_ACCURACY,
-            ),
+            )
+            .at_least(missed_lower),
             vec![r.cell.0, r.cell.1],
         ),
         None => (
@@ -300,7 +378,8 @@ pub(crate) fn metrics_over(
                 Kind::Estimate,
                 "worst of the per-Δ missed-detection upper bounds on the Δ grid (a grid is not a bound over Δ)",
                 f64::NAN,
-            ),
+            )
+            .at_least(missed_lower),
             at_missed.delta.clone(),
         ),
     };
@@ -312,5 +391,6 @@ pub(crate) fn metrics_over(
         worst_missed_delta: Some(worst_missed_delta),
         worst_false_alarm_delta: Some(at_fa.delta.clone()),
         gridded_false_alarm: Some(gridded),
+        lower_points,
     })
 }

@@ -207,6 +207,159 @@ pub fn halfspace_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Resu
     Ok(MissBound { value: single_frame.min(halfspace), single_frame, halfspace, dominating_point: x_star })
 }
 
+/// The lower bound of the module doc ("the other side") on M(1), with the
+/// tilt that gave it, from which every M(k) is bounded below too.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MissLowerBound {
+    /// A lower bound on M(1) = P(n ∈ C).
+    pub value: f64,
+    /// a of the tilt: the shifted law is N(Σa, Σ), so its quadratic cost is aᵀΣa.
+    pub tilt: Vec<f64>,
+}
+
+/// Candidate tilts per family of the lower bound's search.
+const TILT_CANDIDATES: usize = 48;
+
+/// ln of the lower bound `exp(-aᵀΣa/2) Π_i P(|y_i| <= h_i)` for the tilt
+/// `a`, y ~ N(0, Σ), where h_i is the half-width of the largest interval
+/// about (Σa)_i inside [lo_i, hi_i]; every rounding moves it down
+/// (γ = 2(n0 + 2)ε bounds the relative error of each product sum).
+fn tilted_ln_bound(beta: &[f64], a: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+    let n0 = a.len();
+    let sd = beta[0].sqrt();
+    let gamma = 2.0 * (n0 as f64 + 2.0) * f64::EPSILON;
+    let mut q = 0.0;
+    let mut q_error = 0.0;
+    let mut ln_box = 0.0;
+    for i in 0..n0 {
+        let (mut t, mut size) = (0.0, 0.0);
+        for (j, aj) in a.iter().enumerate() {
+            let term = beta[i.abs_diff(j)] * aj;
+            t += term;
+            size += term.abs();
+        }
+        let err = gamma * size;
+        let h = (t - lo[i]).min(hi[i] - t) - err - f64::EPSILON * (lo[i].abs() + hi[i].abs() + t.abs());
+        if h.is_nan() || h <= 0.0 {
+            return f64::NEG_INFINITY;
+        }
+        q += a[i] * t;
+        q_error += a[i].abs() * err + gamma * (a[i] * t).abs();
+        ln_box += (prob_inside(h, 0.0, sd) * (1.0 - 1e-13)).ln();
+    }
+    -0.5 * (q + q_error) + ln_box
+}
+
+/// A rigorous lower bound on M(k) for every k of a threshold test on a
+/// stationary Gaussian residual (autocovariances `beta`, at least N0 lags)
+/// whose fault adds `means` in the N0 faulty frames.
+///
+/// # Derivation (docs/certify.md, "missed detection: the lower bound")
+/// For any tilt a, let t = Σa and C_t the largest box symmetric about t
+/// inside C (half-widths h_i).  Under Q = N(t, Σ) the likelihood ratio is
+/// w(n) = exp(-aᵀn + aᵀΣa/2), and C_t is symmetric about Q's mean, so
+/// E_Q[n | C_t] = t and by Jensen
+/// `P(C) >= P(C_t) = Q(C_t) E_Q[w | C_t] >= Q(C_t) exp(-aᵀΣa/2)`;
+/// Šidák's inequality gives `Q(C_t) >= Π_i P(|y_i| <= h_i)`.  The tilt is
+/// searched on the segment from the dominating point to the box's centre and
+/// on the dominating point pushed into the box; any tilt gives a bound, the
+/// search only decides how tight it is (within 0.7 of the truth for one frame
+/// five standard deviations out, tests/bounds.rs measures more).
+///
+/// # Errors
+/// Those of [`halfspace_miss_bound`].
+///
+/// # Examples
+/// ```
+/// // One frame whose fault mean is 7σ, H = 2σ: P(|n + 7| <= 2) = Φ(-5) - Φ(-9).
+/// let b = fdcert_certify::tilted_miss_lower_bound(&[1.0], &[7.0], 2.0).unwrap();
+/// let truth = fdcert_gauss::prob_inside(2.0, 7.0, 1.0);
+/// assert!(b.value <= truth && b.value > 0.7 * truth);
+/// ```
+///
+/// [ref: beyond]
+pub fn tilted_miss_lower_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<MissLowerBound, CertifyError> {
+    let upper = halfspace_miss_bound(beta, means, threshold)?;
+    let n0 = means.len();
+    let lo: Vec<f64> = means.iter().map(|m| -threshold - m).collect();
+    let hi: Vec<f64> = means.iter().map(|m| threshold - m).collect();
+    let x_star = &upper.dominating_point;
+    let centre: Vec<f64> = means.iter().map(|m| -m).collect();
+    let mut best = (tilted_ln_bound(beta, &vec![0.0; n0], &lo, &hi), vec![0.0; n0]);
+    if let Some(l) = cholesky(&toeplitz(beta, n0)) {
+        let sd = beta[0].sqrt();
+        let ratio = |k: usize, low: f64, high: f64| low * (high / low).powf(k as f64 / (TILT_CANDIDATES - 1) as f64);
+        let toward_centre = (0..TILT_CANDIDATES).map(|k| {
+            let s = ratio(k, 1e-6, 1.0);
+            (0..n0).map(|i| x_star[i] + s * (centre[i] - x_star[i])).collect::<Vec<f64>>()
+        });
+        let pushed_in = (0..TILT_CANDIDATES).map(|k| {
+            let push = ratio(k, 1e-4 * sd, threshold);
+            (0..n0).map(|i| x_star[i].max(lo[i] + push).min(hi[i] - push)).collect::<Vec<f64>>()
+        });
+        for t in toward_centre.chain(pushed_in) {
+            let a = cholesky_solve(&l, &t);
+            let ln = tilted_ln_bound(beta, &a, &lo, &hi);
+            if ln > best.0 {
+                best = (ln, a);
+            }
+        }
+    }
+    let value = if best.0 == f64::NEG_INFINITY { 0.0 } else { best.0.exp() * (1.0 - 1e-12) };
+    Ok(MissLowerBound { value: value.min(upper.value), tilt: best.1 })
+}
+
+impl MissLowerBound {
+    /// Lower bounds on M(k), k = 1..=`frames`: the tilt extended to the k − 1
+    /// fault-free frames before the failure by zeros of a (its quadratic cost
+    /// stays aᵀΣa; the frame j before the window gets the mean
+    /// m_j = Σ_l β_(j+l) a_l), and Šidák's product over them:
+    /// `M(k) >= M_low(1) Π_{j<k} P(|y| <= H − |m_j|)`.  Lags past `beta` enter
+    /// through `tail` (a bound on |β_d|/β_0 beyond them); without it the bound
+    /// is 0 where they are needed.
+    ///
+    /// [ref: beyond]
+    pub fn table(&self, beta: &[f64], tail: Option<f64>, threshold: f64, frames: u64) -> Vec<f64> {
+        let n0 = self.tilt.len();
+        let sd = beta[0].sqrt();
+        let gamma = 2.0 * (n0 as f64 + 2.0) * f64::EPSILON;
+        let a_abs: f64 = self.tilt.iter().map(|a| a.abs()).sum();
+        let factor = |mean_bound: f64| {
+            let h = threshold - mean_bound;
+            if h > 0.0 { prob_inside(h, 0.0, sd) * (1.0 - 1e-13) } else { 0.0 }
+        };
+        let tail_factor = tail.map_or(0.0, |t| factor(t * beta[0] * a_abs * (1.0 + gamma)));
+        let last_lag = beta.len() - 1;
+        let mut table = Vec::with_capacity(frames as usize);
+        let mut m = self.value;
+        for j in 1..=frames {
+            table.push(m);
+            if j == frames {
+                break;
+            }
+            let j = j as usize;
+            let f = if j > last_lag {
+                tail_factor
+            } else {
+                let (mut mean, mut size, mut beyond) = (0.0, 0.0, 0.0);
+                for (l, a) in self.tilt.iter().enumerate() {
+                    match beta.get(j + l) {
+                        Some(b) => {
+                            mean += b * a;
+                            size += (b * a).abs();
+                        }
+                        None => beyond += a.abs(),
+                    }
+                }
+                let past = if beyond > 0.0 { tail.map_or(f64::INFINITY, |t| t * beta[0] * beyond) } else { 0.0 };
+                factor(mean.abs() + gamma * size + past)
+            };
+            m *= f;
+        }
+        table
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

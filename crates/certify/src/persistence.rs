@@ -29,7 +29,7 @@
 //! M(k) <= 1 − L_W with Hunter's lower bound L_W ([`all_outside_bounds`]).
 
 use crate::error::CertifyError;
-use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, false_alarm_at};
+use crate::metrics::{FdiMetrics, Kind, LowerPoint, Metric, Missed, PointData, false_alarm_at, lower_point, metric};
 use crate::residual::ResidualClass;
 use fdcert_gauss::{CompensatedSum, all_outside_bounds, box_escape, prob_both_outside, prob_inside, prob_outside};
 
@@ -41,11 +41,18 @@ const BOUND_ACCURACY: f64 = 1e-10;
 
 /// Both metrics of the m-consecutive rule for one residual (no uncertainty).
 pub(crate) fn persistence_metrics(p: &PointData, threshold: f64, n: u64, m: usize) -> Result<FdiMetrics, CertifyError> {
-    let (false_alarm, missed_detection, missed) = match p.class {
-        ResidualClass::Independent => independent(p, threshold, n, m),
+    let (false_alarm, missed_detection, missed, low) = match p.class {
+        ResidualClass::Independent => {
+            let (f, md, missed) = independent(p, threshold, n, m);
+            (f, md, missed, None)
+        }
         ResidualClass::FirstOrder | ResidualClass::General => correlated(p, threshold, n, m)?,
     };
-    Ok(FdiMetrics::of_one_residual(false_alarm, missed_detection, missed))
+    let metrics = FdiMetrics::of_one_residual(false_alarm, missed_detection, missed);
+    Ok(match low {
+        Some(low) => metrics.with_lower_point(low),
+        None => metrics,
+    })
 }
 
 /// The quiet probability of a frame with exceedance probability `p`:
@@ -85,24 +92,24 @@ fn independent(p: &PointData, threshold: f64, n: u64, m: usize) -> (Metric, Metr
         + n as f64 * (1e-13 * p_f / q_f + 3.0 * u)
         + p.means.len() as f64 * (1e-13 + 2.0 * u)
         + (m as f64 + 1.0) * u;
-    let false_alarm = Metric {
-        value: alarms.value().min(1.0),
-        kind: Kind::Exact,
-        method: format!("independent frames, {m} exceedances in a row: the run length's Markov chain over N frames"),
+    let false_alarm = metric(
+        alarms.value().min(1.0),
+        Kind::Exact,
+        &format!("independent frames, {m} exceedances in a row: the run length's Markov chain over N frames"),
         rel_error,
-    };
-    let missed_detection = Metric {
-        value: table[0],
-        kind: Kind::Exact,
-        method: format!(
-            "independent frames, {m} exceedances in a row: the run length's chain through the N0 faulty frames"
-        ),
+    );
+    let missed_detection = metric(
+        table[0],
+        Kind::Exact,
+        &format!("independent frames, {m} exceedances in a row: the run length's chain through the N0 faulty frames"),
         rel_error,
-    };
+    );
     (false_alarm, missed_detection, Missed::Table(table))
 }
 
-fn correlated(p: &PointData, threshold: f64, n: u64, m: usize) -> Result<(Metric, Metric, Missed), CertifyError> {
+type Correlated = (Metric, Metric, Missed, Option<LowerPoint>);
+
+fn correlated(p: &PointData, threshold: f64, n: u64, m: usize) -> Result<Correlated, CertifyError> {
     let sd = p.beta[0].sqrt();
     let rho = (p.beta[1] / p.beta[0]).clamp(-1.0, 1.0);
     let frame = [threshold, 0.0, sd];
@@ -121,19 +128,25 @@ fn correlated(p: &PointData, threshold: f64, n: u64, m: usize) -> Result<(Metric
     ];
     let (value, method) =
         candidates.into_iter().fold((f64::INFINITY, String::new()), |b, c| if c.0 < b.0 { c } else { b });
-    let false_alarm = if (n as usize) < m {
-        Metric { value: 0.0, kind: Kind::Exact, method: "fewer than m frames: no run".into(), rel_error: 0.0 }
-    } else {
-        Metric {
-            value: value.min(1.0),
-            kind: Kind::UpperBound,
-            method: format!("{m} exceedances in a row, correlated frames: {method}"),
-            rel_error: BOUND_ACCURACY,
-        }
-    };
     let sds = vec![sd; m];
     let eps = vec![threshold; m];
     let rhos = vec![rho; m.saturating_sub(1)];
+    // No alarm of the threshold test is none of the rule's, so the test's lower bounds on the
+    // missed detection hold for the rule; an alarm is certain once frames 1..m all exceed H.
+    let mut low = lower_point(p, threshold, n)?;
+    let false_alarm = if (n as usize) < m {
+        low.false_alarm = 0.0;
+        metric(0.0, Kind::Exact, "fewer than m frames: no run", 0.0)
+    } else {
+        low.false_alarm = all_outside_bounds(&vec![0.0; m], &sds, &eps, &rhos).0.max(0.0);
+        metric(
+            value.min(1.0),
+            Kind::UpperBound,
+            &format!("{m} exceedances in a row, correlated frames: {method}"),
+            BOUND_ACCURACY,
+        )
+        .at_least(low.false_alarm)
+    };
     let miss = p
         .means
         .windows(m)
@@ -143,14 +156,15 @@ fn correlated(p: &PointData, threshold: f64, n: u64, m: usize) -> Result<(Metric
             union.min(1.0 - lower)
         })
         .fold(1.0f64, f64::min);
-    let missed_detection = Metric {
-        value: miss,
-        kind: Kind::UpperBound,
-        method: format!(
+    let missed_detection = metric(
+        miss,
+        Kind::UpperBound,
+        &format!(
             "{m} exceedances in a row, correlated frames: the best window of the N0 faulty frames, \
              min(Σ P(|r_i| <= H), 1 − Hunter's lower bound)"
         ),
-        rel_error: BOUND_ACCURACY,
-    };
-    Ok((false_alarm, missed_detection, Missed::Constant(miss)))
+        BOUND_ACCURACY,
+    )
+    .at_least(low.missed[0]);
+    Ok((false_alarm, missed_detection, Missed::Constant(miss), Some(low)))
 }

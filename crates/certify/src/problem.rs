@@ -21,8 +21,8 @@ use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
 use fdcert_reliability::{
-    FailureTime, Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, RegroupedTerms, closed_form, latent_interval,
-    minimize_threshold, regrouped,
+    FailureTime, FdiPerformance, Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, RegroupedTerms, closed_form,
+    latent_interval, minimize_threshold, regrouped,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -180,6 +180,9 @@ pub struct Problem {
     persistence: Option<usize>,
 }
 
+/// A lower P_S,N is lowered by this factor for the rounding of eq. (16)'s sums
+/// (each term a product of probabilities accurate to 1e-13, summed over N frames compensated).
+const LOWER_ROUNDING: f64 = 1.0 - 1e-12;
 /// The flat interval is where P_S,N is within this factor of its minimum.
 const FLAT_FACTOR: f64 = 1.01;
 /// Grid step of the threshold search, in nominal residual standard deviations.
@@ -253,7 +256,13 @@ impl Problem {
             duplex,
             options,
             frames,
-            nominal: PointData { delta: vec![], class: ResidualClass::General, beta: vec![], means: vec![] },
+            nominal: PointData {
+                delta: vec![],
+                class: ResidualClass::General,
+                beta: vec![],
+                tail: None,
+                means: vec![],
+            },
             grid: Vec::new(),
             robust: None,
             persistence: None,
@@ -288,7 +297,7 @@ impl Problem {
     fn point(&self, delta: &[f64]) -> Result<PointData, CertifyError> {
         let r = self.model.at(delta)?;
         let n0 = self.timing.n0 as usize;
-        let beta = r.autocovariances(n0.max(3))?;
+        let (beta, tail) = r.autocovariances_with_tail(n0.max(3), self.frames)?;
         if beta[0].is_nan() || beta[0] <= 0.0 {
             return Err(CertifyError::InvalidParameter {
                 name: "residual noise variance",
@@ -296,7 +305,7 @@ impl Problem {
                 expected: "positive (the noise inputs must reach the residual)",
             });
         }
-        Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, means: r.fault_means(&self.fault, n0) })
+        Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, tail, means: r.fault_means(&self.fault, n0) })
     }
 
     /// The decision becomes the m-consecutive persistence rule: the alarm
@@ -452,11 +461,22 @@ impl Problem {
         // Eq. (A2) with T_i = min(A_i, C): P_S,N = P[C <= N] + P[C > N] × (eq. (16) for A_1, A_2).
         let common_cause_hat = self.common_cause_hat();
         let survive = 1.0 - common_cause_hat;
-        let terms = RegroupedTerms {
+        let with_common_cause = |terms: RegroupedTerms| RegroupedTerms {
             both_fail: common_cause_hat + survive * terms.both_fail,
             false_alarm_backup_fails: survive * terms.false_alarm_backup_fails,
             missed_backup_healthy: survive * terms.missed_backup_healthy,
         };
+        let terms = with_common_cause(terms);
+        // Eq. (16) at the lower metrics of one residual bounds P_S,N below (it is non-decreasing in each).
+        let lower_performances = metrics
+            .lower_points
+            .iter()
+            .map(|l| FdiPerformance::tabulated(l.false_alarm, l.missed.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut p_lower = 0.0f64;
+        for performance in &lower_performances {
+            p_lower = p_lower.max(with_common_cause(regrouped(&primary, &backup, performance)?).p_system());
+        }
         let kind = metrics.false_alarm.kind.weakest(metrics.missed_detection.kind);
         // An estimate has no error band; otherwise the worse of the two, and the sum's rounding.
         let rel_error = if kind == Kind::Estimate {
@@ -465,19 +485,33 @@ impl Problem {
             metrics.false_alarm.rel_error.max(metrics.missed_detection.rel_error) + 1e-13
         };
         let method = "Hu & Seiler 2015 eq. (16) with the FDI metrics above (non-decreasing in each)";
-        let p_system = Metric { value: terms.p_system(), kind, method: method.into(), rel_error };
+        let value = terms.p_system();
+        let exact = lower_performances.is_empty() && kind == Kind::Exact;
+        let lower = if exact { value * (1.0 - rel_error) } else { p_lower * LOWER_ROUNDING };
+        let p_system = Metric { value, kind, method: method.into(), rel_error, lower: lower.min(value) };
         let interval = match self.duplex.inspection_interval_flights {
             Some(flights) => {
                 let performance = metrics.performance(self.timing.n0, n)?;
                 let flight =
                     Flight::from_window(&primary, &backup, &performance)?.with_common_cause(common_cause_hat)?;
-                Some((latent_interval(&flight, flights)?, flight))
+                // The interval's chain is non-decreasing in both metrics too: at the lower metrics it bounds below.
+                let mut average_lower = 0.0f64;
+                for performance in &lower_performances {
+                    let low =
+                        Flight::from_window(&primary, &backup, performance)?.with_common_cause(common_cause_hat)?;
+                    average_lower = average_lower.max(latent_interval(&low, flights)?.average_per_flight);
+                }
+                Some((latent_interval(&flight, flights)?, flight, average_lower))
             }
             None => None,
         };
         let p_per_hour = match &interval {
-            None => Metric { value: p_system.value / self.timing.hours, ..p_system.clone() },
-            Some((terms, flight)) => {
+            None => Metric {
+                value: p_system.value / self.timing.hours,
+                lower: p_system.lower / self.timing.hours,
+                ..p_system.clone()
+            },
+            Some((terms, flight, average_lower)) => {
                 let e = terms.expected_failures;
                 // The chain is non-decreasing in both metrics: at the metrics raised by their error it
                 // bounds the chain at any metrics within that error; add its own rounding.
@@ -490,8 +524,12 @@ impl Problem {
                     let raise = if e > 0.0 { (raised.expected_failures - e) / e } else { 0.0 };
                     raise + chain_rounding + 1e-13
                 };
+                let value = terms.average_per_flight / self.timing.hours;
+                let lower =
+                    if exact { value * (1.0 - rel_error) } else { average_lower / self.timing.hours * LOWER_ROUNDING };
                 Metric {
-                    value: terms.average_per_flight / self.timing.hours,
+                    value,
+                    lower: lower.min(value),
                     kind,
                     method: format!(
                         "average over an inspection interval of {} flights (latent backup failures carried from \
@@ -511,7 +549,7 @@ impl Problem {
             terms,
             p_system,
             p_per_hour,
-            interval: interval.map(|(terms, _)| terms),
+            interval: interval.map(|(terms, _, _)| terms),
             q_hat: (q1_hat, q2_hat),
             common_cause_hat,
             verdict,

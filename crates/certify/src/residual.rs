@@ -167,6 +167,55 @@ impl Residual {
         Ok(autocovariances(&self.noise_system(), max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
     }
 
+    /// β_0 … β_L (L >= `min_lags`) and a bound on every later correlation,
+    /// `sup_{d > L} |β_d|/β_0`: the lags are extended (to at most
+    /// [`MAX_TAIL_LAGS`] and 2e7 / n² of them) until the bound is at most
+    /// [`TAIL_TARGET`] or L reaches `frames + min_lags` (no metric of a window
+    /// of `frames` frames needs more).  The bound is
+    /// `‖C‖_F M ‖A^L g‖_2 / β_0` (β_d = C A^(d-1) g, g = A X Cᵀ + B Dᵀ), with
+    /// `M = max(1, max_{r<J} ‖A^r‖_F) >= sup_k ‖A^k‖_2`, J the first power with
+    /// ‖A^J‖_F <= 1/2; `None` where that needs more than 4096 powers or 64
+    /// states, or X cannot be formed.
+    ///
+    /// # Errors
+    /// Those of [`Residual::autocovariances`].
+    ///
+    /// [ref: beyond]
+    pub fn autocovariances_with_tail(
+        &self,
+        min_lags: usize,
+        frames: u64,
+    ) -> Result<(Vec<f64>, Option<f64>), CertifyError> {
+        let mut beta = self.autocovariances(min_lags)?;
+        let sys = self.noise_system();
+        let n = sys.n_states();
+        let power_bound = match power_norm_bound(sys.a()) {
+            Some(m) if n <= 64 => m,
+            _ => return Ok((beta, None)),
+        };
+        let Ok(x) = fdcert_linsys::dlyap(sys.a(), (sys.b() * sys.b().transpose()).as_ref()) else {
+            return Ok((beta, None));
+        };
+        let (a, c) = (sys.a(), sys.c());
+        let g = a * &x * c.transpose() + sys.b() * sys.d().transpose();
+        let c_norm = c.norm_l2();
+        // v = A^(d-1) g for the next lag d.
+        let mut v: Vec<f64> = (0..n).map(|i| g[(i, 0)]).collect();
+        for _ in 1..beta.len() {
+            v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
+        }
+        let most = MAX_TAIL_LAGS.min(2e7 as usize / (n * n).max(1)).max(min_lags);
+        let beta0 = beta[0];
+        let tail = |v: &[f64]| c_norm * power_bound * v.iter().map(|x| x * x).sum::<f64>().sqrt() / beta0 * TAIL_MARGIN;
+        let needed = frames.saturating_add(min_lags as u64);
+        while tail(&v) > TAIL_TARGET && (beta.len() as u64) < needed && beta.len() <= most {
+            beta.push((0..n).map(|j| c[(0, j)] * v[j]).sum());
+            v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
+        }
+        let bound = tail(&v);
+        Ok((beta, (bound < 1.0).then_some(bound)))
+    }
+
     /// The residual's mean in the `frames` frames from the failure on: the
     /// response of r to the fault channel from the zero state (superposition
     /// on the stationary noise part).
@@ -188,6 +237,30 @@ impl Residual {
         }
         out
     }
+}
+
+/// The correlation bound at which [`Residual::autocovariances_with_tail`] stops adding lags.
+pub const TAIL_TARGET: f64 = 1e-4;
+/// The most lags [`Residual::autocovariances_with_tail`] adds.
+pub const MAX_TAIL_LAGS: usize = 100_000;
+/// The tail bound is raised by this factor for the rounding of the norms it is formed from.
+const TAIL_MARGIN: f64 = 1.0 + 1e-6;
+
+/// `max(1, max_{1<=r<J} ‖A^r‖_F)`, J the first power with ‖A^J‖_F <= 1/2: a
+/// bound on every ‖A^k‖_2 (k = qJ + r gives ‖A^k‖ <= ‖A^J‖^q ‖A^r‖); `None`
+/// if no power up to 4096 is that small.
+fn power_norm_bound(a: MatRef<'_, f64>) -> Option<f64> {
+    let mut power = a.to_owned();
+    let mut bound = 1.0f64;
+    for _ in 0..4096 {
+        let norm = power.norm_l2();
+        if norm <= 0.5 {
+            return Some(bound);
+        }
+        bound = bound.max(norm);
+        power = a * &power;
+    }
+    None
 }
 
 /// The longest window of [`ResidualModel::with_window_mean`], frames.

@@ -70,6 +70,11 @@ fn bounds_of_a_general_residual_lie_above_the_intervals() {
         assert!(c.metrics.false_alarm.value >= v.false_alarm.ci_low);
         assert!(c.metrics.missed_detection.value >= v.missed_detection.ci_low);
         assert!(c.p_system.value >= v.p_system.ci_low);
+        // The other side: every lower end at or below the interval's upper end.
+        assert!(c.metrics.false_alarm.bracket().lower() <= v.false_alarm.ci_high);
+        assert!(c.metrics.missed_detection.bracket().lower() <= v.missed_detection.ci_high);
+        assert!(c.p_system.bracket().lower() <= v.p_system.ci_high);
+        assert!(c.p_system.bracket().lower() > 0.0);
     }
 }
 

@@ -38,6 +38,25 @@ impl Bracket {
         Bracket { lower: (value - slack).clamp(0.0, 1.0), upper: (value + slack).clamp(0.0, 1.0) }
     }
 
+    /// The bracket `[lower, upper]` of two bounds on a probability, each cut
+    /// to [0, 1]; a NaN end says nothing on its side (0 below, 1 above), and
+    /// a lower end above the upper one (rounding of two independent bounds)
+    /// is lowered to it.
+    ///
+    /// [ref: support]
+    pub fn new(lower: f64, upper: f64) -> Bracket {
+        let upper = if upper.is_nan() { 1.0 } else { upper.clamp(0.0, 1.0) };
+        let lower = if lower.is_nan() { 0.0 } else { lower.clamp(0.0, 1.0).min(upper) };
+        Bracket { lower, upper }
+    }
+
+    /// Whether the bracket says nothing: `[0, 1]`, "not judged".
+    ///
+    /// [ref: support]
+    pub fn is_uninformative(self) -> bool {
+        self.lower <= 0.0 && self.upper >= 1.0
+    }
+
     /// The bracket cut to `[0, total]`: a joint probability P(A, H) can be
     /// at most P(H) = `total`.
     ///

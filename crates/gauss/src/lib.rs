@@ -12,6 +12,7 @@
 //! | runs of exceedances of correlated frames (persistence rules) | [`prob_both_outside`], [`all_outside_bounds`], [`any_outside_upper_bound`] | 000 Sec. V |
 //! | three consecutive frames | [`box3_escape`] | 001 Sec. IV-B, ref. \[9\] |
 //! | N-frame false-alarm bounds | [`sidak_bound`], [`extended_sidak_bound`], [`third_order_sidak_bound`] | 001 eqs. (19)-(20) |
+//! | a lower bound on the N-frame false alarm (first exceedances, Dawson–Sankoff) | [`union_lower_bound`] | beyond the papers (the other side of 001 eq. (20)) |
 //! | exact N-frame false alarm of an AR(1) residual | [`ar1_false_alarm`] | 001 (the truth the bounds bound) |
 //! | exact missed detection of an AR(1) residual after each failure frame | [`ar1_detection`] | 002 Sec. 2.2, 4.2 (first-order method) |
 //! | a probability as the interval that holds it | [`Bracket`] | beyond the papers |
@@ -51,6 +52,7 @@ mod runs;
 mod sidak;
 mod sum;
 mod trivariate;
+mod union;
 
 pub use ar1::{Ar1Detection, ar1_detection, ar1_false_alarm};
 pub use bivariate::{box_escape, box_stay, bvn_upper};
@@ -63,3 +65,4 @@ pub use runs::{all_outside_bounds, any_outside_upper_bound, prob_both_outside};
 pub use sidak::{extended_sidak_bound, sidak_bound, third_order_sidak_bound};
 pub use sum::{CompensatedSum, compensated_sum};
 pub use trivariate::box3_escape;
+pub use union::union_lower_bound;

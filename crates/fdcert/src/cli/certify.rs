@@ -222,6 +222,12 @@ pub(super) fn with_band(m: &Metric) -> String {
     }
 }
 
+/// The bracket that holds a number, `[lower, upper]`.
+pub(super) fn bracket_text(m: &Metric) -> String {
+    let b = m.bracket();
+    format!("[{:.4e}, {:.4e}]", b.lower(), b.upper())
+}
+
 /// What `false_alarm.gridded_worst` (and worst-case's `third_order_worst`) is: the largest
 /// per-Δ bound over the grid points, which bounds the false alarm at every grid point and at no Δ between them.
 pub(super) const GRIDDED_KIND: &str = "upper bound at the grid points";
@@ -234,7 +240,9 @@ fn finite_entries(entries: &[(&str, f64)]) -> Value {
 }
 
 fn metric_json(m: &Metric) -> Value {
-    let mut v = finite_entries(&[("value", m.value), ("rel_error", m.rel_error)]);
+    let b = m.bracket();
+    let mut v =
+        finite_entries(&[("value", m.value), ("rel_error", m.rel_error), ("lower", b.lower()), ("upper", b.upper())]);
     v["kind"] = json!(m.kind.name());
     v["method"] = json!(m.method);
     v
@@ -328,6 +336,8 @@ pub(super) fn document(o: &Outcome) -> Value {
         "false_alarm": metric_json(&m.false_alarm),
         "missed_detection": {
             "max": m.missed_detection.value,
+            "lower": m.missed_detection.bracket().lower(),
+            "upper": m.missed_detection.bracket().upper(),
             "kind": m.missed_detection.kind.name(),
             "method": m.missed_detection.method,
             "at_failure_frame": 1,
@@ -338,8 +348,12 @@ pub(super) fn document(o: &Outcome) -> Value {
             "missed_backup_healthy": at.terms.missed_backup_healthy,
         },
         "p_system": at.p_system.value,
+        "p_system_lower": at.p_system.bracket().lower(),
+        "p_system_upper": at.p_system.bracket().upper(),
         "p_system_kind": at.p_system.kind.name(),
         "p_per_hour": at.p_per_hour.value,
+        "p_per_hour_lower": at.p_per_hour.bracket().lower(),
+        "p_per_hour_upper": at.p_per_hour.bracket().upper(),
         "meets_requirement": at.verdict.is_some_and(|v| v.meets()),
         "optimized": o.design.is_some(),
     });
@@ -512,9 +526,17 @@ pub(super) fn table(o: &Outcome) -> String {
         fixed(peak / sd, 3)
     );
     let row = |s: &mut String, name: &str, m: &Metric| {
-        let _ = writeln!(s, "  {:<44} {:<30} {:<12} {}", name, with_band(m), m.kind.name(), m.method);
+        let _ = writeln!(
+            s,
+            "  {:<44} {:<30} {:<26} {:<12} {}",
+            name,
+            with_band(m),
+            bracket_text(m),
+            m.kind.name(),
+            m.method
+        );
     };
-    let _ = writeln!(s, "  {:<44} {:<30} {:<12} method", "quantity", "value", "kind");
+    let _ = writeln!(s, "  {:<44} {:<30} {:<26} {:<12} method", "quantity", "value", "bracket [lower, upper]", "kind");
     row(&mut s, "N-step false alarm P[T_S <= N | T1 = N+1]", &m.false_alarm);
     row(&mut s, "missed detection max_k P[T_S >= k+N0 | T1 = k]", &m.missed_detection);
     if let (Some(g), Some(d)) = (m.gridded_false_alarm, &m.worst_false_alarm_delta) {
@@ -576,6 +598,8 @@ pub(super) fn interval_json(t: &IntervalTerms, per_hour: &Metric) -> serde_json:
         "expected_failures": t.expected_failures,
         "average_per_flight": t.average_per_flight,
         "average_per_flight_hour": per_hour.value,
+        "average_per_flight_hour_lower": per_hour.bracket().lower(),
+        "average_per_flight_hour_upper": per_hour.bracket().upper(),
         "kind": per_hour.kind.name(),
         "first_flight": t.first_flight,
         "last_flight": t.last_flight,
@@ -604,9 +628,10 @@ pub(super) fn interval_rows(s: &mut String, t: &IntervalTerms, per_hour: &Metric
     }
     let _ = writeln!(
         s,
-        "  {:<44} {:<30} {:<12} {}",
+        "  {:<44} {:<30} {:<26} {:<12} {}",
         "average per flight hour",
         with_band(per_hour),
+        bracket_text(per_hour),
         per_hour.kind.name(),
         per_hour.method
     );
