@@ -36,7 +36,7 @@ pub mod worst_case;
 
 pub use error::CertifyError;
 pub use metrics::{FdiMetrics, Kind, LowerPoint, Metric, Missed};
-pub use miss_bound::{MissBound, MissLowerBound, halfspace_miss_bound, tilted_miss_lower_bound};
+pub use miss_bound::{MissBound, MissLowerBound, halfspace_miss_bound, minimax_miss_bound, tilted_miss_lower_bound};
 pub use open_psa::open_psa;
 pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};

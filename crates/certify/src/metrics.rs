@@ -18,7 +18,7 @@
 //! bounds at one Δ of the grid (the worst case is at least the value there).
 
 use crate::error::CertifyError;
-use crate::miss_bound::{MissBound, halfspace_miss_bound, tilted_miss_lower_bound};
+use crate::miss_bound::{MissBound, halfspace_miss_bound, minimax_miss_bound, tilted_miss_lower_bound};
 use crate::residual::ResidualClass;
 use crate::robust_miss::RobustMissBound;
 use crate::worst_case::{EnvelopeBound, Test};
@@ -290,14 +290,17 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
         ResidualClass::General => {
             let false_alarm = false_alarm_at(p, threshold, n)?;
             let b = halfspace_miss_bound(&p.beta, &p.means, threshold)?;
-            let method = if b.halfspace < b.single_frame {
-                "half-space bound Φ̄(c(v)/√(vᵀΣv)) at the dominating point of the N0 faulty frames"
+            let minimax = minimax_miss_bound(&p.beta, &p.means, threshold)?.unwrap_or(1.0);
+            let (value, method) = if minimax < b.value {
+                (minimax, "Botev's minimax exponential tilting: its saddle-point value bounds the N0 frames' box")
+            } else if b.halfspace < b.single_frame {
+                (b.value, "half-space bound Φ̄(c(v)/√(vᵀΣv)) at the dominating point of the N0 faulty frames")
             } else {
-                "single-frame bound min_i P(|r_i| <= H)"
+                (b.value, "single-frame bound min_i P(|r_i| <= H)")
             };
             let low = lower_point(p, threshold, n)?;
-            let missed_detection = metric(b.value, Kind::UpperBound, method, BOUND_ACCURACY).at_least(low.missed[0]);
-            Ok(with(false_alarm, missed_detection, Missed::Constant(b.value)).with_lower_point(low))
+            let missed_detection = metric(value, Kind::UpperBound, method, BOUND_ACCURACY).at_least(low.missed[0]);
+            Ok(with(false_alarm, missed_detection, Missed::Constant(value)).with_lower_point(low))
         }
     }
 }

@@ -207,6 +207,303 @@ pub fn halfspace_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Resu
     Ok(MissBound { value: single_frame.min(halfspace), single_frame, halfspace, dominating_point: x_star })
 }
 
+/// Newton iterations (each with a backtracking line search) for the minimax saddle point.
+const MINIMAX_ITERATIONS: usize = 60;
+
+/// The standard normal truncated to [a, b]: its mass Z = Φ(b) − Φ(a), ln Z,
+/// mean w and variance s; `None` where the mass underflows.
+fn truncated(a: f64, b: f64) -> Option<(f64, f64, f64)> {
+    let mass = prob_inside(0.5 * (b - a), -0.5 * (a + b), 1.0);
+    if !(mass > 0.0) {
+        return None;
+    }
+    let ln_mass = mass.ln();
+    let ln_sqrt_2pi = 0.5 * std::f64::consts::TAU.ln();
+    let ratio = |x: f64| (-0.5 * x * x - ln_sqrt_2pi - ln_mass).exp();
+    let (ra, rb) = (ratio(a), ratio(b));
+    let w = ra - rb;
+    // x φ(x)/Z is 0 at an infinite end.
+    let moment = |x: f64, r: f64| if r == 0.0 { 0.0 } else { x * r };
+    let s = (1.0 + moment(a, ra) - moment(b, rb) - w * w).clamp(1e-300, 1.0);
+    Some((ln_mass, w, s))
+}
+
+/// The μ whose N(μ, 1) truncated to [lo, hi] has mean `target` (the mean
+/// rises with μ at the rate of the truncated variance, from lo to hi):
+/// Newton steps kept inside a bisection bracket.  `None` unless lo < target < hi.
+fn tilt_for_mean(lo: f64, hi: f64, target: f64) -> Option<f64> {
+    if !(lo < target && target < hi) {
+        return None;
+    }
+    let mean = |mu: f64| truncated(lo - mu, hi - mu).map(|(_, w, s)| (mu + w, s));
+    let (mut below, mut above) = (f64::NEG_INFINITY, f64::INFINITY);
+    let mut mu = target;
+    for _ in 0..200 {
+        let (m, s) = mean(mu)?;
+        let miss = m - target;
+        if miss.abs() <= 1e-15 * (1.0 + target.abs()) {
+            return Some(mu);
+        }
+        if miss > 0.0 {
+            above = mu
+        } else {
+            below = mu
+        }
+        let newton = mu - miss / s;
+        mu = if newton > below && newton < above {
+            newton
+        } else if below.is_finite() && above.is_finite() {
+            0.5 * (below + above)
+        } else if below.is_finite() {
+            below + (1.0 + (below - target).abs())
+        } else {
+            above - (1.0 + (above - target).abs())
+        };
+    }
+    Some(mu)
+}
+
+/// The whitened box of the minimax tilting: L̃ = L/diag(L) below the
+/// diagonal and the bounds scaled by diag(L).
+struct Whitened {
+    lt: Vec<Vec<f64>>,
+    ls: Vec<f64>,
+    us: Vec<f64>,
+}
+
+/// ψ(z; μ*(z)) of Botev's tilting with each μ_k (k < d−1) at the minimum of its
+/// convex term and μ_(d−1) = 0, with the pieces the gradient and Hessian need.
+struct Saddle {
+    mu: Vec<f64>,
+    psi: f64,
+    /// Σ |terms of ψ|, the size its rounding is relative to.
+    psi_size: f64,
+    w: Vec<f64>,
+    s: Vec<f64>,
+}
+
+impl Whitened {
+    fn saddle(&self, z: &[f64]) -> Option<Saddle> {
+        let d = self.ls.len();
+        let (mut mu, mut w, mut s) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        let (mut psi, mut psi_size) = (0.0, 0.0);
+        for k in 0..d {
+            let shift: f64 = (0..k).map(|j| self.lt[k][j] * z[j]).sum();
+            let (lo, hi) = (self.ls[k] - shift, self.us[k] - shift);
+            if k + 1 < d {
+                mu[k] = tilt_for_mean(lo, hi, z[k])?;
+            }
+            let (ln_mass, wk, sk) = truncated(lo - mu[k], hi - mu[k])?;
+            (w[k], s[k]) = (wk, sk);
+            let terms = [0.5 * mu[k] * mu[k], -z[k] * mu[k], ln_mass];
+            psi += terms.iter().sum::<f64>();
+            psi_size += terms.iter().map(|t| t.abs()).sum::<f64>();
+        }
+        Some(Saddle { mu, psi, psi_size, w, s })
+    }
+
+    /// ∇_z ψ at (z, μ) in all d coordinates: −μ_j + Σ_{k>j} L̃_kj w_k.
+    fn gradient(&self, p: &Saddle) -> Vec<f64> {
+        let d = self.ls.len();
+        (0..d).map(|j| -p.mu[j] + (j + 1..d).map(|k| self.lt[k][j] * p.w[k]).sum::<f64>()).collect()
+    }
+
+    /// The Hessian of z ↦ ψ(z; μ*(z)) in z_0 … z_(d−2): ψ_zz − ψ_zμ ψ_μμ⁻¹ ψ_μz,
+    /// with ∂w_k/∂z_i = −L̃_ki (1 − s_k), ∂w_k/∂μ_k = −(1 − s_k), ψ_μμ = diag(s).
+    fn hessian(&self, p: &Saddle) -> Vec<Vec<f64>> {
+        let m = self.ls.len() - 1;
+        let lt = &self.lt;
+        let zz = |j: usize, i: usize| -(j.max(i) + 1..=m).map(|k| lt[k][j] * (1.0 - p.s[k]) * lt[k][i]).sum::<f64>();
+        let zmu = |j: usize, i: usize| {
+            if i == j {
+                -1.0
+            } else if i > j {
+                -lt[i][j] * (1.0 - p.s[i])
+            } else {
+                0.0
+            }
+        };
+        (0..m)
+            .map(|j| (0..m).map(|i| zz(j, i) - (0..m).map(|q| zmu(j, q) * zmu(i, q) / p.s[q]).sum::<f64>()).collect())
+            .collect()
+    }
+}
+
+/// Botev's minimax-tilting upper bound on P(n ∈ C), n ~ N(0, LLᵀ), C = [lo, hi].
+///
+/// # Derivation (docs/certify.md, "missed detection: the minimax bound")
+/// With n = Lz, z ~ N(0, I), Botev (2017) samples z_k from N(μ_k, 1)
+/// truncated to the interval that keeps frame k in the box given z_1 …
+/// z_(k-1), so that P(C) = E_g[exp ψ(Z; μ)] with ψ(z; μ) = Σ_k (μ_k²/2 −
+/// z_k μ_k + ln Z_k(z, μ_k)) and μ_d = 0.  For every μ, P(C) <= sup_{z∈P} exp
+/// ψ(z; μ) over the sampler's support P = {z : Lz ∈ C}; ψ is concave in z
+/// (ln(Φ(b) − Φ(a)) is jointly concave, its arguments affine in z), so for any
+/// ẑ, `sup_P ψ <= ψ(ẑ) + max_{y∈C} (L⁻ᵀg)ᵀy − gᵀẑ`, g = ∇_z ψ(ẑ; μ).  ψ is
+/// convex in μ (ψ_μμ = diag of the truncated variances), so its saddle point
+/// maximises the concave z ↦ min_μ ψ(z; μ), found by damped Newton steps from
+/// the box's centre; there g = 0 and the bound is Botev's minimax value.
+/// Where the iteration stops short it still holds, only looser.  Every term
+/// is raised by 1e-10 of its size for rounding.  `None` where a truncated
+/// mass underflows.
+fn minimax_tilting_bound(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Option<f64> {
+    let d = lo.len();
+    let box_ = Whitened {
+        lt: (0..d).map(|k| (0..k).map(|j| l[k][j] / l[k][k]).collect()).collect(),
+        ls: (0..d).map(|k| lo[k] / l[k][k]).collect(),
+        us: (0..d).map(|k| hi[k] / l[k][k]).collect(),
+    };
+    // Start at the box's centre, z = L⁻¹ (lo + hi)/2, strictly inside P.
+    let mut z = vec![0.0; d];
+    for k in 0..d {
+        z[k] = (0.5 * (lo[k] + hi[k]) - (0..k).map(|j| l[k][j] * z[j]).sum::<f64>()) / l[k][k];
+    }
+    let mut p = box_.saddle(&z)?;
+    let m = d - 1;
+    for _ in 0..MINIMAX_ITERATIONS {
+        let g = box_.gradient(&p);
+        if m == 0 || g[..m].iter().all(|x| x.abs() <= 1e-13) {
+            break;
+        }
+        let neg_h: Vec<Vec<f64>> =
+            box_.hessian(&p).into_iter().map(|row| row.into_iter().map(|x| -x).collect()).collect();
+        let Some(step) = solve_dense(neg_h, g[..m].to_vec()) else { break };
+        let mut scale = 1.0;
+        let mut moved = false;
+        for _ in 0..40 {
+            let trial: Vec<f64> = (0..d).map(|i| if i < m { z[i] + scale * step[i] } else { z[i] }).collect();
+            if let Some(q) = box_.saddle(&trial)
+                && q.psi > p.psi
+            {
+                (z, p, moved) = (trial, q, true);
+                break;
+            }
+            scale *= 0.5;
+        }
+        if !moved {
+            break;
+        }
+    }
+    let g = box_.gradient(&p);
+    let mut c = vec![0.0; d];
+    for i in (0..d).rev() {
+        c[i] = (g[i] - (i + 1..d).map(|k| l[k][i] * c[k]).sum::<f64>()) / l[i][i];
+    }
+    let linear: f64 =
+        (0..d).map(|i| (c[i] * lo[i]).max(c[i] * hi[i])).sum::<f64>() - (0..d).map(|j| g[j] * z[j]).sum::<f64>();
+    let linear_size: f64 = (0..d).map(|i| c[i].abs() * lo[i].abs().max(hi[i].abs()) + (g[i] * z[i]).abs()).sum();
+    let exponent = p.psi + linear + 1e-10 * (p.psi_size + linear_size);
+    exponent.is_finite().then(|| (exponent.exp() * (1.0 + 1e-12)).min(1.0))
+}
+
+/// Solves `a x = b` by Gaussian elimination with partial pivoting; `None` if singular.
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if !(a[pivot][col].abs() > 0.0) {
+            return None;
+        }
+        a.swap(col, pivot);
+        b.swap(col, pivot);
+        for row in col + 1..n {
+            let factor = a[row][col] / a[col][col];
+            for k in col..n {
+                a[row][k] -= factor * a[col][k];
+            }
+            b[row] -= factor * b[col];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for i in (0..n).rev() {
+        x[i] = (b[i] - (i + 1..n).map(|k| a[i][k] * x[k]).sum::<f64>()) / a[i][i];
+    }
+    Some(x)
+}
+
+/// The Genz–Bretz order of the frames for the tilting: at each step the frame
+/// whose conditional interval, given the truncated means of those before, is
+/// least probable (Botev's `cholperm`).  Any order gives a bound; this one
+/// usually gives the tightest.
+fn greedy_order(sigma: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<usize> {
+    let d = lo.len();
+    let mut order: Vec<usize> = (0..d).collect();
+    // Rows of the partial Cholesky factor, in the current order's positions.
+    let mut l = vec![vec![0.0; d]; d];
+    let mut y = vec![0.0; d];
+    for k in 0..d {
+        let mut pick = (k, f64::INFINITY, 0.0, 0.0, 0.0);
+        for i in k..d {
+            let oi = order[i];
+            let var = sigma[oi][oi] - (0..k).map(|j| l[i][j] * l[i][j]).sum::<f64>();
+            if !(var > 0.0) {
+                continue;
+            }
+            let sd = var.sqrt();
+            let shift: f64 = (0..k).map(|j| l[i][j] * y[j]).sum();
+            let (a, b) = ((lo[oi] - shift) / sd, (hi[oi] - shift) / sd);
+            let mass = prob_inside(0.5 * (b - a), -0.5 * (a + b), 1.0);
+            if mass < pick.1 {
+                pick = (i, mass, sd, a, b);
+            }
+        }
+        let (i, _, sd, a, b) = pick;
+        if sd == 0.0 {
+            break;
+        }
+        order.swap(k, i);
+        l.swap(k, i);
+        l[k][k] = sd;
+        let ok = order[k];
+        for r in k + 1..d {
+            let or = order[r];
+            l[r][k] = (sigma[or][ok] - (0..k).map(|j| l[r][j] * l[k][j]).sum::<f64>()) / sd;
+        }
+        y[k] = truncated(a, b).map_or(0.5 * (a + b), |(_, w, _)| w);
+    }
+    order
+}
+
+/// Botev's minimax-tilting upper bound on M(k), every k, for the threshold
+/// test of [`halfspace_miss_bound`]: the minimax value of the exponential
+/// tilting that makes the validation's sampler efficient is also a
+/// deterministic bound on the box probability (see the derivation at the
+/// private `minimax_tilting_bound`: the linearisation of the concave ψ makes it a bound at any
+/// point the Newton iteration stops).  Tighter than the half-space bound
+/// wherever several faulty frames matter (measured in tests/brackets.rs);
+/// `None` where Σ is not numerically positive definite or a truncated mass
+/// underflows (beyond some 37 standard deviations).
+///
+/// # Errors
+/// Those of [`halfspace_miss_bound`].
+///
+/// # Examples
+/// ```
+/// // Three independent frames: the bound is the product itself (to rounding).
+/// let b = fdcert_certify::minimax_miss_bound(&[1.0, 0.0, 0.0], &[6.0, 7.0, 8.0], 2.0).unwrap().unwrap();
+/// let truth: f64 = [6.0, 7.0, 8.0].iter().map(|&m| fdcert_gauss::prob_inside(2.0, m, 1.0)).product();
+/// assert!(b >= truth && b < truth * (1.0 + 1e-8));
+/// ```
+///
+/// [ref: beyond]
+pub fn minimax_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<Option<f64>, CertifyError> {
+    halfspace_miss_bound(beta, means, threshold)?;
+    let n0 = means.len();
+    let lo: Vec<f64> = means.iter().map(|m| -threshold - m).collect();
+    let hi: Vec<f64> = means.iter().map(|m| threshold - m).collect();
+    let sigma = toeplitz(beta, n0);
+    let natural: Vec<usize> = (0..n0).collect();
+    let reversed: Vec<usize> = (0..n0).rev().collect();
+    let mut best: Option<f64> = None;
+    for order in [natural, reversed, greedy_order(&sigma, &lo, &hi)] {
+        let permuted: Vec<Vec<f64>> = order.iter().map(|&i| order.iter().map(|&j| sigma[i][j]).collect()).collect();
+        let (lo_p, hi_p): (Vec<f64>, Vec<f64>) = order.iter().map(|&i| (lo[i], hi[i])).unzip();
+        if let Some(b) = cholesky(&permuted).and_then(|l| minimax_tilting_bound(&l, &lo_p, &hi_p)) {
+            best = Some(best.map_or(b, |a| a.min(b)));
+        }
+    }
+    Ok(best)
+}
+
 /// The lower bound of the module doc ("the other side") on M(1), with the
 /// tilt that gave it, from which every M(k) is bounded below too.
 #[derive(Debug, Clone, PartialEq, Serialize)]

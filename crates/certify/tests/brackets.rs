@@ -5,7 +5,7 @@
 //! lies below the truth, for the missed detection at every failure frame k,
 //! and so does eq. (16) at the lower metrics.
 
-use fdcert_certify::{Residual, tilted_miss_lower_bound};
+use fdcert_certify::{Residual, halfspace_miss_bound, minimax_miss_bound, tilted_miss_lower_bound};
 use fdcert_gauss::{ar1_detection, prob_inside, union_lower_bound};
 use fdcert_linsys::StateSpace;
 use fdcert_linsys::faer::mat;
@@ -56,6 +56,24 @@ proptest! {
         prop_assert!(lower <= truth * (1.0 + 1e-9), "P_S,N lower {lower:e} above {truth:e}");
     }
 
+    /// Botev's minimax value lies above the exact M(1) (and is never looser than 1).
+    #[test]
+    fn minimax_bound_lies_above_the_exact_first_order_miss(
+        rho in -0.9f64..0.97,
+        t in 2.0f64..6.0,
+        level in 0.0f64..12.0,
+        tau in 0.5f64..8.0,
+        n0 in 1usize..30,
+    ) {
+        let means = rising(level, tau, n0);
+        let exact = ar1_detection(1.0, rho, t, &means, 3).unwrap().missed[0];
+        let (beta, _) = ar1_lags(rho, n0.max(3));
+        if let Some(bound) = minimax_miss_bound(&beta, &means, t).unwrap() {
+            prop_assert!(bound >= exact * (1.0 - 1e-9), "minimax {bound:e} below the truth {exact:e}");
+            prop_assert!(bound <= 1.0);
+        }
+    }
+
     /// Independent frames: M(1) is the product of the frames' stay probabilities.
     #[test]
     fn tilted_lower_bound_lies_below_the_independent_product(
@@ -85,6 +103,30 @@ fn tilted_lower_bound_tightness_where_frames_decide() {
     let low = tilted_miss_lower_bound(&[1.0, 0.0, 0.0], &means, 2.0).unwrap();
     let truth: f64 = means.iter().map(|&m| prob_inside(2.0, m, 1.0)).product();
     assert!(low.value > 0.39 * truth, "{} against {truth}: {}", low.value, low.value / truth);
+}
+
+/// How much tighter Botev's minimax value is than the half-space bound, on
+/// AR(1) residuals against the exact M(1) (a regression of the measured
+/// ratios: bound / truth, measured 1.000, 1.209, 2.401, 5.964, 2.287 with
+/// the half-space bound at 8.2, 559, 24.7, 1348, 6.9).
+#[test]
+fn minimax_bound_tightness_on_correlated_residuals() {
+    let cases = [
+        (0.0, 2.0, 7.0, 3usize, 1.001),
+        (0.5, 3.0, 6.0, 10, 1.22),
+        (0.9, 3.0, 5.0, 20, 2.41),
+        (0.9, 3.0, 5.0, 40, 5.97),
+        (0.97, 3.0, 4.0, 40, 2.29),
+    ];
+    for (rho, t, level, n0, ratio) in cases {
+        let beta: Vec<f64> = (0..n0.max(3)).map(|d| f64::powi(rho, d as i32)).collect();
+        let means: Vec<f64> = (0..n0).map(|i| level * (1.0 - (-(i as f64 + 1.0) / 3.0).exp())).collect();
+        let exact = ar1_detection(1.0, rho, t, &means, 3).unwrap().missed[0];
+        let minimax = minimax_miss_bound(&beta, &means, t).unwrap().unwrap();
+        let halfspace = halfspace_miss_bound(&beta, &means, t).unwrap().value;
+        assert!(minimax >= exact && minimax <= ratio * exact, "ρ {rho}, N0 {n0}: {}", minimax / exact);
+        assert!(minimax < halfspace, "ρ {rho}, N0 {n0}: minimax {minimax:e}, half-space {halfspace:e}");
+    }
 }
 
 /// The lags with their tail bound: the bound holds at lags beyond those
