@@ -13,11 +13,14 @@
 //! the window is missed for N0 frames, P[M_N]/q̂1 (eq. (9) over q̂1).  The
 //! three conjunctions exclude each other, so P(top) = c + (1 − c)(eq. (16)),
 //! which is the certification's P_S,N.  FA and MD carry their kind (exact,
-//! upper bound, estimate) and method as MEF attributes; P_S,N is
-//! non-decreasing in both, so upper bounds stay upper bounds in the tree.
+//! upper bound, estimate), method and bracket (`lower`, `upper`) as MEF
+//! attributes, the upper end as the event's probability; P_S,N is
+//! non-decreasing in both, so the tree at the lower ends is P_S,N's lower
+//! end and upper bounds stay upper bounds in a larger tree.
 
-use crate::metrics::Metric;
+use crate::metrics::{Kind, Metric};
 use crate::problem::Certification;
+use fdcert_gauss::Bracket;
 use std::fmt::Write as _;
 
 /// The MEF document of `cert` (UTF-8 XML), its fault tree named `name`.
@@ -48,10 +51,20 @@ use std::fmt::Write as _;
 pub fn open_psa(cert: &Certification, name: &str) -> String {
     let (q1, q2) = cert.q_hat;
     let survive = 1.0 - cert.common_cause_hat;
-    // P[M_N] from eq. (16)'s third term, (1 − c) P[M_N] (1 − q̂2); 0 where nothing can be missed.
-    let missed_total =
-        if survive > 0.0 && q2 < 1.0 { cert.terms.missed_backup_healthy / survive / (1.0 - q2) } else { 0.0 };
-    let missed_given_failure = if q1 > 0.0 { (missed_total / q1).min(1.0) } else { 0.0 };
+    // P[M_N] from eq. (16)'s third term, (1 − c) P[M_N] (1 − q̂2), over q̂1; 0 where nothing can be missed.
+    let given_failure = |missed_term: f64| {
+        let total = if survive > 0.0 && q2 < 1.0 { missed_term / survive / (1.0 - q2) } else { 0.0 };
+        if q1 > 0.0 { (total / q1).min(1.0) } else { 0.0 }
+    };
+    let missed_given_failure = given_failure(cert.terms.missed_backup_healthy);
+    // The averaged missed detection's bracket: from the lower metrics' term 3, or an exact value's band.
+    let md = &cert.metrics.missed_detection;
+    let md_lower = match &cert.terms_lower {
+        Some(t) => given_failure(t.missed_backup_healthy),
+        None => missed_given_failure * (1.0 - md.rel_error),
+    };
+    let md_upper = if md.kind == Kind::Estimate { 1.0 } else { missed_given_failure * (1.0 + md.rel_error) };
+    let md_bracket = Bracket::new(md_lower, md_upper);
     let shock = cert.common_cause_hat > 0.0;
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<opsa-mef>\n");
@@ -106,15 +119,18 @@ pub fn open_psa(cert: &Certification, name: &str) -> String {
         &[("primary-fails", false), ("fdi-missed-detection", false), ("backup-fails", true)],
     );
     x.push_str("  </define-fault-tree>\n  <model-data>\n");
-    let event = |x: &mut String, name: &str, label: &str, value: f64, metric: Option<&Metric>| {
+    let event = |x: &mut String, name: &str, label: &str, value: f64, metric: Option<(&Metric, Bracket)>| {
         let _ = writeln!(x, "    <define-basic-event name=\"{name}\">\n      <label>{}</label>", escape(label));
-        if let Some(m) = metric {
+        if let Some((m, b)) = metric {
             let _ = writeln!(
                 x,
                 "      <attributes>\n        <attribute name=\"kind\" value=\"{}\"/>\n        <attribute name=\"method\" \
-                 value=\"{}\"/>\n      </attributes>",
+                 value=\"{}\"/>\n        <attribute name=\"lower\" value=\"{:e}\"/>\n        <attribute \
+                 name=\"upper\" value=\"{:e}\"/>\n      </attributes>",
                 m.kind.name(),
-                escape(&m.method)
+                escape(&m.method),
+                b.lower(),
+                b.upper()
             );
         }
         let _ = writeln!(x, "      <float value=\"{value:e}\"/>\n    </define-basic-event>");
@@ -138,7 +154,7 @@ pub fn open_psa(cert: &Certification, name: &str) -> String {
             cert.threshold
         ),
         cert.metrics.false_alarm.value,
-        Some(&cert.metrics.false_alarm),
+        Some((&cert.metrics.false_alarm, cert.metrics.false_alarm.bracket())),
     );
     event(
         &mut x,
@@ -149,7 +165,7 @@ pub fn open_psa(cert: &Certification, name: &str) -> String {
             cert.metrics.missed_detection.value
         ),
         missed_given_failure,
-        Some(&cert.metrics.missed_detection),
+        Some((md, md_bracket)),
     );
     x.push_str("  </model-data>\n</opsa-mef>\n");
     x

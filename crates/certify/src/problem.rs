@@ -125,6 +125,9 @@ pub struct Certification {
     pub metrics: FdiMetrics,
     /// The three terms of eq. (16).
     pub terms: RegroupedTerms,
+    /// The three terms at the lower metrics that give P_S,N's lower end
+    /// (`None` when the metrics are exact: the terms' own bands bracket them).
+    pub terms_lower: Option<RegroupedTerms>,
     /// P_S,N over the window.
     pub p_system: Metric,
     /// The per-hour probability the requirement is stated in: P_S,N / hours,
@@ -473,10 +476,14 @@ impl Problem {
             .iter()
             .map(|l| FdiPerformance::tabulated(l.false_alarm, l.missed.clone()))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut p_lower = 0.0f64;
+        let mut terms_lower: Option<RegroupedTerms> = None;
         for performance in &lower_performances {
-            p_lower = p_lower.max(with_common_cause(regrouped(&primary, &backup, performance)?).p_system());
+            let t = with_common_cause(regrouped(&primary, &backup, performance)?);
+            if terms_lower.is_none_or(|best| t.p_system() > best.p_system()) {
+                terms_lower = Some(t);
+            }
         }
+        let p_lower = terms_lower.map_or(0.0, |t| t.p_system());
         let kind = metrics.false_alarm.kind.weakest(metrics.missed_detection.kind);
         // An estimate has no error band; otherwise the worse of the two, and the sum's rounding.
         let rel_error = if kind == Kind::Estimate {
@@ -547,6 +554,7 @@ impl Problem {
             class: self.nominal.class,
             metrics,
             terms,
+            terms_lower,
             p_system,
             p_per_hour,
             interval: interval.map(|(terms, _, _)| terms),

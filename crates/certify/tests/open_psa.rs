@@ -9,8 +9,11 @@ use fdcert_certify::{Certification, Duplex, FaultSignal, Kind, Problem, Timing, 
 use std::collections::BTreeMap;
 
 fn certification(common_cause: Option<f64>, h: f64) -> Certification {
+    certification_of(common::scalar_residual(0.6, [0.8, 0.5], 1.0, [0.0, 0.0]), common_cause, h)
+}
+
+fn certification_of(residual: fdcert_certify::ResidualModel, common_cause: Option<f64>, h: f64) -> Certification {
     let duplex = Duplex { common_cause_mtbf_hours: common_cause, ..common::plain_duplex() };
-    let residual = common::scalar_residual(0.6, [0.8, 0.5], 1.0, [0.0, 0.0]);
     let problem = Problem::new(
         residual,
         FaultSignal::Bias { size: 3.0 },
@@ -116,4 +119,39 @@ fn names_are_escaped() {
     let doc = roxmltree::Document::parse(&xml).unwrap();
     let tree = doc.root_element().children().find(|n| n.has_tag_name("define-fault-tree")).unwrap();
     assert_eq!(tree.attribute("name"), Some("a <b> & \"c\""));
+}
+
+/// The events' `lower` and `upper` attributes, and the tree with every FDI
+/// event at its lower end: P_S,N's lower end (a general residual, whose
+/// metrics are brackets), with and without a shock.
+#[test]
+fn the_events_carry_their_brackets_and_the_tree_at_the_lower_ends_is_p_systems_lower_end() {
+    // Direct noise makes the residual general: both metrics are bounds with lower ends.
+    let general = common::scalar_residual(0.6, [0.8, 0.5], 1.0, [0.4, 0.0]);
+    for shock in [None, Some(2e5)] {
+        let cert = certification_of(general.clone(), shock, 3.0);
+        assert_eq!(cert.p_system.kind, Kind::UpperBound);
+        let xml = open_psa(&cert, "duplex");
+        let attribute = |event: &str, name: &str| -> f64 {
+            let doc = roxmltree::Document::parse(&xml).unwrap();
+            let e = doc
+                .descendants()
+                .find(|n| n.has_tag_name("define-basic-event") && n.attribute("name") == Some(event))
+                .unwrap();
+            let a = e.descendants().find(|n| n.has_tag_name("attribute") && n.attribute("name") == Some(name)).unwrap();
+            a.attribute("value").unwrap().parse().unwrap()
+        };
+        let mut lowered = xml.clone();
+        for event in ["fdi-false-alarm", "fdi-missed-detection"] {
+            let (lower, upper) = (attribute(event, "lower"), attribute(event, "upper"));
+            let (_, events) = top_probability(&xml);
+            let value = events[event].0;
+            assert!(lower <= value && value <= upper && lower > 0.0, "{event}: {lower:e} {value:e} {upper:e}");
+            lowered =
+                lowered.replace(&format!("<float value=\"{value:e}\"/>"), &format!("<float value=\"{lower:e}\"/>"));
+        }
+        let (p_low, _) = top_probability(&lowered);
+        let want = cert.p_system.bracket().lower();
+        assert!((p_low / want - 1.0).abs() < 1e-9, "shock {shock:?}: tree at the lower ends {p_low:e} vs {want:e}");
+    }
 }
