@@ -525,13 +525,18 @@ def certify(
 ) -> dict:
     """``fdcert certify``: from a residual generator, its fault, a threshold test and a
     duplex architecture to the failure probability per hour (Hu & Seiler 2015), every
-    number labelled exact, upper bound or estimate.  ``validate=N`` adds an importance
-    sampling check with at most N samples per estimator (``seed``, ``validate_rel``);
-    with ``shard=(i, n)`` only shard i of n of its batches, as a partial document for
-    :func:`merge`.
+    number labelled exact, upper bound or estimate and bracketed: ``lower`` and ``upper``
+    of ``false_alarm`` and ``missed_detection``, ``p_system_lower`` and ``p_system_upper``,
+    and the verdict (meets, fails, undecided) judged on the bracket.  ``validate=N`` adds
+    an importance sampling check with at most N samples per estimator (``seed``,
+    ``validate_rel``); with ``shard=(i, n)`` only shard i of n of its batches, as a
+    partial document for :func:`merge`.
 
     >>> certify("examples/certify_iid.toml")["verdict"]["verdict"]
     'meets'
+    >>> r = certify("examples/certify_ar1.toml")
+    >>> r["p_system_lower"] <= r["p_system"] <= r["p_system_upper"]
+    True
     """
     if shard is not None:
         i, n = shard
