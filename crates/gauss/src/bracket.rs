@@ -50,13 +50,6 @@ impl Bracket {
         Bracket { lower, upper }
     }
 
-    /// Whether the bracket says nothing: `[0, 1]`, "not judged".
-    ///
-    /// [ref: support]
-    pub fn is_uninformative(self) -> bool {
-        self.lower <= 0.0 && self.upper >= 1.0
-    }
-
     /// The bracket cut to `[0, total]`: a joint probability P(A, H) can be
     /// at most P(H) = `total`.
     ///

@@ -38,3 +38,17 @@ fn nothing_known_is_the_whole_interval() {
     assert!((e.upper() - 0.25 * (1.0 + BRACKET_ROUNDING)).abs() < 1e-17, "{e:?}");
     assert!(e.lower() < 0.25 && e.upper() > 0.25);
 }
+
+/// Two bounds make a bracket cut to [0, 1]; a NaN end says nothing on its side,
+/// and a lower end above the upper one is lowered to it.
+#[test]
+fn a_bracket_of_two_bounds() {
+    let b = Bracket::new(0.2, 0.3);
+    assert_eq!((b.lower(), b.upper()), (0.2, 0.3));
+    let nothing = Bracket::new(f64::NAN, f64::NAN);
+    assert_eq!((nothing.lower(), nothing.upper()), (0.0, 1.0));
+    let cut = Bracket::new(-0.5, 1.5);
+    assert_eq!((cut.lower(), cut.upper()), (0.0, 1.0));
+    let crossed = Bracket::new(0.4, 0.3);
+    assert_eq!((crossed.lower(), crossed.upper()), (0.3, 0.3));
+}

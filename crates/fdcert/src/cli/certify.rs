@@ -282,15 +282,16 @@ fn clamp_reason(e: &Estimate) -> &'static str {
 }
 
 /// Whether the validation agrees with a computed metric: an exact value inside
-/// the interval, a bound at or above its lower end; an estimate is not judged;
-/// an estimator's value outside [0, 1] agrees with nothing.
+/// the interval, a bound's bracket overlapping it (the upper end at or above
+/// its lower end, the lower end at or below its upper end); an estimate is not
+/// judged; an estimator's value outside [0, 1] agrees with nothing.
 pub(super) fn agrees(m: &Metric, e: &Estimate) -> Option<bool> {
     if e.impossible() {
         return Some(false);
     }
     match m.kind {
         Kind::Exact => Some(e.ci_low <= m.value && m.value <= e.ci_high),
-        Kind::UpperBound => Some(m.value >= e.ci_low),
+        Kind::UpperBound => Some(m.value >= e.ci_low && m.bracket().lower() <= e.ci_high),
         Kind::Estimate => None,
     }
 }
