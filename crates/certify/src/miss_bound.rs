@@ -23,6 +23,8 @@
 
 use crate::error::{CertifyError, require};
 use fdcert_gauss::{norm_sf, prob_inside};
+use fdcert_linsys::faer::Mat;
+use fdcert_linsys::faer::linalg::solvers::Solve;
 use serde::Serialize;
 
 /// The missed-detection bound and its pieces.
@@ -214,7 +216,7 @@ const MINIMAX_ITERATIONS: usize = 60;
 /// mean w and variance s; `None` where the mass underflows.
 fn truncated(a: f64, b: f64) -> Option<(f64, f64, f64)> {
     let mass = prob_inside(0.5 * (b - a), -0.5 * (a + b), 1.0);
-    if !(mass > 0.0) {
+    if mass.is_nan() || mass <= 0.0 {
         return None;
     }
     let ln_mass = mass.ln();
@@ -366,7 +368,7 @@ fn minimax_tilting_bound(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Option<f64> 
         }
         let neg_h: Vec<Vec<f64>> =
             box_.hessian(&p).into_iter().map(|row| row.into_iter().map(|x| -x).collect()).collect();
-        let Some(step) = solve_dense(neg_h, g[..m].to_vec()) else { break };
+        let Some(step) = solve_dense(&neg_h, &g[..m]) else { break };
         let mut scale = 1.0;
         let mut moved = false;
         for _ in 0..40 {
@@ -395,29 +397,13 @@ fn minimax_tilting_bound(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Option<f64> 
     exponent.is_finite().then(|| (exponent.exp() * (1.0 + 1e-12)).min(1.0))
 }
 
-/// Solves `a x = b` by Gaussian elimination with partial pivoting; `None` if singular.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+/// Solves `a x = b` by LU with partial pivoting; `None` if the solution is not finite.
+fn solve_dense(a: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
-    for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if !(a[pivot][col].abs() > 0.0) {
-            return None;
-        }
-        a.swap(col, pivot);
-        b.swap(col, pivot);
-        for row in col + 1..n {
-            let factor = a[row][col] / a[col][col];
-            for k in col..n {
-                a[row][k] -= factor * a[col][k];
-            }
-            b[row] -= factor * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for i in (0..n).rev() {
-        x[i] = (b[i] - (i + 1..n).map(|k| a[i][k] * x[k]).sum::<f64>()) / a[i][i];
-    }
-    Some(x)
+    let m = Mat::from_fn(n, n, |i, j| a[i][j]);
+    let x = m.partial_piv_lu().solve(Mat::from_fn(n, 1, |i, _| b[i]));
+    let x: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// The Genz–Bretz order of the frames for the tilting: at each step the frame
@@ -435,7 +421,7 @@ fn greedy_order(sigma: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<usize> {
         for i in k..d {
             let oi = order[i];
             let var = sigma[oi][oi] - (0..k).map(|j| l[i][j] * l[i][j]).sum::<f64>();
-            if !(var > 0.0) {
+            if var.is_nan() || var <= 0.0 {
                 continue;
             }
             let sd = var.sqrt();
