@@ -40,7 +40,10 @@ pub use miss_bound::{MissBound, MissLowerBound, halfspace_miss_bound, minimax_mi
 pub use open_psa::open_psa;
 pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
-pub use residual::{FaultSignal, MAX_TAIL_LAGS, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel, TAIL_TARGET};
+pub use residual::{
+    FaultSignal, MAX_TAIL_LAGS, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel, TAIL_TARGET,
+    autocovariances_with_tail,
+};
 pub use validation::{
     BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Unclamped, Validation, ValidationOptions,
     ValidationPart, estimate_false_alarm, merge_validation, validate, validate_observed, validate_shard,

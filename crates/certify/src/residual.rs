@@ -167,15 +167,8 @@ impl Residual {
         Ok(autocovariances(&self.noise_system(), max_lag)?.into_iter().map(|b| b[(0, 0)]).collect())
     }
 
-    /// β_0 … β_L (L >= `min_lags`) and a bound on every later correlation,
-    /// `sup_{d > L} |β_d|/β_0`: the lags are extended (to at most
-    /// [`MAX_TAIL_LAGS`] and 2e7 / n² of them) until the bound is at most
-    /// [`TAIL_TARGET`] or L reaches `frames + min_lags` (no metric of a window
-    /// of `frames` frames needs more).  The bound is
-    /// `‖C‖_F M ‖A^L g‖_2 / β_0` (β_d = C A^(d-1) g, g = A X Cᵀ + B Dᵀ), with
-    /// `M = max(1, max_{r<J} ‖A^r‖_F) >= sup_k ‖A^k‖_2`, J the first power with
-    /// ‖A^J‖_F <= 1/2; `None` where that needs more than 4096 powers or 64
-    /// states, or X cannot be formed.
+    /// β_0 … β_L (L >= `min_lags`) of the noise part and a bound on every
+    /// later correlation ([`autocovariances_with_tail`]).
     ///
     /// # Errors
     /// Those of [`Residual::autocovariances`].
@@ -186,34 +179,7 @@ impl Residual {
         min_lags: usize,
         frames: u64,
     ) -> Result<(Vec<f64>, Option<f64>), CertifyError> {
-        let mut beta = self.autocovariances(min_lags)?;
-        let sys = self.noise_system();
-        let n = sys.n_states();
-        let power_bound = match power_norm_bound(sys.a()) {
-            Some(m) if n <= 64 => m,
-            _ => return Ok((beta, None)),
-        };
-        let Ok(x) = fdcert_linsys::dlyap(sys.a(), (sys.b() * sys.b().transpose()).as_ref()) else {
-            return Ok((beta, None));
-        };
-        let (a, c) = (sys.a(), sys.c());
-        let g = a * &x * c.transpose() + sys.b() * sys.d().transpose();
-        let c_norm = c.norm_l2();
-        // v = A^(d-1) g for the next lag d.
-        let mut v: Vec<f64> = (0..n).map(|i| g[(i, 0)]).collect();
-        for _ in 1..beta.len() {
-            v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
-        }
-        let most = MAX_TAIL_LAGS.min(2e7 as usize / (n * n).max(1)).max(min_lags);
-        let beta0 = beta[0];
-        let tail = |v: &[f64]| c_norm * power_bound * v.iter().map(|x| x * x).sum::<f64>().sqrt() / beta0 * TAIL_MARGIN;
-        let needed = frames.saturating_add(min_lags as u64);
-        while tail(&v) > TAIL_TARGET && (beta.len() as u64) < needed && beta.len() <= most {
-            beta.push((0..n).map(|j| c[(0, j)] * v[j]).sum());
-            v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
-        }
-        let bound = tail(&v);
-        Ok((beta, (bound < 1.0).then_some(bound)))
+        Ok(autocovariances_with_tail(&self.noise_system(), min_lags, frames)?)
     }
 
     /// The residual's mean in the `frames` frames from the failure on: the
@@ -239,9 +205,57 @@ impl Residual {
     }
 }
 
-/// The correlation bound at which [`Residual::autocovariances_with_tail`] stops adding lags.
+/// β_0 … β_L (L >= `min_lags`) of the stationary output of `noise` (white
+/// unit noise inputs, one output) and a bound on every later correlation,
+/// `sup_{d > L} |β_d|/β_0`: the lags are extended (to at most
+/// [`MAX_TAIL_LAGS`] and 2e7 / n² of them) until the bound is at most
+/// [`TAIL_TARGET`] or L reaches `frames + min_lags` (no metric of a window of
+/// `frames` frames needs more).  The bound is `‖C‖_F M ‖A^L g‖_2 / β_0`
+/// (β_d = C A^(d-1) g, g = A X Cᵀ + B Dᵀ), with `M = max(1, max_{r<J}
+/// ‖A^r‖_F) >= sup_k ‖A^k‖_2`, J the first power with ‖A^J‖_F <= 1/2; `None`
+/// where that needs more than 4096 powers or 64 states, or X cannot be formed.
+///
+/// # Errors
+/// Those of [`fdcert_linsys::autocovariances`].
+///
+/// [ref: beyond]
+pub fn autocovariances_with_tail(
+    noise: &StateSpace,
+    min_lags: usize,
+    frames: u64,
+) -> Result<(Vec<f64>, Option<f64>), LinsysError> {
+    let mut beta: Vec<f64> = autocovariances(noise, min_lags)?.into_iter().map(|b| b[(0, 0)]).collect();
+    let n = noise.n_states();
+    let power_bound = match power_norm_bound(noise.a()) {
+        Some(m) if n <= 64 => m,
+        _ => return Ok((beta, None)),
+    };
+    let Ok(x) = fdcert_linsys::dlyap(noise.a(), (noise.b() * noise.b().transpose()).as_ref()) else {
+        return Ok((beta, None));
+    };
+    let (a, c) = (noise.a(), noise.c());
+    let g = a * &x * c.transpose() + noise.b() * noise.d().transpose();
+    let c_norm = c.norm_l2();
+    // v = A^(d-1) g for the next lag d.
+    let mut v: Vec<f64> = (0..n).map(|i| g[(i, 0)]).collect();
+    for _ in 1..beta.len() {
+        v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
+    }
+    let most = MAX_TAIL_LAGS.min(2e7 as usize / (n * n).max(1)).max(min_lags);
+    let beta0 = beta[0];
+    let tail = |v: &[f64]| c_norm * power_bound * v.iter().map(|x| x * x).sum::<f64>().sqrt() / beta0 * TAIL_MARGIN;
+    let needed = frames.saturating_add(min_lags as u64);
+    while tail(&v) > TAIL_TARGET && (beta.len() as u64) < needed && beta.len() <= most {
+        beta.push((0..n).map(|j| c[(0, j)] * v[j]).sum());
+        v = (0..n).map(|i| (0..n).map(|j| a[(i, j)] * v[j]).sum()).collect();
+    }
+    let bound = tail(&v);
+    Ok((beta, (bound < 1.0).then_some(bound)))
+}
+
+/// The correlation bound at which [`autocovariances_with_tail`] stops adding lags.
 pub const TAIL_TARGET: f64 = 1e-4;
-/// The most lags [`Residual::autocovariances_with_tail`] adds.
+/// The most lags [`autocovariances_with_tail`] adds.
 pub const MAX_TAIL_LAGS: usize = 100_000;
 /// The tail bound is raised by this factor for the rounding of the norms it is formed from.
 const TAIL_MARGIN: f64 = 1.0 + 1e-6;

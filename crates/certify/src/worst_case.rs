@@ -6,7 +6,9 @@
 //! It stands on both ground-floor crates: the systems from fdcert-linsys
 //! ([`UncertainSystem`]), the probabilities from fdcert-gauss.
 
-use fdcert_gauss::{GaussError, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound};
+use fdcert_gauss::{
+    GaussError, extended_sidak_bound, prob_outside, sidak_bound, third_order_sidak_bound, union_lower_bound,
+};
 use fdcert_linsys::{BoundaryOperator, BoundaryPoint, LinsysError, UncertainSystem};
 
 /// What went wrong in a worst-case analysis.
@@ -113,11 +115,24 @@ pub struct Options {
     pub envelope_panels: usize,
     /// Largest frequency grid, panels.
     pub max_envelope_panels: usize,
+    /// The branch and bound stops once its upper end is at most (1 + this)
+    /// times its lower end.
+    pub worst_case_tol: f64,
+    /// The most cells the branch and bound evaluates.
+    pub max_cells: usize,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { grid_points: 101, refine: true, envelope_tol: 1e-6, envelope_panels: 64, max_envelope_panels: 16_384 }
+        Options {
+            grid_points: 101,
+            refine: true,
+            envelope_tol: 1e-6,
+            envelope_panels: 64,
+            max_envelope_panels: 16_384,
+            worst_case_tol: 0.1,
+            max_cells: 400,
+        }
     }
 }
 
@@ -160,6 +175,115 @@ impl EnvelopeBound {
     }
 }
 
+/// The worst case over the Δ box bracketed by branch and bound.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BranchAndBound {
+    /// A rigorous lower bound on max_Δ P_N(Δ): the largest
+    /// [`fdcert_gauss::union_lower_bound`] at the points evaluated.
+    pub lower: f64,
+    /// The Δ of the lower end.
+    pub lower_delta: Vec<f64>,
+    /// A rigorous upper bound on max_Δ P_N(Δ): the largest α_N^(2) over the
+    /// cells that cover the box.
+    pub upper: f64,
+    /// The centre of the cell with the largest upper end.
+    pub delta: Vec<f64>,
+    /// Cells whose envelope bound was evaluated (the whole box included).
+    pub cells: usize,
+    /// Whether the upper end came within `worst_case_tol` of the lower end
+    /// (otherwise `max_cells` ran out, or the worst cell shrank to a point,
+    /// where the two bounds themselves differ by more).
+    pub converged: bool,
+}
+
+/// The narrowest cell the branch and bound splits, relative to each parameter's range.
+const MIN_CELL_WIDTH: f64 = 1e-6;
+
+/// The most cells a branch and bound may be asked to evaluate.
+pub const MAX_CELLS: usize = 100_000;
+
+/// A rigorous lower bound on P_N(Δ) at one Δ: the first-exceedance or
+/// Dawson–Sankoff bound from the residual's lags and their tail.
+fn lower_at(sys: &UncertainSystem, delta: &[f64], test: Test) -> Result<f64, WorstCaseError> {
+    let (beta, tail) = crate::residual::autocovariances_with_tail(&sys.at(delta)?, 3, test.frames)?;
+    Ok(union_lower_bound(&beta, tail, test.threshold, test.frames)?)
+}
+
+/// The worst-case false alarm max_Δ P_N(Δ) over the box bracketed from both
+/// sides: the box is split into cells, each with α_N^(2) of its own
+/// sub-box as a rigorous upper bound on every Δ in it (the envelope of
+/// [`envelope_bound`] over the cell, which shrinks toward the spectrum at a
+/// point as the cell does), and each new cell's centre gives a rigorous lower
+/// bound on the maximum; the cell with the largest upper end is halved along
+/// its widest parameter (relative to its range) until that end is at most
+/// (1 + `worst_case_tol`) times the best lower end, `max_cells` cells were
+/// evaluated, or that cell is 1e-6 of every range wide (a point, for the bounds).  `start` (the gridded worst case) seeds the lower end and
+/// `whole` is α_N^(2) of the whole box.
+///
+/// # Errors
+/// Those of [`envelope_bound`] on a cell, and of the lower bound at a point.
+///
+/// [ref: beyond]
+pub fn branch_and_bound(
+    sys: &UncertainSystem,
+    test: Test,
+    options: &Options,
+    start: &[f64],
+    whole: f64,
+) -> Result<BranchAndBound, WorstCaseError> {
+    check_options(options)?;
+    let ranges = sys.ranges().to_vec();
+    let centre = |cell: &[(f64, f64)]| cell.iter().map(|&(lo, hi)| 0.5 * (lo + hi)).collect::<Vec<f64>>();
+    let (mut lower, mut lower_delta) = (lower_at(sys, start, test)?, start.to_vec());
+    let root_centre = centre(&ranges);
+    let at_centre = lower_at(sys, &root_centre, test)?;
+    if at_centre > lower {
+        (lower, lower_delta) = (at_centre, root_centre);
+    }
+    let mut cells: Vec<(Vec<(f64, f64)>, f64)> = vec![(ranges.clone(), whole)];
+    let mut evaluated = 1;
+    let bound_of = |cell: &[(f64, f64)]| -> Result<(f64, f64), WorstCaseError> {
+        let sub = UncertainSystem::new(sys.m().clone(), cell)?;
+        let upper = envelope_bound(&sub, test, options)?.alpha_n2;
+        Ok((upper, lower_at(sys, &centre(cell), test)?))
+    };
+    let relative_width =
+        |cell: &[(f64, f64)], i: usize| (cell[i].1 - cell[i].0) / (ranges[i].1 - ranges[i].0).max(f64::MIN_POSITIVE);
+    loop {
+        let top = cells.iter().enumerate().fold(0, |b, (i, c)| if c.1 > cells[b].1 { i } else { b });
+        // A cell 1e-6 of the range wide is as good as its point: splitting it cannot tighten the upper end.
+        let resolved = (0..ranges.len()).all(|i| relative_width(&cells[top].0, i) <= MIN_CELL_WIDTH);
+        if cells[top].1 <= (1.0 + options.worst_case_tol) * lower || evaluated + 2 > options.max_cells || resolved {
+            let converged = cells[top].1 <= (1.0 + options.worst_case_tol) * lower;
+            return Ok(BranchAndBound {
+                lower,
+                lower_delta,
+                upper: cells[top].1.max(lower),
+                delta: centre(&cells[top].0),
+                cells: evaluated,
+                converged,
+            });
+        }
+        let (cell, _) = cells.swap_remove(top);
+        let axis = (0..cell.len())
+            .max_by(|&a, &b| relative_width(&cell, a).total_cmp(&relative_width(&cell, b)))
+            .expect("a parameter");
+        let middle = 0.5 * (cell[axis].0 + cell[axis].1);
+        let (mut left, mut right) = (cell.clone(), cell);
+        left[axis].1 = middle;
+        right[axis].0 = middle;
+        let (a, b) = rayon::join(|| bound_of(&left), || bound_of(&right));
+        for (half, result) in [(left, a?), (right, b?)] {
+            let (upper, low) = result;
+            if low > lower {
+                (lower, lower_delta) = (low, centre(&half));
+            }
+            cells.push((half, upper));
+        }
+        evaluated += 2;
+    }
+}
+
 /// The gridded worst case and the envelope bound.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorstCase {
@@ -169,6 +293,8 @@ pub struct WorstCase {
     pub worst: BoundsAtDelta,
     /// The envelope bound, for every number of uncertain parameters.
     pub envelope: EnvelopeBound,
+    /// The worst case bracketed by branch and bound over the box.
+    pub bracketed: BranchAndBound,
 }
 
 /// The most grid points per uncertain parameter.
@@ -197,6 +323,12 @@ pub fn check_options(o: &Options) -> Result<(), WorstCaseError> {
     }
     if o.max_envelope_panels < o.envelope_panels {
         return bad("max_envelope_panels", o.max_envelope_panels as f64, "at least envelope_panels");
+    }
+    if !(o.worst_case_tol > 0.0 && o.worst_case_tol.is_finite()) {
+        return bad("worst_case_tol", o.worst_case_tol, "positive and finite");
+    }
+    if !(1..=MAX_CELLS).contains(&o.max_cells) {
+        return bad("max_cells", o.max_cells as f64, "in 1..=100000");
     }
     Ok(())
 }
@@ -315,7 +447,8 @@ pub fn worst_case_observed(
         }
     }
     let envelope = envelope_bound(sys, test, options)?;
-    Ok(WorstCase { grid, worst, envelope })
+    let bracketed = branch_and_bound(sys, test, options, &worst.delta, envelope.alpha_n2)?;
+    Ok(WorstCase { grid, worst, envelope, bracketed })
 }
 
 /// α_N^(2) on one frequency grid of `panels` panels: the largest extended

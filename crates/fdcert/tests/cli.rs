@@ -242,6 +242,16 @@ fn two_parameter_worst_case_has_an_envelope_bound_above_the_grid() {
     let (low, value) = (v["ci_low"].as_f64().unwrap(), v["false_alarm"].as_f64().unwrap());
     assert_eq!(v["bound_above_interval_low"], true, "{v}");
     assert!(low < value && alpha >= low && v["window"].as_u64().unwrap() > 10, "{v}");
+    // The branch and bound brackets the worst case: its upper end at most α_N^(2) and within the
+    // tolerance of its lower end; the importance-sampling interval at the worst grid point (the
+    // corner where the lower end was found) overlaps the bracket. α_N^(2) is 6.8e4 times the bracket.
+    let w = &doc["worst_case"];
+    let (lower, upper) = (w["lower"].as_f64().unwrap(), w["upper"].as_f64().unwrap());
+    assert_eq!(w["converged"], true, "{w}");
+    assert!(lower > 0.0 && lower <= upper && upper <= 1.1 * lower && upper <= alpha, "{w}");
+    assert_eq!(w["lower_delta"], v["delta"], "{w}");
+    assert!(lower <= v["ci_high"].as_f64().unwrap() && upper >= low, "{w} against {v}");
+    assert!(alpha / upper > 1e4, "{w}");
 }
 
 #[test]

@@ -40,6 +40,12 @@ pub struct WorstCaseArgs {
     /// Relative change of α_N^(2) at which the frequency grid is accepted [default: the spec's, else 1e-6].
     #[arg(long, value_parser = positive)]
     envelope_tol: Option<f64>,
+    /// The branch and bound over the box stops once its upper end is at most (1 + this) times its lower end.
+    #[arg(long, default_value_t = 0.1, value_parser = positive)]
+    pub(super) worst_case_tol: f64,
+    /// The most cells the branch and bound evaluates (each an envelope bound on its sub-box).
+    #[arg(long, default_value_t = 400, value_parser = super::count_from_1)]
+    pub(super) max_cells: u64,
     /// Also the third-order bound 1 - (Q3/Q2)^(N-3) Q3 at every grid point (about 2 ms each) and its gridded worst case.
     #[arg(long)]
     third_order: bool,
@@ -167,6 +173,8 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         grid_points: a.grid_points.map_or(spec.analysis.grid_points, |g| g as usize),
         refine: spec.analysis.refine,
         envelope_tol: a.envelope_tol.unwrap_or(spec.analysis.envelope_tol),
+        worst_case_tol: a.worst_case_tol,
+        max_cells: usize::try_from(a.max_cells).unwrap_or(usize::MAX),
         ..Options::default()
     };
     if !(test.threshold > 0.0 && test.threshold.is_finite()) {
@@ -174,6 +182,14 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
     super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
+    // Each branch-and-bound cell is an envelope bound on its sub-box: measured 0.3-0.6 s at two
+    // parameters (examples/two_parameter.toml, 33 cells in 19 s), about doubling per parameter.
+    let per_cell = 1e7 * 2f64.powi(sys.ranges().len() as i32);
+    super::budget::check(
+        "the branch and bound",
+        options.max_cells as f64 * per_cell,
+        options.max_cells as f64 * 256.0,
+    )?;
     let bar = super::progress::Progress::new("grid points", cells as u64, a.json);
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let wc = worst_case_observed(&sys, test, &options, Some(&report)).map_err(|e| match e {
@@ -228,6 +244,17 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
             "worst": row(&wc.worst),
             "grid": grid,
             "alpha_n2": wc.envelope.alpha_n2,
+            "worst_case": {
+                "lower": wc.bracketed.lower,
+                "upper": wc.bracketed.upper,
+                "delta": wc.bracketed.delta,
+                "lower_delta": wc.bracketed.lower_delta,
+                "cells": wc.bracketed.cells,
+                "converged": wc.bracketed.converged,
+                "tol": options.worst_case_tol,
+                "method": "branch and bound over the Δ box: α_N^(2) of each cell's sub-box above, the first-exceedance or \
+                           Dawson–Sankoff lower bound at the cells' centres below",
+            },
         });
         if let Some((delta, v)) = &third_worst {
             doc["third_order_worst"] = json!({
@@ -388,6 +415,21 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
             );
         }
     }
+    let b = &wc.bracketed;
+    println!(
+        "  worst case over the box by branch and bound ({} cells{}): [{:.6e}, {:.6e}] (ratio {}), the upper end in the cell at delta = [{}], the lower end at delta = [{}]",
+        b.cells,
+        if b.converged {
+            format!(", within {} of each other", num(options.worst_case_tol))
+        } else {
+            format!(", not within {}: the cell limit or the cells' resolution came first", num(options.worst_case_tol))
+        },
+        b.lower,
+        b.upper,
+        ratio(b.upper, b.lower),
+        delta_text(&b.delta),
+        delta_text(&b.lower_delta)
+    );
 }
 
 fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase) -> Result<(), CliError> {
