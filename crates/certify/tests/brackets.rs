@@ -154,3 +154,23 @@ fn autocovariance_tail_bounds_the_later_lags() {
         assert!((a - b).abs() <= 1e-12 * far[0], "{a} vs {b}");
     }
 }
+
+/// The table's factors are those of its formula: M_low(k) = M_low(1)
+/// Π_{j<k} P(|y| <= H − |m_j|) with the tilt's means m_j = Σ_l β_(j+l) a_l in
+/// the frames before the failure (to the rounding allowance).
+#[test]
+fn the_lower_table_multiplies_the_pre_fault_frames_factors() {
+    let (rho, t) = (0.9f64, 3.0);
+    let means = rising(5.5, 3.0, 20);
+    let (beta, tail) = ar1_lags(rho, 400);
+    let low = tilted_miss_lower_bound(&beta, &means, t).unwrap();
+    let table = low.table(&beta, Some(tail), t, 60);
+    let mut product = low.value;
+    for (j, m) in table.iter().enumerate() {
+        assert!((m - product).abs() <= 1e-9 * product, "k = {}: {m:e} against {product:e}", j + 1);
+        let mean: f64 = low.tilt.iter().enumerate().map(|(i, a)| beta[j + 1 + i] * a).sum();
+        product *= prob_inside(t - mean.abs(), 0.0, 1.0);
+    }
+    // The conditional means matter: near the failure the factors are well below 1 − P(|y| > H).
+    assert!(table[1] / table[0] < 0.99 * prob_inside(t, 0.0, 1.0), "{:e} {:e}", table[0], table[1]);
+}
