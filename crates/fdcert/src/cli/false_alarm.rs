@@ -182,9 +182,16 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
     super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
-    // Each branch-and-bound cell is an envelope bound on its sub-box: measured 0.3-0.6 s at two
-    // parameters (examples/two_parameter.toml, 33 cells in 19 s), about doubling per parameter.
-    let per_cell = 1e7 * 2f64.powi(sys.ranges().len() as i32);
+    // Each branch-and-bound cell is an envelope bound on its sub-box, measured (operations at the budget's
+    // 7e7/s): 0.012 s at one parameter (aileron.toml, 41 cells in 0.5 s), 0.5 s at two
+    // (two_parameter.toml, 33 cells in 19 s), 5 s at four (four_parameter.toml, 171 cells in 837 s on a
+    // busy machine); three times more per parameter beyond.
+    let per_cell = match sys.ranges().len() {
+        0 | 1 => 1e6,
+        2 => 4e7,
+        3 => 1.2e8,
+        k => 4e8 * 3f64.powi(k as i32 - 4),
+    };
     super::budget::check(
         "the branch and bound",
         options.max_cells as f64 * per_cell,
