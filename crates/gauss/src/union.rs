@@ -51,7 +51,9 @@ const TERM_REL_ERROR: f64 = 1e-10;
 /// A bound on the truth for the given lags (every term is lowered or raised by
 /// its evaluation error, 1e-10 relative), for T/√β_0 <= 38.  Measured against
 /// the exact AR(1) false alarm ([`crate::ar1_false_alarm`]) over random ρ, T and
-/// N in tests/union.rs: lower/truth in [0.5, 1], above 0.99 where N·P(|r| > T) <= 0.01.
+/// N in tests/union.rs: below it everywhere; where N·P(|r| > T) <= 0.01 the
+/// worst lower/truth measured is 0.9994 for |ρ| <= 0.5, 0.949 for |ρ| <= 0.8,
+/// 0.684 for |ρ| <= 0.9 and 0.548 for |ρ| <= 0.95 (clustered exceedances).
 ///
 /// # Examples
 /// ```

@@ -14,8 +14,10 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     /// Lower bound <= truth, for either sign of ρ, short and long windows,
-    /// with and without the tail; and within 1 % of it where alarms are rare
-    /// and the lags reach a correlation of 1e-3.
+    /// with and without the tail; and within 1 % of it where alarms are rare,
+    /// the lags reach a correlation of 1e-3 and |ρ| <= 0.5.  (A scan over ρ, T
+    /// and N with N p1 <= 0.01 measured the worst ratio 0.9994 there, 0.949 for
+    /// |ρ| <= 0.8, 0.684 for 0.9 and 0.548 for 0.95: clustered exceedances.)
     #[test]
     fn union_lower_bound_lies_below_the_ar1_truth(
         rho in -0.95..0.97f64, t in 1.0..5.5f64, n in 1u64..3000, lags in 2usize..60, with_tail: bool,
@@ -25,7 +27,7 @@ proptest! {
         let lower = union_lower_bound(&beta, with_tail.then_some(tail), t, n).unwrap();
         prop_assert!(lower <= exact * (1.0 + 1e-9), "lower {lower:e} above the truth {exact:e}");
         let rare = n as f64 * prob_outside(t, 0.0, 1.0) <= 0.01;
-        if rare && with_tail && tail <= 1e-3 {
+        if rare && with_tail && tail <= 1e-3 && rho.abs() <= 0.5 {
             prop_assert!(lower >= 0.99 * exact, "lower {lower:e} against {exact:e}: ratio {}", lower / exact);
         }
     }
