@@ -18,7 +18,7 @@
 //! bounds at one Δ of the grid (the worst case is at least the value there).
 
 use crate::error::CertifyError;
-use crate::miss_bound::{MissBound, halfspace_miss_bound, minimax_miss_bound, tilted_miss_lower_bound};
+use crate::miss_bound::{FaultBox, MissBound};
 use crate::residual::ResidualClass;
 use crate::robust_miss::RobustMissBound;
 use crate::worst_case::{EnvelopeBound, Test};
@@ -209,9 +209,14 @@ pub(crate) fn metric(value: f64, kind: Kind, method: &str, rel_error: f64) -> Me
 
 /// Lower bounds on both metrics of one general residual.
 pub(crate) fn lower_point(p: &PointData, threshold: f64, n: u64) -> Result<LowerPoint, CertifyError> {
+    let fault = FaultBox::new(&p.beta, &p.means, threshold)?;
     let false_alarm = union_lower_bound(&p.beta, p.tail, threshold, n)?;
-    let missed = tilted_miss_lower_bound(&p.beta, &p.means, threshold)?;
-    Ok(LowerPoint { false_alarm, missed: missed.table(&p.beta, p.tail, threshold, n) })
+    Ok(lower_point_of(p, &fault, &fault.halfspace(), false_alarm, n))
+}
+
+/// [`lower_point`] from the residual's box, its half-space bound and the false alarm's lower bound.
+fn lower_point_of(p: &PointData, fault: &FaultBox, upper: &MissBound, false_alarm: f64, n: u64) -> LowerPoint {
+    LowerPoint { false_alarm, missed: fault.tilted_lower(upper).table(&p.beta, p.tail, fault.threshold(), n) }
 }
 
 /// The false alarm of one residual (no uncertainty).
@@ -234,26 +239,41 @@ pub(crate) fn false_alarm_at(p: &PointData, threshold: f64, n: u64) -> Result<Me
             BOUND_ACCURACY,
         ),
         ResidualClass::General => {
-            let lower = union_lower_bound(&p.beta, p.tail, threshold, n)?;
-            let ext = extended_sidak_bound(p.beta[0], p.beta[1], threshold, n)?;
-            let third = third_order_sidak_bound(p.beta[0], p.beta[1], p.beta[2], threshold, n)?;
-            let upper = if third <= ext {
-                metric(third, Kind::UpperBound, "third-order Sidak-type bound 1 - (Q3/Q2)^(N-3) Q3", BOUND_ACCURACY)
-            } else {
-                metric(
-                    ext,
-                    Kind::UpperBound,
-                    "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))",
-                    BOUND_ACCURACY,
-                )
-            };
-            upper.at_least(lower)
+            general_false_alarm(p, threshold, n, union_lower_bound(&p.beta, p.tail, threshold, n)?)?
         }
     })
 }
 
+/// The general residual's N-step false alarm for N >= 3: the smaller Sidak-type upper bound, its lower end `lower`.
+fn general_false_alarm(p: &PointData, threshold: f64, n: u64, lower: f64) -> Result<Metric, CertifyError> {
+    let ext = extended_sidak_bound(p.beta[0], p.beta[1], threshold, n)?;
+    let third = third_order_sidak_bound(p.beta[0], p.beta[1], p.beta[2], threshold, n)?;
+    let upper = if third <= ext {
+        metric(third, Kind::UpperBound, "third-order Sidak-type bound 1 - (Q3/Q2)^(N-3) Q3", BOUND_ACCURACY)
+    } else {
+        metric(
+            ext,
+            Kind::UpperBound,
+            "extended Sidak bound 1 - (Q2/Q1)^(N-2) Q2 (Hu & Seiler eq. (20))",
+            BOUND_ACCURACY,
+        )
+    };
+    Ok(upper.at_least(lower))
+}
+
+/// Which ends of the metrics a computation needs: the threshold search ranks
+/// thresholds by the upper ends alone, so it skips the lower bounds (most of
+/// a general residual's cost) and only the chosen threshold gets both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Ends {
+    /// The bracket [lower, upper] of every metric.
+    Both,
+    /// The values (upper ends) only; every lower end is 0.
+    UpperOnly,
+}
+
 /// Both metrics of one residual (no uncertainty).
-pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMetrics, CertifyError> {
+pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64, ends: Ends) -> Result<FdiMetrics, CertifyError> {
     let sd = p.beta[0].sqrt();
     let with = FdiMetrics::of_one_residual;
     match p.class {
@@ -288,9 +308,15 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
             Ok(with(false_alarm, missed_detection, Missed::Table(d.missed)))
         }
         ResidualClass::General => {
-            let false_alarm = false_alarm_at(p, threshold, n)?;
-            let b = halfspace_miss_bound(&p.beta, &p.means, threshold)?;
-            let minimax = minimax_miss_bound(&p.beta, &p.means, threshold)?.unwrap_or(1.0);
+            let fault = FaultBox::new(&p.beta, &p.means, threshold)?;
+            let fa_lower = match ends {
+                Ends::Both => union_lower_bound(&p.beta, p.tail, threshold, n)?,
+                Ends::UpperOnly => 0.0,
+            };
+            let false_alarm =
+                if n <= 2 { false_alarm_at(p, threshold, n)? } else { general_false_alarm(p, threshold, n, fa_lower)? };
+            let b = fault.halfspace();
+            let minimax = fault.minimax().unwrap_or(1.0);
             let (value, method) = if minimax < b.value {
                 (minimax, "Botev's minimax exponential tilting: its saddle-point value bounds the N0 frames' box")
             } else if b.halfspace < b.single_frame {
@@ -298,9 +324,15 @@ pub(crate) fn metrics_at(p: &PointData, threshold: f64, n: u64) -> Result<FdiMet
             } else {
                 (b.value, "single-frame bound min_i P(|r_i| <= H)")
             };
-            let low = lower_point(p, threshold, n)?;
-            let missed_detection = metric(value, Kind::UpperBound, method, BOUND_ACCURACY).at_least(low.missed[0]);
-            Ok(with(false_alarm, missed_detection, Missed::Constant(value)).with_lower_point(low))
+            let missed_detection = metric(value, Kind::UpperBound, method, BOUND_ACCURACY);
+            Ok(match ends {
+                Ends::Both => {
+                    let low = lower_point_of(p, &fault, &b, fa_lower, n);
+                    let missed_detection = missed_detection.at_least(low.missed[0]);
+                    with(false_alarm, missed_detection, Missed::Constant(value)).with_lower_point(low)
+                }
+                Ends::UpperOnly => with(false_alarm, missed_detection, Missed::Constant(value)),
+            })
         }
     }
 }
@@ -315,6 +347,7 @@ pub(crate) fn metrics_over(
     robust_missed: Option<&RobustMissBound>,
     threshold: f64,
     n: u64,
+    ends: Ends,
 ) -> Result<FdiMetrics, CertifyError> {
     let mut worst_missed: Option<(f64, &PointData)> = None;
     let mut worst_fa: Option<(f64, &PointData)> = None;
@@ -335,9 +368,12 @@ pub(crate) fn metrics_over(
     let (gridded, at_fa) = worst_fa.expect("a grid has points");
     // The worst case over Δ is at least the value at any Δ: the lower bounds at the two grid points
     // where the metrics' upper bounds are largest.
-    let mut lower_points = vec![lower_point(at_fa, threshold, n)?];
-    if at_missed.delta != at_fa.delta {
-        lower_points.push(lower_point(at_missed, threshold, n)?);
+    let mut lower_points = Vec::new();
+    if ends == Ends::Both {
+        lower_points.push(lower_point(at_fa, threshold, n)?);
+        if at_missed.delta != at_fa.delta {
+            lower_points.push(lower_point(at_missed, threshold, n)?);
+        }
     }
     let fa_lower = lower_points.iter().map(|l| l.false_alarm).fold(0.0, f64::max);
     let missed_lower = lower_points.iter().map(|l| l.missed[0]).fold(0.0, f64::max);

@@ -177,36 +177,119 @@ fn dominating_point(l: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<f64> {
 ///
 /// [ref: beyond]
 pub fn halfspace_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<MissBound, CertifyError> {
-    let n0 = means.len();
-    require(threshold > 0.0 && threshold.is_finite(), "threshold", threshold, "positive and finite")?;
-    require(n0 >= 1, "n0", 0.0, "at least one faulty frame")?;
-    require(beta.len() >= n0, "autocovariance lags", beta.len() as f64, "at least N0")?;
-    require(beta[0] > 0.0 && beta[0].is_finite(), "beta0", beta[0], "a positive, finite variance")?;
-    if let Some(&bad) = means.iter().find(|m| !m.is_finite()) {
-        return Err(CertifyError::InvalidParameter { name: "fault mean", value: bad, expected: "finite" });
-    }
-    let sd = beta[0].sqrt();
-    let single_frame = means.iter().map(|&m| prob_inside(threshold, m, sd)).fold(1.0, f64::min);
-    let lo: Vec<f64> = means.iter().map(|m| -threshold - m).collect();
-    let hi: Vec<f64> = means.iter().map(|m| threshold - m).collect();
-    let contains_origin = lo.iter().zip(&hi).all(|(a, b)| *a <= 0.0 && 0.0 <= *b);
-    let (halfspace, x_star) = match cholesky(&toeplitz(beta, n0)) {
-        Some(l) if !contains_origin => {
-            let x = dominating_point(&l, &lo, &hi);
-            let v = cholesky_solve(&l, &x);
-            let eps = 4.0 * n0 as f64 * f64::EPSILON;
-            let c: f64 = (0..n0).map(|i| (v[i] * lo[i]).min(v[i] * hi[i])).sum();
-            let c_size: f64 = (0..n0).map(|i| v[i].abs() * lo[i].abs().max(hi[i].abs())).sum();
-            let var: f64 = (0..n0).map(|i| (0..n0).map(|j| v[i] * beta[i.abs_diff(j)] * v[j]).sum::<f64>()).sum();
-            let var_size: f64 =
-                (0..n0).map(|i| (0..n0).map(|j| (v[i] * beta[i.abs_diff(j)] * v[j]).abs()).sum::<f64>()).sum();
-            let c_low = c - eps * c_size;
-            let sd_high = (var + eps * var_size).sqrt() * (1.0 + f64::EPSILON);
-            (if c_low > 0.0 && sd_high > 0.0 { norm_sf(c_low / sd_high) } else { 1.0 }, x)
+    Ok(FaultBox::new(beta, means, threshold)?.halfspace())
+}
+
+/// The box C of the module doc for checked inputs, with Σ and its Cholesky
+/// factor: built once per residual and threshold, it serves the half-space,
+/// minimax and tilted bounds alike.
+pub(crate) struct FaultBox<'a> {
+    beta: &'a [f64],
+    means: &'a [f64],
+    threshold: f64,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    sigma: Vec<Vec<f64>>,
+    /// `None` where Σ is not numerically positive definite.
+    factor: Option<Vec<Vec<f64>>>,
+}
+
+impl<'a> FaultBox<'a> {
+    /// # Errors
+    /// Those of [`halfspace_miss_bound`].
+    pub(crate) fn new(beta: &'a [f64], means: &'a [f64], threshold: f64) -> Result<Self, CertifyError> {
+        let n0 = means.len();
+        require(threshold > 0.0 && threshold.is_finite(), "threshold", threshold, "positive and finite")?;
+        require(n0 >= 1, "n0", 0.0, "at least one faulty frame")?;
+        require(beta.len() >= n0, "autocovariance lags", beta.len() as f64, "at least N0")?;
+        require(beta[0] > 0.0 && beta[0].is_finite(), "beta0", beta[0], "a positive, finite variance")?;
+        if let Some(&bad) = means.iter().find(|m| !m.is_finite()) {
+            return Err(CertifyError::InvalidParameter { name: "fault mean", value: bad, expected: "finite" });
         }
-        _ => (1.0, (0..n0).map(|i| 0.0f64.clamp(lo[i], hi[i])).collect()),
-    };
-    Ok(MissBound { value: single_frame.min(halfspace), single_frame, halfspace, dominating_point: x_star })
+        let lo = means.iter().map(|m| -threshold - m).collect();
+        let hi = means.iter().map(|m| threshold - m).collect();
+        let sigma = toeplitz(beta, n0);
+        let factor = cholesky(&sigma);
+        Ok(FaultBox { beta, means, threshold, lo, hi, sigma, factor })
+    }
+
+    /// The threshold H of the test.
+    pub(crate) fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// [`halfspace_miss_bound`] of the box.
+    pub(crate) fn halfspace(&self) -> MissBound {
+        let (beta, means, threshold, lo, hi) = (self.beta, self.means, self.threshold, &self.lo, &self.hi);
+        let n0 = means.len();
+        let sd = beta[0].sqrt();
+        let single_frame = means.iter().map(|&m| prob_inside(threshold, m, sd)).fold(1.0, f64::min);
+        let contains_origin = lo.iter().zip(hi).all(|(a, b)| *a <= 0.0 && 0.0 <= *b);
+        let (halfspace, x_star) = match &self.factor {
+            Some(l) if !contains_origin => {
+                let x = dominating_point(l, lo, hi);
+                let v = cholesky_solve(l, &x);
+                let eps = 4.0 * n0 as f64 * f64::EPSILON;
+                let c: f64 = (0..n0).map(|i| (v[i] * lo[i]).min(v[i] * hi[i])).sum();
+                let c_size: f64 = (0..n0).map(|i| v[i].abs() * lo[i].abs().max(hi[i].abs())).sum();
+                let var: f64 = (0..n0).map(|i| (0..n0).map(|j| v[i] * beta[i.abs_diff(j)] * v[j]).sum::<f64>()).sum();
+                let var_size: f64 =
+                    (0..n0).map(|i| (0..n0).map(|j| (v[i] * beta[i.abs_diff(j)] * v[j]).abs()).sum::<f64>()).sum();
+                let c_low = c - eps * c_size;
+                let sd_high = (var + eps * var_size).sqrt() * (1.0 + f64::EPSILON);
+                (if c_low > 0.0 && sd_high > 0.0 { norm_sf(c_low / sd_high) } else { 1.0 }, x)
+            }
+            _ => (1.0, (0..n0).map(|i| 0.0f64.clamp(lo[i], hi[i])).collect()),
+        };
+        MissBound { value: single_frame.min(halfspace), single_frame, halfspace, dominating_point: x_star }
+    }
+
+    /// [`minimax_miss_bound`] of the box.
+    pub(crate) fn minimax(&self) -> Option<f64> {
+        let (lo, hi, sigma) = (&self.lo, &self.hi, &self.sigma);
+        let natural: Vec<usize> = (0..lo.len()).collect();
+        let reversed: Vec<usize> = (0..lo.len()).rev().collect();
+        let mut best: Option<f64> = None;
+        for order in [natural, reversed, greedy_order(sigma, lo, hi)] {
+            let permuted: Vec<Vec<f64>> = order.iter().map(|&i| order.iter().map(|&j| sigma[i][j]).collect()).collect();
+            let (lo_p, hi_p): (Vec<f64>, Vec<f64>) = order.iter().map(|&i| (lo[i], hi[i])).unzip();
+            if let Some(b) = cholesky(&permuted).and_then(|l| minimax_tilting_bound(&l, &lo_p, &hi_p)) {
+                best = Some(best.map_or(b, |a| a.min(b)));
+            }
+        }
+        best
+    }
+
+    /// [`tilted_miss_lower_bound`] of the box, `upper` its [`FaultBox::halfspace`].
+    pub(crate) fn tilted_lower(&self, upper: &MissBound) -> MissLowerBound {
+        let (beta, means, threshold, lo, hi) = (self.beta, self.means, self.threshold, &self.lo, &self.hi);
+        let n0 = means.len();
+        let x_star = &upper.dominating_point;
+        let centre: Vec<f64> = means.iter().map(|m| -m).collect();
+        let mut best = (tilted_ln_bound(beta, &vec![0.0; n0], lo, hi), vec![0.0; n0]);
+        if let Some(l) = &self.factor {
+            let sd = beta[0].sqrt();
+            let ratio =
+                |k: usize, low: f64, high: f64| low * (high / low).powf(k as f64 / (TILT_CANDIDATES - 1) as f64);
+            let toward_centre = (0..TILT_CANDIDATES).map(|k| {
+                let s = ratio(k, 1e-6, 1.0);
+                (0..n0).map(|i| x_star[i] + s * (centre[i] - x_star[i])).collect::<Vec<f64>>()
+            });
+            let pushed_in = (0..TILT_CANDIDATES).map(|k| {
+                let push = ratio(k, 1e-4 * sd, threshold);
+                (0..n0).map(|i| x_star[i].max(lo[i] + push).min(hi[i] - push)).collect::<Vec<f64>>()
+            });
+            for t in toward_centre.chain(pushed_in) {
+                let a = cholesky_solve(l, &t);
+                let ln = tilted_ln_bound(beta, &a, lo, hi);
+                if ln > best.0 {
+                    best = (ln, a);
+                }
+            }
+        }
+        let value = if best.0 == f64::NEG_INFINITY { 0.0 } else { best.0.exp() * (1.0 - 1e-12) };
+        MissLowerBound { value: value.min(upper.value), tilt: best.1 }
+    }
 }
 
 /// Newton iterations (each with a backtracking line search) for the minimax saddle point.
@@ -472,22 +555,7 @@ fn greedy_order(sigma: &[Vec<f64>], lo: &[f64], hi: &[f64]) -> Vec<usize> {
 ///
 /// [ref: beyond]
 pub fn minimax_miss_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<Option<f64>, CertifyError> {
-    halfspace_miss_bound(beta, means, threshold)?;
-    let n0 = means.len();
-    let lo: Vec<f64> = means.iter().map(|m| -threshold - m).collect();
-    let hi: Vec<f64> = means.iter().map(|m| threshold - m).collect();
-    let sigma = toeplitz(beta, n0);
-    let natural: Vec<usize> = (0..n0).collect();
-    let reversed: Vec<usize> = (0..n0).rev().collect();
-    let mut best: Option<f64> = None;
-    for order in [natural, reversed, greedy_order(&sigma, &lo, &hi)] {
-        let permuted: Vec<Vec<f64>> = order.iter().map(|&i| order.iter().map(|&j| sigma[i][j]).collect()).collect();
-        let (lo_p, hi_p): (Vec<f64>, Vec<f64>) = order.iter().map(|&i| (lo[i], hi[i])).unzip();
-        if let Some(b) = cholesky(&permuted).and_then(|l| minimax_tilting_bound(&l, &lo_p, &hi_p)) {
-            best = Some(best.map_or(b, |a| a.min(b)));
-        }
-    }
-    Ok(best)
+    Ok(FaultBox::new(beta, means, threshold)?.minimax())
 }
 
 /// The lower bound of the module doc ("the other side") on M(1), with the
@@ -562,34 +630,8 @@ fn tilted_ln_bound(beta: &[f64], a: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
 ///
 /// [ref: beyond]
 pub fn tilted_miss_lower_bound(beta: &[f64], means: &[f64], threshold: f64) -> Result<MissLowerBound, CertifyError> {
-    let upper = halfspace_miss_bound(beta, means, threshold)?;
-    let n0 = means.len();
-    let lo: Vec<f64> = means.iter().map(|m| -threshold - m).collect();
-    let hi: Vec<f64> = means.iter().map(|m| threshold - m).collect();
-    let x_star = &upper.dominating_point;
-    let centre: Vec<f64> = means.iter().map(|m| -m).collect();
-    let mut best = (tilted_ln_bound(beta, &vec![0.0; n0], &lo, &hi), vec![0.0; n0]);
-    if let Some(l) = cholesky(&toeplitz(beta, n0)) {
-        let sd = beta[0].sqrt();
-        let ratio = |k: usize, low: f64, high: f64| low * (high / low).powf(k as f64 / (TILT_CANDIDATES - 1) as f64);
-        let toward_centre = (0..TILT_CANDIDATES).map(|k| {
-            let s = ratio(k, 1e-6, 1.0);
-            (0..n0).map(|i| x_star[i] + s * (centre[i] - x_star[i])).collect::<Vec<f64>>()
-        });
-        let pushed_in = (0..TILT_CANDIDATES).map(|k| {
-            let push = ratio(k, 1e-4 * sd, threshold);
-            (0..n0).map(|i| x_star[i].max(lo[i] + push).min(hi[i] - push)).collect::<Vec<f64>>()
-        });
-        for t in toward_centre.chain(pushed_in) {
-            let a = cholesky_solve(&l, &t);
-            let ln = tilted_ln_bound(beta, &a, &lo, &hi);
-            if ln > best.0 {
-                best = (ln, a);
-            }
-        }
-    }
-    let value = if best.0 == f64::NEG_INFINITY { 0.0 } else { best.0.exp() * (1.0 - 1e-12) };
-    Ok(MissLowerBound { value: value.min(upper.value), tilt: best.1 })
+    let b = FaultBox::new(beta, means, threshold)?;
+    Ok(b.tilted_lower(&b.halfspace()))
 }
 
 impl MissLowerBound {

@@ -13,7 +13,7 @@
 //! random inputs).
 
 use crate::error::{CertifyError, require};
-use crate::metrics::{FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
+use crate::metrics::{Ends, FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
 use crate::miss_bound::halfspace_miss_bound;
 use crate::persistence::{MAX_PERSISTENCE, persistence_metrics};
 use crate::residual::{FaultSignal, ResidualClass, ResidualModel};
@@ -425,15 +425,20 @@ impl Problem {
     pub fn certify(&self, threshold: f64) -> Result<Certification, CertifyError> {
         require(threshold > 0.0 && threshold.is_finite(), "decision.threshold", threshold, "positive and finite")?;
         let envelope = self.envelope(threshold)?;
-        self.certify_with(threshold, envelope.as_ref())
+        self.certify_with(threshold, envelope.as_ref(), Ends::Both)
     }
 
-    fn certify_with(&self, threshold: f64, envelope: Option<&EnvelopeBound>) -> Result<Certification, CertifyError> {
+    fn certify_with(
+        &self,
+        threshold: f64,
+        envelope: Option<&EnvelopeBound>,
+        ends: Ends,
+    ) -> Result<Certification, CertifyError> {
         let n = self.frames;
         let metrics = if self.grid.is_empty() {
             match self.persistence {
                 Some(m) if m > 1 => persistence_metrics(&self.nominal, threshold, n, m)?,
-                _ => metrics_at(&self.nominal, threshold, n)?,
+                _ => metrics_at(&self.nominal, threshold, n, ends)?,
             }
         } else {
             let bounds = self
@@ -442,7 +447,7 @@ impl Problem {
                 .map(|p| halfspace_miss_bound(&p.beta, &p.means, threshold))
                 .collect::<Result<Vec<_>, _>>()?;
             let robust = self.robust.as_ref().map(|r| r.bound(&self.grid, &bounds, threshold));
-            metrics_over(&self.grid, &bounds, envelope, robust.as_ref(), threshold, n)?
+            metrics_over(&self.grid, &bounds, envelope, robust.as_ref(), threshold, n, ends)?
         };
         let (primary, backup) = self.failure_times()?;
         let (q1_hat, q2_hat) = (primary.fails_within(), backup.fails_within());
@@ -606,7 +611,8 @@ impl Problem {
         let grid: Vec<f64> = (0..=steps).map(|i| lo + (hi - lo) * i as f64 / steps as f64).collect();
         let envelope = self.envelope(grid[steps / 2])?;
         let env = envelope.as_ref();
-        let value = |h: f64| self.certify_with(h, env).map(|c| c.objective());
+        // The search ranks thresholds by the objective, an upper end: the lower ends are computed at H* only.
+        let value = |h: f64| self.certify_with(h, env, Ends::UpperOnly).map(|c| c.objective());
         let values = grid.par_iter().map(|&h| value(h)).collect::<Result<Vec<_>, _>>()?;
         let found = minimize_threshold(&grid, &values, value, SEARCH_TOL * sd, FLAT_FACTOR)?;
         Ok(Design {

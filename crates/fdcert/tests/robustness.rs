@@ -209,6 +209,8 @@ struct Outcome {
     stdout: String,
     stderr: String,
     timed_out: bool,
+    /// Wall-clock time of the case.
+    seconds: f64,
 }
 
 fn run(args: &[String]) -> Outcome {
@@ -247,7 +249,14 @@ fn run(args: &[String]) -> Outcome {
         }
         std::thread::sleep(Duration::from_millis(20));
     };
-    Outcome { code: status.code(), stdout: out_reader.join().unwrap(), stderr: err_reader.join().unwrap(), timed_out }
+    let seconds = start.elapsed().as_secs_f64();
+    Outcome {
+        code: status.code(),
+        stdout: out_reader.join().unwrap(),
+        stderr: err_reader.join().unwrap(),
+        timed_out,
+        seconds,
+    }
 }
 
 /// What is wrong with an outcome, if anything.
@@ -303,6 +312,7 @@ fn run_all_with(
 ) -> Vec<String> {
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
+    let times = Mutex::new(Vec::new());
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     std::thread::scope(|s| {
         for _ in 0..threads {
@@ -311,6 +321,7 @@ fn run_all_with(
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some((name, args)) = cases.get(i) else { break };
                     let o = run(args);
+                    times.lock().unwrap().push((o.seconds, name));
                     if let Some(why) = judge(&o, args.iter().any(|a| a == "--json")).or_else(|| also(name, &o)) {
                         failures.lock().unwrap().push(format!("{name}: {why}"));
                     }
@@ -318,6 +329,26 @@ fn run_all_with(
             });
         }
     });
+    // The slowest cases, so that the suite's time (most of CI's test step) shows where it goes.
+    let mut t = times.into_inner().unwrap();
+    t.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let total: f64 = t.iter().map(|c| c.0).sum();
+    eprintln!("robustness: {} cases, {total:.0} s of processes; slowest:", t.len());
+    for (seconds, name) in t.iter().take(12) {
+        eprintln!("  {seconds:6.2} s  {name}");
+    }
+    let mut bases: Vec<(String, f64, usize)> = Vec::new();
+    for (seconds, name) in &t {
+        let base = name.split(['.', ' ']).next().unwrap_or(name);
+        match bases.iter_mut().find(|b| b.0 == base) {
+            Some(b) => (b.1, b.2) = (b.1 + seconds, b.2 + 1),
+            None => bases.push((base.to_string(), *seconds, 1)),
+        }
+    }
+    bases.sort_by(|a, b| b.1.total_cmp(&a.1));
+    for (base, seconds, count) in bases.iter().take(8) {
+        eprintln!("  {seconds:6.0} s in {count} cases of {base}");
+    }
     let mut f = failures.into_inner().unwrap();
     f.sort();
     f
