@@ -91,7 +91,10 @@ fn main() -> ExitCode {
     for (name, run) in ITEMS {
         if wanted.is_empty() || wanted.iter().any(|w| w == name) {
             report.section(name);
+            let start = std::time::Instant::now();
             run(&mut report);
+            // On stderr, not in the report (which stays byte-stable): where CI's reproduce step spends its time.
+            eprintln!("reproduce: {name} in {:.1} s", start.elapsed().as_secs_f64());
         }
     }
     let path = match report.write() {

@@ -597,7 +597,9 @@ impl Problem {
     /// [0.5σ, min(max|μ| + 12σ, 30σ)], then [`minimize_threshold`] (golden
     /// sections on its log and the flat interval where it is <= 1.01 of the minimum, to 1e-6 σ).  For an uncertain residual the envelope's
     /// frequency grid is fixed at the search's first threshold and the bound
-    /// recomputed with its own convergence test at H*.
+    /// recomputed with its own convergence test at H*.  The search compares
+    /// upper ends only; the lower bounds (most of a general residual's cost)
+    /// are computed at H* alone.
     ///
     /// # Errors
     /// Those of [`Problem::certify`].

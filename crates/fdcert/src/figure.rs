@@ -267,44 +267,23 @@ impl Figure {
         replace_file(&png, |tmp| {
             draw_all(BitMapBackend::new(tmp, size).into_drawing_area(), self).map_err(|e| e.to_string())
         })?;
-        record(&svg);
-        record(&png);
         Ok([svg, png])
     }
 }
 
-thread_local! {
-    /// Every file this thread has written through [`write_csv`], [`Figure::write`] and
-    /// [`write_file`], in order: the CLI lists them after `--out` (per thread, so that
-    /// commands run side by side from Python threads keep their own lists).
-    static WRITTEN: std::cell::RefCell<Vec<PathBuf>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-fn record(path: &Path) {
-    WRITTEN.with(|w| w.borrow_mut().push(path.to_path_buf()));
-}
-
-/// The files this thread has written so far, emptied.
-///
-/// [ref: support]
-pub fn take_written() -> Vec<PathBuf> {
-    WRITTEN.with(|w| std::mem::take(&mut *w.borrow_mut()))
-}
-
-/// Writes a text file (a report), creating its folder, and records it; an
-/// existing file or link of that name is replaced, never written through.
+/// Writes a text file (a report), creating its folder, and returns its path;
+/// an existing file or link of that name is replaced, never written through.
 ///
 /// # Errors
 /// [`OutputError`] naming the file.
 ///
 /// [ref: support]
-pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
+pub fn write_file(path: &Path, text: &str) -> Result<PathBuf, OutputError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| OutputError::new(dir, e))?;
     }
     replace_file(path, |tmp| std::fs::write(tmp, text).map_err(|e| e.to_string()))?;
-    record(path);
-    Ok(())
+    Ok(path.to_path_buf())
 }
 
 /// Writes `path` by `write` into a new temporary file beside it, renamed over
@@ -335,13 +314,13 @@ pub(crate) fn replace_file(path: &Path, write: impl FnOnce(&Path) -> Result<(), 
     })
 }
 
-/// Writes a CSV table with a header row; numbers in shortest round-trip form.
+/// Writes a CSV table with a header row (numbers in shortest round-trip form); returns its path.
 ///
 /// # Errors
 /// [`OutputError`] naming the file.
 ///
 /// [ref: support]
-pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<(), OutputError> {
+pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<PathBuf, OutputError> {
     let mut text = header.join(",");
     text.push('\n');
     // Whole numbers (frame indices, counts) plainly, others in shortest round-trip form, NaN (a value

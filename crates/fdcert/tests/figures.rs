@@ -2,7 +2,7 @@
 //! (axes that cover the data at whole decades, every curve and marker) and
 //! that every file written is recorded and reported.
 
-use fdcert::figure::{decade_range, take_written, write_file};
+use fdcert::figure::{decade_range, write_file};
 use fdcert::papers::{ALL, Paper};
 use fdcert::plots::{missed_detection_figure, threshold_figure};
 
@@ -47,17 +47,28 @@ fn the_threshold_figure_has_both_curves_the_requirement_and_the_choice() {
 }
 
 #[test]
-fn every_file_written_is_reported_once() {
+fn writers_return_the_paths_they_wrote() {
     let dir = tempfile::tempdir().unwrap();
-    let _ = take_written();
     let report = dir.path().join("deep").join("report.md");
-    write_file(&report, "# report\n").unwrap();
+    assert_eq!(write_file(&report, "# report\n").unwrap(), report);
     let fig = missed_detection_figure(&[(1.0, 0.5), (2.0, 0.25)], "exact", "M(k)");
     let [svg, png] = fig.write(dir.path(), "missed").unwrap();
     assert_eq!(std::fs::read_to_string(&report).unwrap(), "# report\n");
     assert!(std::fs::metadata(&svg).unwrap().len() > 0 && std::fs::metadata(&png).unwrap().len() > 0);
-    assert_eq!(take_written(), [report, svg, png]);
-    assert!(take_written().is_empty(), "the list is emptied when taken");
+}
+
+#[test]
+fn a_command_lists_every_file_it_wrote_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["duplex", "--f-over-sigma", "10", "--out", dir.path().to_str().unwrap()].map(String::from);
+    let mut listed = fdcert::cli::document(&args, &[]).unwrap().written;
+    listed.sort();
+    let mut on_disk: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().path()).collect();
+    on_disk.sort();
+    assert!(on_disk.len() >= 3, "a CSV and the figure's SVG and PNG: {on_disk:?}");
+    assert_eq!(listed, on_disk);
+    // A second run in the same process starts its own list.
+    assert_eq!(fdcert::cli::document(&args, &[]).unwrap().written.len(), on_disk.len());
 }
 
 #[test]

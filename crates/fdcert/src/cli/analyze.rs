@@ -2,6 +2,7 @@
 //! threshold detector under a Markov chain of fail-permanent components.
 
 use super::CliError;
+use super::Session;
 use crate::examples::pitot::{Discretization, PitotExample};
 use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use crate::spec::StateSpaceSpec;
@@ -348,8 +349,8 @@ const DOCUMENT_BYTES_PER_STEP: f64 = 2400.0;
 const DEFAULT_ACTIVITY_WINDOW: usize = 12;
 
 /// Runs the command.
-pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
-    let spec: AnalyzeSpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+pub(crate) fn run(session: &Session, a: &AnalyzeArgs) -> Result<(), CliError> {
+    let spec: AnalyzeSpec = session.load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |m: String| input(&a.spec, m);
     let algorithm = match spec.algorithm.as_str() {
         "auto" => Algorithm::Auto,
@@ -431,7 +432,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     }
     // The list of reported steps itself, before it is built (the analysis is estimated below).
     let reported = spec.horizon as f64 / spec.every as f64 + 2.0;
-    super::budget::check("the reported steps", 0.0, 8.0 * reported)?;
+    session.check("the reported steps", 0.0, 8.0 * reported)?;
     let steps: Vec<usize> = match &a.at {
         Some(at) => {
             let list = || at.iter().map(usize::to_string).collect::<Vec<_>>().join(",");
@@ -468,7 +469,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
             ThresholdSpec::Sequence(v) => Threshold::Sequence(v.clone()),
         })
         .collect();
-    let bar = super::progress::Progress::new("steps", steps.len() as u64, a.json || a.shard.is_some());
+    let bar = session.progress("steps", steps.len() as u64, a.json || a.shard.is_some());
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let options = AnalysisOptions { algorithm, precision, progress: Some(&report) };
     let cost = Cost {
@@ -503,7 +504,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
     if let Some(&last) = steps.last()
         && last <= spec.horizon
     {
-        super::budget::check("this analysis", cost.work(&steps), cost.bytes(spec.horizon, steps.len()))?;
+        session.check("this analysis", cost.work(&steps), cost.bytes(spec.horizon, steps.len()))?;
     }
     let request = Request {
         components: &components,
@@ -520,7 +521,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         // Per run and step: a state update and the residual (n (n + m) products each), per threshold a decision.
         let per_step = (cost.states * (cost.states + cost.inputs) + cost.thresholds) as f64;
         let last = steps.last().map_or(0.0, |&k| k as f64 + 1.0);
-        super::budget::check(
+        session.check(
             "the validation",
             runs as f64 * last * per_step,
             32.0 * (steps.len() * cost.thresholds) as f64,
@@ -550,7 +551,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0,
                 known_input: u,
             };
-            let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
+            let r = sums(session, &det, &request).map_err(|e| bad(e.to_string()))?;
             (r, sys.dt(), "given (discrete-time LTI)".to_string())
         }
         ModelSpec::PlantFilter { plant, filter, known, noise, fault, x0, known_input, segments } => {
@@ -588,7 +589,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 x0,
                 known_input: u,
             };
-            let r = sums(&det, &request).map_err(|e| bad(e.to_string()))?;
+            let r = sums(session, &det, &request).map_err(|e| bad(e.to_string()))?;
             let what = if segments.is_empty() {
                 "given (discrete-time plant and filter)"
             } else {
@@ -615,7 +616,7 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
                 ..crate::examples::pitot::PAPER
             };
             let model = ex.model(spec.horizon).map_err(|e| bad(e.to_string()))?;
-            let r = sums(&model.detector(), &request).map_err(|e| bad(e.to_string()))?;
+            let r = sums(session, &model.detector(), &request).map_err(|e| bad(e.to_string()))?;
             (r, *dt, disc.name().to_string())
         }
     };
@@ -644,10 +645,11 @@ pub(crate) fn run(a: &AnalyzeArgs) -> Result<(), CliError> {
         }),
     };
     match result {
-        Sums::Whole(result) => show(&context, &result, simulation.as_ref(), a.json, a.out.as_deref()),
+        Sums::Whole(result) => show(session, &context, &result, simulation.as_ref(), a.json, a.out.as_deref()),
         Sums::Part(partial) => {
             let options = ShardOptions { at: a.at.clone() };
-            super::partial::PartialDocument::new(&a.spec, spec, options, AnalyzePart { context, partial })?.emit()
+            super::partial::PartialDocument::new(&a.spec, spec, options, AnalyzePart { context, partial })?
+                .emit(session)
         }
     }
 }
@@ -675,13 +677,14 @@ struct Request<'r> {
 }
 
 fn sums<D: fdcert_linsys::Dynamics + Sync>(
+    session: &Session,
     det: &Detector<'_, D>,
     r: &Request<'_>,
 ) -> Result<(Sums, Option<Simulation>), fdcert_faultchain::FaultChainError> {
     let simulation = r
         .validate
         .map(|(runs, seed)| {
-            let bar = super::progress::Progress::new("simulated runs", runs, r.quiet);
+            let bar = session.progress("simulated runs", runs, r.quiet);
             let report = |done: u64, total: u64| bar.set(done, total);
             simulate_metrics_observed(det, r.components, r.decision, r.thresholds, r.steps, runs, seed, Some(&report))
         })
@@ -689,7 +692,7 @@ fn sums<D: fdcert_linsys::Dynamics + Sync>(
     if let Some(&DecisionRule::WindowedLikelihoodRatio { window }) = r.decision {
         // A threshold test on the window mean: every option of the threshold analysis applies.
         let windowed = WindowedDetector::new(det, window)?;
-        let (whole, _) = sums(&windowed.detector(), &Request { decision: None, validate: None, ..*r })?;
+        let (whole, _) = sums(session, &windowed.detector(), &Request { decision: None, validate: None, ..*r })?;
         return Ok((whole, simulation));
     }
     if let Some(window) = r.activity_window {
@@ -786,6 +789,7 @@ fn widest_half_widths(result: &Analysis) -> Option<[f64; 4]> {
 
 /// Prints (table or `--json`) and writes (`--out`) an analysis.
 pub(super) fn show(
+    session: &Session,
     context: &Context,
     result: &Analysis,
     simulation: Option<&Simulation>,
@@ -799,7 +803,7 @@ pub(super) fn show(
         None => Precision::Exact,
     };
     if let Some(dir) = out {
-        write_outputs(dir, context, result)?;
+        write_outputs(session, dir, context, result)?;
     }
     if json {
         let doc = json!({
@@ -846,7 +850,7 @@ pub(super) fn show(
         if let Some(sim) = simulation {
             doc["validation"] = validation_json(sim, result);
         }
-        super::session::emit_json(&doc)?;
+        session.emit_json(&doc)?;
     } else {
         if !context.title.is_empty() {
             println!("{}", context.title);
@@ -938,7 +942,7 @@ pub(super) fn show(
     Ok(())
 }
 
-fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Result<(), CliError> {
+fn write_outputs(session: &Session, dir: &std::path::Path, context: &Context, a: &Analysis) -> Result<(), CliError> {
     let (title, dt) = (context.title.as_str(), context.dt);
     let (pd, pf) = if context.chosen_steps { (Stroke::Dots, Stroke::Rings) } else { (Stroke::Solid, Stroke::Dashed) };
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
@@ -976,7 +980,7 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
             })
             .collect();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    write_csv(&dir.join("metrics.csv"), &header, &rows).map_err(out)?;
+    session.wrote([write_csv(&dir.join("metrics.csv"), &header, &rows).map_err(out)?]);
     let t_end = a.k.last().copied().unwrap_or(0) as f64 * dt;
     let series: Vec<Series> = a
         .thresholds
@@ -1012,7 +1016,7 @@ fn write_outputs(dir: &std::path::Path, context: &Context, a: &Analysis) -> Resu
         }],
         panel_size: (900, 560),
     };
-    fig.write(dir, "metrics").map_err(out)?;
+    session.wrote(fig.write(dir, "metrics").map_err(out)?);
     Ok(())
 }
 

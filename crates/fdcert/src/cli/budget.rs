@@ -4,7 +4,6 @@
 //! would not finish or not fit.
 
 use super::CliError;
-use std::cell::Cell;
 use std::io::IsTerminal;
 
 /// The limits of this run (`--max-work`, `--max-memory-gib`).
@@ -21,48 +20,41 @@ pub(super) const DEFAULT_MAX_WORK: f64 = 2.5e11;
 /// The default memory limit, GiB.
 pub(super) const DEFAULT_MAX_MEMORY_GIB: f64 = 8.0;
 
-thread_local! {
-    /// The limits of the command running on this thread (commands check them on the thread that runs them).
-    static BUDGET: Cell<Budget> = const { Cell::new(Budget { max_work: DEFAULT_MAX_WORK, max_bytes: DEFAULT_MAX_MEMORY_GIB * GIB }) };
-}
-
-/// Sets the limits of the commands this thread runs, from the command line.
-pub(super) fn set(budget: Budget) {
-    BUDGET.with(|b| b.set(budget));
-}
-
-fn current() -> Budget {
-    BUDGET.with(Cell::get)
-}
-
 const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 
-/// Refuses a request whose estimated work or memory exceeds the limits.
-///
-/// # Errors
-/// [`CliError::Input`] naming the request, the estimate and the limit.
-pub(super) fn check(what: &str, work: f64, bytes: f64) -> Result<(), CliError> {
-    let b = current();
-    if work.is_nan() || work > b.max_work {
-        return Err(CliError::Input(format!(
-            "{what}: about {work:.2e} operations, above the limit {:.2e} (raise it with --max-work N)",
-            b.max_work
-        )));
+impl Budget {
+    /// The limits of the command line's `--max-work` and `--max-memory-gib`.
+    pub(super) fn new(max_work: f64, max_memory_gib: f64) -> Budget {
+        Budget { max_work, max_bytes: max_memory_gib * GIB }
     }
-    if bytes.is_nan() || bytes > b.max_bytes {
-        return Err(CliError::Input(format!(
-            "{what}: about {} GiB of memory, above the limit {} GiB (raise it with --max-memory-gib G)",
-            super::fixed(bytes / GIB, 3),
-            super::fixed(b.max_bytes / GIB, 3)
-        )));
+
+    /// Refuses a request whose estimated work or memory exceeds the limits.
+    ///
+    /// # Errors
+    /// [`CliError::Input`] naming the request, the estimate and the limit.
+    pub(super) fn check(&self, what: &str, work: f64, bytes: f64) -> Result<(), CliError> {
+        let b = self;
+        if work.is_nan() || work > b.max_work {
+            return Err(CliError::Input(format!(
+                "{what}: about {work:.2e} operations, above the limit {:.2e} (raise it with --max-work N)",
+                b.max_work
+            )));
+        }
+        if bytes.is_nan() || bytes > b.max_bytes {
+            return Err(CliError::Input(format!(
+                "{what}: about {} GiB of memory, above the limit {} GiB (raise it with --max-memory-gib G)",
+                super::fixed(bytes / GIB, 3),
+                super::fixed(b.max_bytes / GIB, 3)
+            )));
+        }
+        if work > LONG_WORK && std::io::stderr().is_terminal() {
+            eprintln!(
+                "fdcert: {what}: about {work:.1e} operations, some {:.0} minutes at the exact sums' 7e7/s",
+                work / 7e7 / 60.0
+            );
+        }
+        Ok(())
     }
-    if work > LONG_WORK && std::io::stderr().is_terminal() {
-        eprintln!(
-            "fdcert: {what}: about {work:.1e} operations, some {:.0} minutes at the exact sums' 7e7/s",
-            work / 7e7 / 60.0
-        );
-    }
-    Ok(())
 }
 
 /// Above this many operations (a few minutes) the estimate is shown on a terminal before the run.

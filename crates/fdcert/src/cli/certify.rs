@@ -3,6 +3,7 @@
 //! number labelled exact, upper bound or estimate, a requirement verdict, and
 //! optionally a rare-event validation.
 
+use super::Session;
 use super::partial::{PartialDocument, Payload};
 use super::{CliError, fixed, num};
 use crate::spec::CertifySpec;
@@ -61,9 +62,9 @@ fn input(path: &Path, e: CertifyError) -> CliError {
 }
 
 /// Runs the command.
-pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
-    let spec: CertifySpec = super::session::load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
-    let (problem, at, design) = certification(&spec, &args.spec)?;
+pub(crate) fn run(session: &Session, args: &CertifyArgs) -> Result<(), CliError> {
+    let spec: CertifySpec = session.load_spec(&args.spec).map_err(|e| CliError::Input(e.to_string()))?;
+    let (problem, at, design) = certification(session, &spec, &args.spec)?;
     if let Some(file) = &args.open_psa {
         let name = args.spec.file_stem().map_or("fdcert".into(), |s| s.to_string_lossy().into_owned());
         let text = open_psa(&at, &name);
@@ -74,24 +75,23 @@ pub(crate) fn run(args: &CertifyArgs) -> Result<(), CliError> {
         args.validate.map(|samples| ValidationOptions { samples, seed: args.seed, rel_target: args.validate_rel });
     if let Some(o) = &options {
         let work = validation_work(&problem, o.samples).map_err(|e| input(&args.spec, e))?;
-        super::budget::check("the validation", work, 64.0 * 4e6)?;
+        session.check("the validation", work, 64.0 * 4e6)?;
     }
     if let (Some((index, count)), Some(o)) = (args.shard, &options) {
         let partial = validate_shard(&problem, at.threshold, o, index, count).map_err(|e| input(&args.spec, e))?;
         // The spec itself travels with the part, so that `fdcert merge` needs nothing else.
         let flags = ShardOptions { validate: o.samples, seed: o.seed };
-        return PartialDocument::new(&args.spec, spec, flags, partial)?.emit();
+        return PartialDocument::new(&args.spec, spec, flags, partial)?.emit(session);
     }
     let validation = match &options {
         None => None,
         Some(o) => {
-            let bar =
-                super::progress::Progress::new("validation batches", 3 * o.samples.div_ceil(BATCH).max(2), args.json);
+            let bar = session.progress("validation batches", 3 * o.samples.div_ceil(BATCH).max(2), args.json);
             let report = |done: u64, total: u64| bar.set(done, total);
             Some(validate_observed(&problem, at.threshold, o, Some(&report)).map_err(|e| input(&args.spec, e))?)
         }
     };
-    show(Outcome { spec, problem, at, design, validation }, args.json, args.out.as_deref())
+    show(session, Outcome { spec, problem, at, design, validation }, args.json, args.out.as_deref())
 }
 
 /// The flags of `certify` that change a validation shard's numbers.
@@ -112,10 +112,15 @@ impl Payload for ValidationPart {
 
 /// `fdcert merge` of `certify --shard` parts: the certification of their spec
 /// with the validation joined from every part.
-pub(super) fn merge(docs: &[(PathBuf, Value)], json: bool, out: Option<&Path>) -> Result<(), CliError> {
+pub(super) fn merge(
+    session: &Session,
+    docs: &[(PathBuf, Value)],
+    json: bool,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
     let mut parts = super::partial::read_all::<ValidationPart>(docs)?;
     let name = PathBuf::from(&parts[0].spec_name);
-    let (problem, at, design) = certification(&parts[0].spec, &name)?;
+    let (problem, at, design) = certification(session, &parts[0].spec, &name)?;
     let ShardOptions { validate: samples, seed } = parts[0].options;
     let options = ValidationOptions { samples, seed, rel_target: None };
     let payloads: Vec<ValidationPart> = parts.iter().map(|p| p.payload.clone()).collect();
@@ -126,7 +131,7 @@ pub(super) fn merge(docs: &[(PathBuf, Value)], json: bool, out: Option<&Path>) -
         e => input(&name, e),
     })?;
     let spec = parts.swap_remove(0).spec;
-    show(Outcome { spec, problem, at, design, validation: Some(validation) }, json, out)
+    show(session, Outcome { spec, problem, at, design, validation: Some(validation) }, json, out)
 }
 
 /// What a certification will cost, from the spec alone (the problem's own preparation is most of it):
@@ -163,12 +168,16 @@ const MISS_BOUND_WORK: f64 = 20.0;
 const STATE_MATRICES: f64 = 16.0;
 
 /// The problem of a spec and its certification at the spec's threshold (or the optimised one).
-fn certification(spec: &CertifySpec, path: &Path) -> Result<(Problem, Certification, Option<Design>), CliError> {
+fn certification(
+    session: &Session,
+    spec: &CertifySpec,
+    path: &Path,
+) -> Result<(Problem, Certification, Option<Design>), CliError> {
     let t = &spec.timing;
     let frames =
         fdcert_certify::Timing { rate_hz: t.rate_hz, hours: t.hours, n0: t.n0 }.frames().map_err(|e| input(path, e))?;
     let (work, bytes) = certification_cost(spec, frames as f64);
-    super::budget::check("the certification", work, bytes)?;
+    session.check("the certification", work, bytes)?;
     let problem = spec.problem().map_err(|e| input(path, e))?;
     let (at, design) = match (spec.decision.threshold, spec.decision.optimize) {
         (Some(_), true) => {
@@ -193,12 +202,12 @@ fn certification(spec: &CertifySpec, path: &Path) -> Result<(Problem, Certificat
 }
 
 /// Prints (table or `--json`) and writes (`--out`) a certification.
-fn show(outcome: Outcome, json: bool, out: Option<&Path>) -> Result<(), CliError> {
+fn show(session: &Session, outcome: Outcome, json: bool, out: Option<&Path>) -> Result<(), CliError> {
     if let Some(dir) = out {
-        super::certify_report::write(dir, &outcome)?;
+        super::certify_report::write(session, dir, &outcome)?;
     }
     if json {
-        super::session::emit_json(&document(&outcome))
+        session.emit_json(&document(&outcome))
     } else {
         print!("{}", table(&outcome));
         Ok(())

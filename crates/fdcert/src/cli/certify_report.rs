@@ -2,6 +2,7 @@
 //! CSV tables, and the figures as SVG and PNG.
 
 use super::CliError;
+use super::Session;
 use super::certify::{Outcome, agrees, class_name, document, table, with_band};
 use crate::figure::{OutputError, write_csv, write_file};
 use crate::plots::{missed_detection_figure, threshold_figure};
@@ -34,23 +35,25 @@ fn missed_points(at: &Certification, n0: u64) -> Result<Vec<(f64, f64)>, CliErro
 }
 
 /// Writes the report files into `dir`.
-pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
+pub(super) fn write(session: &Session, dir: &Path, o: &Outcome) -> Result<(), CliError> {
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
     let at = &o.at;
     let n0 = o.problem.timing().n0;
     let title = if o.spec.title.is_empty() { "fdcert certify".to_string() } else { o.spec.title.clone() };
     // Missed detection against the failure frame.
     let missed = missed_points(at, n0)?;
-    write_csv(
+    session.wrote([write_csv(
         &dir.join("missed_detection.csv"),
         &["failure_frame", "missed_detection"],
         &missed.iter().map(|p| vec![p.0, p.1]).collect::<Vec<_>>(),
     )
-    .map_err(out)?;
+    .map_err(out)?]);
     let kind = at.metrics.missed_detection.kind.name();
-    missed_detection_figure(&missed, kind, "Missed detection after a failure at frame k")
-        .write(dir, "missed_detection")
-        .map_err(out)?;
+    session.wrote(
+        missed_detection_figure(&missed, kind, "Missed detection after a failure at frame k")
+            .write(dir, "missed_detection")
+            .map_err(out)?,
+    );
     // False alarm and P_S,N against the threshold, around the chosen one.
     let sd = o.problem.nominal_sd();
     let (lo, hi) = match &o.design {
@@ -66,31 +69,33 @@ pub(super) fn write(dir: &Path, o: &Outcome) -> Result<(), CliError> {
         Some(t) => ("average_per_flight", format!("average per flight over {} flights", t.flights)),
         None => ("p_system", "P_S,N".to_string()),
     };
-    write_csv(
+    session.wrote([write_csv(
         &dir.join("threshold_sweep.csv"),
         &["threshold", "false_alarm", column],
         &sweep.iter().map(|p| vec![p.0, p.1, p.2]).collect::<Vec<_>>(),
     )
-    .map_err(out)?;
+    .map_err(out)?]);
     let window_requirement = o.problem.requirement_per_hour().map(|r| r * o.problem.timing().hours);
-    threshold_figure(
-        &sweep,
-        &objective,
-        (at.metrics.false_alarm.kind.name(), at.p_system.kind.name()),
-        window_requirement,
-        (at.threshold, at.objective()),
-        &format!("N-step false alarm and {objective} against the threshold"),
-    )
-    .write(dir, "threshold_sweep")
-    .map_err(out)?;
+    session.wrote(
+        threshold_figure(
+            &sweep,
+            &objective,
+            (at.metrics.false_alarm.kind.name(), at.p_system.kind.name()),
+            window_requirement,
+            (at.threshold, at.objective()),
+            &format!("N-step false alarm and {objective} against the threshold"),
+        )
+        .write(dir, "threshold_sweep")
+        .map_err(out)?,
+    );
     let doc = document(o);
     let json = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Internal(e.to_string()))?;
-    write_file(&dir.join("certify.json"), &json).map_err(out)?;
+    session.wrote([write_file(&dir.join("certify.json"), &json).map_err(out)?]);
     let md = markdown(o, &title);
-    write_file(&dir.join("report.md"), &md).map_err(out)?;
+    session.wrote([write_file(&dir.join("report.md"), &md).map_err(out)?]);
     let svg = |stem: &str| std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap_or_default();
     let html = html(o, &title, &[svg("missed_detection"), svg("threshold_sweep")]);
-    write_file(&dir.join("report.html"), &html).map_err(out)?;
+    session.wrote([write_file(&dir.join("report.html"), &html).map_err(out)?]);
     Ok(())
 }
 

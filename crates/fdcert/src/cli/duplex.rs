@@ -1,5 +1,6 @@
 //! `fdcert duplex`: seed 002's duplex actuator analysis for one fault level.
 
+use super::Session;
 use super::{CliError, finite, non_negative, num, positive};
 use crate::examples::duplex::{DuplexExample, PAPER, grid, threshold_sweep};
 use crate::figure::{Axis, Figure, Marker, Panel, Scale, Series, Stroke, decade_range, write_csv};
@@ -117,22 +118,22 @@ fn input(e: ReliabilityError) -> CliError {
 }
 
 /// Runs the analysis and prints it.
-pub(crate) fn run(args: &DuplexArgs) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, args: &DuplexArgs) -> Result<(), CliError> {
     if args.intermittent.is_some() || args.backup_intermittent.is_some() {
-        return run_intermittent(args);
+        return run_intermittent(session, args);
     }
     if args.weibull_beta.is_some()
         || args.backup_weibull_beta.is_some()
         || args.common_cause_mtbf_hours.is_some()
         || args.inspection_interval_flights.is_some()
     {
-        return run_general(args);
+        return run_general(session, args);
     }
     let example = example_of(args);
     let system = example.system().map_err(input)?;
     // The closed form: some hundreds of operations per threshold, on the optimiser's grid and the figures' sweep.
     let thresholds = (args.f_over_sigma.abs().min(MAX_OPTIMIZED_FAULT) + 12.0) / 0.01 + SWEEP_POINTS as f64;
-    super::budget::check("the duplex analysis", thresholds * 1e3, thresholds * 16.0)?;
+    session.check("the duplex analysis", thresholds * 1e3, thresholds * 16.0)?;
     if system.n0 > system.n {
         return Err(CliError::Input(format!(
             "--n0 {}: at most the window's N = {} frames (a detection latency beyond the window's end is outside \
@@ -156,7 +157,7 @@ pub(crate) fn run(args: &DuplexArgs) -> Result<(), CliError> {
     let triplex = example.triplex_benchmark().map_err(input)?;
 
     if let Some(dir) = &args.out {
-        write_outputs(dir, &system, f, &at, single, triplex)?;
+        write_outputs(session, dir, &system, f, &at, single, triplex)?;
     }
     if args.json {
         let mut doc = json!({
@@ -190,13 +191,13 @@ pub(crate) fn run(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
-        if let Some((v, c)) = validation(args, at.h_over_sigma)? {
+        if let Some((v, c)) = validation(session, args, at.h_over_sigma)? {
             doc["validation"] = super::certify::validation_json(&v, &c);
         }
-        super::session::emit_json(&doc)?;
+        session.emit_json(&doc)?;
     } else {
         print_table(&example, &system, f, &at, flat, approx.p_system, single, triplex);
-        if let Some((v, c)) = validation(args, at.h_over_sigma)? {
+        if let Some((v, c)) = validation(session, args, at.h_over_sigma)? {
             let mut s = String::new();
             super::certify::validation_table(&mut s, &v, &c);
             print!("{s}");
@@ -257,6 +258,7 @@ fn print_table(
 }
 
 fn write_outputs(
+    session: &Session,
     dir: &std::path::Path,
     system: &ThresholdDuplex,
     f: f64,
@@ -283,7 +285,7 @@ fn write_outputs(
             ]
         })
         .collect();
-    write_csv(
+    session.wrote([write_csv(
         &dir.join("duplex_threshold_sweep.csv"),
         &[
             "h_over_sigma",
@@ -298,7 +300,7 @@ fn write_outputs(
         ],
         &rows,
     )
-    .map_err(out)?;
+    .map_err(out)?]);
     let curve: Vec<(f64, f64)> = sweep.iter().map(|e| (e.h_over_sigma, e.p_system)).collect();
     let lo = curve.iter().map(|p| p.1).fold(triplex, f64::min) / 3.0;
     let flat_line = |v: f64| vec![(hs[0], v), (hs[hs.len() - 1], v)];
@@ -321,7 +323,7 @@ fn write_outputs(
         }],
         panel_size: (900, 560),
     };
-    fig.write(dir, "duplex_p_system").map_err(out)?;
+    session.wrote(fig.write(dir, "duplex_p_system").map_err(out)?);
     Ok(())
 }
 
@@ -361,15 +363,15 @@ fn static_problem(args: &DuplexArgs) -> Result<fdcert_certify::Problem, CliError
 }
 
 /// `--validate`: the certification of the static problem at H/σ and its validation.
-fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certification)>, CliError> {
+fn validation(session: &Session, args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certification)>, CliError> {
     let Some(samples) = args.validate else { return Ok(None) };
     let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
     let problem = static_problem(args)?;
     let work = validation_work(&problem, samples).map_err(bad)?;
-    super::budget::check("the validation", work, 64.0 * 4e6)?;
+    session.check("the validation", work, 64.0 * 4e6)?;
     let at = problem.certify(h).map_err(bad)?;
     let options = ValidationOptions { samples, seed: args.seed, rel_target: None };
-    let bar = super::progress::Progress::new("validation batches", 3 * samples.div_ceil(BATCH).max(2), args.json);
+    let bar = session.progress("validation batches", 3 * samples.div_ceil(BATCH).max(2), args.json);
     let report = |done: u64, total: u64| bar.set(done, total);
     Ok(Some((validate_observed(&problem, h, &options, Some(&report)).map_err(bad)?, at)))
 }
@@ -380,7 +382,7 @@ fn validation(args: &DuplexArgs, h: f64) -> Result<Option<(Validation, Certifica
 /// with the static residual.  The closed form (22)-(24), its
 /// approximation and the triplex benchmark assume geometric laws and are not
 /// given.
-fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
+fn run_general(session: &Session, args: &DuplexArgs) -> Result<(), CliError> {
     if args.out.is_some() {
         return Err(CliError::Input(
             "--out: the figures of duplex are those of one window with geometric laws; with --weibull-beta, \
@@ -392,7 +394,7 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
     let bad = |e: fdcert_certify::CertifyError| CliError::Input(e.to_string());
     let problem = static_problem(args)?;
     let frames = problem.frames() as f64;
-    super::budget::check("the duplex analysis", frames * 2e3, frames * 16.0)?;
+    session.check("the duplex analysis", frames * 2e3, frames * 16.0)?;
     let (at, flat) = match args.threshold {
         Some(h) => (problem.certify(h).map_err(bad)?, None),
         None => {
@@ -430,10 +432,10 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         if let Some((lo, hi)) = flat {
             doc["threshold_flat_interval"] = json!([lo, hi]);
         }
-        if let Some((v, c)) = validation(args, at.threshold)? {
+        if let Some((v, c)) = validation(session, args, at.threshold)? {
             doc["validation"] = super::certify::validation_json(&v, &c);
         }
-        return super::session::emit_json(&doc);
+        return session.emit_json(&doc);
     }
     println!(
         "duplex actuator system (Hu & Seiler 2015, eq. (16)): primary {} (q from MTBF {} h), backup {} (q from MTBF {} h), {} Hz, N0 = {}, N = {} frames",
@@ -478,7 +480,7 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
         super::certify::interval_rows(&mut s, t, &at.p_per_hour);
         print!("{s}");
     }
-    if let Some((v, c)) = validation(args, at.threshold)? {
+    if let Some((v, c)) = validation(session, args, at.threshold)? {
         let mut s = String::new();
         super::certify::validation_table(&mut s, &v, &c);
         print!("{s}");
@@ -488,7 +490,7 @@ fn run_general(args: &DuplexArgs) -> Result<(), CliError> {
 
 /// `--intermittent` / `--backup-intermittent`: P_S,N of Definition 2 with
 /// intermittent faults at the given threshold, beside the permanent faults'.
-fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
+fn run_intermittent(session: &Session, args: &DuplexArgs) -> Result<(), CliError> {
     let example = example_of(args);
     let system = example.system().map_err(input)?;
     let frames = (system.n + system.n0) as f64;
@@ -500,7 +502,7 @@ fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
                 .into(),
         ));
     };
-    super::budget::check("the intermittent-fault chain", frames * system.n0 as f64 * 200.0, frames * 16.0)?;
+    session.check("the intermittent-fault chain", frames * system.n0 as f64 * 200.0, frames * 16.0)?;
     let frame = threshold_test(h, args.f_over_sigma).map_err(input)?;
     let primary = FailureTime::geometric(system.q1, system.n).map_err(input)?;
     let backup = FailureTime::geometric(system.q2, system.n).map_err(input)?;
@@ -517,7 +519,7 @@ fn run_intermittent(args: &DuplexArgs) -> Result<(), CliError> {
     };
     if args.json {
         let activity_json = |a: Option<Intermittency>| a.map_or(json!("permanent"), |a| json!(a));
-        return super::session::emit_json(&json!({
+        return session.emit_json(&json!({
             "reference": crate::papers::HU_SEILER_2015.json(),
             "inputs": example,
             "f_over_sigma": args.f_over_sigma,

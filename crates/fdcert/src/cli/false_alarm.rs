@@ -4,6 +4,7 @@
 //! (7), (19), (20)); `fdcert false-alarm worst-case SPEC`: the same over an
 //! uncertain system, gridded, with the spectral-envelope bound α_N^(2).
 
+use super::Session;
 use super::{CliError, fixed, num, positive};
 use crate::figure::write_csv;
 use crate::spec::WorstCaseSpec;
@@ -101,14 +102,14 @@ fn flag_error(e: GaussError) -> CliError {
 }
 
 /// Runs the command.
-pub(crate) fn run(cmd: &FalseAlarmCommand) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, cmd: &FalseAlarmCommand) -> Result<(), CliError> {
     match cmd {
-        FalseAlarmCommand::Bounds(a) => run_bounds(a),
-        FalseAlarmCommand::WorstCase(a) => run_worst_case(a),
+        FalseAlarmCommand::Bounds(a) => run_bounds(session, a),
+        FalseAlarmCommand::WorstCase(a) => run_worst_case(session, a),
     }
 }
 
-fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
+fn run_bounds(session: &Session, a: &BoundsArgs) -> Result<(), CliError> {
     let p1 = prob_outside(a.threshold, 0.0, a.beta0.sqrt());
     let sidak = sidak_bound(p1, a.frames).map_err(flag_error)?;
     let extended = extended_sidak_bound(a.beta0, a.beta1, a.threshold, a.frames).map_err(flag_error)?;
@@ -137,7 +138,7 @@ fn run_bounds(a: &BoundsArgs) -> Result<(), CliError> {
         if let Some(p) = ar1 {
             doc["ar1_exact"] = json!(p);
         }
-        super::session::emit_json(&doc)?;
+        session.emit_json(&doc)?;
     } else {
         println!(
             "zero-mean stationary Gaussian residual: β0 = {}, β1 = {} (ρ = {:.6}), threshold T = {} ({} σ), N = {} frames",
@@ -165,8 +166,8 @@ fn spec_error(path: &std::path::Path, e: impl std::fmt::Display) -> CliError {
     CliError::Input(format!("{}: {e}", path.display()))
 }
 
-fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
-    let spec: WorstCaseSpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+fn run_worst_case(session: &Session, a: &WorstCaseArgs) -> Result<(), CliError> {
+    let spec: WorstCaseSpec = session.load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let sys = spec.system().map_err(|e| spec_error(&a.spec, e))?;
     let test = Test { threshold: spec.threshold, frames: spec.frames };
     let options = Options {
@@ -181,7 +182,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         return Err(spec_error(&a.spec, format!("threshold = {}: must be positive and finite", num(test.threshold))));
     }
     let cells = (options.grid_points as f64).powi(sys.ranges().len() as i32);
-    super::budget::check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
+    session.check("the uncertainty grid", cells * 1e4, cells * 64.0 * (sys.ranges().len() as f64 + 8.0))?;
     // Each branch-and-bound cell is an envelope bound on its sub-box, measured (operations at the budget's
     // 7e7/s): 0.012 s at one parameter (aileron.toml, 41 cells in 0.5 s), 0.5 s at two
     // (two_parameter.toml, 33 cells in 19 s), 5 s at four (four_parameter.toml, 171 cells in 837 s on a
@@ -192,12 +193,8 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
         3 => 1.2e8,
         k => 4e8 * 3f64.powi(k as i32 - 4),
     };
-    super::budget::check(
-        "the branch and bound",
-        options.max_cells as f64 * per_cell,
-        options.max_cells as f64 * 256.0,
-    )?;
-    let bar = super::progress::Progress::new("grid points", cells as u64, a.json);
+    session.check("the branch and bound", options.max_cells as f64 * per_cell, options.max_cells as f64 * 256.0)?;
+    let bar = session.progress("grid points", cells as u64, a.json);
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let wc = worst_case_observed(&sys, test, &options, Some(&report)).map_err(|e| match e {
         // The input asked for more than the frequency grid limit can give.
@@ -208,7 +205,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     })?;
     // The third-order bound at every grid point, in parallel (each a trivariate integral).
     let third: Option<Vec<f64>> = if a.third_order {
-        super::budget::check("the third-order bounds", wc.grid.len() as f64 * 2e6, wc.grid.len() as f64 * 8.0)?;
+        session.check("the third-order bounds", wc.grid.len() as f64 * 2e6, wc.grid.len() as f64 * 8.0)?;
         let values: Result<Vec<f64>, _> = wc.grid.par_iter().map(|g| g.third_order(test)).collect();
         Some(values.map_err(|e| spec_error(&a.spec, e))?)
     } else {
@@ -220,12 +217,12 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
     });
     let validation = match a.validate {
         None => None,
-        Some(samples) => {
-            Some(validate_worst(&sys, &wc, test, samples, a.seed, a.json).map_err(|e| spec_error(&a.spec, e))?)
-        }
+        Some(samples) => Some(
+            validate_worst(session, &sys, &wc, test, samples, a.seed, a.json).map_err(|e| spec_error(&a.spec, e))?,
+        ),
     };
     if let Some(dir) = &a.out {
-        write_worst_case(dir, &spec, &wc)?;
+        write_worst_case(session, dir, &spec, &wc)?;
     }
     if a.json {
         let row = |g: &crate::worst_case::BoundsAtDelta| {
@@ -307,7 +304,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
                 doc["validation"]["clamped"] = c;
             }
         }
-        super::session::emit_json(&doc)?;
+        session.emit_json(&doc)?;
     } else {
         print_worst_case(&spec, &options, &wc);
         if let Some((e, window)) = &validation {
@@ -335,6 +332,7 @@ fn run_worst_case(a: &WorstCaseArgs) -> Result<(), CliError> {
 
 /// `--validate`: the false alarm at the worst grid point by importance sampling.
 fn validate_worst(
+    session: &Session,
     sys: &fdcert_linsys::UncertainSystem,
     wc: &WorstCase,
     test: Test,
@@ -347,8 +345,8 @@ fn validate_worst(
     let w = window_of(&beta).map_err(|e| e.to_string())? as f64;
     let draws = samples.div_ceil(BATCH).max(2) as f64 * BATCH as f64;
     let work = (2.0 * w).powi(3) / 3.0 + draws * (2.0 * w + 1.0).powi(2) / 2.0;
-    super::budget::check("the validation", work, 8.0 * (2.0 * w + 1.0).powi(2)).map_err(|e| e.to_string())?;
-    let bar = super::progress::Progress::new("validation batches", samples.div_ceil(BATCH).max(2), quiet);
+    session.check("the validation", work, 8.0 * (2.0 * w + 1.0).powi(2)).map_err(|e| e.to_string())?;
+    let bar = session.progress("validation batches", samples.div_ceil(BATCH).max(2), quiet);
     let report = |done: u64, total: u64| bar.set(done, total);
     estimate_false_alarm(&beta, test.frames, test.threshold, &options, Some(&report)).map_err(|e| e.to_string())
 }
@@ -439,18 +437,27 @@ fn print_worst_case(spec: &WorstCaseSpec, options: &Options, wc: &WorstCase) {
     );
 }
 
-fn write_worst_case(dir: &std::path::Path, spec: &WorstCaseSpec, wc: &WorstCase) -> Result<(), CliError> {
+fn write_worst_case(
+    session: &Session,
+    dir: &std::path::Path,
+    spec: &WorstCaseSpec,
+    wc: &WorstCase,
+) -> Result<(), CliError> {
     let out = |e: crate::figure::OutputError| CliError::Input(e.to_string());
     std::fs::create_dir_all(dir).map_err(|e| CliError::Input(format!("cannot create {}: {e}", dir.display())))?;
     let header = wc.grid_header();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    write_csv(&dir.join("worst_case_grid.csv"), &header, &wc.grid_rows()).map_err(out)?;
-    write_csv(&dir.join("envelope_boundary.csv"), &EnvelopeBound::BOUNDARY_HEADER, &wc.envelope.boundary_rows())
-        .map_err(out)?;
+    session.wrote([write_csv(&dir.join("worst_case_grid.csv"), &header, &wc.grid_rows()).map_err(out)?]);
+    session.wrote([write_csv(
+        &dir.join("envelope_boundary.csv"),
+        &EnvelopeBound::BOUNDARY_HEADER,
+        &wc.envelope.boundary_rows(),
+    )
+    .map_err(out)?]);
     if wc.worst.delta.len() == 1 {
         let title =
             if spec.title.is_empty() { "Worst-case false alarm bounds".to_string() } else { spec.title.clone() };
-        crate::plots::worst_case_figure(wc, &title).write(dir, "worst_case_bounds").map_err(out)?;
+        session.wrote(crate::plots::worst_case_figure(wc, &title).write(dir, "worst_case_bounds").map_err(out)?);
     }
     Ok(())
 }

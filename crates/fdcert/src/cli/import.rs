@@ -11,6 +11,7 @@
 //! one-state residual is recognised as one.
 
 use super::CliError;
+use super::Session;
 use super::spec_parts::input;
 use crate::spec::StateSpaceSpec;
 use fdcert_linsys::faer::Mat;
@@ -73,9 +74,9 @@ struct GeneratorFile {
 }
 
 /// Runs `fdcert import`: prints the table on stdout.
-pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, args: &ImportArgs) -> Result<(), CliError> {
     let path = &args.file;
-    let file: GeneratorFile = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let file: GeneratorFile = session.load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: fdcert_linsys::LinsysError| input(path, e);
     let (states, descriptor) = (file.a.len(), file.e.is_some());
     // The Markov parameters of n block rows and the reductions (a descriptor's SVDs, the Krylov bases):
@@ -83,7 +84,7 @@ pub(crate) fn run(args: &ImportArgs) -> Result<(), CliError> {
     // the Toeplitz matrix of the Markov parameters, (n p) × (n m).
     let (n, inputs) = (states as f64, file.b.first().map_or(0, Vec::len) as f64);
     let outputs = file.c.len() as f64;
-    super::budget::check(
+    session.check(
         "the import",
         n.powi(3) * (4.0 + inputs),
         8.0 * (n * outputs.max(1.0) * n * inputs + 12.0 * n * n),

@@ -2,6 +2,7 @@
 //! sensor-bias hypotheses in the residuals of a nominal Kalman filter under
 //! model error, sensor noise and (optionally) base-point errors.
 
+use super::Session;
 use super::spec_parts::{
     EnsembleSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, input, print_json, print_tables, rows_of,
     write_table_csv,
@@ -85,15 +86,15 @@ fn wssr_window() -> usize {
 }
 
 /// Runs `fdcert kf …`.
-pub(crate) fn run(cmd: &KfCommand) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, cmd: &KfCommand) -> Result<(), CliError> {
     match cmd {
-        KfCommand::Evaluate(a) => run_evaluate(a),
+        KfCommand::Evaluate(a) => run_evaluate(session, a),
     }
 }
 
-fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
+fn run_evaluate(session: &Session, a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
-    let spec: KfSpec = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: KfSpec = session.load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad = |e: ParityError| input(path, e);
     let built = build(path, &spec.model, &spec.ensemble)?;
     let noise = Noise::diagonal(&spec.noise.q, &spec.noise.r).map_err(bad)?;
@@ -144,12 +145,12 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let models = built.ensemble.models().len() as f64;
     let (n, t) = ((2 * built.nominal.n_states()) as f64, built.nominal.n_outputs() as f64);
     let (window, hypotheses) = (spec.wssr_window as f64, 2.0 * t + 1.0);
-    super::budget::check(
+    session.check(
         "the WSSR window",
         models * (30.0 * n.powi(3) + window * (2.0 * t * n * n + hypotheses * 4.0 * t.powi(3))),
         window * (8.0 * t * t + 64.0),
     )?;
-    let bar = super::progress::Progress::new("truth models", built.ensemble.models().len() as u64, a.json);
+    let bar = session.progress("truth models", built.ensemble.models().len() as u64, a.json);
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let table = kalman_separability_observed(
         &filter,
@@ -161,7 +162,7 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     )
     .map_err(bad)?;
     drop(bar);
-    let bar = super::progress::Progress::new("truth models (WSSR)", built.ensemble.models().len() as u64, a.json);
+    let bar = session.progress("truth models (WSSR)", built.ensemble.models().len() as u64, a.json);
     let report = |done: usize, total: usize| bar.set(done as u64, total as u64);
     let wssr = wssr_separability(
         &filter,
@@ -176,8 +177,8 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     drop(bar);
     let eig = filter.continuous_eigenvalues().map_err(bad)?;
     if let Some(dir) = &a.out {
-        write_table_csv(dir, &table)?;
-        write_table_csv(&dir.join("wssr"), &wssr)?;
+        write_table_csv(session, dir, &table)?;
+        write_table_csv(session, &dir.join("wssr"), &wssr)?;
     }
     if a.json {
         let mut doc = json!({
@@ -190,7 +191,7 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
         let mut statistic = json!({ "window": spec.wssr_window });
         add_table_json(&mut statistic, &wssr);
         doc["wssr"] = statistic;
-        return print_json(&doc);
+        return print_json(session, &doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);

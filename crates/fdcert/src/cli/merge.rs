@@ -3,6 +3,7 @@
 //! prints and writes.
 
 use super::CliError;
+use super::Session;
 use super::analyze::{AnalyzePart, show};
 use fdcert_faultchain::{FaultChainError, PartialAnalysis, merge};
 use serde_json::Value;
@@ -24,12 +25,12 @@ pub struct MergeArgs {
 }
 
 /// Runs the command.
-pub(crate) fn run(a: &MergeArgs) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, a: &MergeArgs) -> Result<(), CliError> {
     let docs = a
         .parts
         .iter()
         .map(|p| {
-            let doc: Value = super::session::load_spec(p).map_err(|e| CliError::Input(e.to_string()))?;
+            let doc: Value = session.load_spec(p).map_err(|e| CliError::Input(e.to_string()))?;
             Ok((p.clone(), doc))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
@@ -46,7 +47,7 @@ pub(crate) fn run(a: &MergeArgs) -> Result<(), CliError> {
         )));
     }
     if first == "certify" {
-        return super::certify::merge(&docs, a.json, a.out.as_deref());
+        return super::certify::merge(session, &docs, a.json, a.out.as_deref());
     }
     let parts = super::partial::read_all::<AnalyzePart>(&docs)?;
     let context = parts[0].payload.context.clone();
@@ -64,5 +65,5 @@ pub(crate) fn run(a: &MergeArgs) -> Result<(), CliError> {
         }
         e => CliError::Input(format!("merge: {e}")),
     })?;
-    show(&context, &result, None, a.json, a.out.as_deref())
+    show(session, &context, &result, None, a.json, a.out.as_deref())
 }

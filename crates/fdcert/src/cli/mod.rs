@@ -23,6 +23,7 @@ mod spec_parts;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+use session::Session;
 pub use session::{Document, document};
 
 /// fdcert: certify model-based fault detection and isolation.
@@ -110,13 +111,11 @@ pub fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let result = execute(cli);
-    match result {
-        Ok(()) => {
+    match execute(cli, Vec::new(), false) {
+        Ok(document) => {
             // `--out`: say what was written (on stderr, so a JSON document on stdout stays clean).
-            let written = crate::figure::take_written();
-            if !written.is_empty() {
-                let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            if !document.written.is_empty() {
+                let names: Vec<String> = document.written.iter().map(|p| p.display().to_string()).collect();
                 eprintln!("fdcert: wrote {} files: {}", names.len(), escaped(&names.join(", ")));
             }
             ExitCode::SUCCESS
@@ -186,23 +185,25 @@ const RUN_WORK: f64 = 1e4;
 /// Bytes every run holds at least (the program's code and stack).
 const RUN_BYTES: f64 = 4.0 * 1024.0 * 1024.0;
 
-/// Runs a parsed command line on this thread, with its work and memory limits.
-fn execute(cli: Cli) -> Result<(), CliError> {
-    budget::set(budget::Budget { max_work: cli.max_work as f64, max_bytes: cli.max_memory_gib * 1024f64.powi(3) });
-    progress::set(cli.progress);
+/// Runs a parsed command line in a session of its own, with its work and
+/// memory limits; `inputs` and `capture` as [`document`] sets them.
+fn execute(cli: Cli, inputs: Vec<(String, String)>, capture: bool) -> Result<Document, CliError> {
+    let session =
+        Session::new(budget::Budget::new(cli.max_work as f64, cli.max_memory_gib), cli.progress, inputs, capture);
     // What every run needs whatever it computes, so that a limit below it binds every command alike.
-    budget::check("any run (reading its input and the program itself)", RUN_WORK, RUN_BYTES)?;
+    session.check("any run (reading its input and the program itself)", RUN_WORK, RUN_BYTES)?;
     match cli.command {
-        Command::Analyze(args) => analyze::run(&args),
-        Command::Certify(args) => certify::run(&args),
-        Command::Duplex(args) => duplex::run(&args),
-        Command::FalseAlarm(cmd) => false_alarm::run(&cmd),
-        Command::Parity(cmd) => parity::run(&cmd),
-        Command::Kf(cmd) => kf::run(&cmd),
-        Command::Simulate(args) => simulate::run(&args),
-        Command::Import(args) => import::run(&args),
-        Command::Merge(args) => merge::run(&args),
-    }
+        Command::Analyze(args) => analyze::run(&session, &args),
+        Command::Certify(args) => certify::run(&session, &args),
+        Command::Duplex(args) => duplex::run(&session, &args),
+        Command::FalseAlarm(cmd) => false_alarm::run(&session, &cmd),
+        Command::Parity(cmd) => parity::run(&session, &cmd),
+        Command::Kf(cmd) => kf::run(&session, &cmd),
+        Command::Simulate(args) => simulate::run(&session, &args),
+        Command::Import(args) => import::run(&session, &args),
+        Command::Merge(args) => merge::run(&session, &args),
+    }?;
+    Ok(session.finish())
 }
 
 /// clap's message as one line: its first paragraph (which for a missing

@@ -3,6 +3,7 @@
 //! (their pairwise separability of sensor-bias hypotheses).
 
 use super::CliError;
+use super::Session;
 use super::spec_parts::{
     Built, CheckSpec, EnsembleSpec, MatricesSpec, ModelSpec, NoiseSpec, SpecArgs, add_table_json, build, given_checks,
     input, matrices, out_dir, print_json, print_tables, rows_of, write_table_csv,
@@ -128,24 +129,24 @@ fn weighting_of(nominal: &StateSpace, w: &MatricesSpec) -> Result<OutputWeightin
 }
 
 /// Runs `fdcert parity …`.
-pub(crate) fn run(cmd: &ParityCommand) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, cmd: &ParityCommand) -> Result<(), CliError> {
     match cmd {
-        ParityCommand::Design(a) => run_design(a),
-        ParityCommand::Evaluate(a) => run_evaluate(a),
+        ParityCommand::Design(a) => run_design(session, a),
+        ParityCommand::Evaluate(a) => run_evaluate(session, a),
     }
 }
 
-fn load(a: &SpecArgs) -> Result<(ParitySpec, Setup), CliError> {
-    let spec: ParitySpec = super::session::load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
+fn load(session: &Session, a: &SpecArgs) -> Result<(ParitySpec, Setup), CliError> {
+    let spec: ParitySpec = session.load_spec(&a.spec).map_err(|e| CliError::Input(e.to_string()))?;
     let setup = setup(&a.spec, &spec)?;
     Ok((spec, setup))
 }
 
-fn run_design(a: &SpecArgs) -> Result<(), CliError> {
-    let (spec, setup) = load(a)?;
+fn run_design(session: &Session, a: &SpecArgs) -> Result<(), CliError> {
+    let (spec, setup) = load(session, a)?;
     let result = design(&setup.ensemble, &setup.options).map_err(|e| input(&a.spec, e))?;
     if let Some(dir) = &a.out {
-        write_design_csv(dir, &result)?;
+        write_design_csv(session, dir, &result)?;
     }
     if a.json {
         let mut doc = json!({
@@ -173,7 +174,7 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
                 "gradient_norm": e.gradient_norm,
             });
         }
-        return print_json(&doc);
+        return print_json(session, &doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);
@@ -224,7 +225,7 @@ fn run_design(a: &SpecArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn write_design_csv(dir: &Path, result: &Design) -> Result<(), CliError> {
+fn write_design_csv(session: &Session, dir: &Path, result: &Design) -> Result<(), CliError> {
     out_dir(dir)?;
     let width = result.checks.iter().map(|c| c.check.coefficients.len()).max().unwrap_or(0);
     let sensors = result.checks.first().map_or(0, |c| c.signal_to_noise.len());
@@ -244,11 +245,12 @@ fn write_design_csv(dir: &Path, result: &Design) -> Result<(), CliError> {
         })
         .collect();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    write_csv(&dir.join("design.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))
+    session.wrote([write_csv(&dir.join("design.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?]);
+    Ok(())
 }
 
-fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
-    let (spec, setup) = load(a)?;
+fn run_evaluate(session: &Session, a: &SpecArgs) -> Result<(), CliError> {
+    let (spec, setup) = load(session, a)?;
     if setup.options.weighting.is_some() {
         return Err(input(
             &a.spec,
@@ -268,12 +270,12 @@ fn run_evaluate(a: &SpecArgs) -> Result<(), CliError> {
     let table = evaluate(&checks, &setup.ensemble, &setup.options.noise, &setup.options.bias_sizes)
         .map_err(|e| input(&a.spec, e))?;
     if let Some(dir) = &a.out {
-        write_table_csv(dir, &table)?;
+        write_table_csv(session, dir, &table)?;
     }
     if a.json {
         let mut doc = json!({"title": spec.title, "ensemble": setup.ensemble_json, "checks": checks.len()});
         add_table_json(&mut doc, &table);
-        return print_json(&doc);
+        return print_json(session, &doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);

@@ -8,6 +8,7 @@
 //! part and recomputes its digests is not detected by them.
 
 use super::CliError;
+use super::Session;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
@@ -103,8 +104,8 @@ impl<P: Payload> PartialDocument<P> {
     }
 
     /// Prints the document (or hands it to the Python package).
-    pub(crate) fn emit(&self) -> Result<(), CliError> {
-        super::session::emit_json(&serde_json::to_value(self).map_err(|e| CliError::Internal(e.to_string()))?)
+    pub(crate) fn emit(&self, session: &Session) -> Result<(), CliError> {
+        session.emit_json(&serde_json::to_value(self).map_err(|e| CliError::Internal(e.to_string()))?)
     }
 
     /// A part read back from `file`: of this format and fdcert version, with

@@ -6,7 +6,6 @@
 //! byte-stable.  The libraries take a `(done, total)` callback; the bar lives here.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::cell::Cell;
 use std::io::IsTerminal;
 
 /// `--progress`.
@@ -18,15 +17,6 @@ pub(super) enum ProgressMode {
     Always,
     /// Never.
     Never,
-}
-
-thread_local! {
-    static MODE: Cell<ProgressMode> = const { Cell::new(ProgressMode::Auto) };
-}
-
-/// Sets the mode of the commands this thread runs.
-pub(super) fn set(mode: ProgressMode) {
-    MODE.with(|m| m.set(mode));
 }
 
 /// Whether to draw a bar: the whole decision, as a pure function.
@@ -43,10 +33,9 @@ pub(super) fn bar_enabled(mode: ProgressMode, stderr_is_terminal: bool, json: bo
 pub(super) struct Progress(ProgressBar);
 
 impl Progress {
-    /// A bar labelled `what` for a command whose output is JSON when `json`.
-    pub(super) fn new(what: &str, total: u64, json: bool) -> Progress {
-        let on =
-            bar_enabled(MODE.with(Cell::get), std::io::stderr().is_terminal(), json, std::env::var_os("CI").is_some());
+    /// A bar labelled `what` for a command whose output is JSON when `json`, in `mode`.
+    pub(super) fn new(mode: ProgressMode, what: &str, total: u64, json: bool) -> Progress {
+        let on = bar_enabled(mode, std::io::stderr().is_terminal(), json, std::env::var_os("CI").is_some());
         if !on {
             return Progress(ProgressBar::hidden());
         }

@@ -5,6 +5,7 @@
 //! Appendix B switched by its isolations.
 
 use super::CliError;
+use super::Session;
 use super::spec_parts::{CheckSpec, ModelSpec, SpecArgs, given_checks, input, model_of, out_dir, print_json, rows_of};
 use crate::figure::{Axis, Figure, Panel, Scale, Series, Stroke, write_csv};
 use fdcert_detect::{
@@ -154,9 +155,9 @@ struct SimulateSpec {
 }
 
 /// Runs `fdcert simulate`.
-pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
+pub(crate) fn run(session: &Session, a: &SpecArgs) -> Result<(), CliError> {
     let path = &a.spec;
-    let spec: SimulateSpec = super::session::load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
+    let spec: SimulateSpec = session.load_spec(path).map_err(|e| CliError::Input(e.to_string()))?;
     let bad_p = |e: ParityError| input(path, e);
     let bad_d = |e: DetectError| input(path, e);
     let (nominal, perturbation) = model_of(path, &spec.model)?;
@@ -206,7 +207,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
     // The SPRTs' lookback keeps up to that many residual vectors (at most one per frame).
     let lookback = spec.logic.as_ref().map_or(0.0, |l| (l.sprt_lookback as f64).min(frames));
     let history = lookback * (nominal.n_outputs() as f64 * 8.0 + 64.0);
-    super::budget::check("this simulation", frames * signals * signals, frames * signals * 8.0 * 2.0 + history)?;
+    session.check("this simulation", frames * signals * signals, frames * signals * 8.0 * 2.0 + history)?;
     let sim = Simulation {
         truth,
         input: input_model,
@@ -268,11 +269,13 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
         header.extend((1..=run.estimates.first().map_or(0, Vec::len)).map(|i| format!("estimate_{i}")));
         header.extend((1..=errors.first().map_or(0, Vec::len)).map(|i| format!("estimate_error_{i}")));
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        write_csv(&dir.join("trace.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?;
+        session.wrote([write_csv(&dir.join("trace.csv"), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?]);
         if !run.estimates.is_empty() {
-            accommodation_figure(&trace, &run, &errors)
-                .write(dir, "accommodation")
-                .map_err(|e| CliError::Input(e.to_string()))?;
+            session.wrote(
+                accommodation_figure(&trace, &run, &errors)
+                    .write(dir, "accommodation")
+                    .map_err(|e| CliError::Input(e.to_string()))?,
+            );
         }
     }
     if a.json {
@@ -300,7 +303,7 @@ pub(crate) fn run(a: &SpecArgs) -> Result<(), CliError> {
                 "errors": errors,
             });
         }
-        return print_json(&doc);
+        return print_json(session, &doc);
     }
     if !spec.title.is_empty() {
         println!("{}", spec.title);

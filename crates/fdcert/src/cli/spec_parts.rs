@@ -3,6 +3,7 @@
 //! parity checks; and the output helpers for JSON, CSV and pairwise tables.
 
 use super::CliError;
+use super::Session;
 use crate::examples::f100::F100Model;
 use crate::figure::write_csv;
 use crate::spec::StateSpaceSpec;
@@ -193,8 +194,8 @@ pub(super) fn matrices(
     StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), sys.dt())
 }
 
-pub(super) fn print_json(doc: &serde_json::Value) -> Result<(), CliError> {
-    super::session::emit_json(doc)?;
+pub(super) fn print_json(session: &Session, doc: &serde_json::Value) -> Result<(), CliError> {
+    session.emit_json(doc)?;
     Ok(())
 }
 
@@ -278,7 +279,7 @@ fn print_lower(title: &str, table: &SeparabilityTable, m: &Mat<f64>) {
     }
 }
 
-pub(super) fn write_table_csv(dir: &Path, table: &SeparabilityTable) -> Result<(), CliError> {
+pub(super) fn write_table_csv(session: &Session, dir: &Path, table: &SeparabilityTable) -> Result<(), CliError> {
     out_dir(dir)?;
     let labels: Vec<String> = table.hypotheses.iter().map(|&h| format!("h{}", label(h))).collect();
     let mut header = vec!["hypothesis"];
@@ -295,7 +296,9 @@ pub(super) fn write_table_csv(dir: &Path, table: &SeparabilityTable) -> Result<(
             .enumerate()
             .map(|(i, &h)| std::iter::once(f64::from(h)).chain((0..m.ncols()).map(|j| m[(i, j)])).collect())
             .collect();
-        write_csv(&dir.join(format!("{stem}.csv")), &header, &rows).map_err(|e| CliError::Input(e.to_string()))?;
+        session
+            .wrote([write_csv(&dir.join(format!("{stem}.csv")), &header, &rows)
+                .map_err(|e| CliError::Input(e.to_string()))?]);
     }
     Ok(())
 }
