@@ -35,14 +35,15 @@ mod verdict;
 pub mod worst_case;
 
 pub use error::CertifyError;
+/// The fault signal after the failure (one definition, in fdcert-linsys, shared with the fault chains).
+pub use fdcert_linsys::FaultSignal;
 pub use metrics::{FdiMetrics, Kind, LowerPoint, Metric, Missed};
 pub use miss_bound::{MissBound, MissLowerBound, halfspace_miss_bound, minimax_miss_bound, tilted_miss_lower_bound};
 pub use open_psa::open_psa;
 pub use persistence::MAX_PERSISTENCE;
 pub use problem::{Actuator, Certification, Design, Duplex, MAX_TABLE_FRAMES, Problem, Timing};
 pub use residual::{
-    FaultSignal, MAX_TAIL_LAGS, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel, TAIL_TARGET,
-    autocovariances_with_tail,
+    MAX_TAIL_LAGS, MAX_WINDOW_MEAN, Residual, ResidualClass, ResidualModel, TAIL_TARGET, autocovariances_with_tail,
 };
 pub use validation::{
     BATCH, BatchProgress, BatchRun, BatchSums, Estimate, MAX_WINDOW, Unclamped, Validation, ValidationOptions,

@@ -41,7 +41,7 @@ use std::fmt::Write as _;
 /// let unit = Actuator { mtbf_hours: 1000.0, weibull_beta: None };
 /// let duplex = Duplex { primary: unit, backup: unit, common_cause_mtbf_hours: None,
 ///     requirement_per_hour: None, inspection_interval_flights: None };
-/// let problem = Problem::new(ResidualModel::new(residual, &[]).unwrap(), FaultSignal::Bias { size: 3.5 },
+/// let problem = Problem::new(ResidualModel::new(residual, &[]).unwrap(), FaultSignal::Bias(vec![3.5]),
 ///     Timing { rate_hz: 100.0, hours: 1.0, n0: 20 }, duplex, Options::default()).unwrap();
 /// let xml = open_psa(&problem.certify(5.03).unwrap(), "aileron-duplex");
 /// assert!(xml.contains("<define-fault-tree name=\"aileron-duplex\">"));

@@ -16,10 +16,11 @@ use crate::error::{CertifyError, require};
 use crate::metrics::{Ends, FdiMetrics, Kind, Metric, Missed, PointData, metrics_at, metrics_over};
 use crate::miss_bound::halfspace_miss_bound;
 use crate::persistence::{MAX_PERSISTENCE, persistence_metrics};
-use crate::residual::{FaultSignal, ResidualClass, ResidualModel};
+use crate::residual::{ResidualClass, ResidualModel};
 use crate::robust_miss::RobustMiss;
 use crate::verdict::Verdict;
 use crate::worst_case::{EnvelopeBound, Options, Test, check_options, delta_grid, envelope_bound};
+use fdcert_linsys::FaultSignal;
 use fdcert_reliability::{
     FailureTime, FdiPerformance, Flight, IntervalTerms, MAX_INSPECTION_FLIGHTS, RegroupedTerms, closed_form,
     latent_interval, minimize_threshold, regrouped,
@@ -215,7 +216,7 @@ impl Problem {
         duplex: Duplex,
         options: Options,
     ) -> Result<Self, CertifyError> {
-        fault.check()?;
+        crate::residual::check_fault(&fault)?;
         let frames = timing.frames()?;
         let nominal_sys = model.at(&model.nominal_delta())?;
         let dt = nominal_sys.system().dt();
@@ -272,7 +273,7 @@ impl Problem {
         };
         problem.nominal = problem.point(&problem.model.nominal_delta())?;
         let tabulated = !(problem.nominal.class == ResidualClass::Independent
-            && matches!(fault, FaultSignal::Bias { .. })
+            && problem.fault.is_constant()
             && problem.model.ranges().is_empty());
         if tabulated && frames > MAX_TABLE_FRAMES {
             return Err(CertifyError::InvalidParameter {
@@ -286,7 +287,7 @@ impl Problem {
             problem.grid = deltas.par_iter().map(|d| problem.point(d)).collect::<Result<Vec<_>, _>>()?;
             if problem.model.ranges().len() == 1 {
                 let axis: Vec<f64> = problem.grid.iter().map(|p| p.delta[0]).collect();
-                problem.robust = match RobustMiss::new(&problem.model, &fault, timing.n0 as usize, &axis) {
+                problem.robust = match RobustMiss::new(&problem.model, &problem.fault, timing.n0 as usize, &axis) {
                     Ok(r) => Some(r),
                     // The interval recursion overflowed: the missed detection stays a grid estimate.
                     Err(CertifyError::InvalidParameter { name: "fault response interval", .. }) => None,
@@ -308,7 +309,7 @@ impl Problem {
                 expected: "positive (the noise inputs must reach the residual)",
             });
         }
-        Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, tail, means: r.fault_means(&self.fault, n0) })
+        Ok(PointData { delta: delta.to_vec(), class: r.class(), beta, tail, means: r.fault_means(&self.fault, n0)? })
     }
 
     /// The decision becomes the m-consecutive persistence rule: the alarm

@@ -14,45 +14,23 @@
 
 use crate::error::{CertifyError, require};
 use fdcert_linsys::faer::{Mat, MatRef};
-use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, autocovariances, require_schur_stable, upper_lft};
+use fdcert_linsys::{
+    FaultSignal, LinsysError, StateSpace, UncertainSystem, autocovariances, require_schur_stable, upper_lft,
+};
 use serde::Serialize;
 
-/// The fault signal on the fault channel, in frames since the failure
-/// (i = 0 at the failure frame k).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
-pub enum FaultSignal {
-    /// f = size from the failure frame on.
-    Bias {
-        /// The bias.
-        size: f64,
-    },
-    /// f = slope·(i + 1) at the i-th frame after the failure (slope per frame,
-    /// the ramp convention of fdcert-faultchain).
-    Ramp {
-        /// Increase per frame.
-        slope: f64,
-    },
-}
-
-impl FaultSignal {
-    /// The fault at `i` frames after the failure.
-    ///
-    /// [ref: support]
-    pub fn at(&self, i: usize) -> f64 {
-        match *self {
-            FaultSignal::Bias { size } => size,
-            FaultSignal::Ramp { slope } => slope * (i as f64 + 1.0),
-        }
-    }
-
-    /// The fault's size or slope must be finite.
-    pub(crate) fn check(&self) -> Result<(), CertifyError> {
-        let (name, v) = match *self {
-            FaultSignal::Bias { size } => ("fault.size", size),
-            FaultSignal::Ramp { slope } => ("fault.slope", slope),
-        };
-        require(v.is_finite(), name, v, "finite")
+/// Checks a fault signal for the residual's one fault channel: one input,
+/// finite parameters (its biases, slopes or samples).
+pub(crate) fn check_fault(fault: &FaultSignal) -> Result<(), CertifyError> {
+    let name = match fault {
+        FaultSignal::Bias(_) => "fault.size",
+        FaultSignal::Ramp(_) => "fault.slope",
+        FaultSignal::Samples(_) => "fault.samples",
+    };
+    require(fault.dim() == 1, "fault inputs", fault.dim() as f64, "one (the residual's fault channel)")?;
+    match fault.first_non_finite() {
+        Some(v) => require(false, name, v, "finite"),
+        None => Ok(()),
     }
 }
 
@@ -186,22 +164,26 @@ impl Residual {
     /// response of r to the fault channel from the zero state (superposition
     /// on the stationary noise part).
     ///
+    /// # Errors
+    /// A signal of more than one input, or with a parameter that is not finite.
+    ///
     /// [ref: beyond]
-    pub fn fault_means(&self, fault: &FaultSignal, frames: usize) -> Vec<f64> {
+    pub fn fault_means(&self, fault: &FaultSignal, frames: usize) -> Result<Vec<f64>, CertifyError> {
+        check_fault(fault)?;
         let s = &self.sys;
         let f_col = s.n_inputs() - 1;
         let n = s.n_states();
         let mut x = vec![0.0; n];
         let mut out = Vec::with_capacity(frames);
         for i in 0..frames {
-            let f = fault.at(i);
+            let f = fault.component(i, 0);
             let r: f64 = (0..n).map(|j| s.c()[(0, j)] * x[j]).sum::<f64>() + s.d()[(0, f_col)] * f;
             out.push(r);
             x = (0..n)
                 .map(|row| (0..n).map(|j| s.a()[(row, j)] * x[j]).sum::<f64>() + s.b()[(row, f_col)] * f)
                 .collect();
         }
-        out
+        Ok(out)
     }
 }
 
@@ -443,9 +425,9 @@ mod tests {
     fn fault_means_are_the_fault_response() {
         // r = x + f, x⁺ = 0.5 x + f: bias 2 gives 2, 2 + 2, 2 + 2 + 1, …
         let r = Residual::new(sys(0.5, [1.0, 1.0], 1.0, [0.0, 1.0])).unwrap();
-        let m = r.fault_means(&FaultSignal::Bias { size: 2.0 }, 4);
+        let m = r.fault_means(&FaultSignal::Bias(vec![2.0]), 4).unwrap();
         assert_eq!(m, vec![2.0, 4.0, 5.0, 5.5]);
-        let ramp = r.fault_means(&FaultSignal::Ramp { slope: 1.0 }, 3);
+        let ramp = r.fault_means(&FaultSignal::Ramp(vec![1.0]), 3).unwrap();
         assert_eq!(ramp, vec![1.0, 3.0, 5.5]);
     }
 

@@ -25,8 +25,9 @@
 use crate::error::{CertifyError, require};
 use crate::metrics::PointData;
 use crate::miss_bound::{MissBound, cholesky, cholesky_solve, toeplitz};
-use crate::residual::{FaultSignal, ResidualModel};
+use crate::residual::ResidualModel;
 use fdcert_gauss::norm_sf;
+use fdcert_linsys::FaultSignal;
 
 /// Cells per interval between two grid points.
 const CELLS_PER_GRID_STEP: usize = 4;
@@ -139,7 +140,7 @@ impl RobustMiss {
                 let mut x = vec![Interval::point(0.0); n];
                 let mut means = Vec::with_capacity(n0);
                 for i in 0..n0 {
-                    let f = Interval::point(fault.at(i));
+                    let f = Interval::point(fault.component(i, 0));
                     let mu = (0..n).fold(d_g.mul(f), |acc, j| acc.add(c_g[j].mul(x[j])));
                     means.push(mu);
                     x = (0..n).map(|r| (0..n).fold(b_g[r].mul(f), |acc, j| acc.add(a_g[r][j].mul(x[j])))).collect();
@@ -240,13 +241,13 @@ mod tests {
     #[test]
     fn cell_intervals_contain_the_fault_response_at_every_sampled_delta() {
         let model = model();
-        let fault = FaultSignal::Bias { size: 2.0 };
+        let fault = FaultSignal::Bias(vec![2.0]);
         let grid: Vec<f64> = (0..=10).map(|i| -0.2 + 0.05 * f64::from(i)).collect();
         let rm = RobustMiss::new(&model, &fault, 6, &grid).unwrap();
         for cell in &rm.cells {
             for s in 0..=8 {
                 let d = cell.delta.0 + (cell.delta.1 - cell.delta.0) * f64::from(s) / 8.0;
-                let mu = model.at(&[d]).unwrap().fault_means(&fault, 6);
+                let mu = model.at(&[d]).unwrap().fault_means(&fault, 6).unwrap();
                 for (m, iv) in mu.iter().zip(&cell.means) {
                     assert!(iv.lo <= *m && *m <= iv.hi, "δ = {d}: {m} outside [{}, {}]", iv.lo, iv.hi);
                 }

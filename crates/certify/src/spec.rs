@@ -6,8 +6,9 @@
 
 use crate::error::CertifyError;
 use crate::problem::{Actuator, Duplex, Problem, Timing};
-use crate::residual::{FaultSignal, ResidualModel};
+use crate::residual::ResidualModel;
 use crate::worst_case::Options;
+use fdcert_linsys::FaultSignal;
 use fdcert_linsys::{LinsysError, StateSpace, UncertainSystem, descriptor_to_state_space, mat_from_rows};
 use serde::{Deserialize, Serialize};
 
@@ -289,8 +290,8 @@ impl CertifySpec {
             None => model,
         };
         let fault = match self.fault {
-            FaultSpec::Bias { size } => FaultSignal::Bias { size },
-            FaultSpec::Ramp { slope } => FaultSignal::Ramp { slope },
+            FaultSpec::Bias { size } => FaultSignal::Bias(vec![size]),
+            FaultSpec::Ramp { slope } => FaultSignal::Ramp(vec![slope]),
         };
         let timing = Timing { rate_hz: self.timing.rate_hz, hours: self.timing.hours, n0: self.timing.n0 };
         let ArchitectureSpec::Duplex {

@@ -51,7 +51,7 @@ proptest! {
         n0 in 1u64..60,
         hours in 0.01f64..3.0,
     ) {
-        let p = problem(static_residual(sigma), FaultSignal::Bias { size: f_over_sigma * sigma }, n0, hours, mtbf);
+        let p = problem(static_residual(sigma), FaultSignal::Bias(vec![f_over_sigma * sigma]), n0, hours, mtbf);
         let c = p.certify(h_over_sigma * sigma).unwrap();
         let q = |m: f64| -(-1.0 / (100.0 * m * 3600.0)).exp_m1();
         let duplex = ThresholdDuplex::new(q(mtbf.0), q(mtbf.1), n0, p.frames()).unwrap();
@@ -135,7 +135,7 @@ proptest! {
         let options = Options { grid_points: 11, ..Options::default() };
         let p = Problem::new(
             model.clone(),
-            FaultSignal::Bias { size },
+            FaultSignal::Bias(vec![size]),
             Timing { rate_hz: 100.0, hours: 0.01, n0 },
             Duplex { primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, backup: Actuator { mtbf_hours: 1000.0, weibull_beta: None }, common_cause_mtbf_hours: None, requirement_per_hour: None, inspection_interval_flights: None },
         options,
@@ -148,7 +148,7 @@ proptest! {
             let d = range.0 + (range.1 - range.0) * s;
             let r = model.at(&[d]).unwrap();
             let beta = r.autocovariances(1).unwrap();
-            let means = r.fault_means(&FaultSignal::Bias { size }, n0 as usize);
+            let means = r.fault_means(&FaultSignal::Bias(vec![size]), n0 as usize).unwrap();
             let exact = ar1_detection(beta[0], beta[1], threshold, &means, p.frames()).unwrap();
             prop_assert!(c.metrics.false_alarm.value >= exact.false_alarm * (1.0 - 1e-9),
                 "δ = {d}: false alarm bound {} < exact {}", c.metrics.false_alarm.value, exact.false_alarm);
@@ -168,14 +168,13 @@ fn a_first_order_residual_is_exact_and_an_uncertain_one_bounded() {
         0.01,
     )
     .unwrap();
-    let p = problem(ResidualModel::new(ar1, &[]).unwrap(), FaultSignal::Bias { size: 3.5 }, 20, 1.0, (1000.0, 1000.0));
+    let p = problem(ResidualModel::new(ar1, &[]).unwrap(), FaultSignal::Bias(vec![3.5]), 20, 1.0, (1000.0, 1000.0));
     let c = p.certify(5.0).unwrap();
     assert_eq!(c.p_system.kind, Kind::Exact);
     // The missed detection never grows with the failure frame, and is at most M(1).
     let perf = c.metrics.performance(20, p.frames()).unwrap();
     assert!((1..p.frames()).step_by(997).all(|k| perf.missed(k + 1) <= perf.missed(k) * (1.0 + 1e-12)));
-    let u =
-        problem(uncertain_first_order(0.5, (-0.1, 0.1)), FaultSignal::Ramp { slope: 0.5 }, 10, 0.1, (1000.0, 1000.0));
+    let u = problem(uncertain_first_order(0.5, (-0.1, 0.1)), FaultSignal::Ramp(vec![0.5]), 10, 0.1, (1000.0, 1000.0));
     assert_eq!(u.certify(0.5).unwrap().p_system.kind, Kind::UpperBound);
 }
 
@@ -201,13 +200,34 @@ fn bad_inputs_are_named() {
         .to_string()
     };
     let ok = Timing { rate_hz: 100.0, hours: 1.0, n0: 20 };
-    let bias = FaultSignal::Bias { size: 1.0 };
-    assert!(mk(Timing { rate_hz: 50.0, ..ok }, bias, None).contains("residual.dt"));
-    assert!(mk(Timing { n0: 0, ..ok }, bias, None).contains("timing.n0"));
-    assert!(mk(ok, FaultSignal::Bias { size: f64::NAN }, None).contains("fault.size"));
-    assert!(mk(ok, bias, Some(2.0)).contains("requirement_per_hour"));
+    let bias = FaultSignal::Bias(vec![1.0]);
+    assert!(mk(Timing { rate_hz: 50.0, ..ok }, bias.clone(), None).contains("residual.dt"));
+    assert!(mk(Timing { n0: 0, ..ok }, bias.clone(), None).contains("timing.n0"));
+    assert!(mk(ok, FaultSignal::Bias(vec![f64::NAN]), None).contains("fault.size"));
+    assert!(mk(ok, FaultSignal::Ramp(vec![f64::INFINITY]), None).contains("fault.slope"));
+    assert!(mk(ok, FaultSignal::Samples(vec![vec![1.0], vec![f64::NAN]]), None).contains("fault.samples"));
+    // The residual has one fault channel: a signal on two inputs, or on none, is refused.
+    assert!(mk(ok, FaultSignal::Bias(vec![1.0, 2.0]), None).contains("fault inputs"));
+    assert!(mk(ok, FaultSignal::Samples(vec![]), None).contains("fault inputs"));
+    assert!(mk(ok, bias.clone(), Some(2.0)).contains("requirement_per_hour"));
     let p = problem(static_residual(1.0), bias, 20, 1.0, (1000.0, 1000.0));
     assert!(p.certify(-1.0).unwrap_err().to_string().contains("decision.threshold"));
+}
+
+/// A fault given as samples is the bias or ramp it samples: the same certification bit for bit.
+#[test]
+fn sampled_faults_certify_as_the_signal_they_sample() {
+    let (n0, h) = (20, 3.0);
+    let samples = |f: &dyn Fn(usize) -> f64| FaultSignal::Samples((0..n0).map(|i| vec![f(i)]).collect());
+    for (signal, sampled) in [
+        (FaultSignal::Bias(vec![2.5]), samples(&|_| 2.5)),
+        (FaultSignal::Ramp(vec![0.25]), samples(&|i| 0.25 * (i as f64 + 1.0))),
+    ] {
+        let a = problem(static_residual(1.0), signal, n0 as u64, 1.0, (1000.0, 1000.0)).certify(h).unwrap();
+        let b = problem(static_residual(1.0), sampled, n0 as u64, 1.0, (1000.0, 1000.0)).certify(h).unwrap();
+        assert_eq!(a.p_system.value.to_bits(), b.p_system.value.to_bits());
+        assert_eq!(a.metrics.missed_detection.value.to_bits(), b.metrics.missed_detection.value.to_bits());
+    }
 }
 
 /// The common-cause shock against the appendix's general correlated form
@@ -224,7 +244,7 @@ fn common_cause_matches_the_correlated_analysis_on_its_joint_table() {
     };
     let p = Problem::new(
         static_residual(1.0),
-        FaultSignal::Ramp { slope: 0.3 },
+        FaultSignal::Ramp(vec![0.3]),
         Timing { rate_hz: 100.0, hours: 0.001, n0: 5 },
         duplex,
         Options::default(),
@@ -277,7 +297,7 @@ fn weibull_with_shape_one_is_the_geometric_law() {
         };
         let p = Problem::new(
             ResidualModel::new(ar1, &[]).unwrap(),
-            FaultSignal::Bias { size: 4.0 },
+            FaultSignal::Bias(vec![4.0]),
             Timing { rate_hz: 100.0, hours: 0.1, n0: 10 },
             duplex,
             Options::default(),

@@ -30,7 +30,7 @@ fn duplex(inspection: Option<u64>) -> Duplex {
 fn paper(inspection: Option<u64>) -> Problem {
     Problem::new(
         static_residual(),
-        FaultSignal::Bias { size: 3.5 },
+        FaultSignal::Bias(vec![3.5]),
         Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
         duplex(inspection),
         Options::default(),
@@ -53,8 +53,8 @@ fn one_flight_is_the_window_analysis() {
 #[test]
 fn the_first_flight_is_p_s_n_on_every_path() {
     let cases = [
-        (static_residual(), FaultSignal::Bias { size: 3.5 }, None, 5.03),
-        (first_order_residual(), FaultSignal::Ramp { slope: 0.05 }, Some(20.0), 5.0),
+        (static_residual(), FaultSignal::Bias(vec![3.5]), None, 5.03),
+        (first_order_residual(), FaultSignal::Ramp(vec![0.05]), Some(20.0), 5.0),
     ];
     for (model, fault, shock, h) in cases {
         let p = Problem::new(
@@ -102,7 +102,7 @@ fn bad_inputs_are_named() {
     let mk = |d: Duplex| {
         Problem::new(
             static_residual(),
-            FaultSignal::Bias { size: 3.5 },
+            FaultSignal::Bias(vec![3.5]),
             Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
             d,
             Options::default(),
@@ -123,7 +123,7 @@ fn an_interval_without_failures_has_a_finite_error_band() {
     let never = Actuator { mtbf_hours: 1e308, weibull_beta: None };
     let p = Problem::new(
         static_residual(),
-        FaultSignal::Bias { size: 3.5 },
+        FaultSignal::Bias(vec![3.5]),
         Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
         Duplex { primary: never, backup: never, ..duplex(Some(10)) },
         Options::default(),

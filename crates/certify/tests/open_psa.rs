@@ -16,7 +16,7 @@ fn certification_of(residual: fdcert_certify::ResidualModel, common_cause: Optio
     let duplex = Duplex { common_cause_mtbf_hours: common_cause, ..common::plain_duplex() };
     let problem = Problem::new(
         residual,
-        FaultSignal::Bias { size: 3.0 },
+        FaultSignal::Bias(vec![3.0]),
         Timing { rate_hz: 100.0, hours: 0.5, n0: 10 },
         duplex,
         Options::default(),

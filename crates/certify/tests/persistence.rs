@@ -57,7 +57,7 @@ fn independent_frames_agree_with_every_exceedance_sequence() {
     let timing = Timing { rate_hz: 100.0, hours: 12.0 / 360_000.0, n0: 4 };
     let h = 2.0;
     for m in [2, 3] {
-        let p = problem(iid(), FaultSignal::Ramp { slope: 0.6 }, timing).with_persistence(m).unwrap();
+        let p = problem(iid(), FaultSignal::Ramp(vec![0.6]), timing).with_persistence(m).unwrap();
         let c = p.certify(h).unwrap();
         assert_eq!((c.metrics.false_alarm.kind, c.metrics.missed_detection.kind), (Kind::Exact, Kind::Exact));
         let (p_f, q_f) = (prob_outside(h, 0.0, 1.3), prob_inside(h, 0.0, 1.3));
@@ -85,16 +85,15 @@ fn one_frame_is_the_threshold_test_and_bad_rules_are_refused() {
     let timing = Timing { rate_hz: 100.0, hours: 1.0, n0: 20 };
     let ar1 = (mat![[0.9]], mat![[0.3, 0.1]], mat![[1.0]], mat![[0.0, 1.0]]);
     for sys in [iid(), ar1.clone()] {
-        let plain = problem(sys.clone(), FaultSignal::Bias { size: 3.5 }, timing).certify(5.0).unwrap();
-        let one =
-            problem(sys, FaultSignal::Bias { size: 3.5 }, timing).with_persistence(1).unwrap().certify(5.0).unwrap();
+        let plain = problem(sys.clone(), FaultSignal::Bias(vec![3.5]), timing).certify(5.0).unwrap();
+        let one = problem(sys, FaultSignal::Bias(vec![3.5]), timing).with_persistence(1).unwrap().certify(5.0).unwrap();
         assert_eq!(plain, one);
     }
     for m in [0, 1001] {
-        let e = problem(iid(), FaultSignal::Bias { size: 3.5 }, timing).with_persistence(m).unwrap_err();
+        let e = problem(iid(), FaultSignal::Bias(vec![3.5]), timing).with_persistence(m).unwrap_err();
         assert!(matches!(e, CertifyError::InvalidParameter { name: "decision.persistence", .. }), "{e}");
     }
-    let p = problem(ar1, FaultSignal::Bias { size: 3.5 }, timing).with_persistence(2).unwrap();
+    let p = problem(ar1, FaultSignal::Bias(vec![3.5]), timing).with_persistence(2).unwrap();
     let e = validate(&p, 5.0, &ValidationOptions { samples: 100, seed: 1, rel_target: None }).unwrap_err();
     assert!(matches!(e, CertifyError::Validation(_)), "{e}");
 }
@@ -112,10 +111,9 @@ fn correlated_bounds_lie_above_a_simulation() {
         mat![[1.0, 0.5]],
         mat![[0.3, 0.0, 1.0]],
     );
-    let sd =
-        problem((a.clone(), b.clone(), c.clone(), d.clone()), FaultSignal::Bias { size: 1.0 }, timing).nominal_sd();
+    let sd = problem((a.clone(), b.clone(), c.clone(), d.clone()), FaultSignal::Bias(vec![1.0]), timing).nominal_sd();
     let (h, size) = (3.0 * sd, 2.5 * sd);
-    let p = problem((a.clone(), b.clone(), c.clone(), d.clone()), FaultSignal::Bias { size }, timing);
+    let p = problem((a.clone(), b.clone(), c.clone(), d.clone()), FaultSignal::Bias(vec![size]), timing);
     let frames = timing.frames().unwrap() as usize;
     // The stationary state covariance by iterating P ← A P Aᵀ + B_w B_wᵀ, its Cholesky factor for the start.
     let bw = Mat::from_fn(2, 2, |i, j| b[(i, j)]);
@@ -200,7 +198,7 @@ proptest::proptest! {
         let sys = (mat![[a]], mat![[b, 0.0, 0.0]], mat![[1.0]], mat![[0.0, d, 1.0]]);
         let sd = (b * b / (1.0 - a * a) + d * d).sqrt();
         let (h, size) = (h_sigmas * sd, f_sigmas * sd);
-        let cert = problem(sys, FaultSignal::Bias { size }, timing).with_persistence(m).unwrap().certify(h).unwrap();
+        let cert = problem(sys, FaultSignal::Bias(vec![size]), timing).with_persistence(m).unwrap().certify(h).unwrap();
         let mut rng = ChaCha20Rng::seed_from_u64((a.to_bits() ^ h.to_bits()).wrapping_add(m as u64));
         let mut draw = || -> f64 { StandardNormal.sample(&mut rng) };
         let (mut false_alarms, mut misses) = (0usize, 0usize);

@@ -19,7 +19,7 @@ fn problem() -> Problem {
     let duplex: Duplex = common::plain_duplex();
     Problem::new(
         model,
-        FaultSignal::Bias { size: 3.0 },
+        FaultSignal::Bias(vec![3.0]),
         Timing { rate_hz: 100.0, hours: 0.5, n0: 4 },
         duplex,
         Options::default(),

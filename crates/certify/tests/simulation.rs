@@ -28,7 +28,7 @@ fn exact_p_system_agrees_with_a_simulation_of_the_duplex_system() {
     let (mtbf1, mtbf2) = (20.0 / 3600.0, 30.0 / 3600.0); // 20 s and 30 s: P[T_i <= N] = 0.22 and 0.15
     let p = Problem::new(
         ResidualModel::new(sys, &[]).unwrap(),
-        FaultSignal::Bias { size },
+        FaultSignal::Bias(vec![size]),
         Timing { rate_hz: 100.0, hours: 5.0 / 3600.0, n0: n0 as u64 },
         Duplex {
             primary: Actuator { mtbf_hours: mtbf1, weibull_beta: None },

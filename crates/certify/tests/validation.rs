@@ -16,7 +16,7 @@ fn problem(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>, size: f64) -> Pro
     let sys = StateSpace::new(a.as_ref(), b.as_ref(), c.as_ref(), d.as_ref(), 0.01).unwrap();
     Problem::new(
         ResidualModel::new(sys, &[]).unwrap(),
-        FaultSignal::Bias { size },
+        FaultSignal::Bias(vec![size]),
         Timing { rate_hz: 100.0, hours: 1.0, n0: 20 },
         Duplex {
             primary: Actuator { mtbf_hours: 1000.0, weibull_beta: None },

@@ -22,7 +22,7 @@ fn residual(a: Mat<f64>, b: Mat<f64>, c: Mat<f64>, d: Mat<f64>) -> ResidualModel
 }
 
 fn problem(model: ResidualModel, size: f64) -> Problem {
-    Problem::new(model, FaultSignal::Bias { size }, TIMING, common::plain_duplex(), Options::default()).unwrap()
+    Problem::new(model, FaultSignal::Bias(vec![size]), TIMING, common::plain_duplex(), Options::default()).unwrap()
 }
 
 /// A first-order residual r = x + D_w w + f, x⁺ = a x + b w (a = 0: IID),

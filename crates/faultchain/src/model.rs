@@ -4,58 +4,9 @@
 
 use crate::error::FaultChainError;
 use crate::failure::FailureLaw;
+pub use fdcert_linsys::FaultSignal;
 use fdcert_linsys::{Dynamics, faer::Mat};
 use std::ops::Range;
-
-/// λ_i(s), the fault signal of one component s steps after it failed
-/// (zero before: it "switches on" at the failure time, seed 000 eq. (14)).
-#[derive(Debug, Clone, PartialEq)]
-pub enum FaultSignal {
-    /// A constant bias b on the fault inputs: λ(s) = b for s >= 0.
-    Bias(Vec<f64>),
-    /// A ramp: λ(s) = slope·(s + 1) for s >= 0 (slope per step).
-    Ramp(Vec<f64>),
-    /// Any signal: λ(s) = values\[s\] for s < values.len(), then the last value held.
-    Samples(Vec<Vec<f64>>),
-}
-
-impl FaultSignal {
-    /// Number of fault inputs it drives.
-    ///
-    /// [ref: support]
-    pub fn dim(&self) -> usize {
-        match self {
-            FaultSignal::Bias(b) | FaultSignal::Ramp(b) => b.len(),
-            FaultSignal::Samples(v) => v.first().map_or(0, Vec::len),
-        }
-    }
-
-    /// λ(s) written into `out` (length [`FaultSignal::dim`]).
-    ///
-    /// [ref: seed000 eq. (14)]
-    pub fn value_into(&self, s: usize, out: &mut [f64]) {
-        match self {
-            FaultSignal::Bias(b) => out.copy_from_slice(b),
-            FaultSignal::Ramp(m) => {
-                for (o, &v) in out.iter_mut().zip(m) {
-                    *o = v * (s + 1) as f64;
-                }
-            }
-            FaultSignal::Samples(v) => out.copy_from_slice(&v[s.min(v.len() - 1)]),
-        }
-    }
-
-    /// True when λ(s) does not depend on s (what lets responses share a state).
-    ///
-    /// [ref: support]
-    pub fn is_constant(&self) -> bool {
-        match self {
-            FaultSignal::Bias(_) => true,
-            FaultSignal::Ramp(m) => m.iter().all(|&v| v == 0.0),
-            FaultSignal::Samples(v) => v.windows(2).all(|w| w[0] == w[1]),
-        }
-    }
-}
 
 /// Whether a failed component's fault signal is present at every step after
 /// its failure.

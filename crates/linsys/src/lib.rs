@@ -5,6 +5,7 @@
 //! | piece | items | seeds |
 //! |---|---|---|
 //! | LTI systems, named signal groups, interconnection | [`StateSpace`] (`series`, `parallel`, `feedback`, `append`, `select_inputs`) | 000 eq. (11) |
+//! | the fault signal after a failure (bias, ramp, samples) | [`FaultSignal`] | 000 eq. (14), 002 Sec. 2 |
 //! | LTV systems, simulation, moments | [`LtvSystem`], [`PiecewiseSystem`], [`Dynamics`], [`simulate`], [`propagate_moments`] | 000 eqs. (11)-(13) |
 //! | descriptor systems E x⁺ = A x + B u (FDITOOLS, FaultDetectionTools.jl) | [`descriptor_to_state_space`] (E invertible, or singular of index one) | beyond |
 //! | minimal realization (unreachable and unobservable states removed) | [`minimal_realization`] | beyond |
@@ -25,6 +26,7 @@ mod box_extremes;
 mod descriptor;
 mod discretize;
 mod error;
+mod fault_signal;
 mod lft;
 mod lyapunov;
 mod matrix;
@@ -41,6 +43,7 @@ pub use descriptor::{DESCRIPTOR_RANK_TOL, descriptor_to_state_space};
 pub use discretize::{c2d_zoh, expm, van_loan};
 pub use error::LinsysError;
 pub use faer;
+pub use fault_signal::FaultSignal;
 pub use lft::upper_lft;
 pub use lyapunov::{dlyap, lyapunov_residual};
 pub use matrix::{mat_from_rows, require_schur_stable, spectral_radius};

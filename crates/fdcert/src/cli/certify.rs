@@ -331,7 +331,7 @@ pub(super) fn document(o: &Outcome) -> Value {
         "title": o.spec.title,
         "assumption": "at frame 1 the residual's state is at its stationary distribution with no fault",
         "residual_class": class_name(at.class),
-        "fault": o.problem.fault(),
+        "fault": o.spec.fault,
         "decision": decision_json(&o.spec.decision),
         "threshold": at.threshold,
         "threshold_over_sigma": at.threshold / o.problem.nominal_sd(),
@@ -483,9 +483,11 @@ pub(super) fn table(o: &Outcome) -> String {
     if !o.spec.title.is_empty() {
         let _ = writeln!(s, "{}", o.spec.title);
     }
-    let fault = match *o.problem.fault() {
-        fdcert_certify::FaultSignal::Bias { size } => format!("bias {}", num(size)),
-        fdcert_certify::FaultSignal::Ramp { slope } => format!("ramp {} per frame", num(slope)),
+    // One fault input (Problem::new checks it).
+    let fault = match o.problem.fault() {
+        fdcert_certify::FaultSignal::Bias(size) => format!("bias {}", num(size[0])),
+        fdcert_certify::FaultSignal::Ramp(slope) => format!("ramp {} per frame", num(slope[0])),
+        fdcert_certify::FaultSignal::Samples(v) => format!("{} samples, the last held", v.len()),
     };
     let _ = writeln!(
         s,

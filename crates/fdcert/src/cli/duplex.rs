@@ -345,7 +345,7 @@ fn static_problem(args: &DuplexArgs) -> Result<fdcert_certify::Problem, CliError
     .map_err(|e| CliError::Input(e.to_string()))?;
     Problem::new(
         ResidualModel::new(residual, &[]).map_err(bad)?,
-        FaultSignal::Bias { size: args.f_over_sigma },
+        FaultSignal::Bias(vec![args.f_over_sigma]),
         Timing { rate_hz: args.rate_hz, hours: args.hours, n0: args.n0 },
         Duplex {
             primary: Actuator { mtbf_hours: args.mtbf_hours, weibull_beta: args.weibull_beta },
