@@ -54,6 +54,12 @@ impl FaultSignal {
 
     /// The first number that is not finite among its parameters (biases, slopes or samples).
     ///
+    /// ```
+    /// use fdcert_linsys::FaultSignal;
+    /// assert_eq!(FaultSignal::Bias(vec![1.0, 2.0]).first_non_finite(), None);
+    /// assert_eq!(FaultSignal::Samples(vec![vec![1.0], vec![f64::INFINITY]]).first_non_finite(), Some(f64::INFINITY));
+    /// ```
+    ///
     /// [ref: support]
     pub fn first_non_finite(&self) -> Option<f64> {
         match self {
