@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference values for fdcert-gauss, computed with mpmath at high precision.
 
-Usage:  python3 testdata/gen/gauss.py [erf|normal|interval|bvn|box ...]
+Usage:  python3 testdata/gen/gauss.py [erf|normal|interval|bvn|box|isf ...]
         (writes testdata/gauss/*.json; box also writes sidak and extended_sidak)
 
 Every input is an exact IEEE double (a Python float); every reference value is
@@ -343,17 +343,40 @@ def gen_sidak(rng, box_cases):
     dump("extended_sidak", {}, ext)
 
 
+def gen_isf(rng):
+    """Q^-1(p): the x with sf(x) = p, by findroot at 45 digits from a bracketing bisection."""
+    ps = [1e-300, 1e-200, 1e-100, 1e-50, 1e-20, 1e-16, 1e-10, 1e-6, 1e-3, 0.0015, 0.01, 0.025, 0.05, 0.1,
+          0.25, 0.4999999999999999, 0.5, 0.5000000000000001, 0.75, 0.9, 0.99, 0.999999, 1 - 1e-12, 1 - 1e-16]
+    ps += [10 ** rng.uniform(-300, -1) for _ in range(150)]
+    ps += [rng.uniform(0.0, 1.0) for _ in range(100)]
+    cases = []
+    for p in ps:
+        target = mp.mpf(p)
+        lo, hi = mp.mpf(-40), mp.mpf(40)
+        for _ in range(80):
+            mid = (lo + hi) / 2
+            if sf(mid) > target:
+                lo = mid
+            else:
+                hi = mid
+        x = mp.findroot(lambda t: sf(t) - target, (lo + hi) / 2)
+        cases.append({"p": p, "isf": pair(x)})
+    dump("norm_isf", {}, cases)
+
+
 def main():
     """Run every generator, or those named on the command line (erf, normal,
-    interval, bvn, box): each draws from its own seeded stream."""
+    interval, bvn, box, isf): each draws from its own seeded stream."""
     parts = {"erf": gen_erf, "normal": gen_normal, "interval": gen_interval, "bvn": gen_bvn}
-    wanted = sys.argv[1:] or list(parts) + ["box"]
-    for i, name in enumerate(list(parts) + ["box"]):
+    wanted = sys.argv[1:] or list(parts) + ["box", "isf"]
+    for i, name in enumerate(list(parts) + ["box", "isf"]):
         if name not in wanted:
             continue
         rng = random.Random(SEED + i)
         if name == "box":
             gen_sidak(rng, gen_box(rng))
+        elif name == "isf":
+            gen_isf(rng)
         else:
             parts[name](rng)
 

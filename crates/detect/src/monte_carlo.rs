@@ -4,7 +4,7 @@
 //! so a run is reproducible and any trial can be replayed alone.
 
 use crate::error::{DetectError, invalid};
-use fdcert_gauss::norm_sf;
+use fdcert_gauss::norm_isf;
 use rand::SeedableRng;
 use rand_chacha::ChaCha20Rng;
 use statrs::distribution::{Beta, ContinuousCDF};
@@ -18,18 +18,12 @@ pub struct Proportion {
     pub trials: u64,
 }
 
-/// z with P(|Z| > z) = 1 − confidence, by bisection on the normal tail.
+/// z with P(|Z| > z) = 1 − confidence ([`norm_isf`] of the half tail).
 fn two_sided_z(confidence: f64) -> Result<f64, DetectError> {
     if !(confidence > 0.0 && confidence < 1.0) {
         return Err(invalid("confidence", confidence, "in (0, 1)"));
     }
-    let tail = 0.5 * (1.0 - confidence);
-    let (mut lo, mut hi) = (0.0_f64, 40.0_f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if norm_sf(mid) > tail { lo = mid } else { hi = mid }
-    }
-    Ok(0.5 * (lo + hi))
+    norm_isf(0.5 * (1.0 - confidence)).map_err(|_| invalid("confidence", confidence, "in (0, 1)"))
 }
 
 impl Proportion {

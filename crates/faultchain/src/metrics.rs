@@ -8,7 +8,7 @@ use crate::model::{Detector, FaultComponent, Threshold, require_permanent};
 use crate::oracle;
 use crate::response::{Nominal, Responses, is_time_invariant, nominal};
 use crate::shard::Shard;
-use fdcert_gauss::{BRACKET_ROUNDING, Bracket, norm_sf, prob_inside, prob_outside, threshold_sums};
+use fdcert_gauss::{BRACKET_ROUNDING, Bracket, norm_isf, norm_sf, prob_inside, prob_outside, threshold_sums};
 use fdcert_linsys::Dynamics;
 use rayon::prelude::*;
 
@@ -95,20 +95,18 @@ impl std::fmt::Debug for AnalysisOptions<'_> {
     }
 }
 
-/// The c with 2 Q(c) P(H_1) = tol/2 (bisection on the normal tail), so that
-/// skipping every term beyond c standard deviations costs at most half the
-/// tolerance (the interpolation of [`interpolated_parts`] may take the rest).
+/// The c with 2 Q(c) P(H_1) = tol/2 ([`norm_isf`], whose Q(c) is at most
+/// its argument), so that skipping every term beyond c standard deviations
+/// costs at most half the tolerance (the interpolation of
+/// [`interpolated_parts`] may take the rest).
 fn cutoff_for(tol: f64, p_h1: f64) -> Cutoff {
     let target = if p_h1 > 0.0 { 0.5 * tol / (2.0 * p_h1) } else { 1.0 };
     if target >= 0.5 {
         return Cutoff { sigmas: 0.0, per_weight: 1.0, tol };
     }
-    let (mut lo, mut hi) = (0.0f64, 40.0f64);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if norm_sf(mid) > target { lo = mid } else { hi = mid }
-    }
-    Cutoff { sigmas: hi, per_weight: 2.0 * norm_sf(hi), tol }
+    // A target that underflowed to 0 skips nothing the doubles can hold: 40 σ.
+    let sigmas = norm_isf(target).unwrap_or(40.0);
+    Cutoff { sigmas, per_weight: 2.0 * norm_sf(sigmas), tol }
 }
 
 /// The metrics at one step k for one threshold.

@@ -6,7 +6,7 @@
 //! | quantity | functions | seed |
 //! |---|---|---|
 //! | error function (Cody 1969) | [`erf`], [`erfc`] | 000 |
-//! | standard normal | [`norm_pdf`], [`norm_cdf`], [`norm_sf`], [`ln_norm_sf`] | 000, 002 |
+//! | standard normal | [`norm_pdf`], [`norm_cdf`], [`norm_sf`], [`ln_norm_sf`], [`norm_isf`] | 000, 002 |
 //! | threshold-test probabilities | [`prob_outside`], [`prob_inside`], [`prob_outside_batch`], [`prob_inside_batch`], [`threshold_sums`] | 000 eqs. (10)-(11), 002 eqs. (30)-(31) |
 //! | bivariate normal | [`bvn_upper`], [`box_escape`], [`box_stay`] | 001 eq. (20) |
 //! | runs of exceedances of correlated frames (persistence rules) | [`prob_both_outside`], [`all_outside_bounds`], [`any_outside_upper_bound`] | 000 Sec. V |
@@ -60,7 +60,7 @@ pub use bracket::{BRACKET_ROUNDING, Bracket};
 pub use erf::{erf, erfc};
 pub use error::GaussError;
 pub use interval::{ThresholdSums, prob_inside, prob_inside_batch, prob_outside, prob_outside_batch, threshold_sums};
-pub use normal::{ln_norm_sf, norm_cdf, norm_pdf, norm_sf};
+pub use normal::{ln_norm_sf, norm_cdf, norm_isf, norm_pdf, norm_sf};
 pub use runs::{all_outside_bounds, any_outside_upper_bound, prob_both_outside};
 pub use sidak::{extended_sidak_bound, sidak_bound, third_order_sidak_bound};
 pub use sum::{CompensatedSum, compensated_sum};

@@ -8,6 +8,7 @@
 
 use crate::dd::square_dd;
 use crate::erf::{erf_small_ratio, erfcx_lanes, erfcx_rational};
+use crate::error::GaussError;
 use crate::exp::{exp_neg_dd, exp_neg_dd_f64};
 use crate::lanes::{F, Real, scalar};
 use pulp::Simd;
@@ -100,6 +101,55 @@ pub fn norm_cdf(x: f64) -> f64 {
 /// [ref: support]
 pub fn norm_sf(x: f64) -> f64 {
     sf_dd(x, 0.0)
+}
+
+/// The inverse of [`norm_sf`], Q⁻¹(p): the point beyond which a standard
+/// normal has probability p.  For p < 1/2 the smallest positive double x with
+/// `norm_sf(x) <= p` (bisection on [0, 40] run until its two ends are
+/// adjacent doubles; the upper end is returned, so skipping the tail beyond x
+/// costs at most p), 0 at p = 1/2, and −Q⁻¹(1 − p) above (1 − p is exact there).
+///
+/// # Accuracy
+/// Exact for the computed [`norm_sf`] (the first double past its crossing
+/// of p), so |x − Q⁻¹(p)| is an ulp plus the tail's own error (below 1e-14
+/// relative) divided by the density: below 1e-13 |x| + 1e-15 for p in
+/// [1e-300, 1 − 1e-16] (tests/reference.rs against mpmath).  For a
+/// subnormal p (below about 1e-308) it returns the first double where the
+/// computed tail falls to p.
+///
+/// # Errors
+/// [`GaussError::InvalidParameter`] unless 0 < p < 1.
+///
+/// # Examples
+/// ```
+/// // The 99.7 % two-sided interval: P(|Z| > z) = 0.003 at z = 2.9677...
+/// let z = fdcert_gauss::norm_isf(0.0015).unwrap();
+/// assert!((z - 2.967_737_925_341_783).abs() < 1e-13);
+/// ```
+///
+/// [ref: support]
+pub fn norm_isf(p: f64) -> Result<f64, GaussError> {
+    if !(p > 0.0 && p < 1.0) {
+        return Err(GaussError::InvalidParameter { name: "p", value: p, expected: "in (0, 1)" });
+    }
+    if p == 0.5 {
+        return Ok(0.0);
+    }
+    if p > 0.5 {
+        // 1 − p is exact for p in [1/2, 1] (Sterbenz), and the tail of -x is the accurate side.
+        return norm_isf(1.0 - p).map(|x| -x);
+    }
+    let (mut lo, mut hi) = (0.0f64, 40.0f64);
+    // 128 halvings take a width of 40 below the spacing of doubles near any crossing; once the ends
+    // are adjacent the midpoint is one of them and the loop stops.
+    for _ in 0..128 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if norm_sf(mid) > p { lo = mid } else { hi = mid }
+    }
+    Ok(hi)
 }
 
 /// ln(1 - Φ(x)), finite for every finite x, accurate where the tail itself

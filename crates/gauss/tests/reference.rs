@@ -114,6 +114,29 @@ fn normal_distribution() {
     wl.finish();
 }
 
+/// norm_isf within 1e-13 |x| + 1e-15 of Q⁻¹(p) (an absolute part where x
+/// crosses 0 at p = 1/2), and below 1/2 the first double past the computed tail's crossing.
+#[test]
+fn normal_inverse_tail() {
+    let (mut worst, mut at) = (0.0f64, 0.0);
+    for c in load("norm_isf") {
+        let p = num(&c, "p");
+        let (hi, lo) = reference(&c, "isf");
+        let x = g::norm_isf(p).unwrap();
+        let scaled = ((x - hi) - lo).abs() / (1e-13 * hi.abs() + 1e-15);
+        if scaled > worst {
+            (worst, at) = (scaled, p);
+        }
+        let crossing = p >= 0.5 || (g::norm_sf(x) <= p && g::norm_sf(x.next_down()) > p);
+        assert!(crossing, "p = {p:e}: x = {x:e} is not the crossing");
+    }
+    eprintln!("        norm_isf: worst error {worst:.2e} of 1e-13 |x| + 1e-15 (at p = {at:e})");
+    assert!(worst <= 1.0, "norm_isf: error {worst} times the documented bound at p = {at:e}");
+    for bad in [0.0, 1.0, -0.5, f64::NAN, f64::INFINITY] {
+        assert!(g::norm_isf(bad).unwrap_err().to_string().contains("p ="), "{bad}");
+    }
+}
+
 #[test]
 fn interval_probabilities() {
     let mut wo = Worst::new("prob_outside", 1e-13);
